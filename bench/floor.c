@@ -1,0 +1,648 @@
+/*
+ * floor.c — the "floor": the fastest plain OSMesa program for the benchmark
+ * scene, written by hand with no scene graph.  The scene graph's renderer is
+ * measured against it; whatever the scene graph costs above this program is
+ * its overhead.
+ *
+ *   floor --leaves N --threads T --frames F --mode dl|vbo
+ *         [--width 800] [--height 600] [--png PATH] [--verbose]
+ *
+ * prints one JSON line on stdout:
+ *   {"program":"floor","leaves":N,"threads":T,"mode":"dl","width":800,
+ *    "height":600,"frames":F,"frame_ms_p50":..,"fps_aggregate":..}
+ *
+ * THE SCENE (the scene graph's benchmark builds exactly the same one)
+ *
+ *   Leaves.  N leaves, numbered i = 0 .. N-1.  Each is the same unit box:
+ *   12 triangles, 36 vertices (GL_TRIANGLES, no indices), positions in
+ *   [-0.5, 0.5]^3, flat per-face normals; see build_box() for the exact
+ *   vertex order (counter-clockwise seen from outside).  A leaf is the box
+ *   under a translation (tx, ty, tz) and nothing else.
+ *
+ *   Visible half.  V = N - N/2 = ceil(N/2) leaves, i = 0 .. V-1, lie on a
+ *   square grid of S columns, S = ceil(sqrt(N/2)) (computed exactly, in
+ *   integers, as the least S with S*S >= V, which is the same number), in
+ *   the plane z = 0, spacing 1.5:
+ *       tx = 1.5 * (i % S),  ty = 1.5 * (i / S),  tz = 0
+ *   Row 0 is the bottom row; when V < S*S the top row is partly empty.
+ *
+ *   Hidden half.  The other N/2 leaves, i = V + k for k = 0 .. N/2-1, repeat
+ *   the grid behind the camera:
+ *       tx = 1.5 * (k % S),  ty = 1.5 * (k / S),  tz = 2 * d
+ *   They lie d units behind the eye, entirely outside the view volume.
+ *
+ *   Colour.  Leaf i has colour (glColor3ub, through GL_COLOR_MATERIAL
+ *   ambient+diffuse of the front face):
+ *       r = 64 + (97 * i) % 192
+ *       g = 64 + (57 * i + 64) % 192
+ *       b = 64 + (23 * i + 128) % 192
+ *   (i as a 64-bit integer; always 64..255, never too dark under the light).
+ *
+ *   Camera.  Perspective: fovy 45 degrees, aspect = width / height, near
+ *   0.1, far 1000 (glFrustum with top = near * tan(22.5 deg), right = top *
+ *   aspect).  The eye is at (cx, cy, d), looking down -z, y up, with the
+ *   grid centre cx = cy = 0.75 * (S - 1).  d is chosen so that the grid
+ *   exactly spans the viewport in its narrower direction: the grid's
+ *   half-extent is h = 0.75 * (S - 1) + 0.5 and its nearest faces are at
+ *   z = 0.5, so
+ *       d = 0.5 + h / (tan(22.5 deg) * min(1, aspect))
+ *   (vertically for landscape viewports: at 800x600 the grid touches the top
+ *   and bottom edges, with margins left and right).  Since far is 1000, the
+ *   grid is clipped by the far plane once d + 0.5 > 1000, about N > 600000;
+ *   the program warns then.
+ *
+ *   Light and state.  GL_LIGHTING with GL_LIGHT0 only: a directional light
+ *   (w = 0) at eye-space direction (0.3, 0.5, 1.0) (set under an identity
+ *   modelview, so it stays fixed relative to the eye), diffuse and specular
+ *   (1, 1, 1, 1), ambient (0, 0, 0, 1); GL's default light model (global
+ *   ambient 0.2); GL_COLOR_MATERIAL (front, ambient and diffuse); smooth
+ *   shading; GL_DEPTH_TEST (GL_LESS); no face culling, no GL_NORMALIZE (the
+ *   modelview only translates).  Clear colour (0.1, 0.1, 0.15, 1), depth 1.
+ *
+ * WHY THE FLOOR DRAWS ONLY THE VISIBLE HALF
+ *
+ *   This program has no scene graph, so it has no view-frustum culling: it
+ *   would hand every leaf to GL, and Mesa would transform and clip the
+ *   hidden half only to throw it away.  The scene graph culls those leaves
+ *   (that is why the scene has them), so a floor that drew them would be
+ *   slower than a good scene graph for reasons that are not per-draw
+ *   overhead.  To stay a lower bound for a culling scene graph, the floor
+ *   draws exactly the leaves a perfect culler would keep: the visible half,
+ *   and never touches the hidden half at all.  The JSON still reports
+ *   "leaves": N, the size of the scene.
+ *
+ * PER FRAME, PER THREAD
+ *
+ *   glClear(colour | depth); modelview = translate(-cx, -cy, -d); then per
+ *   visible leaf one draw: glPushMatrix, glTranslatef(tx, ty, tz),
+ *   glColor3ub, glCallList(box) (dl) or glDrawArrays(GL_TRIANGLES, 0, 36)
+ *   from the box VBO (vbo), glPopMatrix; finally glFinish, which is also when
+ *   OSMesa copies the picture into the thread's buffer.
+ *
+ *   dl: one display list per context, compiled once from glDrawArrays over
+ *   client arrays (the fastest retained path measured on this Mesa).
+ *   vbo: one GL_ARRAY_BUFFER per context, interleaved normal + position,
+ *   bound once; client array state set up once per context.
+ *   Nothing is shared between contexts (shared display lists have crashed
+ *   Mesa 22.3 under 8 threads, see shared/notes/osmesa.md).
+ *
+ * THREADS AND TIMING
+ *
+ *   Each of the T threads creates its own context
+ *   (OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, NULL)) and RGBA8 buffer,
+ *   builds its box, renders 2 warm-up frames (shader compilation happens
+ *   there), waits at a barrier with the others, then renders F frames,
+ *   timing each (clear to glFinish) with clock_gettime(CLOCK_MONOTONIC).
+ *   frame_ms_p50 is the median of all T * F frame times; fps_aggregate is
+ *   T * F divided by the time from the earliest thread's start to the
+ *   latest thread's end of the timed frames.
+ *
+ *   --png PATH writes thread 0's last frame (rows flipped to top-down).
+ *
+ *   Build, standalone:
+ *     gcc -O2 -std=c11 -Ilib/include bench/floor.c lib/src/image.c \
+ *         $(pkg-config --cflags --libs osmesa spng) -lm -lpthread
+ *   Link -lOSMesa only, never -lGL (see shared/notes/osmesa.md).
+ */
+#if !defined(_GNU_SOURCE) && !defined(_POSIX_C_SOURCE)
+#define _POSIX_C_SOURCE 200809L
+#endif
+
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/osmesa.h>
+#include <GL/gl.h>
+
+#include <errno.h>
+#include <limits.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "sg/image.h"
+
+#define WARMUP_FRAMES 2
+#define FOVY_DEG 45.0
+#define Z_NEAR 0.1
+#define Z_FAR 1000.0
+#define SPACING 1.5
+#define PI 3.14159265358979323846 /* M_PI is not ISO C */
+
+enum mode { MODE_DL, MODE_VBO };
+
+struct options {
+	long leaves;
+	int threads;
+	int frames;
+	enum mode mode;
+	int width, height;
+	const char *png;
+	int verbose;
+};
+
+/* The visible half of the scene, shared read-only by all threads. */
+struct scene {
+	long n_leaves;  /* N */
+	long n_visible; /* V = N - N/2 */
+	long side;      /* S */
+	double cx, cy, d;
+	GLfloat *pos;   /* 3 per visible leaf */
+	GLubyte *col;   /* 3 per visible leaf */
+};
+
+struct worker {
+	int id;
+	const struct options *opt;
+	const struct scene *scene;
+	const GLfloat *box; /* 36 x (normal xyz, position xyz) */
+	pthread_barrier_t *barrier;
+	double *frame_ms;   /* opt->frames entries */
+	double t_start, t_end;
+	sg_image image;     /* the OSMesa buffer; thread 0's is kept */
+	char err[256];
+	char renderer[128];
+};
+
+static double now_ms(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}
+
+/* ---- scene ------------------------------------------------------------ */
+
+/*
+ * The unit box, 36 vertices, interleaved (nx, ny, nz, x, y, z).  Face f has
+ * normal n and tangents u, v with u x v = n; its corners, in the order
+ * (-u-v), (+u-v), (+u+v), (-u+v), make triangles (0,1,2) and (0,2,3), so
+ * every triangle is counter-clockwise seen from outside.  Faces in order
+ * +X, -X, +Y, -Y, +Z, -Z.
+ */
+static void build_box(GLfloat out[36 * 6])
+{
+	static const int face[6][3][3] = {
+		/* normal      u             v */
+		{{1, 0, 0},  {0, 1, 0}, {0, 0, 1}},
+		{{-1, 0, 0}, {0, 0, 1}, {0, 1, 0}},
+		{{0, 1, 0},  {0, 0, 1}, {1, 0, 0}},
+		{{0, -1, 0}, {1, 0, 0}, {0, 0, 1}},
+		{{0, 0, 1},  {1, 0, 0}, {0, 1, 0}},
+		{{0, 0, -1}, {0, 1, 0}, {1, 0, 0}},
+	};
+	static const int corner[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+	static const int tri[6] = {0, 1, 2, 0, 2, 3};
+	GLfloat *p = out;
+	for (int f = 0; f < 6; f++) {
+		for (int k = 0; k < 6; k++) {
+			const int *c = corner[tri[k]];
+			for (int a = 0; a < 3; a++)
+				*p++ = (GLfloat)face[f][0][a];
+			for (int a = 0; a < 3; a++)
+				*p++ = 0.5f * (GLfloat)(face[f][0][a] +
+							c[0] * face[f][1][a] +
+							c[1] * face[f][2][a]);
+		}
+	}
+}
+
+static void leaf_colour(long i, GLubyte rgb[3])
+{
+	int64_t k = i;
+	rgb[0] = (GLubyte)(64 + (97 * k) % 192);
+	rgb[1] = (GLubyte)(64 + (57 * k + 64) % 192);
+	rgb[2] = (GLubyte)(64 + (23 * k + 128) % 192);
+}
+
+static int scene_build(struct scene *s, long n, int width, int height)
+{
+	memset(s, 0, sizeof *s);
+	s->n_leaves = n;
+	s->n_visible = n - n / 2;
+	long side = 1;
+	while (side * side < s->n_visible)
+		side++;
+	s->side = side;
+	s->cx = s->cy = 0.75 * (double)(side - 1);
+	double aspect = (double)width / (double)height;
+	double tan_half = tan(FOVY_DEG * 0.5 * PI / 180.0);
+	double half_extent = 0.75 * (double)(side - 1) + 0.5;
+	s->d = 0.5 + half_extent / (tan_half * (aspect < 1.0 ? aspect : 1.0));
+
+	s->pos = malloc((size_t)s->n_visible * 3 * sizeof *s->pos);
+	s->col = malloc((size_t)s->n_visible * 3 * sizeof *s->col);
+	if (s->pos == NULL || s->col == NULL)
+		return -1;
+	for (long i = 0; i < s->n_visible; i++) {
+		s->pos[3 * i + 0] = (GLfloat)(SPACING * (double)(i % side));
+		s->pos[3 * i + 1] = (GLfloat)(SPACING * (double)(i / side));
+		s->pos[3 * i + 2] = 0.0f;
+		leaf_colour(i, &s->col[3 * i]);
+	}
+	/* The hidden half (tz = 2d) is never drawn here: see the comment at
+	 * the top.  Its leaves would be i = V .. N-1. */
+	return 0;
+}
+
+static void scene_free(struct scene *s)
+{
+	free(s->pos);
+	free(s->col);
+}
+
+/* ---- rendering -------------------------------------------------------- */
+
+static void gl_setup(const struct worker *w, GLuint *list, GLuint *vbo)
+{
+	const struct options *o = w->opt;
+	const GLsizei stride = 6 * sizeof(GLfloat);
+
+	glViewport(0, 0, o->width, o->height);
+	glMatrixMode(GL_PROJECTION);
+	glLoadIdentity();
+	double aspect = (double)o->width / (double)o->height;
+	double top = Z_NEAR * tan(FOVY_DEG * 0.5 * PI / 180.0);
+	double right = top * aspect;
+	glFrustum(-right, right, -top, top, Z_NEAR, Z_FAR);
+
+	glMatrixMode(GL_MODELVIEW);
+	glLoadIdentity();
+	static const GLfloat light_dir[4] = {0.3f, 0.5f, 1.0f, 0.0f};
+	static const GLfloat white[4] = {1.0f, 1.0f, 1.0f, 1.0f};
+	static const GLfloat black[4] = {0.0f, 0.0f, 0.0f, 1.0f};
+	glLightfv(GL_LIGHT0, GL_POSITION, light_dir);
+	glLightfv(GL_LIGHT0, GL_DIFFUSE, white);
+	glLightfv(GL_LIGHT0, GL_SPECULAR, white);
+	glLightfv(GL_LIGHT0, GL_AMBIENT, black);
+	glEnable(GL_LIGHTING);
+	glEnable(GL_LIGHT0);
+	glColorMaterial(GL_FRONT, GL_AMBIENT_AND_DIFFUSE);
+	glEnable(GL_COLOR_MATERIAL);
+	glShadeModel(GL_SMOOTH);
+	glEnable(GL_DEPTH_TEST);
+	glDepthFunc(GL_LESS);
+	glDisable(GL_CULL_FACE);
+	glClearColor(0.1f, 0.1f, 0.15f, 1.0f);
+	glClearDepth(1.0);
+
+	*list = 0;
+	*vbo = 0;
+	if (o->mode == MODE_DL) {
+		/* Client arrays are read at compile time; the list keeps its
+		 * own copy of the 36 vertices. */
+		glEnableClientState(GL_NORMAL_ARRAY);
+		glEnableClientState(GL_VERTEX_ARRAY);
+		glNormalPointer(GL_FLOAT, stride, w->box);
+		glVertexPointer(3, GL_FLOAT, stride, w->box + 3);
+		*list = glGenLists(1);
+		glNewList(*list, GL_COMPILE);
+		glDrawArrays(GL_TRIANGLES, 0, 36);
+		glEndList();
+		glDisableClientState(GL_NORMAL_ARRAY);
+		glDisableClientState(GL_VERTEX_ARRAY);
+	} else {
+		glGenBuffers(1, vbo);
+		glBindBuffer(GL_ARRAY_BUFFER, *vbo);
+		glBufferData(GL_ARRAY_BUFFER, 36 * 6 * sizeof(GLfloat), w->box,
+			     GL_STATIC_DRAW);
+		glEnableClientState(GL_NORMAL_ARRAY);
+		glEnableClientState(GL_VERTEX_ARRAY);
+		glNormalPointer(GL_FLOAT, stride, (const void *)0);
+		glVertexPointer(3, GL_FLOAT, stride,
+				(const void *)(3 * sizeof(GLfloat)));
+	}
+}
+
+static void render_frame(const struct worker *w, GLuint list)
+{
+	const struct scene *s = w->scene;
+	const GLfloat *pos = s->pos;
+	const GLubyte *col = s->col;
+	const long n = s->n_visible;
+
+	glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+	glMatrixMode(GL_MODELVIEW);
+	glLoadIdentity();
+	glTranslated(-s->cx, -s->cy, -s->d);
+	if (w->opt->mode == MODE_DL) {
+		for (long i = 0; i < n; i++) {
+			glPushMatrix();
+			glTranslatef(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
+			glColor3ubv(&col[3 * i]);
+			glCallList(list);
+			glPopMatrix();
+		}
+	} else {
+		for (long i = 0; i < n; i++) {
+			glPushMatrix();
+			glTranslatef(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
+			glColor3ubv(&col[3 * i]);
+			glDrawArrays(GL_TRIANGLES, 0, 36);
+			glPopMatrix();
+		}
+	}
+	glFinish();
+}
+
+static void *worker_main(void *arg)
+{
+	struct worker *w = arg;
+	const struct options *o = w->opt;
+	OSMesaContext ctx = NULL;
+	GLuint list = 0, vbo = 0;
+	GLenum e;
+	int ready = 0;
+
+	if (sg_image_alloc(&w->image, o->width, o->height) != SG_OK) {
+		snprintf(w->err, sizeof w->err, "cannot allocate %dx%d buffer",
+			 o->width, o->height);
+		goto wait;
+	}
+	ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, NULL);
+	if (ctx == NULL) {
+		snprintf(w->err, sizeof w->err, "OSMesaCreateContextExt failed");
+		goto wait;
+	}
+	if (!OSMesaMakeCurrent(ctx, w->image.rgba, GL_UNSIGNED_BYTE, o->width,
+			       o->height)) {
+		snprintf(w->err, sizeof w->err, "OSMesaMakeCurrent failed");
+		goto wait;
+	}
+	const char *r = (const char *)glGetString(GL_RENDERER);
+	snprintf(w->renderer, sizeof w->renderer, "%s", r ? r : "(null)");
+	gl_setup(w, &list, &vbo);
+	for (int f = 0; f < WARMUP_FRAMES; f++)
+		render_frame(w, list);
+	e = glGetError();
+	if (e != GL_NO_ERROR) {
+		snprintf(w->err, sizeof w->err, "GL error 0x%04x in warm-up",
+			 (unsigned)e);
+		goto wait;
+	}
+	ready = 1;
+
+wait:
+	/* Everyone reaches the barrier, failed or not, or the others hang. */
+	pthread_barrier_wait(w->barrier);
+	if (ready) {
+		w->t_start = now_ms();
+		for (int f = 0; f < o->frames; f++) {
+			double t0 = now_ms();
+			render_frame(w, list);
+			w->frame_ms[f] = now_ms() - t0;
+		}
+		w->t_end = now_ms();
+		e = glGetError();
+		if (e != GL_NO_ERROR)
+			snprintf(w->err, sizeof w->err,
+				 "GL error 0x%04x while timing", (unsigned)e);
+	}
+	if (ctx != NULL) {
+		if (list != 0)
+			glDeleteLists(list, 1);
+		if (vbo != 0) {
+			glBindBuffer(GL_ARRAY_BUFFER, 0);
+			glDeleteBuffers(1, &vbo);
+		}
+		/* Release before destroying, in the thread that used it. */
+		OSMesaMakeCurrent(NULL, NULL, 0, 0, 0);
+		OSMesaDestroyContext(ctx);
+	}
+	if (w->id != 0 || o->png == NULL)
+		sg_image_free(&w->image);
+	return NULL;
+}
+
+/* ---- command line ----------------------------------------------------- */
+
+static void usage(FILE *f)
+{
+	fprintf(f,
+		"usage: floor --leaves N --threads T --frames F --mode dl|vbo\n"
+		"             [--width 800] [--height 600] [--png PATH] "
+		"[--verbose]\n"
+		"Renders the benchmark scene's visible half (ceil(N/2) unit "
+		"boxes)\nwith plain OSMesa in T threads, one context each, and "
+		"prints one JSON line.\n");
+}
+
+static int parse_long(const char *name, const char *s, long lo, long hi,
+		      long *out)
+{
+	char *end;
+	errno = 0;
+	long v = strtol(s, &end, 10);
+	if (errno != 0 || end == s || *end != '\0' || v < lo || v > hi) {
+		fprintf(stderr, "floor: %s must be an integer in %ld..%ld, "
+				"not '%s'\n",
+			name, lo, hi, s);
+		return -1;
+	}
+	*out = v;
+	return 0;
+}
+
+static int parse_args(int argc, char **argv, struct options *o)
+{
+	*o = (struct options){.leaves = 1000, .threads = 1, .frames = 50,
+			      .mode = MODE_DL, .width = 800, .height = 600};
+	for (int i = 1; i < argc; i++) {
+		const char *a = argv[i];
+		if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+			usage(stdout);
+			exit(0);
+		}
+		if (strcmp(a, "--verbose") == 0 || strcmp(a, "-v") == 0) {
+			o->verbose = 1;
+			continue;
+		}
+		if (i + 1 >= argc) {
+			fprintf(stderr, "floor: unknown option or missing "
+					"value: %s\n", a);
+			return -1;
+		}
+		const char *v = argv[++i];
+		long x;
+		if (strcmp(a, "--leaves") == 0) {
+			if (parse_long(a, v, 1, 100000000L, &x))
+				return -1;
+			o->leaves = x;
+		} else if (strcmp(a, "--threads") == 0) {
+			if (parse_long(a, v, 1, 256, &x))
+				return -1;
+			o->threads = (int)x;
+		} else if (strcmp(a, "--frames") == 0) {
+			if (parse_long(a, v, 1, 1000000, &x))
+				return -1;
+			o->frames = (int)x;
+		} else if (strcmp(a, "--width") == 0) {
+			if (parse_long(a, v, 1, 16384, &x))
+				return -1;
+			o->width = (int)x;
+		} else if (strcmp(a, "--height") == 0) {
+			if (parse_long(a, v, 1, 16384, &x))
+				return -1;
+			o->height = (int)x;
+		} else if (strcmp(a, "--mode") == 0) {
+			if (strcmp(v, "dl") == 0) {
+				o->mode = MODE_DL;
+			} else if (strcmp(v, "vbo") == 0) {
+				o->mode = MODE_VBO;
+			} else {
+				fprintf(stderr, "floor: --mode is dl or vbo, "
+						"not '%s'\n", v);
+				return -1;
+			}
+		} else if (strcmp(a, "--png") == 0) {
+			o->png = v;
+		} else {
+			fprintf(stderr, "floor: unknown option %s\n", a);
+			return -1;
+		}
+	}
+	return 0;
+}
+
+/* Mesa 22.3 segfaults in context creation for an unknown GALLIUM_DRIVER
+ * instead of failing: refuse those before creating any context. */
+static int check_gallium_driver(void)
+{
+	const char *g = getenv("GALLIUM_DRIVER");
+	if (g == NULL || strcmp(g, "llvmpipe") == 0 ||
+	    strcmp(g, "softpipe") == 0)
+		return 0;
+	fprintf(stderr, "floor: GALLIUM_DRIVER=%s is not llvmpipe or "
+			"softpipe; OSMesa would crash\n", g);
+	return -1;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+	return (x > y) - (x < y);
+}
+
+int main(int argc, char **argv)
+{
+	struct options opt;
+	if (parse_args(argc, argv, &opt) != 0) {
+		usage(stderr);
+		return 2;
+	}
+	if (check_gallium_driver() != 0)
+		return 2;
+
+	struct scene scene;
+	if (scene_build(&scene, opt.leaves, opt.width, opt.height) != 0) {
+		fprintf(stderr, "floor: out of memory building the scene\n");
+		scene_free(&scene);
+		return 1;
+	}
+	if (scene.d + 0.5 > Z_FAR)
+		fprintf(stderr, "floor: warning: camera distance %.1f puts "
+				"the grid beyond the far plane (%.0f)\n",
+			scene.d, Z_FAR);
+	GLfloat box[36 * 6];
+	build_box(box);
+
+	int status = 1;
+	size_t nt = (size_t)opt.threads;
+	size_t nf = (size_t)opt.frames;
+	struct worker *w = calloc(nt, sizeof *w);
+	pthread_t *tid = calloc(nt, sizeof *tid);
+	double *times = calloc(nt * nf, sizeof *times);
+	pthread_barrier_t barrier;
+	int barrier_ok = 0, started = 0;
+	if (w == NULL || tid == NULL || times == NULL) {
+		fprintf(stderr, "floor: out of memory\n");
+		goto out;
+	}
+	if (pthread_barrier_init(&barrier, NULL, (unsigned)opt.threads) != 0) {
+		fprintf(stderr, "floor: pthread_barrier_init failed\n");
+		goto out;
+	}
+	barrier_ok = 1;
+	for (size_t t = 0; t < nt; t++) {
+		w[t].id = (int)t;
+		w[t].opt = &opt;
+		w[t].scene = &scene;
+		w[t].box = box;
+		w[t].barrier = &barrier;
+		w[t].frame_ms = times + t * nf;
+	}
+	for (size_t t = 0; t < nt; t++) {
+		int e = pthread_create(&tid[t], NULL, worker_main, &w[t]);
+		if (e != 0) {
+			/* Threads already started would wait forever at the
+			 * barrier: nothing sane is left to do. */
+			fprintf(stderr, "floor: pthread_create: %s\n",
+				strerror(e));
+			exit(1);
+		}
+		started++;
+	}
+	for (int t = 0; t < started; t++)
+		pthread_join(tid[t], NULL);
+
+	int failed = 0;
+	for (size_t t = 0; t < nt; t++)
+		if (w[t].err[0] != '\0') {
+			fprintf(stderr, "floor: thread %zu: %s\n", t, w[t].err);
+			failed = 1;
+		}
+	if (failed)
+		goto out;
+
+	double t_first = w[0].t_start, t_last = w[0].t_end;
+	for (size_t t = 1; t < nt; t++) {
+		if (w[t].t_start < t_first)
+			t_first = w[t].t_start;
+		if (w[t].t_end > t_last)
+			t_last = w[t].t_end;
+	}
+	size_t n = nt * nf;
+	qsort(times, n, sizeof *times, cmp_double);
+	double p50 = n % 2 ? times[n / 2]
+			   : 0.5 * (times[n / 2 - 1] + times[n / 2]);
+	double fps = (double)n / ((t_last - t_first) * 1e-3);
+
+	if (opt.png != NULL) {
+		sg_image_flip_rows(&w[0].image); /* GL's rows are bottom-up */
+		errno = 0;
+		int e = sg_image_write_png(&w[0].image, opt.png);
+		if (e != SG_OK) {
+			fprintf(stderr, "floor: cannot write %s: %s\n", opt.png,
+				errno ? strerror(errno) : "encoding failed");
+			goto out;
+		}
+	}
+	if (opt.verbose)
+		fprintf(stderr, "floor: renderer \"%s\", %ld of %ld leaves "
+				"drawn, grid %ldx%ld, eye (%.3f, %.3f, %.3f)\n",
+			w[0].renderer, scene.n_visible, scene.n_leaves,
+			scene.side, scene.side, scene.cx, scene.cy, scene.d);
+	printf("{\"program\":\"floor\",\"leaves\":%ld,\"threads\":%d,"
+	       "\"mode\":\"%s\",\"width\":%d,\"height\":%d,\"frames\":%d,"
+	       "\"frame_ms_p50\":%.3f,\"fps_aggregate\":%.2f}\n",
+	       opt.leaves, opt.threads, opt.mode == MODE_DL ? "dl" : "vbo",
+	       opt.width, opt.height, opt.frames, p50, fps);
+	if (fflush(stdout) != 0) {
+		fprintf(stderr, "floor: writing stdout: %s\n", strerror(errno));
+		goto out;
+	}
+	status = 0;
+
+out:
+	if (w != NULL)
+		sg_image_free(&w[0].image);
+	if (barrier_ok)
+		pthread_barrier_destroy(&barrier);
+	free(times);
+	free(tid);
+	free(w);
+	scene_free(&scene);
+	return status;
+}

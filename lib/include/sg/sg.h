@@ -1,0 +1,11 @@
+/* sg/sg.h — the whole public API. */
+#ifndef SG_SG_H
+#define SG_SG_H
+#include "sg/status.h"
+#include "sg/scene.h"
+#include "sg/node.h"
+#include "sg/params.h"
+#include "sg/prim.h"
+#include "sg/texture.h"
+#include "sg/txn.h"
+#endif

@@ -1,0 +1,321 @@
+/*
+ * internal.h — the core's data model, shared by every file of the core.
+ *
+ * Identity and state are apart (see sync.h for the full argument):
+ *
+ *   struct sg_slot   identity: preallocated in pools, never moves, never
+ *                    freed before the scene.  A handle names a slot and a
+ *                    generation.
+ *   struct sg_ver    state: an immutable version, newest first in a chain
+ *                    hung from the slot's head, tagged with the commit
+ *                    number (seq) that published it.
+ *
+ * Writer-private fields (marked W) are touched only under the write lock.
+ * Fields marked R are read by readers and written only before publication.
+ */
+#ifndef SG_INTERNAL_H
+#define SG_INTERNAL_H
+
+#include <pthread.h>
+#include <stdarg.h>
+#include <stdatomic.h>
+#include <stdint.h>
+#include <string.h>
+
+#include "sg/sg.h"
+#include "sync.h"
+
+/* ---------------------------------------------------------- allocation */
+/* Every allocation of the library goes through these (alloc.c), so that a
+ * test build can fail the N-th one. */
+void *sg_malloc(size_t n);
+void *sg_calloc(size_t m, size_t n);
+void *sg_realloc(void *p, size_t n);
+void sg_free(void *p);
+
+/* -------------------------------------------------------------- errors */
+/* Records a detailed message for sg_errmsg() and returns code. */
+sg_status sg_err(sg_status code, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+/* -------------------------------------------------- blobs (heavy data) */
+/*
+ * Immutable, reference-counted arrays: vertex arrays, texels, id lists.
+ * Versions share them; copy-on-write of a version only takes references.
+ * Refcounts are atomic because the reclaimer thread drops references while
+ * writers take them.
+ */
+struct sg_blob {
+	_Atomic uint32_t refs;
+	uint32_t count; /* elements */
+	uint32_t elem;  /* bytes per element */
+	void *data;
+	sg_free_fn free_fn; /* borrowed data: called at the last unref */
+	void *free_arg;
+	_Alignas(16) unsigned char inline_data[]; /* copied data lives here */
+};
+
+struct sg_blob *sg_blob_copy(const void *data, uint32_t count, uint32_t elem);
+struct sg_blob *sg_blob_borrow(const void *data, uint32_t count, uint32_t elem, sg_free_fn fn,
+                               void *arg);
+static inline struct sg_blob *sg_blob_ref(struct sg_blob *b)
+{
+	/* Relaxed: the caller already holds a reference, so b cannot die. */
+	if (b)
+		atomic_fetch_add_explicit(&b->refs, 1, memory_order_relaxed);
+	return b;
+}
+void sg_blob_unref(struct sg_blob *b);
+
+/* Id lists (children, parents, primitives, owners) are blobs of uint32 slot
+ * indices.  These return new blobs; NULL on ENOMEM. */
+struct sg_blob *sg_ids_with(const struct sg_blob *ids, uint32_t id);
+struct sg_blob *sg_ids_without(const struct sg_blob *ids, uint32_t id);
+int sg_ids_has(const struct sg_blob *ids, uint32_t id);
+static inline uint32_t sg_ids_count(const struct sg_blob *ids) { return ids ? ids->count : 0; }
+static inline const uint32_t *sg_ids_data(const struct sg_blob *ids)
+{
+	return ids ? (const uint32_t *)ids->data : NULL;
+}
+
+/* ------------------------------------------------------------ versions */
+enum sg_kind { SG_K_NODE = 0, SG_K_PRIM, SG_K_TEX, SG_K_COUNT };
+
+struct sg_ver {
+	struct sg_ver *older; /* R: next older version; never followed once
+	                         this version's seq <= every live snapshot */
+	uint64_t seq;         /* R: commit that published it */
+	uint32_t gen;         /* R: generation of the object it belongs to */
+	uint8_t kind;
+	uint8_t dead;         /* R: tombstone of a destroyed object */
+};
+
+struct sg_box { float min[3], max[3]; int empty; };
+
+struct sg_params { /* scene parameters, shared between versions */
+	_Atomic uint32_t refs;
+	uint32_t has; /* SG_HAS_* */
+	sg_camera3d cam3d;
+	sg_camera2d cam2d;
+	uint8_t light_on[SG_MAX_LIGHTS];
+	sg_light lights[SG_MAX_LIGHTS];
+	float background[4];
+	sg_fog fog;
+	uint8_t clip_on[SG_MAX_CLIP_PLANES];
+	float clip[SG_MAX_CLIP_PLANES][4];
+};
+enum { SG_HAS_CAM3D = 1, SG_HAS_CAM2D = 2, SG_HAS_LIGHTS = 4, SG_HAS_BG = 8, SG_HAS_FOG = 16,
+       SG_HAS_CLIP = 32 };
+
+struct sg_node_ver {
+	struct sg_ver v;
+	char name[SG_NAME_MAX];
+	uint8_t kind;          /* sg_node_kind */
+	uint8_t lod_mode;
+	uint8_t lod_count;
+	int32_t switch_index;
+	float lod[SG_LOD_MAX];
+	uint32_t mask;
+	struct sg_blob *children, *parents, *prims; /* ids */
+	float t[3], r[4], sc[3]; /* translate, rotate (quaternion xyzw), scale */
+	float m[16];             /* explicit matrix */
+	float local[16];         /* T*R*S*M, kept current */
+	int identity;            /* local is the identity (skip it when drawing) */
+	struct sg_box box;       /* bounds, node frame */
+	float center[3], radius; /* bounding sphere, node frame */
+	sg_props props;
+	struct sg_params *params; /* NULL when none */
+	sg_view_cb_t view_pre, view_post; void *view_user;
+	sg_render_cb_t render_pre, render_post; void *render_user;
+	sg_switch_cb_t switch_cb; void *switch_user;
+	uint64_t user;
+};
+
+struct sg_prim_ver {
+	struct sg_ver v;
+	uint8_t type;
+	struct sg_blob *a[SG_ATTR_COUNT]; /* arrays, NULL when absent */
+	uint32_t tex;                     /* texture slot + 1, 0 for none */
+	uint32_t tex_gen;
+	struct sg_blob *owners;           /* ids of nodes holding it */
+	struct sg_box box;
+	uint64_t key;                     /* context cache key */
+};
+
+struct sg_tex_ver {
+	struct sg_ver v;
+	int width, height;
+	struct sg_blob *texels;
+	sg_texture_params params;
+	uint64_t key_id, key_data;
+	struct sg_blob *owners; /* ids of prims using it (bounds-free, for destroy) */
+};
+
+/* ---------------------------------------------------------- slots/pools */
+#define SG_NIL UINT32_MAX
+#define SG_SLOT_BLOCK 1024u
+#define SG_POOL_MAX_BLOCKS 4096u
+
+struct sg_slot {
+	_Atomic(struct sg_ver *) head; /* newest published version, or NULL */
+	struct sg_ver *pending;        /* W: this transaction's new version */
+	_Atomic uint32_t gen;          /* W writes; anyone reads for handle checks */
+	uint8_t live;                  /* W: allocated, not destroyed (writer view) */
+	uint8_t touched;               /* W: in the open transaction's list */
+	uint8_t created;               /* W: created by the open transaction */
+	uint8_t was_live;              /* W: live before the transaction touched it */
+	uint32_t next, prev;           /* W: allocated list; free/return lists use next */
+	uint64_t stamp;                /* W: visit stamp for graph walks */
+	_Atomic uint64_t lock_owner;   /* W (under write lock): node lock holder tid */
+	uint32_t lock_depth;           /* owner only */
+	uint32_t flags;                /* W: per-transaction change bits */
+};
+enum { SG_CH_DATA = 1, SG_CH_BOUNDS = 2, SG_CH_XFORM = 4, SG_CH_TEXID = 8 };
+
+struct sg_pool {
+	uint8_t kind;
+	sg_pool_config cfg;
+	_Atomic(struct sg_slot *) blocks[SG_POOL_MAX_BLOCKS];
+	_Atomic uint32_t nslots; /* slots with storage; readers bound-check here */
+	uint32_t cap;            /* W: logical capacity (<= nslots) */
+	uint32_t used;           /* W: high-water mark of slots handed out */
+	uint32_t free_head;      /* W: free list */
+	uint32_t alloc_head;     /* W: allocated list */
+	uint32_t live;           /* W */
+	pthread_mutex_t ret_mtx; /* slots handed back by the reclaimer */
+	uint32_t ret_head;       /* under ret_mtx */
+};
+
+static inline struct sg_slot *sg_pool_slot(struct sg_pool *p, uint32_t idx)
+{
+	/* Acquire: pairs with the release that published a new block. */
+	struct sg_slot *b = atomic_load_explicit(&p->blocks[idx / SG_SLOT_BLOCK], memory_order_acquire);
+	return &b[idx % SG_SLOT_BLOCK];
+}
+
+/* Handle encoding: low 32 bits slot+1, high 32 bits generation. */
+static inline uint64_t sg_handle_make(uint32_t idx, uint32_t gen)
+{
+	return ((uint64_t)gen << 32) | (uint64_t)(idx + 1);
+}
+static inline uint32_t sg_handle_idx(uint64_t h) { return (uint32_t)h - 1; }
+static inline uint32_t sg_handle_gen(uint64_t h) { return (uint32_t)(h >> 32); }
+
+/* ----------------------------------------------------------- reclaim */
+#define SG_MAX_PINS 256
+struct sg_retired {
+	struct sg_retired *next;
+	uint64_t seq; /* free once every pin >= seq (and after a grace period) */
+	uint8_t op;   /* SG_RT_* */
+	uint8_t kind;
+	uint32_t idx, gen;
+	struct sg_ver *ver;
+};
+enum { SG_RT_VER = 0, SG_RT_UNLINK, SG_RT_SLOT };
+
+typedef void (*sg_slot_free_cb)(void *arg, int kind, uint32_t idx, uint32_t gen);
+struct sg_listener { struct sg_listener *next; sg_slot_free_cb fn; void *arg; };
+
+struct sg_reclaim {
+	pthread_t thread;
+	int running;               /* under mtx */
+	pthread_mutex_t mtx;
+	pthread_cond_t cond;       /* new work / stop */
+	pthread_cond_t idle_cond;  /* quiesce waiters */
+	struct sg_retired *queue;  /* under mtx: handed over by writers */
+	uint64_t retired, processed; /* under mtx */
+	_Atomic uint64_t pins[SG_MAX_PINS]; /* UINT64_MAX: idle */
+	uint8_t pin_used[SG_MAX_PINS];      /* under mtx */
+	struct sg_listener *listeners;      /* under mtx */
+};
+
+/* ------------------------------------------------------------- scene */
+struct sg_txn;
+
+struct sg_scene {
+	struct sg_sync *sync;
+	struct sg_pool pools[SG_K_COUNT];
+	_Atomic uint64_t seq;   /* last committed version number */
+	uint64_t commits;       /* W */
+	uint64_t stamp;         /* W: graph-walk stamps */
+	_Atomic uint64_t versions_live;
+	struct sg_reclaim rc;
+	pthread_mutex_t lock_mtx; /* node-lock waits */
+	pthread_cond_t lock_cond;
+	_Atomic int pipes;        /* pipes attached (scene_destroy refuses) */
+};
+
+/* Per-thread state. */
+struct sg_thread {
+	uint64_t tid;        /* nonzero, unique per thread */
+	struct sg_txn *txn;  /* open transaction (explicit or implicit) */
+	sg_scene *rscene;    /* scene of the open reader section */
+	int rdepth;
+	uint64_t rsnap;
+};
+struct sg_thread *sg_self(void);
+
+/* ------------------------------------------------------ core functions */
+int sg_pool_init(struct sg_pool *p, int kind, const sg_pool_config *cfg);
+void sg_pool_fini(struct sg_pool *p);
+sg_status sg_pool_alloc(struct sg_pool *p, uint32_t *idx); /* W */
+void sg_pool_unalloc(struct sg_pool *p, uint32_t idx);     /* W: never-published slot */
+void sg_pool_release(struct sg_pool *p, uint32_t idx);     /* W: destroy committed */
+void sg_pool_return(struct sg_pool *p, uint32_t idx);      /* reclaimer */
+
+/* Version lifecycle (ver.c). */
+struct sg_ver *sg_ver_new(int kind);
+struct sg_ver *sg_ver_clone(const struct sg_ver *v);
+void sg_ver_free(struct sg_ver *v);
+
+/*
+ * Reader path: the newest version of slot idx visible at snapshot `snap`,
+ * or NULL (slot unused then).  Safe only inside a reader section or while
+ * holding a pin <= snap.
+ */
+static inline const struct sg_ver *sg_read_ver(sg_scene *s, int kind, uint32_t idx, uint64_t snap)
+{
+	struct sg_pool *p = &s->pools[kind];
+	const struct sg_ver *v;
+	if (idx >= atomic_load_explicit(&p->nslots, memory_order_acquire))
+		return NULL;
+	/* Acquire: pairs with the writer's store-release of the head, so the
+	 * version's contents are visible; older links were set before that. */
+	v = atomic_load_explicit(&sg_pool_slot(p, idx)->head, memory_order_acquire);
+	while (v && v->seq > snap)
+		v = v->older;
+	return v;
+}
+
+/* Reclaimer (reclaim.c). */
+int sg_reclaim_start(sg_scene *s);
+void sg_reclaim_stop(sg_scene *s);
+void sg_reclaim_hand(sg_scene *s, struct sg_retired *list, uint64_t n); /* writer */
+sg_status sg_pin_acquire(sg_scene *s, int *pin);
+void sg_pin_release(sg_scene *s, int pin);
+static inline void sg_pin_set(sg_scene *s, int pin, uint64_t snap)
+{
+	/* Release: the reclaimer reads pins with acquire after a grace period;
+	 * see reclaim.c for why a pin set inside a reader section is seen. */
+	atomic_store_explicit(&s->rc.pins[pin], snap, memory_order_release);
+}
+static inline void sg_pin_clear(sg_scene *s, int pin)
+{
+	/* Release: every read of pinned versions happens before the reclaimer
+	 * sees the pin move and frees them. */
+	atomic_store_explicit(&s->rc.pins[pin], UINT64_MAX, memory_order_release);
+}
+sg_status sg_listener_add(sg_scene *s, sg_slot_free_cb fn, void *arg);
+void sg_listener_remove(sg_scene *s, sg_slot_free_cb fn, void *arg);
+
+/* Reader sections for the core's own callers (renderer): returns the snapshot. */
+uint64_t sg_core_read_begin(sg_scene *s);
+void sg_core_read_end(sg_scene *s);
+
+/* Geometry helpers (bounds.c). */
+void sg_box_empty(struct sg_box *b);
+void sg_box_add_point(struct sg_box *b, const float p[3]);
+void sg_box_add_box(struct sg_box *b, const struct sg_box *o);
+void sg_box_add_transformed(struct sg_box *b, const struct sg_box *o, const float m[16]);
+void sg_node_compose_local(struct sg_node_ver *n);
+
+#endif

@@ -1,0 +1,612 @@
+/*
+ * node.c — node calls of the component manager: creation, destruction,
+ * topology (paper 4.4), attributes, node locks.
+ */
+#include <math.h>
+#include <stdlib.h>
+
+#include "write.h"
+
+static sg_status edit_node(struct sg_txn *tx, sg_node n, const char *fn, uint32_t *idx,
+                           struct sg_node_ver **out)
+{
+	sg_status st;
+	if ((st = sg_w_check(tx, SG_K_NODE, n.id, fn, idx)) || (st = sg_w_lockcheck(tx, *idx, fn)))
+		return st;
+	if (!(*out = NODE(sg_w_edit(tx, SG_K_NODE, *idx))))
+		return sg_err(SG_ENOMEM, "%s", fn);
+	return SG_OK;
+}
+
+static sg_status get_node(struct sg_rd *rd, sg_node n, const char *fn, const struct sg_node_ver **out)
+{
+	const struct sg_ver *v;
+	sg_status st = sg_r_get(rd, SG_K_NODE, n.id, fn, &v);
+	if (!st)
+		*out = CNODE(v);
+	return st;
+}
+
+/* Runs a getter body between sg_r_enter and sg_r_leave. */
+#define SG_READER(s, n, fn, ...)                                            \
+	do {                                                                \
+		struct sg_rd rd;                                            \
+		const struct sg_node_ver *nv;                               \
+		sg_status st_ = sg_r_enter((s), (fn), &rd);                 \
+		if (st_)                                                    \
+			return st_;                                         \
+		if (!(st_ = get_node(&rd, (n), (fn), &nv))) {               \
+			__VA_ARGS__;                                        \
+		}                                                           \
+		sg_r_leave(&rd);                                            \
+		return st_;                                                 \
+	} while (0)
+
+/* ------------------------------------------------------------ creation */
+static sg_status do_create(struct sg_txn *tx, sg_node *out)
+{
+	uint32_t idx;
+	struct sg_ver *v;
+	sg_status st = sg_w_create(tx, SG_K_NODE, &idx, &v);
+	if (st == SG_EFULL)
+		return sg_err(st, "sg_node_create: node pool is full");
+	if (st)
+		return sg_err(st, "sg_node_create");
+	out->id = sg_w_handle(tx, SG_K_NODE, idx);
+	return SG_OK;
+}
+
+sg_status sg_node_create(sg_scene *s, sg_node *out)
+{
+	if (!out)
+		return sg_err(SG_EINVAL, "sg_node_create: out is NULL");
+	SG_WRITER(s, do_create(tx, out));
+}
+
+/* ------------------------------------------------------------ topology */
+/* Is `target` an ancestor of `from` (or `from` itself)?  Walks parents
+ * upward with a stamp, so shared ancestors are visited once. */
+static int reaches_up(struct sg_txn *tx, uint32_t from, uint32_t target, int *nomem)
+{
+	uint32_t *stack, n = 0, cap = 64;
+	uint64_t stamp = ++tx->s->stamp;
+	int found = 0;
+	*nomem = 0;
+	if (!(stack = sg_malloc(cap * sizeof *stack))) {
+		*nomem = 1;
+		return 0;
+	}
+	stack[n++] = from;
+	while (n && !found) {
+		uint32_t i = stack[--n], k, c;
+		const struct sg_node_ver *v = CNODE(sg_w_peek(tx, SG_K_NODE, i));
+		if (i == target) {
+			found = 1;
+			break;
+		}
+		c = sg_ids_count(v->parents);
+		for (k = 0; k < c; k++) {
+			uint32_t p = sg_ids_data(v->parents)[k];
+			struct sg_slot *sl = sg_pool_slot(&tx->s->pools[SG_K_NODE], p);
+			if (sl->stamp == stamp)
+				continue;
+			sl->stamp = stamp;
+			if (n == cap) {
+				uint32_t *ns = sg_realloc(stack, 2 * cap * sizeof *ns);
+				if (!ns) {
+					*nomem = 1;
+					sg_free(stack);
+					return 0;
+				}
+				stack = ns;
+				cap *= 2;
+			}
+			stack[n++] = p;
+		}
+	}
+	sg_free(stack);
+	return found;
+}
+
+static void swap_blob(struct sg_blob **slot, struct sg_blob *nb)
+{
+	sg_blob_unref(*slot);
+	*slot = nb;
+}
+
+static sg_status do_add_child(struct sg_txn *tx, sg_node parent, sg_node child, int merge, const char *fn)
+{
+	uint32_t pi, ci;
+	struct sg_node_ver *pe, *ce;
+	struct sg_blob *nc, *np;
+	int nomem;
+	sg_status st;
+	if ((st = sg_w_check(tx, SG_K_NODE, parent.id, fn, &pi)) ||
+	    (st = sg_w_check(tx, SG_K_NODE, child.id, fn, &ci)) || (st = sg_w_lockcheck(tx, pi, fn)) ||
+	    (st = sg_w_lockcheck(tx, ci, fn)))
+		return st;
+	if (pi == ci)
+		return sg_err(SG_ECYCLE, "%s: a node cannot be its own child", fn);
+	if (merge && sg_ids_count(CNODE(sg_w_peek(tx, SG_K_NODE, ci))->parents))
+		return sg_err(SG_EINVAL, "%s: the subgraph to merge is not detached (it has a parent)", fn);
+	if (sg_ids_has(CNODE(sg_w_peek(tx, SG_K_NODE, pi))->children, ci))
+		return sg_err(SG_EEXIST, "%s: already a child of this parent", fn);
+	if (reaches_up(tx, pi, ci, &nomem))
+		return sg_err(SG_ECYCLE, "%s: child is an ancestor of parent", fn);
+	if (nomem)
+		return sg_err(SG_ENOMEM, "%s", fn);
+	if (!(pe = NODE(sg_w_edit(tx, SG_K_NODE, pi))) || !(ce = NODE(sg_w_edit(tx, SG_K_NODE, ci))))
+		return sg_err(SG_ENOMEM, "%s", fn);
+	nc = sg_ids_with(pe->children, ci);
+	np = sg_ids_with(ce->parents, pi);
+	if (!nc || !np) {
+		sg_blob_unref(nc);
+		sg_blob_unref(np);
+		return sg_err(SG_ENOMEM, "%s", fn);
+	}
+	swap_blob(&pe->children, nc);
+	swap_blob(&ce->parents, np);
+	sg_w_flag(tx, SG_K_NODE, pi, SG_CH_BOUNDS);
+	return SG_OK;
+}
+
+sg_status sg_node_add_child(sg_scene *s, sg_node parent, sg_node child)
+{
+	SG_WRITER(s, do_add_child(tx, parent, child, 0, "sg_node_add_child"));
+}
+
+sg_status sg_node_merge(sg_scene *s, sg_node parent, sg_node sub)
+{
+	SG_WRITER(s, do_add_child(tx, parent, sub, 1, "sg_node_merge"));
+}
+
+static sg_status do_remove_child(struct sg_txn *tx, sg_node parent, sg_node child)
+{
+	const char *fn = "sg_node_remove_child";
+	uint32_t pi, ci;
+	struct sg_node_ver *pe, *ce;
+	struct sg_blob *nc, *np;
+	sg_status st;
+	if ((st = sg_w_check(tx, SG_K_NODE, parent.id, fn, &pi)) ||
+	    (st = sg_w_check(tx, SG_K_NODE, child.id, fn, &ci)) || (st = sg_w_lockcheck(tx, pi, fn)) ||
+	    (st = sg_w_lockcheck(tx, ci, fn)))
+		return st;
+	if (!sg_ids_has(CNODE(sg_w_peek(tx, SG_K_NODE, pi))->children, ci))
+		return sg_err(SG_ENOENT, "%s: not a child of this parent", fn);
+	if (!(pe = NODE(sg_w_edit(tx, SG_K_NODE, pi))) || !(ce = NODE(sg_w_edit(tx, SG_K_NODE, ci))))
+		return sg_err(SG_ENOMEM, "%s", fn);
+	nc = sg_ids_without(pe->children, ci);
+	np = sg_ids_without(ce->parents, pi);
+	if (!nc || !np) {
+		sg_blob_unref(nc);
+		sg_blob_unref(np);
+		return sg_err(SG_ENOMEM, "%s", fn);
+	}
+	swap_blob(&pe->children, nc);
+	swap_blob(&ce->parents, np);
+	sg_w_flag(tx, SG_K_NODE, pi, SG_CH_BOUNDS);
+	return SG_OK;
+}
+
+sg_status sg_node_remove_child(sg_scene *s, sg_node parent, sg_node child)
+{
+	SG_WRITER(s, do_remove_child(tx, parent, child));
+}
+
+static sg_status do_prim_rel(struct sg_txn *tx, sg_node n, sg_prim p, int add)
+{
+	const char *fn = add ? "sg_node_add_prim" : "sg_node_remove_prim";
+	uint32_t ni, pi;
+	struct sg_node_ver *ne;
+	struct sg_prim_ver *pe;
+	struct sg_blob *nb, *pb;
+	int has;
+	sg_status st;
+	if ((st = sg_w_check(tx, SG_K_NODE, n.id, fn, &ni)) || (st = sg_w_check(tx, SG_K_PRIM, p.id, fn, &pi)) ||
+	    (st = sg_w_lockcheck(tx, ni, fn)))
+		return st;
+	has = sg_ids_has(CNODE(sg_w_peek(tx, SG_K_NODE, ni))->prims, pi);
+	if (add && has)
+		return sg_err(SG_EEXIST, "%s: node already holds this primitive", fn);
+	if (!add && !has)
+		return sg_err(SG_ENOENT, "%s: node does not hold this primitive", fn);
+	if (!(ne = NODE(sg_w_edit(tx, SG_K_NODE, ni))) || !(pe = PRIM(sg_w_edit(tx, SG_K_PRIM, pi))))
+		return sg_err(SG_ENOMEM, "%s", fn);
+	nb = add ? sg_ids_with(ne->prims, pi) : sg_ids_without(ne->prims, pi);
+	pb = add ? sg_ids_with(pe->owners, ni) : sg_ids_without(pe->owners, ni);
+	if (!nb || !pb) {
+		sg_blob_unref(nb);
+		sg_blob_unref(pb);
+		return sg_err(SG_ENOMEM, "%s", fn);
+	}
+	swap_blob(&ne->prims, nb);
+	swap_blob(&pe->owners, pb);
+	sg_w_flag(tx, SG_K_NODE, ni, SG_CH_BOUNDS);
+	return SG_OK;
+}
+
+sg_status sg_node_add_prim(sg_scene *s, sg_node n, sg_prim p) { SG_WRITER(s, do_prim_rel(tx, n, p, 1)); }
+sg_status sg_node_remove_prim(sg_scene *s, sg_node n, sg_prim p) { SG_WRITER(s, do_prim_rel(tx, n, p, 0)); }
+
+/* ---------------------------------------------------------- destruction */
+/*
+ * Detaching: every neighbour gets a new id list without `self`.  All lists
+ * are built first; only when all exist are they swapped in.
+ */
+struct detach { int kind; uint32_t idx; struct sg_blob *nb; };
+
+static sg_status plan_detach(struct sg_txn *tx, int kind, const struct sg_blob *ids, struct detach *d,
+                             size_t *n)
+{
+	uint32_t i, c = sg_ids_count(ids);
+	for (i = 0; i < c; i++) {
+		uint32_t o = sg_ids_data(ids)[i];
+		if (!sg_w_edit(tx, kind, o))
+			return SG_ENOMEM;
+		d[*n].kind = kind;
+		d[*n].idx = o;
+		d[*n].nb = NULL;
+		(*n)++;
+	}
+	return SG_OK;
+}
+
+/* Which id list of a neighbour's writable version names us. */
+static struct sg_blob **node_list(struct sg_ver *v, int which)
+{
+	struct sg_node_ver *n = NODE(v);
+	return which == 0 ? &n->children : which == 1 ? &n->parents : &n->prims;
+}
+
+static sg_status do_node_destroy(struct sg_txn *tx, sg_node n)
+{
+	const char *fn = "sg_node_destroy";
+	uint32_t idx, i;
+	const struct sg_node_ver *v;
+	struct sg_blob *par, *chi, *pri;
+	struct detach *d = NULL;
+	int *which = NULL;
+	size_t nd = 0, total;
+	sg_status st;
+	if ((st = sg_w_check(tx, SG_K_NODE, n.id, fn, &idx)))
+		return st;
+	if (atomic_load_explicit(&sg_pool_slot(&tx->s->pools[SG_K_NODE], idx)->lock_owner,
+	                         memory_order_relaxed) == sg_self()->tid)
+		return sg_err(SG_EBUSY, "%s: the calling thread holds the node's lock; unlock it first", fn);
+	if ((st = sg_w_lockcheck(tx, idx, fn)))
+		return st;
+	v = CNODE(sg_w_peek(tx, SG_K_NODE, idx));
+	par = sg_blob_ref(v->parents);
+	chi = sg_blob_ref(v->children);
+	pri = sg_blob_ref(v->prims);
+	total = sg_ids_count(par) + sg_ids_count(chi) + sg_ids_count(pri);
+	if (total && (!(d = sg_calloc(total, sizeof *d)) || !(which = sg_calloc(total, sizeof *which)))) {
+		st = SG_ENOMEM;
+		goto out;
+	}
+	/* parents lose us from children (0), children from parents (1). */
+	if ((st = plan_detach(tx, SG_K_NODE, par, d, &nd)))
+		goto out;
+	for (i = 0; i < nd; i++)
+		which[i] = 0;
+	if ((st = plan_detach(tx, SG_K_NODE, chi, d, &nd)))
+		goto out;
+	for (; i < nd; i++)
+		which[i] = 1;
+	if ((st = plan_detach(tx, SG_K_PRIM, pri, d, &nd)))
+		goto out;
+	for (; i < nd; i++)
+		which[i] = 2;
+	for (i = 0; i < nd; i++) {
+		struct sg_ver *e = sg_w_edit(tx, d[i].kind, d[i].idx);
+		struct sg_blob *cur = d[i].kind == SG_K_PRIM ? PRIM(e)->owners : *node_list(e, which[i]);
+		if (!(d[i].nb = sg_ids_without(cur, idx))) {
+			st = SG_ENOMEM;
+			goto out;
+		}
+	}
+	if ((st = sg_w_kill(tx, SG_K_NODE, idx)))
+		goto out;
+	/* Nothing can fail from here. */
+	for (i = 0; i < nd; i++) {
+		struct sg_ver *e = sg_w_edit(tx, d[i].kind, d[i].idx);
+		swap_blob(d[i].kind == SG_K_PRIM ? &PRIM(e)->owners : node_list(e, which[i]), d[i].nb);
+		d[i].nb = NULL;
+		if (which[i] == 0)
+			sg_w_flag(tx, SG_K_NODE, d[i].idx, SG_CH_BOUNDS);
+	}
+out:
+	for (i = 0; i < nd; i++)
+		sg_blob_unref(d[i].nb);
+	sg_free(d);
+	sg_free(which);
+	sg_blob_unref(par);
+	sg_blob_unref(chi);
+	sg_blob_unref(pri);
+	return st == SG_ENOMEM ? sg_err(st, "%s", fn) : st;
+}
+
+sg_status sg_node_destroy(sg_scene *s, sg_node n) { SG_WRITER(s, do_node_destroy(tx, n)); }
+
+/* ------------------------------------------------------------- getters */
+static sg_status copy_ids(struct sg_rd *rd, int kind, const struct sg_blob *ids, uint64_t *out, size_t cap,
+                          size_t *count)
+{
+	uint32_t i, c = sg_ids_count(ids);
+	if (!count)
+		return sg_err(SG_EINVAL, "count is NULL");
+	if (cap && !out)
+		return sg_err(SG_EINVAL, "out is NULL with cap > 0");
+	for (i = 0; i < c && i < cap; i++)
+		out[i] = sg_r_handle(rd, kind, sg_ids_data(ids)[i]);
+	*count = c;
+	return SG_OK;
+}
+
+sg_status sg_node_get_children(sg_scene *s, sg_node n, sg_node *out, size_t cap, size_t *count)
+{
+	SG_READER(s, n, "sg_node_get_children",
+	          st_ = copy_ids(&rd, SG_K_NODE, nv->children, (uint64_t *)out, cap, count));
+}
+
+sg_status sg_node_get_parents(sg_scene *s, sg_node n, sg_node *out, size_t cap, size_t *count)
+{
+	SG_READER(s, n, "sg_node_get_parents",
+	          st_ = copy_ids(&rd, SG_K_NODE, nv->parents, (uint64_t *)out, cap, count));
+}
+
+sg_status sg_node_get_prims(sg_scene *s, sg_node n, sg_prim *out, size_t cap, size_t *count)
+{
+	SG_READER(s, n, "sg_node_get_prims", st_ = copy_ids(&rd, SG_K_PRIM, nv->prims, (uint64_t *)out, cap, count));
+}
+
+sg_status sg_node_get_name(sg_scene *s, sg_node n, char *buf, size_t cap)
+{
+	if (!buf || !cap)
+		return sg_err(SG_EINVAL, "sg_node_get_name: no buffer");
+	SG_READER(s, n, "sg_node_get_name", {
+		size_t len = strlen(nv->name);
+		if (len >= cap)
+			st_ = sg_err(SG_EINVAL, "sg_node_get_name: buffer too small");
+		else
+			memcpy(buf, nv->name, len + 1);
+	});
+}
+
+sg_status sg_node_get_local_matrix(sg_scene *s, sg_node n, float out[16])
+{
+	if (!out)
+		return sg_err(SG_EINVAL, "sg_node_get_local_matrix: out is NULL");
+	SG_READER(s, n, "sg_node_get_local_matrix", memcpy(out, nv->local, sizeof nv->local));
+}
+
+sg_status sg_node_get_bounds(sg_scene *s, sg_node n, sg_bounds *out)
+{
+	if (!out)
+		return sg_err(SG_EINVAL, "sg_node_get_bounds: out is NULL");
+	SG_READER(s, n, "sg_node_get_bounds", {
+		memcpy(out->min, nv->box.min, sizeof out->min);
+		memcpy(out->max, nv->box.max, sizeof out->max);
+		memcpy(out->center, nv->center, sizeof out->center);
+		out->radius = nv->radius;
+		out->empty = nv->box.empty;
+	});
+}
+
+sg_status sg_node_get_mask(sg_scene *s, sg_node n, uint32_t *mask)
+{
+	if (!mask)
+		return sg_err(SG_EINVAL, "sg_node_get_mask: mask is NULL");
+	SG_READER(s, n, "sg_node_get_mask", *mask = nv->mask);
+}
+
+sg_status sg_node_get_kind(sg_scene *s, sg_node n, sg_node_kind *kind)
+{
+	if (!kind)
+		return sg_err(SG_EINVAL, "sg_node_get_kind: kind is NULL");
+	SG_READER(s, n, "sg_node_get_kind", *kind = (sg_node_kind)nv->kind);
+}
+
+sg_status sg_node_get_user(sg_scene *s, sg_node n, uint64_t *value)
+{
+	if (!value)
+		return sg_err(SG_EINVAL, "sg_node_get_user: value is NULL");
+	SG_READER(s, n, "sg_node_get_user", *value = nv->user);
+}
+
+/* ------------------------------------------------------------- setters */
+/* Edits one node with `body` (e: the writable version) and flags `ch`. */
+#define NODE_SETTER(s, n, fn, ch, ...)                                      \
+	SG_WRITER_BODY(s, {                                                 \
+		uint32_t idx_;                                              \
+		struct sg_node_ver *e;                                      \
+		st_ = edit_node(tx, (n), (fn), &idx_, &e);                  \
+		if (!st_) {                                                 \
+			__VA_ARGS__;                                        \
+			sg_w_flag(tx, SG_K_NODE, idx_, (ch));               \
+		}                                                           \
+	})
+
+sg_status sg_node_set_name(sg_scene *s, sg_node n, const char *name)
+{
+	size_t len;
+	if (!name || (len = strlen(name)) >= SG_NAME_MAX)
+		return sg_err(SG_EINVAL, "sg_node_set_name: name is NULL or longer than %d bytes", SG_NAME_MAX - 1);
+	NODE_SETTER(s, n, "sg_node_set_name", 0, memcpy(e->name, name, len + 1));
+}
+
+static int finite_n(const float *v, int n)
+{
+	int i;
+	for (i = 0; i < n; i++)
+		if (!isfinite(v[i]))
+			return 0;
+	return 1;
+}
+
+sg_status sg_node_set_matrix(sg_scene *s, sg_node n, const float m[16])
+{
+	if (!m || !finite_n(m, 16))
+		return sg_err(SG_EINVAL, "sg_node_set_matrix: matrix is NULL or not finite");
+	NODE_SETTER(s, n, "sg_node_set_matrix", SG_CH_XFORM, {
+		memcpy(e->m, m, sizeof e->m);
+		sg_node_compose_local(e);
+	});
+}
+
+sg_status sg_node_set_translate(sg_scene *s, sg_node n, const float t[3])
+{
+	if (!t || !finite_n(t, 3))
+		return sg_err(SG_EINVAL, "sg_node_set_translate: vector is NULL or not finite");
+	NODE_SETTER(s, n, "sg_node_set_translate", SG_CH_XFORM, {
+		memcpy(e->t, t, sizeof e->t);
+		sg_node_compose_local(e);
+	});
+}
+
+sg_status sg_node_set_rotate_quat(sg_scene *s, sg_node n, const float q[4])
+{
+	float len;
+	if (!q || !finite_n(q, 4) || (len = sqrtf(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])) < 1e-8f)
+		return sg_err(SG_EINVAL, "sg_node_set_rotate_quat: quaternion is NULL, zero or not finite");
+	NODE_SETTER(s, n, "sg_node_set_rotate_quat", SG_CH_XFORM, {
+		int i;
+		for (i = 0; i < 4; i++)
+			e->r[i] = q[i] / len;
+		sg_node_compose_local(e);
+	});
+}
+
+sg_status sg_node_set_rotate(sg_scene *s, sg_node n, float angle, const float axis[3])
+{
+	float len, q[4], sn;
+	if (!axis || !finite_n(axis, 3) || !isfinite(angle) ||
+	    (len = sqrtf(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2])) < 1e-8f)
+		return sg_err(SG_EINVAL, "sg_node_set_rotate: axis is NULL, zero or not finite");
+	sn = sinf(angle * 0.5f) / len;
+	q[0] = axis[0] * sn;
+	q[1] = axis[1] * sn;
+	q[2] = axis[2] * sn;
+	q[3] = cosf(angle * 0.5f);
+	return sg_node_set_rotate_quat(s, n, q);
+}
+
+sg_status sg_node_set_scale(sg_scene *s, sg_node n, const float sc[3])
+{
+	if (!sc || !finite_n(sc, 3))
+		return sg_err(SG_EINVAL, "sg_node_set_scale: vector is NULL or not finite");
+	NODE_SETTER(s, n, "sg_node_set_scale", SG_CH_XFORM, {
+		memcpy(e->sc, sc, sizeof e->sc);
+		sg_node_compose_local(e);
+	});
+}
+
+sg_status sg_node_set_mask(sg_scene *s, sg_node n, uint32_t mask)
+{
+	if (mask & ~(uint32_t)(SG_PASS_ALL | SG_CHANNEL_BOTH))
+		return sg_err(SG_EINVAL, "sg_node_set_mask: unknown bits 0x%x", mask & ~(uint32_t)(SG_PASS_ALL | SG_CHANNEL_BOTH));
+	NODE_SETTER(s, n, "sg_node_set_mask", 0, e->mask = mask);
+}
+
+sg_status sg_node_set_switch(sg_scene *s, sg_node n, int index)
+{
+	if (index < -1)
+		return sg_err(SG_EINVAL, "sg_node_set_switch: index %d < -1", index);
+	NODE_SETTER(s, n, "sg_node_set_switch", 0, {
+		e->kind = SG_NODE_SWITCH;
+		e->switch_index = index;
+	});
+}
+
+sg_status sg_node_set_lod(sg_scene *s, sg_node n, sg_lod_mode mode, const float *t, int count)
+{
+	int i;
+	if ((mode != SG_LOD_DISTANCE && mode != SG_LOD_PIXELS) || !t || count < 1 || count > SG_LOD_MAX)
+		return sg_err(SG_EINVAL, "sg_node_set_lod: bad mode, thresholds or count");
+	for (i = 0; i < count; i++) {
+		if (!isfinite(t[i]) || t[i] <= 0 ||
+		    (i && (mode == SG_LOD_DISTANCE ? t[i] <= t[i - 1] : t[i] >= t[i - 1])))
+			return sg_err(SG_EINVAL, "sg_node_set_lod: thresholds must be > 0 and strictly %s",
+			              mode == SG_LOD_DISTANCE ? "increasing" : "decreasing");
+	}
+	NODE_SETTER(s, n, "sg_node_set_lod", 0, {
+		e->kind = SG_NODE_LOD;
+		e->lod_mode = (uint8_t)mode;
+		e->lod_count = (uint8_t)count;
+		memcpy(e->lod, t, (size_t)count * sizeof *t);
+	});
+}
+
+sg_status sg_node_set_group(sg_scene *s, sg_node n)
+{
+	NODE_SETTER(s, n, "sg_node_set_group", 0, e->kind = SG_NODE_GROUP);
+}
+
+sg_status sg_node_set_user(sg_scene *s, sg_node n, uint64_t value)
+{
+	NODE_SETTER(s, n, "sg_node_set_user", 0, e->user = value);
+}
+
+/* ----------------------------------------------------------- node locks */
+static sg_status do_lock(struct sg_txn *tx, sg_node n, int try, const char *fn)
+{
+	uint32_t idx;
+	struct sg_slot *sl;
+	uint64_t me = sg_self()->tid, owner;
+	sg_status st;
+	if ((st = sg_w_check(tx, SG_K_NODE, n.id, fn, &idx)))
+		return st;
+	sl = sg_pool_slot(&tx->s->pools[SG_K_NODE], idx);
+	owner = atomic_load_explicit(&sl->lock_owner, memory_order_relaxed);
+	if (owner == me) {
+		sl->lock_depth++;
+		return SG_OK;
+	}
+	if (owner != 0) {
+		if (try)
+			return sg_err(SG_EBUSY, "%s: node is locked by another thread", fn);
+		return sg_w_lockcheck(tx, idx, fn);
+	}
+	/* Relaxed: lock_owner is only written under the write lock; waiters
+	 * re-read it under lock_mtx after the unlocker's broadcast. */
+	atomic_store_explicit(&sl->lock_owner, me, memory_order_relaxed);
+	sl->lock_depth = 1;
+	return SG_OK;
+}
+
+sg_status sg_node_lock(sg_scene *s, sg_node n) { SG_WRITER(s, do_lock(tx, n, 0, "sg_node_lock")); }
+sg_status sg_node_trylock(sg_scene *s, sg_node n) { SG_WRITER(s, do_lock(tx, n, 1, "sg_node_trylock")); }
+
+static sg_status do_unlock(struct sg_txn *tx, sg_node n, int *released)
+{
+	uint32_t idx;
+	struct sg_slot *sl;
+	sg_status st;
+	if ((st = sg_w_check(tx, SG_K_NODE, n.id, "sg_node_unlock", &idx)))
+		return st;
+	sl = sg_pool_slot(&tx->s->pools[SG_K_NODE], idx);
+	if (atomic_load_explicit(&sl->lock_owner, memory_order_relaxed) != sg_self()->tid)
+		return sg_err(SG_ESTATE, "sg_node_unlock: the calling thread does not hold the lock");
+	if (--sl->lock_depth == 0) {
+		atomic_store_explicit(&sl->lock_owner, 0, memory_order_relaxed);
+		*released = 1;
+	}
+	return SG_OK;
+}
+
+static sg_status unlock_call(sg_scene *s, sg_node n, int *released)
+{
+	SG_WRITER(s, do_unlock(tx, n, released));
+}
+
+sg_status sg_node_unlock(sg_scene *s, sg_node n)
+{
+	int released = 0;
+	sg_status st = unlock_call(s, n, &released);
+	if (released) {
+		pthread_mutex_lock(&s->lock_mtx);
+		pthread_cond_broadcast(&s->lock_cond);
+		pthread_mutex_unlock(&s->lock_mtx);
+	}
+	return st;
+}

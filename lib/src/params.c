@@ -1,0 +1,250 @@
+/*
+ * params.c — scene parameters, render properties and callbacks on nodes.
+ *
+ * Parameters live in one shared block per node version (struct sg_params);
+ * changing one copies the block, so versions stay immutable.
+ */
+#include <math.h>
+#include <stdlib.h>
+
+#include "write.h"
+
+void sg_params_unref(struct sg_params *p);
+
+/* Writable node and a private copy of its parameter block. */
+static sg_status edit_params(struct sg_txn *tx, sg_node n, const char *fn, struct sg_params **out)
+{
+	uint32_t idx;
+	struct sg_node_ver *e;
+	struct sg_params *np;
+	sg_status st;
+	if ((st = sg_w_check(tx, SG_K_NODE, n.id, fn, &idx)) || (st = sg_w_lockcheck(tx, idx, fn)))
+		return st;
+	if (!(e = NODE(sg_w_edit(tx, SG_K_NODE, idx))) || !(np = sg_malloc(sizeof *np)))
+		return sg_err(SG_ENOMEM, "%s", fn);
+	if (e->params)
+		memcpy(np, e->params, sizeof *np);
+	else
+		memset(np, 0, sizeof *np);
+	atomic_init(&np->refs, 1);
+	sg_params_unref(e->params);
+	e->params = np;
+	*out = np;
+	return SG_OK;
+}
+
+#define PARAM_SETTER(s, n, fn, ...)                                         \
+	SG_WRITER_BODY(s, {                                                 \
+		struct sg_params *p;                                        \
+		st_ = edit_params(tx, (n), (fn), &p);                       \
+		if (!st_) {                                                 \
+			__VA_ARGS__;                                        \
+		}                                                           \
+	})
+
+static int finite_n(const float *v, int n)
+{
+	int i;
+	for (i = 0; i < n; i++)
+		if (!isfinite(v[i]))
+			return 0;
+	return 1;
+}
+
+sg_status sg_node_set_camera3d(sg_scene *s, sg_node n, const sg_camera3d *c)
+{
+	if (c) {
+		float d[3] = {c->at[0] - c->eye[0], c->at[1] - c->eye[1], c->at[2] - c->eye[2]};
+		if (!finite_n(c->eye, 3) || !finite_n(c->at, 3) || !finite_n(c->up, 3) ||
+		    (c->projection != SG_PERSPECTIVE && c->projection != SG_ORTHOGRAPHIC) || !(c->znear > 0) ||
+		    !(c->zfar > c->znear) || !isfinite(c->zfar) || d[0] * d[0] + d[1] * d[1] + d[2] * d[2] == 0 ||
+		    (c->projection == SG_PERSPECTIVE && !(c->fovy_deg > 0 && c->fovy_deg < 180)) ||
+		    (c->projection == SG_ORTHOGRAPHIC && !(c->ortho_height > 0)) || !(c->aspect >= 0) ||
+		    !(c->eye_sep >= 0) || !(c->focal >= 0))
+			return sg_err(SG_EINVAL, "sg_node_set_camera3d: camera is malformed");
+	}
+	PARAM_SETTER(s, n, "sg_node_set_camera3d", {
+		if (c) {
+			p->cam3d = *c;
+			p->has |= SG_HAS_CAM3D;
+		} else
+			p->has &= ~(uint32_t)SG_HAS_CAM3D;
+	});
+}
+
+sg_status sg_node_get_camera3d(sg_scene *s, sg_node n, sg_camera3d *out)
+{
+	struct sg_rd rd;
+	const struct sg_ver *v;
+	sg_status st;
+	if (!out)
+		return sg_err(SG_EINVAL, "sg_node_get_camera3d: out is NULL");
+	if ((st = sg_r_enter(s, "sg_node_get_camera3d", &rd)))
+		return st;
+	if (!(st = sg_r_get(&rd, SG_K_NODE, n.id, "sg_node_get_camera3d", &v))) {
+		const struct sg_params *p = CNODE(v)->params;
+		if (p && (p->has & SG_HAS_CAM3D))
+			*out = p->cam3d;
+		else
+			st = sg_err(SG_ENOENT, "sg_node_get_camera3d: node has no 3D camera");
+	}
+	sg_r_leave(&rd);
+	return st;
+}
+
+sg_status sg_node_set_camera2d(sg_scene *s, sg_node n, const sg_camera2d *c)
+{
+	if (c && (!finite_n(&c->xmin, 4) || !(c->xmax > c->xmin) || !(c->ymax > c->ymin)))
+		return sg_err(SG_EINVAL, "sg_node_set_camera2d: camera is malformed");
+	PARAM_SETTER(s, n, "sg_node_set_camera2d", {
+		if (c) {
+			p->cam2d = *c;
+			p->has |= SG_HAS_CAM2D;
+		} else
+			p->has &= ~(uint32_t)SG_HAS_CAM2D;
+	});
+}
+
+sg_status sg_node_set_light(sg_scene *s, sg_node n, int index, const sg_light *l)
+{
+	if (index < 0 || index >= SG_MAX_LIGHTS)
+		return sg_err(SG_EINVAL, "sg_node_set_light: index %d out of 0..%d", index, SG_MAX_LIGHTS - 1);
+	if (l && (l->type < SG_LIGHT_DIRECTIONAL || l->type > SG_LIGHT_SPOT || !finite_n(l->position, 3) ||
+	          !finite_n(l->direction, 3)))
+		return sg_err(SG_EINVAL, "sg_node_set_light: light is malformed");
+	PARAM_SETTER(s, n, "sg_node_set_light", {
+		int i, any = 0;
+		p->light_on[index] = l != NULL;
+		if (l)
+			p->lights[index] = *l;
+		for (i = 0; i < SG_MAX_LIGHTS; i++)
+			any |= p->light_on[i];
+		p->has = any ? p->has | SG_HAS_LIGHTS : p->has & ~(uint32_t)SG_HAS_LIGHTS;
+	});
+}
+
+sg_status sg_node_set_background(sg_scene *s, sg_node n, const float rgba[4])
+{
+	if (rgba && !finite_n(rgba, 4))
+		return sg_err(SG_EINVAL, "sg_node_set_background: colour not finite");
+	PARAM_SETTER(s, n, "sg_node_set_background", {
+		if (rgba) {
+			memcpy(p->background, rgba, sizeof p->background);
+			p->has |= SG_HAS_BG;
+		} else
+			p->has &= ~(uint32_t)SG_HAS_BG;
+	});
+}
+
+sg_status sg_node_set_fog(sg_scene *s, sg_node n, const sg_fog *f)
+{
+	if (f && (f->mode < SG_FOG_LINEAR || f->mode > SG_FOG_EXP2 || !isfinite(f->start) || !isfinite(f->end) ||
+	          !(f->density >= 0)))
+		return sg_err(SG_EINVAL, "sg_node_set_fog: fog is malformed");
+	PARAM_SETTER(s, n, "sg_node_set_fog", {
+		if (f) {
+			p->fog = *f;
+			p->has |= SG_HAS_FOG;
+		} else
+			p->has &= ~(uint32_t)SG_HAS_FOG;
+	});
+}
+
+sg_status sg_node_set_clip_plane(sg_scene *s, sg_node n, int index, const float plane[4])
+{
+	if (index < 0 || index >= SG_MAX_CLIP_PLANES || (plane && !finite_n(plane, 4)))
+		return sg_err(SG_EINVAL, "sg_node_set_clip_plane: bad index or plane");
+	PARAM_SETTER(s, n, "sg_node_set_clip_plane", {
+		int i, any = 0;
+		p->clip_on[index] = plane != NULL;
+		if (plane)
+			memcpy(p->clip[index], plane, sizeof p->clip[index]);
+		for (i = 0; i < SG_MAX_CLIP_PLANES; i++)
+			any |= p->clip_on[i];
+		p->has = any ? p->has | SG_HAS_CLIP : p->has & ~(uint32_t)SG_HAS_CLIP;
+	});
+}
+
+/* ---------------------------------------------------------- properties */
+sg_status sg_node_set_props(sg_scene *s, sg_node n, const sg_props *pr)
+{
+	uint32_t idx;
+	if (pr && ((pr->set & ~(uint32_t)SG_PROP_ALL) ||
+	           ((pr->set & SG_PROP_OPACITY) && !(pr->opacity >= 0 && pr->opacity <= 1)) ||
+	           ((pr->set & SG_PROP_SHININESS) && !(pr->shininess >= 0 && pr->shininess <= 128)) ||
+	           ((pr->set & SG_PROP_LINE_WIDTH) && !(pr->line_width > 0 && pr->line_width < 1e4f)) ||
+	           ((pr->set & SG_PROP_POINT_SIZE) && !(pr->point_size > 0 && pr->point_size < 1e4f)) ||
+	           ((pr->set & SG_PROP_SHADING) && pr->shading != SG_SHADE_SMOOTH && pr->shading != SG_SHADE_FLAT) ||
+	           !finite_n(pr->ambient, 4) || !finite_n(pr->diffuse, 4) || !finite_n(pr->specular, 4) ||
+	           !finite_n(pr->emission, 4)))
+		return sg_err(SG_EINVAL, "sg_node_set_props: properties out of range");
+	SG_WRITER_BODY(s, {
+		struct sg_node_ver *e;
+		if (!(st_ = sg_w_check(tx, SG_K_NODE, n.id, "sg_node_set_props", &idx)) &&
+		    !(st_ = sg_w_lockcheck(tx, idx, "sg_node_set_props"))) {
+			if (!(e = NODE(sg_w_edit(tx, SG_K_NODE, idx))))
+				st_ = sg_err(SG_ENOMEM, "sg_node_set_props");
+			else if (pr)
+				e->props = *pr;
+			else
+				memset(&e->props, 0, sizeof e->props);
+		}
+	});
+}
+
+sg_status sg_node_get_props(sg_scene *s, sg_node n, sg_props *out)
+{
+	struct sg_rd rd;
+	const struct sg_ver *v;
+	sg_status st;
+	if (!out)
+		return sg_err(SG_EINVAL, "sg_node_get_props: out is NULL");
+	if ((st = sg_r_enter(s, "sg_node_get_props", &rd)))
+		return st;
+	if (!(st = sg_r_get(&rd, SG_K_NODE, n.id, "sg_node_get_props", &v)))
+		*out = CNODE(v)->props;
+	sg_r_leave(&rd);
+	return st;
+}
+
+/* ----------------------------------------------------------- callbacks */
+#define CB_SETTER(s, n, fn, ...)                                            \
+	SG_WRITER_BODY(s, {                                                 \
+		uint32_t idx_;                                              \
+		struct sg_node_ver *e;                                      \
+		if (!(st_ = sg_w_check(tx, SG_K_NODE, (n).id, fn, &idx_)) && \
+		    !(st_ = sg_w_lockcheck(tx, idx_, fn))) {                \
+			if (!(e = NODE(sg_w_edit(tx, SG_K_NODE, idx_))))   \
+				st_ = sg_err(SG_ENOMEM, "%s", fn);          \
+			else {                                              \
+				__VA_ARGS__;                                \
+			}                                                   \
+		}                                                           \
+	})
+
+sg_status sg_node_set_view_callbacks(sg_scene *s, sg_node n, sg_view_cb_t pre, sg_view_cb_t post, void *user)
+{
+	CB_SETTER(s, n, "sg_node_set_view_callbacks", {
+		e->view_pre = pre;
+		e->view_post = post;
+		e->view_user = user;
+	});
+}
+
+sg_status sg_node_set_render_callbacks(sg_scene *s, sg_node n, sg_render_cb_t pre, sg_render_cb_t post,
+                                       void *user)
+{
+	CB_SETTER(s, n, "sg_node_set_render_callbacks", {
+		e->render_pre = pre;
+		e->render_post = post;
+		e->render_user = user;
+	});
+}
+
+sg_status sg_node_set_switch_callback(sg_scene *s, sg_node n, sg_switch_cb_t cb, void *user)
+{
+	CB_SETTER(s, n, "sg_node_set_switch_callback", {
+		e->switch_cb = cb;
+		e->switch_user = user;
+	});
+}

@@ -1,0 +1,179 @@
+/*
+ * pool.c — preallocated object pools with free and allocated lists
+ * (paper 4.2).
+ *
+ * Slots live in blocks of SG_SLOT_BLOCK that are never moved or freed
+ * before the scene, so a reader may index a slot while a writer grows the
+ * pool: the block pointer is published with a store-release before
+ * nslots grows past it (readers check nslots with acquire first).
+ *
+ * Lists: the free list and the allocated list are writer-private (write
+ * lock).  A destroyed object's slot cannot go back on the free list at
+ * once: readers with older snapshots may still reach it.  The reclaimer
+ * hands it back through the return list, under its own small mutex, and
+ * the writer drains that list when the free list is empty.
+ */
+#include <stdlib.h>
+
+#include "internal.h"
+
+static int add_block(struct sg_pool *p)
+{
+	uint32_t n = atomic_load_explicit(&p->nslots, memory_order_relaxed);
+	uint32_t bi = n / SG_SLOT_BLOCK, i;
+	struct sg_slot *b;
+	if (bi >= SG_POOL_MAX_BLOCKS)
+		return -1;
+	b = sg_calloc(SG_SLOT_BLOCK, sizeof *b);
+	if (!b)
+		return -1;
+	for (i = 0; i < SG_SLOT_BLOCK; i++) {
+		b[i].next = b[i].prev = SG_NIL;
+		atomic_init(&b[i].head, NULL);
+		atomic_init(&b[i].gen, 0);
+		atomic_init(&b[i].lock_owner, 0);
+	}
+	/* Release: a reader that sees the new nslots sees the block. */
+	atomic_store_explicit(&p->blocks[bi], b, memory_order_release);
+	atomic_store_explicit(&p->nslots, n + SG_SLOT_BLOCK, memory_order_release);
+	return 0;
+}
+
+int sg_pool_init(struct sg_pool *p, int kind, const sg_pool_config *cfg)
+{
+	memset(p, 0, sizeof *p);
+	p->kind = (uint8_t)kind;
+	p->cfg = *cfg;
+	p->free_head = p->alloc_head = p->ret_head = SG_NIL;
+	atomic_init(&p->nslots, 0);
+	if (pthread_mutex_init(&p->ret_mtx, NULL) != 0)
+		return -1;
+	p->cap = cfg->initial;
+	while (atomic_load_explicit(&p->nslots, memory_order_relaxed) < p->cap)
+		if (add_block(p) != 0) {
+			sg_pool_fini(p);
+			return -1;
+		}
+	return 0;
+}
+
+void sg_pool_fini(struct sg_pool *p)
+{
+	uint32_t i;
+	for (i = 0; i < SG_POOL_MAX_BLOCKS; i++) {
+		struct sg_slot *b = atomic_load_explicit(&p->blocks[i], memory_order_relaxed);
+		if (!b)
+			break;
+		sg_free(b);
+		atomic_store_explicit(&p->blocks[i], NULL, memory_order_relaxed);
+	}
+	pthread_mutex_destroy(&p->ret_mtx);
+}
+
+static void link_alloc(struct sg_pool *p, uint32_t idx)
+{
+	struct sg_slot *sl = sg_pool_slot(p, idx);
+	sl->prev = SG_NIL;
+	sl->next = p->alloc_head;
+	if (p->alloc_head != SG_NIL)
+		sg_pool_slot(p, p->alloc_head)->prev = idx;
+	p->alloc_head = idx;
+}
+
+static void unlink_alloc(struct sg_pool *p, uint32_t idx)
+{
+	struct sg_slot *sl = sg_pool_slot(p, idx);
+	if (sl->prev != SG_NIL)
+		sg_pool_slot(p, sl->prev)->next = sl->next;
+	else
+		p->alloc_head = sl->next;
+	if (sl->next != SG_NIL)
+		sg_pool_slot(p, sl->next)->prev = sl->prev;
+	sl->next = sl->prev = SG_NIL;
+}
+
+static void drain_returns(struct sg_pool *p)
+{
+	uint32_t idx;
+	pthread_mutex_lock(&p->ret_mtx);
+	idx = p->ret_head;
+	p->ret_head = SG_NIL;
+	pthread_mutex_unlock(&p->ret_mtx);
+	/* The return list links through next; splice it onto the free list. */
+	while (idx != SG_NIL) {
+		struct sg_slot *sl = sg_pool_slot(p, idx);
+		uint32_t nx = sl->next;
+		sl->next = p->free_head;
+		p->free_head = idx;
+		idx = nx;
+	}
+}
+
+sg_status sg_pool_alloc(struct sg_pool *p, uint32_t *out)
+{
+	uint32_t idx;
+	struct sg_slot *sl;
+	if (p->free_head == SG_NIL)
+		drain_returns(p);
+	if (p->free_head != SG_NIL) {
+		idx = p->free_head;
+		p->free_head = sg_pool_slot(p, idx)->next;
+	} else {
+		if (p->used >= p->cap) {
+			uint32_t grow = p->cfg.block ? p->cfg.block : SG_SLOT_BLOCK;
+			if (!p->cfg.grow || p->cap >= p->cfg.max)
+				return SG_EFULL;
+			if (grow > p->cfg.max - p->cap)
+				grow = p->cfg.max - p->cap;
+			while (atomic_load_explicit(&p->nslots, memory_order_relaxed) < p->cap + grow)
+				if (add_block(p) != 0)
+					return SG_ENOMEM;
+			p->cap += grow;
+		}
+		idx = p->used++;
+	}
+	sl = sg_pool_slot(p, idx);
+	/* Generation 0 is never used, so the all-zero handle is never valid. */
+	{
+		uint32_t g = atomic_load_explicit(&sl->gen, memory_order_relaxed) + 1;
+		if (g == 0)
+			g = 1;
+		atomic_store_explicit(&sl->gen, g, memory_order_relaxed);
+	}
+	sl->live = 1;
+	sl->pending = NULL;
+	sl->flags = 0;
+	sl->lock_depth = 0;
+	atomic_store_explicit(&sl->lock_owner, 0, memory_order_relaxed);
+	link_alloc(p, idx);
+	p->live++;
+	*out = idx;
+	return SG_OK;
+}
+
+void sg_pool_unalloc(struct sg_pool *p, uint32_t idx)
+{
+	struct sg_slot *sl = sg_pool_slot(p, idx);
+	unlink_alloc(p, idx);
+	sl->live = 0;
+	sl->next = p->free_head;
+	p->free_head = idx;
+	p->live--;
+}
+
+/* Called by the writer when an object is destroyed: leaves the allocated
+ * list now; the slot itself comes back through sg_pool_return later. */
+void sg_pool_release(struct sg_pool *p, uint32_t idx)
+{
+	unlink_alloc(p, idx);
+	p->live--;
+}
+
+void sg_pool_return(struct sg_pool *p, uint32_t idx)
+{
+	struct sg_slot *sl = sg_pool_slot(p, idx);
+	pthread_mutex_lock(&p->ret_mtx);
+	sl->next = p->ret_head;
+	p->ret_head = idx;
+	pthread_mutex_unlock(&p->ret_mtx);
+}

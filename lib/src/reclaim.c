@@ -1,0 +1,278 @@
+/*
+ * reclaim.c — deferred reclamation and frame pins, shared by every backend.
+ *
+ * What may be freed, and when.  A version V superseded by the commit with
+ * number S is needed by exactly the readers whose snapshot is below S.
+ * Those are of two kinds:
+ *
+ *   (a) reader sections (a view stage, a getter) that walk chains;
+ *   (b) frames whose render stage still uses V after its view stage left
+ *       its reader section (multistage-parallel, view-parallel).
+ *
+ * (a) is the backend's grace period: once sg_sync_grace_period() returns
+ * on this thread, every section that was open when the entry reached us
+ * has ended, and any section opened later took a snapshot >= S (the
+ * writer stored the commit number before handing the entry over).
+ *
+ * (b) is pins: a frame stores its snapshot in a pin slot from inside its
+ * reader section, and clears it (store-release) after its last stage.
+ * After the grace period every pin that holds a snapshot below S is
+ * visible here: its store was made inside a section that the grace period
+ * waited for (baseline: under the rwlock the writer later took).  So V may
+ * be freed when every pin is >= S.  Pins are read with acquire, so a
+ * render stage's last use of V happens before the free.
+ *
+ * A destroyed object's slot takes two steps, because readers find a slot's
+ * head without a snapshot check: UNLINK (once no reader can want the old
+ * state) stores NULL into the head, then after one more grace period SLOT
+ * frees the tombstone and hands the slot back to the pool, and tells the
+ * listeners (pipes) so that they drop their GL objects for it.
+ *
+ * Everything here runs on one reclaimer thread per scene, so writers never
+ * wait for a grace period: a writer's commit only links its entries onto
+ * the queue (a short mutex).
+ */
+#include <errno.h>
+#include <stdlib.h>
+#include <time.h>
+
+#include "internal.h"
+
+void sg_params_unref(struct sg_params *p);
+
+static uint64_t min_pin(struct sg_reclaim *rc)
+{
+	uint64_t m = UINT64_MAX;
+	int i;
+	for (i = 0; i < SG_MAX_PINS; i++) {
+		/* Acquire: see the header comment, (b). */
+		uint64_t p = atomic_load_explicit(&rc->pins[i], memory_order_acquire);
+		if (p < m)
+			m = p;
+	}
+	return m;
+}
+
+static void notify(sg_scene *s, struct sg_retired *e)
+{
+	struct sg_listener *l;
+	pthread_mutex_lock(&s->rc.mtx);
+	for (l = s->rc.listeners; l; l = l->next)
+		l->fn(l->arg, e->kind, e->idx, e->gen);
+	pthread_mutex_unlock(&s->rc.mtx);
+}
+
+/* Processes what the pins allow; returns entries freed, moves UNLINKed
+ * slots onto *regp for one more grace period. */
+static uint64_t process(sg_scene *s, struct sg_retired **wait, struct sg_retired **regp)
+{
+	uint64_t m = min_pin(&s->rc), done = 0;
+	struct sg_retired **pp = wait, *e;
+	while ((e = *pp)) {
+		if (e->seq > m) {
+			pp = &e->next;
+			continue;
+		}
+		*pp = e->next;
+		switch (e->op) {
+		case SG_RT_VER:
+			sg_ver_free(e->ver);
+			atomic_fetch_sub_explicit(&s->versions_live, 1, memory_order_relaxed);
+			sg_free(e);
+			done++;
+			break;
+		case SG_RT_UNLINK: {
+			struct sg_slot *sl = sg_pool_slot(&s->pools[e->kind], e->idx);
+			/* Relaxed is enough: readers that load NULL touch nothing, and
+			 * those that still load the tombstone are covered by the next
+			 * grace period. */
+			atomic_store_explicit(&sl->head, NULL, memory_order_relaxed);
+			e->op = SG_RT_SLOT;
+			e->next = *regp;
+			*regp = e;
+			break;
+		}
+		case SG_RT_SLOT:
+			sg_ver_free(e->ver);
+			atomic_fetch_sub_explicit(&s->versions_live, 1, memory_order_relaxed);
+			notify(s, e);
+			sg_pool_return(&s->pools[e->kind], e->idx);
+			sg_free(e);
+			done++;
+			break;
+		}
+	}
+	return done;
+}
+
+static void append(struct sg_retired **dst, struct sg_retired *list)
+{
+	while (*dst)
+		dst = &(*dst)->next;
+	*dst = list;
+}
+
+static void *reclaimer(void *arg)
+{
+	sg_scene *s = arg;
+	struct sg_reclaim *rc = &s->rc;
+	struct sg_retired *wait = NULL, *regp = NULL;
+	pthread_mutex_lock(&rc->mtx);
+	for (;;) {
+		struct sg_retired *fresh;
+		uint64_t done;
+		while (rc->running && !rc->queue && !wait && !regp)
+			pthread_cond_wait(&rc->cond, &rc->mtx);
+		if (!rc->running && !rc->queue && !wait && !regp)
+			break;
+		fresh = rc->queue;
+		rc->queue = NULL;
+		pthread_mutex_unlock(&rc->mtx);
+
+		append(&fresh, regp);
+		regp = NULL;
+		if (fresh) {
+			sg_sync_grace_period(s->sync);
+			append(&wait, fresh);
+		}
+		done = process(s, &wait, &regp);
+
+		pthread_mutex_lock(&rc->mtx);
+		rc->processed += done;
+		if (rc->processed == rc->retired)
+			pthread_cond_broadcast(&rc->idle_cond);
+		if (wait && !rc->queue && !regp) {
+			/* Waiting on pins only: frames end within milliseconds, so
+			 * poll rather than make every frame signal us. */
+			struct timespec ts;
+			clock_gettime(CLOCK_REALTIME, &ts);
+			ts.tv_nsec += 1000000;
+			if (ts.tv_nsec >= 1000000000) {
+				ts.tv_sec++;
+				ts.tv_nsec -= 1000000000;
+			}
+			pthread_cond_timedwait(&rc->cond, &rc->mtx, &ts);
+		}
+	}
+	pthread_mutex_unlock(&rc->mtx);
+	return NULL;
+}
+
+int sg_reclaim_start(sg_scene *s)
+{
+	struct sg_reclaim *rc = &s->rc;
+	int i;
+	for (i = 0; i < SG_MAX_PINS; i++)
+		atomic_init(&rc->pins[i], UINT64_MAX);
+	if (pthread_mutex_init(&rc->mtx, NULL) != 0)
+		return -1;
+	if (pthread_cond_init(&rc->cond, NULL) != 0)
+		goto fail_mtx;
+	if (pthread_cond_init(&rc->idle_cond, NULL) != 0)
+		goto fail_cond;
+	rc->running = 1;
+	if (pthread_create(&rc->thread, NULL, reclaimer, s) != 0)
+		goto fail_idle;
+	return 0;
+fail_idle:
+	pthread_cond_destroy(&rc->idle_cond);
+fail_cond:
+	pthread_cond_destroy(&rc->cond);
+fail_mtx:
+	pthread_mutex_destroy(&rc->mtx);
+	return -1;
+}
+
+void sg_reclaim_stop(sg_scene *s)
+{
+	struct sg_reclaim *rc = &s->rc;
+	struct sg_listener *l;
+	pthread_mutex_lock(&rc->mtx);
+	rc->running = 0;
+	pthread_cond_broadcast(&rc->cond);
+	pthread_mutex_unlock(&rc->mtx);
+	pthread_join(rc->thread, NULL);
+	while ((l = rc->listeners)) {
+		rc->listeners = l->next;
+		sg_free(l);
+	}
+	pthread_cond_destroy(&rc->idle_cond);
+	pthread_cond_destroy(&rc->cond);
+	pthread_mutex_destroy(&rc->mtx);
+}
+
+void sg_reclaim_hand(sg_scene *s, struct sg_retired *list, uint64_t n)
+{
+	struct sg_reclaim *rc = &s->rc;
+	if (!list)
+		return;
+	pthread_mutex_lock(&rc->mtx);
+	append(&rc->queue, list);
+	rc->retired += n;
+	pthread_cond_signal(&rc->cond);
+	pthread_mutex_unlock(&rc->mtx);
+}
+
+sg_status sg_scene_quiesce(sg_scene *s)
+{
+	struct sg_thread *t = sg_self();
+	if (!s)
+		return sg_err(SG_EINVAL, "sg_scene_quiesce: scene is NULL");
+	if (t->txn || t->rdepth)
+		return sg_err(SG_ESTATE, "sg_scene_quiesce: inside a transaction or reader section");
+	pthread_mutex_lock(&s->rc.mtx);
+	while (s->rc.processed != s->rc.retired)
+		pthread_cond_wait(&s->rc.idle_cond, &s->rc.mtx);
+	pthread_mutex_unlock(&s->rc.mtx);
+	return SG_OK;
+}
+
+sg_status sg_pin_acquire(sg_scene *s, int *pin)
+{
+	int i;
+	pthread_mutex_lock(&s->rc.mtx);
+	for (i = 0; i < SG_MAX_PINS; i++)
+		if (!s->rc.pin_used[i]) {
+			s->rc.pin_used[i] = 1;
+			pthread_mutex_unlock(&s->rc.mtx);
+			*pin = i;
+			return SG_OK;
+		}
+	pthread_mutex_unlock(&s->rc.mtx);
+	return sg_err(SG_EFULL, "too many frames in flight (%d pins)", SG_MAX_PINS);
+}
+
+void sg_pin_release(sg_scene *s, int pin)
+{
+	sg_pin_clear(s, pin);
+	pthread_mutex_lock(&s->rc.mtx);
+	s->rc.pin_used[pin] = 0;
+	pthread_mutex_unlock(&s->rc.mtx);
+}
+
+sg_status sg_listener_add(sg_scene *s, sg_slot_free_cb fn, void *arg)
+{
+	struct sg_listener *l = sg_malloc(sizeof *l);
+	if (!l)
+		return sg_err(SG_ENOMEM, "sg_listener_add");
+	l->fn = fn;
+	l->arg = arg;
+	pthread_mutex_lock(&s->rc.mtx);
+	l->next = s->rc.listeners;
+	s->rc.listeners = l;
+	pthread_mutex_unlock(&s->rc.mtx);
+	return SG_OK;
+}
+
+void sg_listener_remove(sg_scene *s, sg_slot_free_cb fn, void *arg)
+{
+	struct sg_listener **pp, *l;
+	pthread_mutex_lock(&s->rc.mtx);
+	for (pp = &s->rc.listeners; (l = *pp); pp = &l->next)
+		if (l->fn == fn && l->arg == arg) {
+			*pp = l->next;
+			sg_free(l);
+			break;
+		}
+	pthread_mutex_unlock(&s->rc.mtx);
+}

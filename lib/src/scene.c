@@ -1,0 +1,128 @@
+/*
+ * scene.c — the component manager's life cycle (paper 4.2).
+ */
+#include <stdlib.h>
+
+#include "internal.h"
+
+void sg_scene_config_default(sg_scene_config *cfg)
+{
+	sg_pool_config d = {.initial = 1024, .block = 1024, .max = 1u << 22, .grow = 1};
+	if (!cfg)
+		return;
+	cfg->nodes = cfg->prims = cfg->textures = d;
+}
+
+const char *sg_backend_name(void) { return sg_sync_name(); }
+
+static sg_status check_pool(const sg_pool_config *p, const char *what)
+{
+	if (p->max == 0 || p->initial > p->max ||
+	    p->max > (uint64_t)SG_SLOT_BLOCK * SG_POOL_MAX_BLOCKS || (p->grow && p->block == 0))
+		return sg_err(SG_EINVAL, "sg_scene_create: bad %s pool configuration", what);
+	return SG_OK;
+}
+
+sg_status sg_scene_create(const sg_scene_config *cfg, sg_scene **out)
+{
+	sg_scene_config d;
+	sg_scene *s;
+	sg_status st;
+	int k;
+	if (!out)
+		return sg_err(SG_EINVAL, "sg_scene_create: out is NULL");
+	if (!cfg) {
+		sg_scene_config_default(&d);
+		cfg = &d;
+	}
+	if ((st = check_pool(&cfg->nodes, "node")) || (st = check_pool(&cfg->prims, "primitive")) ||
+	    (st = check_pool(&cfg->textures, "texture")))
+		return st;
+	s = sg_calloc(1, sizeof *s);
+	if (!s)
+		return sg_err(SG_ENOMEM, "sg_scene_create");
+	atomic_init(&s->seq, 1);
+	atomic_init(&s->versions_live, 0);
+	atomic_init(&s->pipes, 0);
+	if (sg_sync_create(&s->sync) != 0)
+		goto fail_free;
+	for (k = 0; k < SG_K_COUNT; k++) {
+		const sg_pool_config *pc = k == SG_K_NODE ? &cfg->nodes : k == SG_K_PRIM ? &cfg->prims : &cfg->textures;
+		if (sg_pool_init(&s->pools[k], k, pc) != 0)
+			goto fail_pools;
+	}
+	if (pthread_mutex_init(&s->lock_mtx, NULL) != 0)
+		goto fail_pools;
+	if (pthread_cond_init(&s->lock_cond, NULL) != 0)
+		goto fail_lock;
+	if (sg_reclaim_start(s) != 0)
+		goto fail_cond;
+	*out = s;
+	return SG_OK;
+fail_cond:
+	pthread_cond_destroy(&s->lock_cond);
+fail_lock:
+	pthread_mutex_destroy(&s->lock_mtx);
+fail_pools:
+	while (k-- > 0)
+		sg_pool_fini(&s->pools[k]);
+	sg_sync_destroy(s->sync);
+fail_free:
+	sg_free(s);
+	return sg_err(SG_ENOMEM, "sg_scene_create: out of memory or threads");
+}
+
+sg_status sg_scene_destroy(sg_scene *s)
+{
+	int k;
+	uint32_t i;
+	if (!s)
+		return SG_OK;
+	if (atomic_load(&s->pipes) != 0)
+		return sg_err(SG_EBUSY, "sg_scene_destroy: pipes are still attached");
+	if (sg_self()->txn || sg_self()->rdepth)
+		return sg_err(SG_ESTATE, "sg_scene_destroy: inside a transaction or reader section");
+	/* The reclaimer drains everything retired before it stops (no pins can
+	 * be held: pipes are gone). */
+	sg_reclaim_stop(s);
+	for (k = 0; k < SG_K_COUNT; k++) {
+		struct sg_pool *p = &s->pools[k];
+		/* Every superseded version was retired and is freed; only heads
+		 * remain, and their older links dangle: free heads alone. */
+		for (i = 0; i < p->used; i++) {
+			struct sg_slot *sl = sg_pool_slot(p, i);
+			sg_ver_free(atomic_load_explicit(&sl->head, memory_order_relaxed));
+		}
+		sg_pool_fini(p);
+	}
+	pthread_cond_destroy(&s->lock_cond);
+	pthread_mutex_destroy(&s->lock_mtx);
+	sg_sync_destroy(s->sync);
+	sg_free(s);
+	return SG_OK;
+}
+
+sg_status sg_scene_stats_get(sg_scene *s, sg_scene_stats *out)
+{
+	if (!s || !out)
+		return sg_err(SG_EINVAL, "sg_scene_stats_get: NULL argument");
+	memset(out, 0, sizeof *out);
+	/* Pool counters are writer-private: read them under the write lock. */
+	if (sg_self()->txn || sg_self()->rdepth)
+		return sg_err(SG_ESTATE, "sg_scene_stats_get: inside a transaction or reader section");
+	sg_sync_write_lock(s->sync);
+	out->nodes = s->pools[SG_K_NODE].live;
+	out->prims = s->pools[SG_K_PRIM].live;
+	out->textures = s->pools[SG_K_TEX].live;
+	out->node_slots = s->pools[SG_K_NODE].cap;
+	out->prim_slots = s->pools[SG_K_PRIM].cap;
+	out->texture_slots = s->pools[SG_K_TEX].cap;
+	out->commits = s->commits;
+	out->seq = atomic_load_explicit(&s->seq, memory_order_relaxed);
+	sg_sync_write_unlock(s->sync);
+	out->versions_live = atomic_load_explicit(&s->versions_live, memory_order_relaxed);
+	pthread_mutex_lock(&s->rc.mtx);
+	out->retired_pending = s->rc.retired - s->rc.processed;
+	pthread_mutex_unlock(&s->rc.mtx);
+	return SG_OK;
+}

@@ -1,0 +1,85 @@
+/*
+ * sync.h — what a synchronization backend provides to the core.
+ *
+ * Exactly one backend (variants/<name>/) is linked into the library; the
+ * choice is made at configure time (-DSG_SYNC=<name>) and the core never
+ * names it.  Everything else — versions, publication, snapshots, pins,
+ * reclamation, the pools — is the core's and is shared by every backend.
+ *
+ * The core's model, which every backend must make true:
+ *
+ *   - Objects are slots (identity) whose state is a chain of immutable
+ *     versions, newest first, each tagged with the commit number (seq) that
+ *     published it.  Writers build new versions privately and publish them
+ *     with a store-release of the slot's head, then advance the scene's
+ *     commit number with a store-release.  A reader takes the commit number
+ *     once (load-acquire) at the start of its section and, per object, the
+ *     newest version whose seq is not above it.  So a reader sees every
+ *     transaction committed before its start and none after: a snapshot.
+ *
+ *   - Writers are serialized by sg_sync_write_lock: at most one writer
+ *     builds and publishes at a time, so commit numbers are issued in order
+ *     and the writer-private fields of slots need no other lock.
+ *
+ *   - sg_sync_read_lock/unlock bracket a reader section.  What a backend
+ *     promises about them is the one thing that differs: the baseline makes
+ *     them exclude writers (the paper's policy), rcu lets writers go on.
+ *
+ *   - A superseded version is freed only after sg_sync_grace_period() has
+ *     returned on the reclaimer thread (no reader section that could have
+ *     reached it is still open) AND every frame pin (reclaim.c) that could
+ *     see it has moved past its seq.  The grace period covers readers that
+ *     found the version by walking chains; pins cover frames whose render
+ *     stage uses versions after the view stage left its reader section.
+ *
+ * None of these is on a per-object path: a frame calls the read pair once,
+ * a transaction the write pair once, so plain calls cost nothing here.
+ */
+#ifndef SG_SYNC_H
+#define SG_SYNC_H
+
+#include <stdint.h>
+
+struct sg_sync;
+
+/* The backend's name, as sg_backend_name() reports it. */
+const char *sg_sync_name(void);
+
+/* Creates/destroys the backend's per-scene state; 0 on success. */
+int sg_sync_create(struct sg_sync **out);
+void sg_sync_destroy(struct sg_sync *y);
+
+/*
+ * Writer serialization.  Held for a whole transaction.  Not recursive.  A
+ * writer never holds a reader section at the same time (the core refuses).
+ */
+void sg_sync_write_lock(struct sg_sync *y);
+void sg_sync_write_unlock(struct sg_sync *y);
+
+/*
+ * Reader sections; the core keeps a per-thread nesting count and calls
+ * these only for the outermost section.  May be called from any thread; a
+ * backend that needs per-thread registration does it here, lazily.
+ */
+void sg_sync_read_lock(struct sg_sync *y);
+void sg_sync_read_unlock(struct sg_sync *y);
+
+/*
+ * Called on the reclaimer thread: returns once every reader section that
+ * was open when it was called has ended.  Afterwards the caller may free
+ * what those sections could have reached (subject to the pins).
+ */
+void sg_sync_grace_period(struct sg_sync *y);
+
+/*
+ * Context cache keys (paper 4.3): unique for the life of the process,
+ * increasing.  Called by writers (under the write lock) and by nobody else,
+ * but must be unique across scenes too.
+ */
+uint64_t sg_sync_key_next(struct sg_sync *y);
+
+/* Called by a thread that used reader sections, before it exits (optional:
+ * the backend also cleans up at thread exit by itself). */
+void sg_sync_thread_offline(struct sg_sync *y);
+
+#endif

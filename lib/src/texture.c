@@ -1,0 +1,182 @@
+/*
+ * texture.c — textures: identity key at creation, data key on each change.
+ */
+#include <stdlib.h>
+
+#include "write.h"
+
+#define SG_TEX_MAX_DIM 16384
+
+static int params_ok(const sg_texture_params *p)
+{
+	return (unsigned)p->min_filter <= SG_FILTER_LINEAR && (unsigned)p->mag_filter <= SG_FILTER_LINEAR &&
+	       (unsigned)p->wrap_s <= SG_WRAP_CLAMP && (unsigned)p->wrap_t <= SG_WRAP_CLAMP &&
+	       (p->mipmap == 0 || p->mipmap == 1);
+}
+
+static sg_status make_blob(int w, int h, const void *texels, sg_data_mode mode, sg_free_fn fn, void *arg,
+                           const char *caller, struct sg_blob **out)
+{
+	if (w < 1 || h < 1 || w > SG_TEX_MAX_DIM || h > SG_TEX_MAX_DIM || !texels ||
+	    (mode != SG_COPY && mode != SG_BORROW)) {
+		if (mode == SG_BORROW && texels && fn)
+			fn((void *)texels, arg);
+		return sg_err(SG_EINVAL, "%s: size must be 1..%d, texels non-NULL, mode COPY or BORROW", caller,
+		              SG_TEX_MAX_DIM);
+	}
+	*out = mode == SG_COPY ? sg_blob_copy(texels, (uint32_t)(w * h), 4)
+	                       : sg_blob_borrow(texels, (uint32_t)(w * h), 4, fn, arg);
+	if (!*out) {
+		if (mode == SG_BORROW && fn)
+			fn((void *)texels, arg);
+		return sg_err(SG_ENOMEM, "%s", caller);
+	}
+	return SG_OK;
+}
+
+static sg_status do_create(struct sg_txn *tx, int w, int h, struct sg_blob *b, sg_texture *out)
+{
+	uint32_t idx;
+	struct sg_ver *v;
+	sg_status st = sg_w_create(tx, SG_K_TEX, &idx, &v);
+	if (st)
+		return sg_err(st, "sg_texture_create%s", st == SG_EFULL ? ": texture pool is full" : "");
+	TEX(v)->width = w;
+	TEX(v)->height = h;
+	TEX(v)->texels = b;
+	TEX(v)->params.min_filter = TEX(v)->params.mag_filter = SG_FILTER_LINEAR;
+	out->id = sg_w_handle(tx, SG_K_TEX, idx);
+	return SG_OK;
+}
+
+static sg_status create_call(sg_scene *s, int w, int h, struct sg_blob *b, sg_texture *out)
+{
+	SG_WRITER(s, do_create(tx, w, h, b, out));
+}
+
+sg_status sg_texture_create(sg_scene *s, int width, int height, const void *texels, sg_data_mode mode,
+                            sg_free_fn free_fn, void *free_arg, sg_texture *out)
+{
+	struct sg_blob *b;
+	sg_status st;
+	if (!out) {
+		if (mode == SG_BORROW && texels && free_fn)
+			free_fn((void *)texels, free_arg);
+		return sg_err(SG_EINVAL, "sg_texture_create: out is NULL");
+	}
+	if ((st = make_blob(width, height, texels, mode, free_fn, free_arg, "sg_texture_create", &b)))
+		return st;
+	if ((st = create_call(s, width, height, b, out)))
+		sg_blob_unref(b);
+	return st;
+}
+
+static sg_status do_destroy(struct sg_txn *tx, sg_texture t)
+{
+	uint32_t idx;
+	sg_status st;
+	if ((st = sg_w_check(tx, SG_K_TEX, t.id, "sg_texture_destroy", &idx)))
+		return st;
+	if ((st = sg_w_kill(tx, SG_K_TEX, idx)))
+		return sg_err(st, "sg_texture_destroy");
+	return SG_OK;
+}
+
+sg_status sg_texture_destroy(sg_scene *s, sg_texture t) { SG_WRITER(s, do_destroy(tx, t)); }
+
+static sg_status do_set_image(struct sg_txn *tx, sg_texture t, int w, int h, struct sg_blob *b)
+{
+	uint32_t idx;
+	struct sg_tex_ver *e;
+	sg_status st;
+	if ((st = sg_w_check(tx, SG_K_TEX, t.id, "sg_texture_set_image", &idx)))
+		return st;
+	if (!(e = TEX(sg_w_edit(tx, SG_K_TEX, idx))))
+		return sg_err(SG_ENOMEM, "sg_texture_set_image");
+	sg_blob_unref(e->texels);
+	e->texels = b;
+	e->width = w;
+	e->height = h;
+	sg_w_flag(tx, SG_K_TEX, idx, SG_CH_DATA);
+	return SG_OK;
+}
+
+static sg_status set_image_call(sg_scene *s, sg_texture t, int w, int h, struct sg_blob *b)
+{
+	SG_WRITER(s, do_set_image(tx, t, w, h, b));
+}
+
+sg_status sg_texture_set_image(sg_scene *s, sg_texture t, int width, int height, const void *texels,
+                               sg_data_mode mode, sg_free_fn free_fn, void *free_arg)
+{
+	struct sg_blob *b;
+	sg_status st;
+	if ((st = make_blob(width, height, texels, mode, free_fn, free_arg, "sg_texture_set_image", &b)))
+		return st;
+	if ((st = set_image_call(s, t, width, height, b)))
+		sg_blob_unref(b);
+	return st;
+}
+
+static sg_status do_set_params(struct sg_txn *tx, sg_texture t, const sg_texture_params *p)
+{
+	uint32_t idx;
+	struct sg_tex_ver *e;
+	sg_status st;
+	if ((st = sg_w_check(tx, SG_K_TEX, t.id, "sg_texture_set_params", &idx)))
+		return st;
+	if (!(e = TEX(sg_w_edit(tx, SG_K_TEX, idx))))
+		return sg_err(SG_ENOMEM, "sg_texture_set_params");
+	e->params = *p;
+	sg_w_flag(tx, SG_K_TEX, idx, SG_CH_DATA);
+	return SG_OK;
+}
+
+sg_status sg_texture_set_params(sg_scene *s, sg_texture t, const sg_texture_params *p)
+{
+	if (!p || !params_ok(p))
+		return sg_err(SG_EINVAL, "sg_texture_set_params: params NULL or out of range");
+	SG_WRITER(s, do_set_params(tx, t, p));
+}
+
+#define TEX_READER(s, t, fn, ...)                                           \
+	do {                                                                \
+		struct sg_rd rd;                                            \
+		const struct sg_ver *v_;                                    \
+		sg_status st_ = sg_r_enter((s), (fn), &rd);                 \
+		if (st_)                                                    \
+			return st_;                                         \
+		if (!(st_ = sg_r_get(&rd, SG_K_TEX, (t).id, (fn), &v_))) {  \
+			const struct sg_tex_ver *tv = CTEX(v_);             \
+			__VA_ARGS__;                                        \
+		}                                                           \
+		sg_r_leave(&rd);                                            \
+		return st_;                                                 \
+	} while (0)
+
+sg_status sg_texture_get_params(sg_scene *s, sg_texture t, sg_texture_params *out)
+{
+	if (!out)
+		return sg_err(SG_EINVAL, "sg_texture_get_params: out is NULL");
+	TEX_READER(s, t, "sg_texture_get_params", *out = tv->params);
+}
+
+sg_status sg_texture_get_size(sg_scene *s, sg_texture t, int *w, int *h)
+{
+	if (!w || !h)
+		return sg_err(SG_EINVAL, "sg_texture_get_size: NULL argument");
+	TEX_READER(s, t, "sg_texture_get_size", {
+		*w = tv->width;
+		*h = tv->height;
+	});
+}
+
+sg_status sg_texture_get_keys(sg_scene *s, sg_texture t, uint64_t *id_key, uint64_t *data_key)
+{
+	if (!id_key || !data_key)
+		return sg_err(SG_EINVAL, "sg_texture_get_keys: NULL argument");
+	TEX_READER(s, t, "sg_texture_get_keys", {
+		*id_key = tv->key_id;
+		*data_key = tv->key_data;
+	});
+}

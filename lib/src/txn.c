@@ -1,0 +1,626 @@
+/*
+ * txn.c — transactions: how writers build, publish and abort; how getters
+ * read.  See sync.h for the publication protocol and write.h for the
+ * shape of a writer call.
+ */
+#include <math.h>
+#include <stdlib.h>
+
+#include "write.h"
+
+static const char *const kind_name[SG_K_COUNT] = {"node", "primitive", "texture"};
+
+/* ------------------------------------------------------------- begin/end */
+static sg_status txn_open(sg_scene *s, int implicit, struct sg_txn **out)
+{
+	struct sg_thread *t = sg_self();
+	struct sg_txn *tx = sg_calloc(1, sizeof *tx);
+	if (!tx)
+		return SG_ENOMEM;
+	tx->s = s;
+	tx->implicit = implicit;
+	sg_sync_write_lock(s->sync);
+	t->txn = tx;
+	*out = tx;
+	return SG_OK;
+}
+
+static void txn_close(struct sg_txn *tx)
+{
+	sg_scene *s = tx->s;
+	sg_self()->txn = NULL;
+	sg_sync_write_unlock(s->sync);
+	sg_free(tx->t);
+	sg_free(tx);
+}
+
+static void txn_abort(struct sg_txn *tx)
+{
+	size_t i;
+	for (i = 0; i < tx->n; i++) {
+		struct sg_pool *p = &tx->s->pools[tx->t[i].kind];
+		struct sg_slot *sl = sg_pool_slot(p, tx->t[i].idx);
+		sg_ver_free(sl->pending);
+		sl->pending = NULL;
+		if (sl->created)
+			sg_pool_unalloc(p, tx->t[i].idx);
+		else
+			sl->live = sl->was_live;
+		sl->touched = sl->created = 0;
+		sl->flags = 0;
+	}
+	tx->n = 0;
+}
+
+static sg_status commit(struct sg_txn *tx);
+
+sg_status sg_w_enter(sg_scene *s, const char *fn, struct sg_txn **out)
+{
+	struct sg_thread *t = sg_self();
+	if (!s)
+		return sg_err(SG_EINVAL, "%s: scene is NULL", fn);
+	if (t->txn) {
+		if (t->txn->s != s)
+			return sg_err(SG_ESTATE, "%s: a transaction is open on another scene", fn);
+		*out = t->txn;
+		return SG_OK;
+	}
+	if (t->rdepth)
+		return sg_err(SG_ESTATE, "%s: writer call inside a reader section", fn);
+	if (txn_open(s, 1, out) != SG_OK)
+		return sg_err(SG_ENOMEM, "%s: no memory for the transaction", fn);
+	return SG_OK;
+}
+
+sg_status sg_w_leave(struct sg_txn *tx, sg_status st)
+{
+	if (!tx->implicit)
+		return st;
+	if (st == SG_OK)
+		st = commit(tx);
+	else
+		txn_abort(tx);
+	txn_close(tx);
+	return st;
+}
+
+sg_status sg_txn_begin(sg_scene *s)
+{
+	struct sg_thread *t = sg_self();
+	struct sg_txn *tx;
+	if (!s)
+		return sg_err(SG_EINVAL, "sg_txn_begin: scene is NULL");
+	if (t->txn)
+		return sg_err(SG_ESTATE, "sg_txn_begin: transactions do not nest");
+	if (t->rdepth)
+		return sg_err(SG_ESTATE, "sg_txn_begin: inside a reader section");
+	if (txn_open(s, 0, &tx) != SG_OK)
+		return sg_err(SG_ENOMEM, "sg_txn_begin");
+	return SG_OK;
+}
+
+static sg_status own_txn(sg_scene *s, const char *fn, struct sg_txn **tx)
+{
+	struct sg_thread *t = sg_self();
+	if (!s)
+		return sg_err(SG_EINVAL, "%s: scene is NULL", fn);
+	if (!t->txn || t->txn->s != s || t->txn->implicit)
+		return sg_err(SG_ESTATE, "%s: no transaction open on this scene", fn);
+	*tx = t->txn;
+	return SG_OK;
+}
+
+sg_status sg_txn_commit(sg_scene *s)
+{
+	struct sg_txn *tx;
+	sg_status st = own_txn(s, "sg_txn_commit", &tx);
+	if (st)
+		return st;
+	st = commit(tx);
+	txn_close(tx);
+	return st;
+}
+
+sg_status sg_txn_abort(sg_scene *s)
+{
+	struct sg_txn *tx;
+	sg_status st = own_txn(s, "sg_txn_abort", &tx);
+	if (st)
+		return st;
+	txn_abort(tx);
+	txn_close(tx);
+	return SG_OK;
+}
+
+int sg_txn_active(sg_scene *s)
+{
+	struct sg_thread *t = sg_self();
+	return s && t->txn && t->txn->s == s && !t->txn->implicit;
+}
+
+/* --------------------------------------------------------- writer access */
+static struct sg_slot *slot(struct sg_txn *tx, int kind, uint32_t idx)
+{
+	return sg_pool_slot(&tx->s->pools[kind], idx);
+}
+
+sg_status sg_w_check(struct sg_txn *tx, int kind, uint64_t h, const char *fn, uint32_t *idx)
+{
+	struct sg_pool *p = &tx->s->pools[kind];
+	uint32_t i = sg_handle_idx(h);
+	struct sg_slot *sl;
+	if (h == 0)
+		return sg_err(SG_ESTALE, "%s: null %s handle", fn, kind_name[kind]);
+	if (i >= p->used)
+		return sg_err(SG_ESTALE, "%s: %s handle names no slot", fn, kind_name[kind]);
+	sl = sg_pool_slot(p, i);
+	if (!sl->live || atomic_load_explicit(&sl->gen, memory_order_relaxed) != sg_handle_gen(h))
+		return sg_err(SG_ESTALE, "%s: %s was destroyed", fn, kind_name[kind]);
+	*idx = i;
+	return SG_OK;
+}
+
+uint64_t sg_w_handle(struct sg_txn *tx, int kind, uint32_t idx)
+{
+	return sg_handle_make(idx, atomic_load_explicit(&slot(tx, kind, idx)->gen, memory_order_relaxed));
+}
+
+const struct sg_ver *sg_w_peek(struct sg_txn *tx, int kind, uint32_t idx)
+{
+	struct sg_slot *sl = slot(tx, kind, idx);
+	/* Relaxed: only writers store heads, and we hold the write lock. */
+	return sl->pending ? sl->pending : atomic_load_explicit(&sl->head, memory_order_relaxed);
+}
+
+static int touch(struct sg_txn *tx, int kind, uint32_t idx)
+{
+	struct sg_slot *sl = slot(tx, kind, idx);
+	if (sl->touched)
+		return 0;
+	if (tx->n == tx->cap) {
+		size_t nc = tx->cap ? tx->cap * 2 : 16;
+		struct sg_touch *nt = sg_realloc(tx->t, nc * sizeof *nt);
+		if (!nt)
+			return -1;
+		tx->t = nt;
+		tx->cap = nc;
+	}
+	tx->t[tx->n].kind = (uint8_t)kind;
+	tx->t[tx->n].idx = idx;
+	tx->n++;
+	sl->touched = 1;
+	sl->was_live = sl->live;
+	return 0;
+}
+
+struct sg_ver *sg_w_edit(struct sg_txn *tx, int kind, uint32_t idx)
+{
+	struct sg_slot *sl = slot(tx, kind, idx);
+	struct sg_ver *v;
+	if (sl->pending)
+		return sl->pending;
+	if (touch(tx, kind, idx) != 0)
+		return NULL;
+	v = sg_ver_clone(atomic_load_explicit(&sl->head, memory_order_relaxed));
+	if (!v)
+		return NULL; /* stays in the touch list with no pending: harmless */
+	sl->pending = v;
+	return v;
+}
+
+void sg_w_flag(struct sg_txn *tx, int kind, uint32_t idx, uint32_t flags)
+{
+	slot(tx, kind, idx)->flags |= flags;
+}
+
+sg_status sg_w_create(struct sg_txn *tx, int kind, uint32_t *out, struct sg_ver **vout)
+{
+	struct sg_pool *p = &tx->s->pools[kind];
+	struct sg_ver *v = sg_ver_new(kind);
+	uint32_t idx;
+	sg_status st;
+	struct sg_slot *sl;
+	if (!v)
+		return SG_ENOMEM;
+	if ((st = sg_pool_alloc(p, &idx)) != SG_OK) {
+		sg_ver_free(v);
+		return st;
+	}
+	sl = sg_pool_slot(p, idx);
+	if (touch(tx, kind, idx) != 0) {
+		sg_pool_unalloc(p, idx);
+		sg_ver_free(v);
+		return SG_ENOMEM;
+	}
+	sl->created = 1;
+	sl->was_live = 0;
+	sl->pending = v;
+	sl->flags = SG_CH_DATA | SG_CH_TEXID;
+	*out = idx;
+	*vout = v;
+	return SG_OK;
+}
+
+sg_status sg_w_kill(struct sg_txn *tx, int kind, uint32_t idx)
+{
+	struct sg_slot *sl = slot(tx, kind, idx);
+	struct sg_ver *v = sg_ver_new(kind);
+	if (!v || touch(tx, kind, idx) != 0) {
+		sg_ver_free(v);
+		return SG_ENOMEM;
+	}
+	sg_ver_free(sl->pending);
+	v->dead = 1;
+	sl->pending = v;
+	sl->live = 0;
+	return SG_OK;
+}
+
+sg_status sg_w_lockcheck(struct sg_txn *tx, uint32_t idx, const char *fn)
+{
+	sg_scene *s = tx->s;
+	struct sg_slot *sl = slot(tx, SG_K_NODE, idx);
+	uint64_t me = sg_self()->tid, owner;
+	owner = atomic_load_explicit(&sl->lock_owner, memory_order_relaxed);
+	if (owner == 0 || owner == me)
+		return SG_OK;
+	if (!tx->implicit || tx->n)
+		return sg_err(SG_EBUSY, "%s: node is locked by another thread", fn);
+	/* Implicit and nothing touched yet: give the write lock back, wait for
+	 * the owner's unlock, and have the caller start over.  lock_mtx is
+	 * taken before the write lock is released, and the unlocker broadcasts
+	 * under it after clearing the owner, so no wakeup is lost. */
+	pthread_mutex_lock(&s->lock_mtx);
+	txn_close(tx);
+	while (atomic_load_explicit(&sl->lock_owner, memory_order_relaxed) == owner)
+		pthread_cond_wait(&s->lock_cond, &s->lock_mtx);
+	pthread_mutex_unlock(&s->lock_mtx);
+	return SG__RETRY;
+}
+
+/* -------------------------------------------------------------- commit */
+static void sphere_from_box(struct sg_node_ver *n)
+{
+	int i;
+	float r2 = 0;
+	if (n->box.empty) {
+		n->center[0] = n->center[1] = n->center[2] = 0;
+		n->radius = 0;
+		return;
+	}
+	for (i = 0; i < 3; i++) {
+		float h = 0.5f * (n->box.max[i] - n->box.min[i]);
+		n->center[i] = 0.5f * (n->box.max[i] + n->box.min[i]);
+		r2 += h * h;
+	}
+	n->radius = sqrtf(r2);
+}
+
+static void node_box(struct sg_txn *tx, const struct sg_node_ver *n, struct sg_box *out)
+{
+	uint32_t i, c;
+	const uint32_t *ids;
+	sg_box_empty(out);
+	ids = sg_ids_data(n->prims);
+	c = sg_ids_count(n->prims);
+	for (i = 0; i < c; i++)
+		sg_box_add_box(out, &CPRIM(sg_w_peek(tx, SG_K_PRIM, ids[i]))->box);
+	ids = sg_ids_data(n->children);
+	c = sg_ids_count(n->children);
+	for (i = 0; i < c; i++) {
+		const struct sg_node_ver *ch = CNODE(sg_w_peek(tx, SG_K_NODE, ids[i]));
+		sg_box_add_transformed(out, &ch->box, ch->local);
+	}
+}
+
+struct worklist { uint32_t *v; size_t n, cap; };
+
+static int wl_push(struct worklist *w, struct sg_txn *tx, uint32_t idx)
+{
+	struct sg_slot *sl = slot(tx, SG_K_NODE, idx);
+	if (sl->stamp == tx->s->stamp)
+		return 0;
+	if (w->n == w->cap) {
+		size_t nc = w->cap ? w->cap * 2 : 32;
+		uint32_t *nv = sg_realloc(w->v, nc * sizeof *nv);
+		if (!nv)
+			return -1;
+		w->v = nv;
+		w->cap = nc;
+	}
+	w->v[w->n++] = idx;
+	sl->stamp = tx->s->stamp;
+	return 0;
+}
+
+static int wl_push_ids(struct worklist *w, struct sg_txn *tx, const struct sg_blob *ids)
+{
+	uint32_t i, c = sg_ids_count(ids);
+	for (i = 0; i < c; i++)
+		if (wl_push(w, tx, sg_ids_data(ids)[i]) != 0)
+			return -1;
+	return 0;
+}
+
+/*
+ * Keeps bounds current: every node whose prims, children or a child's
+ * transform changed gets its box recomputed, and a change goes on upward.
+ * A DAG may bring a node back after its stamp was cleared; acyclicity
+ * makes that terminate.
+ */
+static sg_status propagate_bounds(struct sg_txn *tx)
+{
+	struct worklist w = {0};
+	size_t i, head = 0;
+	sg_status st = SG_OK;
+	tx->s->stamp++;
+	for (i = 0; i < tx->n; i++) {
+		struct sg_slot *sl = slot(tx, tx->t[i].kind, tx->t[i].idx);
+		const struct sg_ver *v = sl->pending;
+		if (!v)
+			continue;
+		if (tx->t[i].kind == SG_K_NODE) {
+			const struct sg_node_ver *n = CNODE(v);
+			if (v->dead)
+				continue;
+			if ((sl->flags & SG_CH_BOUNDS) && wl_push(&w, tx, tx->t[i].idx))
+				goto nomem;
+			if ((sl->flags & SG_CH_XFORM) && wl_push_ids(&w, tx, n->parents))
+				goto nomem;
+		} else if (tx->t[i].kind == SG_K_PRIM && (sl->flags & SG_CH_BOUNDS) && !v->dead) {
+			if (wl_push_ids(&w, tx, CPRIM(v)->owners))
+				goto nomem;
+		}
+	}
+	while (head < w.n) {
+		uint32_t idx = w.v[head++];
+		const struct sg_node_ver *n = CNODE(sg_w_peek(tx, SG_K_NODE, idx));
+		struct sg_box b;
+		struct sg_node_ver *e;
+		slot(tx, SG_K_NODE, idx)->stamp = 0;
+		if (!n || n->v.dead)
+			continue;
+		node_box(tx, n, &b);
+		if (b.empty == n->box.empty && (b.empty || !memcmp(b.min, n->box.min, sizeof b.min)) &&
+		    (b.empty || !memcmp(b.max, n->box.max, sizeof b.max)))
+			continue;
+		if (!(e = NODE(sg_w_edit(tx, SG_K_NODE, idx))))
+			goto nomem;
+		e->box = b;
+		sphere_from_box(e);
+		if (wl_push_ids(&w, tx, e->parents))
+			goto nomem;
+	}
+	goto out;
+nomem:
+	st = sg_err(SG_ENOMEM, "sg_txn_commit: no memory to update bounds; transaction aborted");
+out:
+	for (i = head; i < w.n; i++)
+		slot(tx, SG_K_NODE, w.v[i])->stamp = 0;
+	sg_free(w.v);
+	return st;
+}
+
+static sg_status commit(struct sg_txn *tx)
+{
+	sg_scene *s = tx->s;
+	struct sg_retired *list = NULL, *spare = NULL, *e;
+	uint64_t seq, nret = 0, need = 0;
+	size_t i;
+	sg_status st;
+
+	if (tx->n == 0)
+		return SG_OK;
+	if ((st = propagate_bounds(tx)) != SG_OK)
+		goto abort;
+	/* Allocate every retire record now, so that publishing cannot fail. */
+	for (i = 0; i < tx->n; i++) {
+		struct sg_slot *sl = slot(tx, tx->t[i].kind, tx->t[i].idx);
+		if (!sl->pending || (sl->created && sl->pending->dead))
+			continue;
+		need += atomic_load_explicit(&sl->head, memory_order_relaxed) != NULL;
+		need += sl->pending->dead;
+	}
+	for (; need; need--) {
+		if (!(e = sg_malloc(sizeof *e))) {
+			st = sg_err(SG_ENOMEM, "sg_txn_commit: no memory; transaction aborted");
+			goto abort;
+		}
+		e->next = spare;
+		spare = e;
+	}
+
+	seq = atomic_load_explicit(&s->seq, memory_order_relaxed) + 1;
+	for (i = 0; i < tx->n; i++) {
+		int kind = tx->t[i].kind;
+		uint32_t idx = tx->t[i].idx;
+		struct sg_pool *p = &s->pools[kind];
+		struct sg_slot *sl = sg_pool_slot(p, idx);
+		struct sg_ver *v = sl->pending, *old;
+		uint32_t gen = atomic_load_explicit(&sl->gen, memory_order_relaxed);
+		uint32_t flags = sl->flags;
+		sl->pending = NULL;
+		sl->touched = 0;
+		sl->flags = 0;
+		if (!v)
+			continue;
+		if (sl->created && v->dead) { /* born and died unseen */
+			sl->created = 0;
+			sg_ver_free(v);
+			sg_pool_unalloc(p, idx);
+			continue;
+		}
+		sl->created = 0;
+		old = atomic_load_explicit(&sl->head, memory_order_relaxed);
+		v->seq = seq;
+		v->gen = gen;
+		v->older = old;
+		if (kind == SG_K_PRIM && (flags & SG_CH_DATA) && !v->dead)
+			PRIM(v)->key = sg_sync_key_next(s->sync);
+		if (kind == SG_K_TEX && !v->dead) {
+			if (flags & SG_CH_TEXID)
+				TEX(v)->key_id = sg_sync_key_next(s->sync);
+			if (flags & SG_CH_DATA)
+				TEX(v)->key_data = sg_sync_key_next(s->sync);
+		}
+		/* Release: a reader that loads this head sees the version's
+		 * contents and its older link (sync.h). */
+		atomic_store_explicit(&sl->head, v, memory_order_release);
+		atomic_fetch_add_explicit(&s->versions_live, 1, memory_order_relaxed);
+		if (old) {
+			e = spare;
+			spare = e->next;
+			e->op = SG_RT_VER;
+			e->seq = seq;
+			e->ver = old;
+			e->next = list;
+			list = e;
+			nret++;
+		}
+		if (v->dead) {
+			e = spare;
+			spare = e->next;
+			e->op = SG_RT_UNLINK;
+			e->seq = seq;
+			e->ver = v;
+			e->kind = (uint8_t)kind;
+			e->idx = idx;
+			e->gen = gen;
+			e->next = list;
+			list = e;
+			nret++;
+			sg_pool_release(p, idx);
+		}
+	}
+	/* Release: a reader that takes this snapshot sees every head above. */
+	atomic_store_explicit(&s->seq, seq, memory_order_release);
+	s->commits++;
+	tx->n = 0;
+	sg_reclaim_hand(s, list, nret);
+	return SG_OK;
+abort:
+	while ((e = spare)) {
+		spare = e->next;
+		sg_free(e);
+	}
+	txn_abort(tx);
+	return st;
+}
+
+/* -------------------------------------------------------- reader access */
+uint64_t sg_core_read_begin(sg_scene *s)
+{
+	struct sg_thread *t = sg_self();
+	if (t->rdepth++ == 0) {
+		t->rscene = s;
+		sg_sync_read_lock(s->sync);
+		/* Acquire: pairs with the commit's store-release (sync.h). */
+		t->rsnap = atomic_load_explicit(&s->seq, memory_order_acquire);
+	}
+	return t->rsnap;
+}
+
+void sg_core_read_end(sg_scene *s)
+{
+	struct sg_thread *t = sg_self();
+	if (--t->rdepth == 0) {
+		sg_sync_read_unlock(s->sync);
+		t->rscene = NULL;
+	}
+}
+
+sg_status sg_read_begin(sg_scene *s)
+{
+	struct sg_thread *t = sg_self();
+	if (!s)
+		return sg_err(SG_EINVAL, "sg_read_begin: scene is NULL");
+	if (t->txn)
+		return sg_err(SG_ESTATE, "sg_read_begin: inside a transaction");
+	if (t->rdepth && t->rscene != s)
+		return sg_err(SG_ESTATE, "sg_read_begin: a reader section is open on another scene");
+	sg_core_read_begin(s);
+	return SG_OK;
+}
+
+sg_status sg_read_end(sg_scene *s)
+{
+	struct sg_thread *t = sg_self();
+	if (!s)
+		return sg_err(SG_EINVAL, "sg_read_end: scene is NULL");
+	if (!t->rdepth || t->rscene != s)
+		return sg_err(SG_ESTATE, "sg_read_end: no reader section open on this scene");
+	sg_core_read_end(s);
+	return SG_OK;
+}
+
+uint64_t sg_read_seq(sg_scene *s)
+{
+	struct sg_thread *t = sg_self();
+	if (s && t->rdepth && t->rscene == s)
+		return t->rsnap;
+	return s ? atomic_load_explicit(&s->seq, memory_order_acquire) : 0;
+}
+
+sg_status sg_r_enter(sg_scene *s, const char *fn, struct sg_rd *rd)
+{
+	struct sg_thread *t = sg_self();
+	memset(rd, 0, sizeof *rd);
+	if (!s)
+		return sg_err(SG_EINVAL, "%s: scene is NULL", fn);
+	rd->s = s;
+	if (t->txn) {
+		if (t->txn->s != s)
+			return sg_err(SG_ESTATE, "%s: a transaction is open on another scene", fn);
+		rd->tx = t->txn;
+		return SG_OK;
+	}
+	if (t->rdepth && t->rscene != s)
+		return sg_err(SG_ESTATE, "%s: a reader section is open on another scene", fn);
+	rd->opened = 1;
+	rd->snap = sg_core_read_begin(s);
+	return SG_OK;
+}
+
+void sg_r_leave(struct sg_rd *rd)
+{
+	if (rd->opened)
+		sg_core_read_end(rd->s);
+}
+
+const struct sg_ver *sg_r_idx(struct sg_rd *rd, int kind, uint32_t idx)
+{
+	if (rd->tx)
+		return sg_w_peek(rd->tx, kind, idx);
+	return sg_read_ver(rd->s, kind, idx, rd->snap);
+}
+
+uint64_t sg_r_handle(struct sg_rd *rd, int kind, uint32_t idx)
+{
+	const struct sg_ver *v = sg_r_idx(rd, kind, idx);
+	return v ? sg_handle_make(idx, v->gen ? v->gen
+	                                      : atomic_load_explicit(&sg_pool_slot(&rd->s->pools[kind], idx)->gen,
+	                                                             memory_order_relaxed))
+	         : 0;
+}
+
+sg_status sg_r_get(struct sg_rd *rd, int kind, uint64_t h, const char *fn, const struct sg_ver **out)
+{
+	const struct sg_ver *v;
+	uint32_t gen;
+	if (h == 0)
+		return sg_err(SG_ESTALE, "%s: null %s handle", fn, kind_name[kind]);
+	if (rd->tx) {
+		uint32_t idx;
+		sg_status st = sg_w_check(rd->tx, kind, h, fn, &idx);
+		if (st)
+			return st;
+		*out = sg_w_peek(rd->tx, kind, idx);
+		return SG_OK;
+	}
+	v = sg_read_ver(rd->s, kind, sg_handle_idx(h), rd->snap);
+	gen = sg_handle_gen(h);
+	if (!v || v->dead || v->gen != gen)
+		return sg_err(SG_ESTALE, "%s: %s handle is stale or invalid", fn, kind_name[kind]);
+	*out = v;
+	return SG_OK;
+}

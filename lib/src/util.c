@@ -1,0 +1,182 @@
+/*
+ * util.c — allocation, error messages, per-thread state, blobs.
+ */
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "internal.h"
+#include "fault.h"
+
+/* ---------------------------------------------------------- allocation */
+/*
+ * Fault injection (SQLite's approach): a countdown that makes the N-th
+ * allocation from now fail.  -1 is off.  Atomic because the reclaimer and
+ * pipes allocate in their own threads; tests that count allocations run
+ * single-threaded against it.
+ */
+static _Atomic long fail_countdown = -1;
+static _Atomic long fail_hits;
+
+void sg_fault_fail_after(long n)
+{
+	atomic_store(&fail_hits, 0);
+	atomic_store(&fail_countdown, n);
+}
+long sg_fault_hits(void) { return atomic_load(&fail_hits); }
+
+static int should_fail(void)
+{
+	long c = atomic_load_explicit(&fail_countdown, memory_order_relaxed);
+	if (c < 0)
+		return 0;
+	c = atomic_fetch_sub(&fail_countdown, 1);
+	if (c == 0) {
+		atomic_fetch_add(&fail_hits, 1);
+		return 1;
+	}
+	if (c < 0) /* already fired: stay failed off, but keep counting down */
+		atomic_store(&fail_countdown, -1);
+	return 0;
+}
+
+void *sg_malloc(size_t n) { return should_fail() ? NULL : malloc(n); }
+void *sg_calloc(size_t m, size_t n) { return should_fail() ? NULL : calloc(m, n); }
+void *sg_realloc(void *p, size_t n) { return should_fail() ? NULL : realloc(p, n); }
+void sg_free(void *p) { free(p); }
+
+/* -------------------------------------------------------------- errors */
+static const char *const messages[SG_STATUS_COUNT] = {
+	[SG_OK] = "ok",
+	[SG_EINVAL] = "invalid argument",
+	[SG_ESTALE] = "stale or invalid handle",
+	[SG_ENOMEM] = "out of memory",
+	[SG_ECYCLE] = "change would create a cycle in the graph",
+	[SG_EFULL] = "pool is full",
+	[SG_EBUSY] = "object is busy or locked by another thread",
+	[SG_EEXIST] = "relation already exists",
+	[SG_ENOENT] = "no such relation or attribute",
+	[SG_ESTATE] = "call not valid in the current state",
+	[SG_ETHREAD] = "call made from the wrong thread",
+	[SG_EIO] = "input/output error or malformed file",
+	[SG_EGL] = "graphics layer failure",
+	[SG_ETIMEDOUT] = "timed out",
+};
+
+const char *sg_strerror(int status)
+{
+	if (status < 0 || status >= SG_STATUS_COUNT)
+		return "unknown status";
+	return messages[status];
+}
+
+static _Thread_local char errbuf[256];
+
+const char *sg_errmsg(void) { return errbuf; }
+
+sg_status sg_err(sg_status code, const char *fmt, ...)
+{
+	va_list ap;
+	int n;
+	va_start(ap, fmt);
+	n = vsnprintf(errbuf, sizeof errbuf, fmt, ap);
+	va_end(ap);
+	if (n >= 0 && (size_t)n < sizeof errbuf - 2)
+		snprintf(errbuf + n, sizeof errbuf - (size_t)n, ": %s", sg_strerror(code));
+	return code;
+}
+
+/* -------------------------------------------------------------- threads */
+static _Atomic uint64_t next_tid = 1;
+static _Thread_local struct sg_thread self;
+
+struct sg_thread *sg_self(void)
+{
+	if (!self.tid)
+		self.tid = atomic_fetch_add_explicit(&next_tid, 1, memory_order_relaxed);
+	return &self;
+}
+
+/* --------------------------------------------------------------- blobs */
+struct sg_blob *sg_blob_copy(const void *data, uint32_t count, uint32_t elem)
+{
+	size_t bytes = (size_t)count * elem;
+	struct sg_blob *b = sg_malloc(sizeof *b + bytes);
+	if (!b)
+		return NULL;
+	atomic_init(&b->refs, 1);
+	b->count = count;
+	b->elem = elem;
+	b->data = b->inline_data;
+	b->free_fn = NULL;
+	b->free_arg = NULL;
+	if (bytes && data)
+		memcpy(b->inline_data, data, bytes);
+	return b;
+}
+
+struct sg_blob *sg_blob_borrow(const void *data, uint32_t count, uint32_t elem, sg_free_fn fn,
+                               void *arg)
+{
+	struct sg_blob *b = sg_malloc(sizeof *b);
+	if (!b)
+		return NULL;
+	atomic_init(&b->refs, 1);
+	b->count = count;
+	b->elem = elem;
+	b->data = (void *)data;
+	b->free_fn = fn;
+	b->free_arg = arg;
+	return b;
+}
+
+void sg_blob_unref(struct sg_blob *b)
+{
+	if (!b)
+		return;
+	/* acq_rel: the last owner must see every other owner's reads done
+	 * before it frees (release by each dropper, acquire by the last). */
+	if (atomic_fetch_sub_explicit(&b->refs, 1, memory_order_acq_rel) != 1)
+		return;
+	if (b->free_fn)
+		b->free_fn(b->data, b->free_arg);
+	sg_free(b);
+}
+
+struct sg_blob *sg_ids_with(const struct sg_blob *ids, uint32_t id)
+{
+	uint32_t n = sg_ids_count(ids);
+	struct sg_blob *b = sg_blob_copy(NULL, n + 1, sizeof(uint32_t));
+	if (!b)
+		return NULL;
+	if (n)
+		memcpy(b->data, ids->data, (size_t)n * sizeof(uint32_t));
+	((uint32_t *)b->data)[n] = id;
+	return b;
+}
+
+struct sg_blob *sg_ids_without(const struct sg_blob *ids, uint32_t id)
+{
+	uint32_t n = sg_ids_count(ids), i, k = 0;
+	const uint32_t *src = sg_ids_data(ids);
+	struct sg_blob *b;
+	if (n <= 1) /* an empty list is NULL; callers treat NULL as empty */
+		return sg_blob_copy(NULL, 0, sizeof(uint32_t));
+	b = sg_blob_copy(NULL, n - 1, sizeof(uint32_t));
+	if (!b)
+		return NULL;
+	for (i = 0; i < n; i++)
+		if (src[i] != id && k < n - 1)
+			((uint32_t *)b->data)[k++] = src[i];
+	b->count = k;
+	return b;
+}
+
+int sg_ids_has(const struct sg_blob *ids, uint32_t id)
+{
+	uint32_t n = sg_ids_count(ids), i;
+	const uint32_t *d = sg_ids_data(ids);
+	for (i = 0; i < n; i++)
+		if (d[i] == id)
+			return 1;
+	return 0;
+}

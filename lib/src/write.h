@@ -1,0 +1,80 @@
+/*
+ * write.h — how the manager's calls read and write (txn.c).
+ *
+ * Writer calls follow one shape, so that a refused call changes nothing:
+ *
+ *   1. validate every handle and argument (sg_w_check, sg_w_lockcheck);
+ *   2. get writable versions (sg_w_edit: a copy-on-write clone, identical
+ *      to what readers see until changed) and allocate everything else;
+ *   3. only then change the writable versions; nothing can fail here.
+ *
+ * A failure in 2 leaves clones that equal the published state, so
+ * publishing or dropping them is the same to readers.
+ */
+#ifndef SG_WRITE_H
+#define SG_WRITE_H
+
+#include "internal.h"
+
+/* Internal status: the call waited for a node lock and must start over. */
+#define SG__RETRY ((sg_status)1000)
+
+struct sg_touch { uint8_t kind; uint32_t idx; };
+
+struct sg_txn {
+	sg_scene *s;
+	int implicit;
+	struct sg_touch *t;
+	size_t n, cap;
+};
+
+sg_status sg_w_enter(sg_scene *s, const char *fn, struct sg_txn **out);
+sg_status sg_w_leave(struct sg_txn *tx, sg_status st);
+
+/* Runs one writer call, as its own transaction unless one is open, and
+ * starts it over if it had to wait for a node lock.  The body (variadic so
+ * that it may hold commas) sees `tx` and sets `st_`. */
+#define SG_WRITER_BODY(s, ...)                                              \
+	do {                                                                \
+		struct sg_txn *tx;                                          \
+		sg_status st_;                                              \
+		for (;;) {                                                  \
+			if ((st_ = sg_w_enter((s), __func__, &tx)) != SG_OK) \
+				return st_;                                 \
+			__VA_ARGS__;                                        \
+			if (st_ != SG__RETRY)                               \
+				return sg_w_leave(tx, st_);                 \
+		}                                                           \
+	} while (0)
+#define SG_WRITER(s, call) SG_WRITER_BODY(s, st_ = (call))
+
+sg_status sg_w_check(struct sg_txn *tx, int kind, uint64_t h, const char *fn, uint32_t *idx);
+const struct sg_ver *sg_w_peek(struct sg_txn *tx, int kind, uint32_t idx);
+struct sg_ver *sg_w_edit(struct sg_txn *tx, int kind, uint32_t idx);
+sg_status sg_w_create(struct sg_txn *tx, int kind, uint32_t *idx, struct sg_ver **v);
+/* Replaces the writable version by a tombstone; the slot is destroyed at
+ * commit.  Fails only with SG_ENOMEM. */
+sg_status sg_w_kill(struct sg_txn *tx, int kind, uint32_t idx);
+void sg_w_flag(struct sg_txn *tx, int kind, uint32_t idx, uint32_t flags);
+/* SG_OK if no other thread holds the node's lock; otherwise SG_EBUSY in an
+ * explicit transaction, or waits and answers SG__RETRY. */
+sg_status sg_w_lockcheck(struct sg_txn *tx, uint32_t idx, const char *fn);
+uint64_t sg_w_handle(struct sg_txn *tx, int kind, uint32_t idx);
+
+/* Getter side: reads the caller's own transaction if open, its reader
+ * section's snapshot if open, else a fresh snapshot. */
+struct sg_rd { sg_scene *s; struct sg_txn *tx; uint64_t snap; int opened; };
+sg_status sg_r_enter(sg_scene *s, const char *fn, struct sg_rd *rd);
+void sg_r_leave(struct sg_rd *rd);
+sg_status sg_r_get(struct sg_rd *rd, int kind, uint64_t h, const char *fn, const struct sg_ver **out);
+const struct sg_ver *sg_r_idx(struct sg_rd *rd, int kind, uint32_t idx);
+uint64_t sg_r_handle(struct sg_rd *rd, int kind, uint32_t idx);
+
+#define NODE(v) ((struct sg_node_ver *)(v))
+#define PRIM(v) ((struct sg_prim_ver *)(v))
+#define TEX(v) ((struct sg_tex_ver *)(v))
+#define CNODE(v) ((const struct sg_node_ver *)(v))
+#define CPRIM(v) ((const struct sg_prim_ver *)(v))
+#define CTEX(v) ((const struct sg_tex_ver *)(v))
+
+#endif

@@ -1,0 +1,15 @@
+# One suite, compiled and run against whichever backend this build has.
+function(sg_test name)
+  cmake_parse_arguments(T "" "TIMEOUT" "LABELS" ${ARGN})
+  add_executable(${name} ${name}.c)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
+  target_link_libraries(${name} PRIVATE sg PkgConfig::CMOCKA)
+  add_test(NAME ${name} COMMAND ${name})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS}"
+    ENVIRONMENT "MESA_SHADER_CACHE_DISABLE=true;CMOCKA_MESSAGE_OUTPUT=stdout")
+endfunction()
+
+sg_test(test_image LABELS unit)

@@ -1,0 +1,137 @@
+/*
+ * sync_rcu.c — the RCU backend on liburcu (memb flavour).
+ *
+ * Invariants and why they hold:
+ *
+ *   - Writers serialize among themselves on one pthread mutex and nothing
+ *     else: they never wait for a reader.  Publication and snapshot reads
+ *     are the core's C11 atomics (store-release of a slot's head and of the
+ *     commit number, load-acquire by readers), so a reader that sees a
+ *     version also sees its initialization — in the C11 model, which TSan
+ *     checks, rather than through liburcu's volatile stores, which it
+ *     cannot (shared/notes: tsan-liburcu-ck).
+ *
+ *   - A reader section is an RCU read-side critical section.  The
+ *     reclaimer's grace period is synchronize_rcu(): when it returns, every
+ *     section that was open when it began has ended, so nothing reached
+ *     through chains in such a section is still in use.  liburcu does this
+ *     in an uninstrumented library, so under TSan each reader releases a
+ *     token just before rcu_read_unlock and the reclaimer acquires it after
+ *     synchronize_rcu — the real edge, taught to TSan.  The token only
+ *     orders reader sections before frees of versions; no other data of
+ *     the project goes through it.
+ *
+ *   - Registration: memb needs each reader thread registered.  Threads are
+ *     registered lazily at their first section and unregistered by a
+ *     pthread key destructor when they exit (or by thread_offline), so any
+ *     thread may read without ceremony.
+ *
+ *   - Keys: an atomic counter; fetch_add is unique without a lock.
+ *     Relaxed order suffices: a key is published inside a version, whose
+ *     store-release orders it.
+ *
+ * Flavour: memb (membarrier-based) — readers pay no fence, threads need no
+ * quiescent-state calls (qsbr would force the application to announce
+ * them), and bp's per-section registration check is dearer.  The
+ * measurement is in docs/rcu.md.
+ */
+#include <pthread.h>
+#include <stdatomic.h>
+#include <stdlib.h>
+#include <urcu.h>
+
+#include "sync.h"
+#include "tsan.h"
+
+struct sg_sync {
+	pthread_mutex_t wlock;
+};
+
+static _Atomic uint64_t key_counter;
+static pthread_key_t reg_key;
+static pthread_once_t reg_once = PTHREAD_ONCE_INIT;
+static _Thread_local int registered;
+static char gp_token; /* TSan's name for the grace-period edge: see above */
+
+static void reg_exit(void *arg)
+{
+	(void)arg;
+	if (registered) {
+		rcu_unregister_thread();
+		registered = 0;
+	}
+}
+
+static void reg_init(void) { pthread_key_create(&reg_key, reg_exit); }
+
+static void ensure_registered(void)
+{
+	if (registered)
+		return;
+	pthread_once(&reg_once, reg_init);
+	rcu_register_thread();
+	registered = 1;
+	/* Any non-NULL value makes the destructor run at thread exit. */
+	pthread_setspecific(reg_key, (void *)1);
+}
+
+const char *sg_sync_name(void) { return "rcu"; }
+
+int sg_sync_create(struct sg_sync **out)
+{
+	struct sg_sync *y = calloc(1, sizeof *y);
+	if (!y)
+		return -1;
+	if (pthread_mutex_init(&y->wlock, NULL) != 0) {
+		free(y);
+		return -1;
+	}
+	*out = y;
+	return 0;
+}
+
+void sg_sync_destroy(struct sg_sync *y)
+{
+	if (!y)
+		return;
+	pthread_mutex_destroy(&y->wlock);
+	free(y);
+}
+
+void sg_sync_write_lock(struct sg_sync *y) { pthread_mutex_lock(&y->wlock); }
+void sg_sync_write_unlock(struct sg_sync *y) { pthread_mutex_unlock(&y->wlock); }
+
+void sg_sync_read_lock(struct sg_sync *y)
+{
+	(void)y;
+	ensure_registered();
+	rcu_read_lock();
+}
+
+void sg_sync_read_unlock(struct sg_sync *y)
+{
+	(void)y;
+	/* Before the unlock: after it, the reclaimer may already be past the
+	 * grace period and TSan would not order our reads before its frees. */
+	sg_tsan_release(&gp_token);
+	rcu_read_unlock();
+}
+
+void sg_sync_grace_period(struct sg_sync *y)
+{
+	(void)y;
+	synchronize_rcu();
+	sg_tsan_acquire(&gp_token);
+}
+
+void sg_sync_thread_offline(struct sg_sync *y)
+{
+	(void)y;
+	reg_exit(NULL);
+}
+
+uint64_t sg_sync_key_next(struct sg_sync *y)
+{
+	(void)y;
+	return atomic_fetch_add_explicit(&key_counter, 1, memory_order_relaxed) + 1;
+}
