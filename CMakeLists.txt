@@ -36,7 +36,7 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)
 include(variants/${SG_SYNC}/backend.cmake)
 
-file(GLOB SG_CORE_SOURCES CONFIGURE_DEPENDS lib/src/*.c)
+file(GLOB SG_CORE_SOURCES CONFIGURE_DEPENDS lib/src/*.c lib/src/render/*.c)
 add_library(sg STATIC ${SG_CORE_SOURCES} ${SG_BACKEND_SOURCES})
 target_include_directories(sg PUBLIC lib/include PRIVATE lib/src)
 target_link_libraries(sg PUBLIC PkgConfig::CGLM PkgConfig::OSMESA PkgConfig::SPNG Threads::Threads m
