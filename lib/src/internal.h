@@ -150,6 +150,14 @@ struct sg_tex_ver {
 	struct sg_blob *owners; /* ids of prims using it (bounds-free, for destroy) */
 };
 
+/* Downcasts from a version to its kind's struct. */
+#define NODE(v) ((struct sg_node_ver *)(v))
+#define PRIM(v) ((struct sg_prim_ver *)(v))
+#define TEX(v) ((struct sg_tex_ver *)(v))
+#define CNODE(v) ((const struct sg_node_ver *)(v))
+#define CPRIM(v) ((const struct sg_prim_ver *)(v))
+#define CTEX(v) ((const struct sg_tex_ver *)(v))
+
 /* ---------------------------------------------------------- slots/pools */
 #define SG_NIL UINT32_MAX
 #define SG_SLOT_BLOCK 1024u

@@ -70,11 +70,5 @@ sg_status sg_r_get(struct sg_rd *rd, int kind, uint64_t h, const char *fn, const
 const struct sg_ver *sg_r_idx(struct sg_rd *rd, int kind, uint32_t idx);
 uint64_t sg_r_handle(struct sg_rd *rd, int kind, uint32_t idx);
 
-#define NODE(v) ((struct sg_node_ver *)(v))
-#define PRIM(v) ((struct sg_prim_ver *)(v))
-#define TEX(v) ((struct sg_tex_ver *)(v))
-#define CNODE(v) ((const struct sg_node_ver *)(v))
-#define CPRIM(v) ((const struct sg_prim_ver *)(v))
-#define CTEX(v) ((const struct sg_tex_ver *)(v))
 
 #endif

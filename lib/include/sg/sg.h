@@ -8,4 +8,6 @@
 #include "sg/prim.h"
 #include "sg/texture.h"
 #include "sg/txn.h"
+#include "sg/image.h"
+#include "sg/pipe.h"
 #endif

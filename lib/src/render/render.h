@@ -1,0 +1,163 @@
+/*
+ * render.h — the renderer's internals: draw lists, the context cache, the
+ * pipe.
+ *
+ * Draw lists (paper 5) are what the view stage hands the render stage:
+ * opcode/value/data entries.  Transforms and small state are copied into
+ * the list's arenas (frame accurate by construction); heavy payload is a
+ * pointer to an immutable primitive version, kept alive by the list's pin
+ * until the render stage is done with it.  A list's size is bounded by the
+ * scene's: at most a few entries per node and primitive visited.
+ */
+#ifndef SG_RENDER_H
+#define SG_RENDER_H
+
+#include <pthread.h>
+
+#include "internal.h"
+#include "sg/pipe.h"
+
+enum sg_op {
+	OP_MATRIX = 0,  /* value: matrix index (modelview) */
+	OP_PROPS,       /* value: props index (effective render properties) */
+	OP_DRAW,        /* data: prim version, aux: texture version or NULL, value: prim slot */
+	OP_LIGHTS,      /* value: matrix index the lights are in; data: params */
+	OP_LIGHTS_OFF,  /* back to the default light */
+	OP_FOG,         /* data: params (NULL: fog off) */
+	OP_CLIP,        /* value: matrix index; data: params (NULL: all off) */
+	OP_CALLBACK,    /* data: node version; value: node slot; aux: NULL pre, else post */
+	OP_PROJECTION,  /* value: matrix index (projection) */
+};
+
+struct sg_dl_entry {
+	uint32_t op;
+	uint32_t value;
+	const void *data;
+	const void *aux;
+};
+
+/* A transparent draw, sorted back to front by its eye-space depth. */
+struct sg_dl_sorted {
+	float depth;
+	uint32_t matrix, props, slot;
+	const struct sg_prim_ver *prim;
+	const struct sg_tex_ver *tex;
+	const struct sg_params *lights; /* lights in effect there (NULL: default) */
+	uint32_t lights_mat;
+};
+
+struct sg_dl_vec { struct sg_dl_entry *e; uint32_t n, cap; };
+
+/* One pass list set for one stereo channel. */
+struct sg_dl_chan {
+	struct sg_dl_vec opaque, overlay;
+	struct sg_dl_sorted *trans;
+	uint32_t ntrans, captrans;
+	uint32_t proj;        /* matrix index of the 3D projection */
+	uint32_t proj2d;      /* matrix index of the 2D projection */
+};
+
+struct sg_dlist {
+	struct sg_dl_chan ch[2]; /* mono/left, right */
+	int nchan;
+	float (*mat)[16]; uint32_t nmat, capmat;
+	sg_props *props; uint32_t nprops, capprops;
+	float clear[4];
+	uint64_t seq;         /* snapshot drawn */
+	int pin;              /* keeps what this list references alive */
+	uint64_t draws, culled, errors;
+	uint64_t view_ns;
+	sg_status status;     /* SG_ENOMEM if something could not be listed */
+	uint64_t frame;
+};
+
+/* Context cache (paper 4.1): per pipe, indexed by slot. */
+struct sg_cache_prim {
+	uint64_t key;     /* 0: empty */
+	uint32_t gen;
+	uint32_t list;    /* display list name */
+	uint32_t buf[SG_ATTR_COUNT]; /* buffer objects */
+	uint32_t count;   /* vertices or indices to draw */
+	uint8_t has[SG_ATTR_COUNT];
+	uint8_t mode;     /* sg_retained it was built with */
+};
+struct sg_cache_tex {
+	uint64_t key_id, key_data; /* key_id 0: empty */
+	uint32_t gen;
+	uint32_t name;
+};
+
+struct sg_delq_item { uint8_t kind; uint32_t idx, gen; };
+
+struct sg_stage_thread {
+	pthread_t th;
+	int started;
+	int busy;            /* a job is posted or running */
+	int stop;
+	void (*job)(struct sg_pipe *, void *);
+	void *arg;
+	pthread_mutex_t mtx;
+	pthread_cond_t cond;
+};
+
+struct sg_pipe {
+	sg_scene *s;
+	sg_pipe_config cfg;
+	pthread_t owner;
+	void *ctx;                 /* OSMesaContext */
+	unsigned char *buf;        /* OSMesa colour buffer, bottom-up RGBA */
+	struct sg_dlist dl[2];     /* multi-buffered */
+	int cur;                   /* list the next view stage fills */
+	int pending_render;        /* a list waiting for its render stage (latency modes) */
+	int in_frame;              /* a begin without its wait */
+	sg_node root;
+	struct sg_stage_thread viewer, renderer; /* pipe threads, by mode */
+	sg_status frame_status;
+
+	/* render-stage state: touched only by the thread that owns the context */
+	struct sg_cache_prim *pc; uint32_t npc;
+	struct sg_cache_tex *tc; uint32_t ntc;
+	struct {
+		const sg_props *props;
+		int color_material, texture;
+		uint32_t tex_name;
+	} gl;
+
+	pthread_mutex_t delq_mtx;  /* the reclaimer pushes, the render stage pops */
+	struct sg_delq_item *delq; uint32_t ndelq, capdelq;
+
+	pthread_mutex_t img_mtx;   /* last completed images */
+	sg_image img[2];
+	int have_img;
+
+	sg_pipe_stats rstats;      /* counted by the context's thread alone */
+	pthread_mutex_t stats_mtx;
+	sg_pipe_stats stats;       /* published copy, under stats_mtx */
+	uint64_t frame_no;
+};
+
+/* view.c */
+void sg_dlist_reset(struct sg_dlist *d);
+void sg_dlist_free(struct sg_dlist *d);
+/* Fills d from the graph below root at the snapshot the call takes; holds
+ * the reader section only while traversing, and sets d's pin. */
+void sg_view_stage(struct sg_pipe *p, struct sg_dlist *d, sg_node root);
+/* Serial mode: the same traversal drawing as it goes (context current). */
+void sg_view_stage_ex(struct sg_pipe *p, struct sg_dlist *d, sg_node root, int immediate);
+
+/* exec.c: with the pipe's context current. */
+sg_status sg_gl_init(struct sg_pipe *p);
+void sg_gl_fini(struct sg_pipe *p);
+void sg_render_channel(struct sg_pipe *p, struct sg_dlist *d, int ch);
+void sg_exec_entry(struct sg_pipe *p, struct sg_dlist *d, const struct sg_dl_entry *e);
+void sg_exec_begin_channel(struct sg_pipe *p, struct sg_dlist *d, int ch);
+/* Draws channel ch's transparent and 2D lists (the serial mode's tail). */
+void sg_render_rest(struct sg_pipe *p, struct sg_dlist *d, int ch);
+void sg_gl_delete_all(struct sg_pipe *p);
+
+/* pipe.c */
+uint64_t sg_now_ns(void);
+/* glFinish, then copies the buffer into the pipe's image of `eye`. */
+void sg_publish_image(struct sg_pipe *p, int eye);
+
+#endif

@@ -1,0 +1,596 @@
+/*
+ * view.c — the view stage (paper 5): traverses the graph from a root with
+ * the pipe's camera and emits draw lists.  No GL call is made here.
+ *
+ * Per node: accumulate the transform, cull the bounding sphere against
+ * the frustum (a subtree found wholly inside is not tested again; one found
+ * outside costs one test), choose LOD and switch children, apply traversal
+ * masks, run view callbacks, then emit the node's primitives into the
+ * opaque, transparent (sorted later, back to front) or 2D list of the
+ * current stereo channel.  The whole traversal runs inside one reader
+ * section and sees one snapshot; the list's pin keeps that snapshot's
+ * versions alive after the section ends.
+ */
+#include <cglm/cglm.h>
+#include <math.h>
+#include <stdlib.h>
+
+#include "render.h"
+
+#define SG_VIEW_MAX_DEPTH 1024
+
+struct camera {
+	mat4 view;      /* camera frame -> eye */
+	mat4 proj;
+	vec4 planes[6]; /* camera frame, inward normals */
+	float eye[3];   /* camera frame */
+	float tan_half, ortho_h; /* for LOD by pixels */
+	int ortho;
+	uint32_t proj_idx;
+};
+
+struct vctx {
+	struct sg_pipe *p;
+	struct sg_dlist *d;
+	struct sg_dl_chan *ch;
+	sg_scene *s;
+	uint64_t snap;
+	int chan;                 /* 0 mono/left, 1 right */
+	uint32_t chan_bit;
+	uint32_t last_props[2];   /* last props emitted to opaque / overlay */
+	uint32_t last_mat[2];
+	int immediate;            /* serial mode: execute opaque entries at once */
+	const struct sg_params *lights; /* lights in effect (NULL: default) */
+	uint32_t lights_mat;
+	int oom;
+};
+
+struct level {
+	mat4 model;            /* node frame -> camera frame */
+	mat4 mv;               /* node frame -> eye */
+	float scale;           /* max axis scale of model */
+	uint32_t mask;
+	uint32_t props;        /* index of effective props */
+	uint32_t mat;          /* modelview index, UINT32_MAX until emitted */
+	int inside;            /* wholly inside the frustum */
+	int overlay;           /* drawn in the 2D pass */
+	int has_cam;
+	const struct camera *cam;
+};
+
+static const sg_props default_props = {
+	.set = SG_PROP_ALL,
+	.ambient = {0.2f, 0.2f, 0.2f, 1},
+	.diffuse = {0.8f, 0.8f, 0.8f, 1},
+	.specular = {0, 0, 0, 1},
+	.emission = {0, 0, 0, 1},
+	.shininess = 0,
+	.opacity = 1,
+	.line_width = 1,
+	.point_size = 1,
+	.shading = SG_SHADE_SMOOTH,
+	.lighting = 1,
+};
+
+/* ------------------------------------------------------------- arenas */
+static int grow(void **ptr, uint32_t *cap, uint32_t need, size_t elem)
+{
+	uint32_t nc;
+	void *np;
+	if (need <= *cap)
+		return 0;
+	nc = *cap ? *cap : 64;
+	while (nc < need)
+		nc *= 2;
+	if (!(np = sg_realloc(*ptr, (size_t)nc * elem)))
+		return -1;
+	*ptr = np;
+	*cap = nc;
+	return 0;
+}
+
+static uint32_t add_matrix(struct vctx *v, const float *m)
+{
+	struct sg_dlist *d = v->d;
+	if (grow((void **)&d->mat, &d->capmat, d->nmat + 1, sizeof *d->mat)) {
+		v->oom = 1;
+		return UINT32_MAX;
+	}
+	memcpy(d->mat[d->nmat], m, sizeof d->mat[0]);
+	return d->nmat++;
+}
+
+static uint32_t add_props(struct vctx *v, const sg_props *pr)
+{
+	struct sg_dlist *d = v->d;
+	if (grow((void **)&d->props, &d->capprops, d->nprops + 1, sizeof *d->props)) {
+		v->oom = 1;
+		return UINT32_MAX;
+	}
+	d->props[d->nprops] = *pr;
+	return d->nprops++;
+}
+
+static void emit(struct vctx *v, struct sg_dl_vec *l, uint32_t op, uint32_t value, const void *data,
+                 const void *aux)
+{
+	struct sg_dl_entry *e;
+	if (v->immediate && l == &v->ch->opaque) {
+		struct sg_dl_entry tmp = {op, value, data, aux};
+		sg_exec_entry(v->p, v->d, &tmp);
+		return;
+	}
+	if (grow((void **)&l->e, &l->cap, l->n + 1, sizeof *l->e)) {
+		v->oom = 1;
+		return;
+	}
+	e = &l->e[l->n++];
+	e->op = op;
+	e->value = value;
+	e->data = data;
+	e->aux = aux;
+}
+
+/* ------------------------------------------------------------- camera */
+static void setup_camera(struct vctx *v, const sg_camera3d *c, struct camera *cam)
+{
+	const sg_pipe_config *cf = &v->p->cfg;
+	float dw = (float)cf->display_width, dh = (float)cf->display_height;
+	float aspect = c->aspect > 0 ? c->aspect : dw / dh;
+	float n = c->znear, f = c->zfar, l, r, b, t, shift = 0, eyeoff = 0;
+	float x0, x1, y0, y1;
+	vec3 eye, at, up;
+	mat4 pv;
+	glm_vec3_copy((float *)c->eye, eye);
+	glm_vec3_copy((float *)c->at, at);
+	glm_vec3_copy((float *)c->up, up);
+	glm_lookat(eye, at, up, cam->view);
+	if (v->d->nchan == 2 && c->eye_sep > 0) {
+		/* Off-axis stereo: each eye moves half the separation along the
+		 * camera's right and its frustum shifts so that the planes meet at
+		 * the focal distance (zero parallax). */
+		float focal = c->focal > 0 ? c->focal : glm_vec3_distance(eye, at);
+		eyeoff = (v->chan == 0 ? -0.5f : 0.5f) * c->eye_sep;
+		shift = -eyeoff * n / focal;
+		{
+			mat4 tr;
+			glm_translate_make(tr, (vec3){-eyeoff, 0, 0});
+			glm_mat4_mul(tr, cam->view, cam->view);
+		}
+	}
+	cam->ortho = c->projection == SG_ORTHOGRAPHIC;
+	if (cam->ortho) {
+		t = 0.5f * c->ortho_height;
+		r = t * aspect;
+		shift = 0;
+	} else {
+		t = n * tanf(glm_rad(c->fovy_deg) * 0.5f);
+		r = t * aspect;
+	}
+	l = -r + shift;
+	r = r + shift;
+	b = -t;
+	/* The tile's part of the display's frustum (GL's y goes up). */
+	x0 = (float)cf->tile_x / dw;
+	x1 = (float)(cf->tile_x + cf->width) / dw;
+	y0 = (dh - (float)(cf->tile_y + cf->height)) / dh;
+	y1 = (dh - (float)cf->tile_y) / dh;
+	{
+		float L = l + (r - l) * x0, R = l + (r - l) * x1, B = b + (t - b) * y0, T = b + (t - b) * y1;
+		if (cam->ortho)
+			glm_ortho(L, R, B, T, n, f, cam->proj);
+		else
+			glm_frustum(L, R, B, T, n, f, cam->proj);
+	}
+	glm_mat4_mul(cam->proj, cam->view, pv);
+	glm_frustum_planes(pv, cam->planes);
+	{
+		/* The eye in the camera frame (for LOD distances): the inverse view's
+		 * translation. */
+		mat4 inv;
+		glm_mat4_inv(cam->view, inv);
+		cam->eye[0] = inv[3][0];
+		cam->eye[1] = inv[3][1];
+		cam->eye[2] = inv[3][2];
+	}
+	cam->tan_half = tanf(glm_rad(c->fovy_deg) * 0.5f);
+	cam->ortho_h = c->ortho_height;
+	cam->proj_idx = add_matrix(v, (float *)cam->proj);
+}
+
+/* --------------------------------------------------------------- props */
+static void merge_props(sg_props *out, const sg_props *base, const sg_props *n)
+{
+	*out = *base;
+	if (n->set & SG_PROP_AMBIENT)
+		memcpy(out->ambient, n->ambient, sizeof out->ambient);
+	if (n->set & SG_PROP_DIFFUSE)
+		memcpy(out->diffuse, n->diffuse, sizeof out->diffuse);
+	if (n->set & SG_PROP_SPECULAR)
+		memcpy(out->specular, n->specular, sizeof out->specular);
+	if (n->set & SG_PROP_EMISSION)
+		memcpy(out->emission, n->emission, sizeof out->emission);
+	if (n->set & SG_PROP_SHININESS)
+		out->shininess = n->shininess;
+	if (n->set & SG_PROP_OPACITY)
+		out->opacity = n->opacity;
+	if (n->set & SG_PROP_LINE_WIDTH)
+		out->line_width = n->line_width;
+	if (n->set & SG_PROP_POINT_SIZE)
+		out->point_size = n->point_size;
+	if (n->set & SG_PROP_SHADING)
+		out->shading = n->shading;
+	if (n->set & SG_PROP_LIGHTING)
+		out->lighting = n->lighting;
+}
+
+/* ------------------------------------------------------------ emitting */
+static uint32_t level_matrix(struct vctx *v, struct level *lv, int overlay)
+{
+	if (lv->mat == UINT32_MAX)
+		lv->mat = add_matrix(v, overlay ? (float *)lv->model : (float *)lv->mv);
+	return lv->mat;
+}
+
+static void emit_prim(struct vctx *v, struct level *lv, uint32_t slot, const struct sg_prim_ver *pv, int overlay)
+{
+	const struct sg_tex_ver *tex = NULL;
+	const sg_props *pr = &v->d->props[lv->props];
+	uint32_t m;
+	if (!pv->a[SG_ATTR_POSITION])
+		return; /* nothing to draw yet */
+	if (pv->tex) {
+		const struct sg_ver *tv = sg_read_ver(v->s, SG_K_TEX, pv->tex - 1, v->snap);
+		if (tv && !tv->dead && tv->gen == pv->tex_gen)
+			tex = CTEX(tv);
+	}
+	m = level_matrix(v, lv, overlay);
+	if (m == UINT32_MAX)
+		return;
+	v->d->draws++;
+	if (!overlay && pr->opacity < 1.0f) {
+		struct sg_dl_chan *ch = v->ch;
+		struct sg_dl_sorted *t;
+		vec4 c = {0, 0, 0, 1}, e;
+		if (grow((void **)&ch->trans, &ch->captrans, ch->ntrans + 1, sizeof *ch->trans)) {
+			v->oom = 1;
+			return;
+		}
+		if (!pv->box.empty) {
+			int i;
+			for (i = 0; i < 3; i++)
+				c[i] = 0.5f * (pv->box.min[i] + pv->box.max[i]);
+		}
+		glm_mat4_mulv(lv->mv, c, e);
+		t = &ch->trans[ch->ntrans++];
+		t->depth = e[2]; /* eye looks down -z: more negative is farther */
+		t->matrix = m;
+		t->props = lv->props;
+		t->slot = slot;
+		t->prim = pv;
+		t->tex = tex;
+		t->lights = v->lights;
+		t->lights_mat = v->lights_mat;
+		return;
+	}
+	{
+		struct sg_dl_vec *l = overlay ? &v->ch->overlay : &v->ch->opaque;
+		int k = overlay;
+		if (v->last_props[k] != lv->props) {
+			emit(v, l, OP_PROPS, lv->props, NULL, NULL);
+			v->last_props[k] = lv->props;
+		}
+		if (v->last_mat[k] != m) {
+			emit(v, l, OP_MATRIX, m, NULL, NULL);
+			v->last_mat[k] = m;
+		}
+		emit(v, l, OP_DRAW, slot, pv, tex);
+	}
+}
+
+/* Child to draw of a switch or LOD node; -1 for none, -2 for all. */
+static int choose(struct vctx *v, const struct sg_node_ver *n, uint32_t idx, struct level *lv)
+{
+	if (n->kind == SG_NODE_SWITCH) {
+		if (n->switch_cb) {
+			sg_view_info info = {(const float *)lv->mv, lv->cam ? (const float *)lv->cam->proj : NULL, v->chan,
+			                     v->d->frame};
+			return n->switch_cb((sg_node){sg_handle_make(idx, n->v.gen)}, &info, n->switch_user);
+		}
+		return n->switch_index;
+	}
+	if (n->kind == SG_NODE_LOD && lv->cam) {
+		vec4 c = {n->center[0], n->center[1], n->center[2], 1}, w;
+		float d, size, r = n->radius * lv->scale;
+		int i;
+		glm_mat4_mulv(lv->model, c, w);
+		d = glm_vec3_distance(w, (float *)lv->cam->eye);
+		if (n->lod_mode == SG_LOD_DISTANCE) {
+			for (i = 0; i < n->lod_count; i++)
+				if (d < n->lod[i])
+					return i;
+			return -1;
+		}
+		size = lv->cam->ortho ? 2 * r / lv->cam->ortho_h * (float)v->p->cfg.display_height
+		       : d > 0        ? r / (d * lv->cam->tan_half) * (float)v->p->cfg.display_height
+		                      : 1e30f;
+		for (i = 0; i < n->lod_count; i++)
+			if (size >= n->lod[i])
+				return i;
+		return -1;
+	}
+	return -2;
+}
+
+static float max_scale(mat4 m)
+{
+	float a = glm_vec3_norm2(m[0]), b = glm_vec3_norm2(m[1]), c = glm_vec3_norm2(m[2]);
+	return sqrtf(a > b ? (a > c ? a : c) : (b > c ? b : c));
+}
+
+static void visit(struct vctx *v, uint32_t idx, const struct level *parent, int depth);
+
+static void visit_children(struct vctx *v, const struct sg_node_ver *n, uint32_t idx, struct level *lv,
+                           int depth)
+{
+	uint32_t i, c = sg_ids_count(n->children);
+	const uint32_t *ids = sg_ids_data(n->children);
+	int pick = choose(v, n, idx, lv);
+	if (pick == -1)
+		return;
+	if (pick >= 0) {
+		if ((uint32_t)pick < c)
+			visit(v, ids[pick], lv, depth + 1);
+		return;
+	}
+	for (i = 0; i < c; i++)
+		visit(v, ids[i], lv, depth + 1);
+}
+
+static void visit(struct vctx *v, uint32_t idx, const struct level *parent, int depth)
+{
+	const struct sg_ver *ver = sg_read_ver(v->s, SG_K_NODE, idx, v->snap);
+	const struct sg_node_ver *n;
+	struct level lv;
+	struct camera cam;
+	uint32_t passes, i, c;
+	int overlay, lit = 0, fog = 0, clip = 0;
+	const struct sg_params *saved_lights = v->lights;
+	uint32_t saved_lights_mat = v->lights_mat;
+	sg_view_info info;
+	if (!ver || ver->dead)
+		return;
+	if (depth >= SG_VIEW_MAX_DEPTH) {
+		v->d->errors++;
+		return;
+	}
+	n = CNODE(ver);
+	lv.mask = parent->mask & n->mask;
+	passes = lv.mask & v->p->cfg.passes & SG_PASS_ALL;
+	if (!(lv.mask & v->chan_bit) || !passes)
+		return;
+	overlay = passes == SG_PASS_2D;
+	lv.overlay = overlay;
+	lv.cam = parent->cam;
+	lv.inside = parent->inside;
+	lv.has_cam = 0;
+	lv.props = parent->props;
+	lv.mat = UINT32_MAX;
+
+	if (n->params && (n->params->has & SG_HAS_CAM3D) && !overlay) {
+		setup_camera(v, &n->params->cam3d, &cam);
+		lv.cam = &cam;
+		lv.has_cam = 1;
+		lv.inside = 0;
+		memcpy(lv.model, n->local, sizeof lv.model);
+		emit(v, &v->ch->opaque, OP_PROJECTION, cam.proj_idx, NULL, NULL);
+		v->ch->proj = cam.proj_idx;
+		v->last_mat[0] = UINT32_MAX;
+	} else if (n->identity) {
+		memcpy(lv.model, parent->model, sizeof lv.model);
+		memcpy(lv.mv, parent->mv, sizeof lv.mv);
+		lv.scale = parent->scale;
+		lv.mat = parent->overlay == overlay ? parent->mat : UINT32_MAX;
+	} else {
+		mat4 local;
+		memcpy(local, n->local, sizeof local);
+		glm_mat4_mul((vec4 *)parent->model, local, lv.model);
+	}
+	if (lv.has_cam || !n->identity) {
+		glm_mat4_mul(lv.cam ? (vec4 *)lv.cam->view : (vec4 *)GLM_MAT4_IDENTITY, lv.model, lv.mv);
+		lv.scale = max_scale(lv.model);
+	}
+
+	/* Hierarchical culling on the bounding sphere, in the camera frame. */
+	if (lv.cam && !lv.inside && !overlay && !n->box.empty) {
+		vec4 c4 = {n->center[0], n->center[1], n->center[2], 1}, w;
+		float r = n->radius * lv.scale;
+		int k, in = 1;
+		glm_mat4_mulv(lv.model, c4, w);
+		for (k = 0; k < 6; k++) {
+			float dist = glm_vec3_dot((float *)lv.cam->planes[k], w) + lv.cam->planes[k][3];
+			if (dist < -r) {
+				v->d->culled++;
+				return;
+			}
+			if (dist < r)
+				in = 0;
+		}
+		lv.inside = in;
+	}
+
+	info.modelview = (const float *)lv.mv;
+	info.projection = lv.cam ? (const float *)lv.cam->proj : NULL;
+	info.channel = v->chan;
+	info.frame = v->d->frame;
+	if (n->view_pre && n->view_pre((sg_node){sg_handle_make(idx, n->v.gen)}, &info, n->view_user) == SG_CB_PRUNE)
+		return;
+
+	if (n->props.set) {
+		sg_props eff;
+		merge_props(&eff, &v->d->props[parent->props], &n->props);
+		lv.props = add_props(v, &eff);
+		if (lv.props == UINT32_MAX)
+			return;
+	}
+	if (n->params && !overlay) {
+		const struct sg_params *pa = n->params;
+		if (pa->has & SG_HAS_LIGHTS) {
+			v->lights = pa;
+			v->lights_mat = level_matrix(v, &lv, 0);
+			emit(v, &v->ch->opaque, OP_LIGHTS, v->lights_mat, pa, NULL);
+			lit = 1;
+		}
+		if (pa->has & SG_HAS_FOG) {
+			emit(v, &v->ch->opaque, OP_FOG, 0, pa, NULL);
+			fog = 1;
+		}
+		if (pa->has & SG_HAS_CLIP) {
+			emit(v, &v->ch->opaque, OP_CLIP, level_matrix(v, &lv, 0), pa, NULL);
+			clip = 1;
+		}
+	}
+	if (n->render_pre)
+		emit(v, overlay ? &v->ch->overlay : &v->ch->opaque, OP_CALLBACK, idx, n, NULL);
+
+	c = sg_ids_count(n->prims);
+	for (i = 0; i < c; i++) {
+		uint32_t pi = sg_ids_data(n->prims)[i];
+		const struct sg_ver *pv = sg_read_ver(v->s, SG_K_PRIM, pi, v->snap);
+		if (pv && !pv->dead)
+			emit_prim(v, &lv, pi, CPRIM(pv), overlay);
+	}
+	visit_children(v, n, idx, &lv, depth);
+
+	if (n->render_post)
+		emit(v, overlay ? &v->ch->overlay : &v->ch->opaque, OP_CALLBACK, idx, n, (const void *)1);
+	/* Lights, fog and clip planes end with the subtree. */
+	if (lit) {
+		v->lights = saved_lights;
+		v->lights_mat = saved_lights_mat;
+		if (saved_lights)
+			emit(v, &v->ch->opaque, OP_LIGHTS, saved_lights_mat, saved_lights, NULL);
+		else
+			emit(v, &v->ch->opaque, OP_LIGHTS_OFF, 0, NULL, NULL);
+	}
+	if (fog)
+		emit(v, &v->ch->opaque, OP_FOG, 0, NULL, NULL);
+	if (clip)
+		emit(v, &v->ch->opaque, OP_CLIP, 0, NULL, NULL);
+	if (n->view_post)
+		n->view_post((sg_node){sg_handle_make(idx, n->v.gen)}, &info, n->view_user);
+	(void)parent;
+}
+
+static int cmp_depth(const void *a, const void *b)
+{
+	float da = ((const struct sg_dl_sorted *)a)->depth, db = ((const struct sg_dl_sorted *)b)->depth;
+	/* Back to front: most negative eye z first. */
+	return da < db ? -1 : da > db;
+}
+
+void sg_dlist_reset(struct sg_dlist *d)
+{
+	int c;
+	for (c = 0; c < 2; c++) {
+		d->ch[c].opaque.n = d->ch[c].overlay.n = 0;
+		d->ch[c].ntrans = 0;
+		d->ch[c].proj = UINT32_MAX;
+	}
+	d->nmat = d->nprops = 0;
+	d->draws = d->culled = d->errors = 0;
+	d->status = SG_OK;
+}
+
+void sg_dlist_free(struct sg_dlist *d)
+{
+	int c;
+	for (c = 0; c < 2; c++) {
+		sg_free(d->ch[c].opaque.e);
+		sg_free(d->ch[c].overlay.e);
+		sg_free(d->ch[c].trans);
+	}
+	sg_free(d->mat);
+	sg_free(d->props);
+	memset(d, 0, sizeof *d);
+}
+
+void sg_view_stage_ex(struct sg_pipe *p, struct sg_dlist *d, sg_node root, int immediate)
+{
+	sg_scene *s = p->s;
+	struct vctx v;
+	struct level top;
+	uint64_t t0 = sg_now_ns();
+	uint32_t ridx = sg_handle_idx(root.id);
+	const struct sg_ver *rv;
+	int c;
+
+	sg_dlist_reset(d);
+	d->nchan = p->cfg.stereo == SG_STEREO_MONO ? 1 : 2;
+	memcpy(d->clear, p->cfg.clear, sizeof d->clear);
+	memset(&v, 0, sizeof v);
+	v.p = p;
+	v.d = d;
+	v.s = s;
+	v.immediate = immediate;
+	v.snap = sg_core_read_begin(s);
+	d->seq = v.snap;
+	/* Inside the section: see reclaim.c for why the reclaimer sees it. */
+	sg_pin_set(s, d->pin, v.snap);
+
+	add_props(&v, &default_props); /* index 0 */
+	rv = sg_read_ver(s, SG_K_NODE, ridx, v.snap);
+	if (!root.id || !rv || rv->dead || rv->gen != sg_handle_gen(root.id)) {
+		d->status = SG_ESTALE;
+		goto out;
+	}
+	if (CNODE(rv)->params && (CNODE(rv)->params->has & SG_HAS_BG))
+		memcpy(d->clear, CNODE(rv)->params->background, sizeof d->clear);
+	for (c = 0; c < d->nchan; c++) {
+		struct sg_dl_chan *ch = &d->ch[c];
+		v.chan = c;
+		v.ch = ch;
+		v.chan_bit = d->nchan == 1 ? SG_CHANNEL_BOTH : c == 0 ? SG_CHANNEL_LEFT : SG_CHANNEL_RIGHT;
+		v.last_props[0] = v.last_props[1] = UINT32_MAX;
+		v.last_mat[0] = v.last_mat[1] = UINT32_MAX;
+		v.lights = NULL;
+		v.lights_mat = 0;
+		glm_mat4_identity(top.model);
+		glm_mat4_identity(top.mv);
+		top.scale = 1;
+		top.mask = SG_MASK_DEFAULT;
+		top.props = 0;
+		top.mat = UINT32_MAX;
+		top.inside = 0;
+		top.overlay = 0;
+		top.cam = NULL;
+		top.has_cam = 0;
+		{
+			/* The 2D projection: the root's 2D camera, else the unit square. */
+			const struct sg_params *pa = CNODE(rv)->params;
+			sg_camera2d c2 = {0, 1, 0, 1};
+			mat4 o;
+			if (pa && (pa->has & SG_HAS_CAM2D))
+				c2 = pa->cam2d;
+			glm_ortho(c2.xmin, c2.xmax, c2.ymin, c2.ymax, -1, 1, o);
+			ch->proj2d = add_matrix(&v, (float *)o);
+		}
+		if (immediate)
+			sg_exec_begin_channel(p, d, c);
+		visit(&v, ridx, &top, 0);
+		if (ch->ntrans > 1)
+			qsort(ch->trans, ch->ntrans, sizeof *ch->trans, cmp_depth);
+		if (immediate && d->status == SG_OK) {
+			sg_render_rest(p, d, c);
+			if (p->cfg.stereo == SG_STEREO_PAIR)
+				sg_publish_image(p, c);
+		}
+	}
+out:
+	sg_core_read_end(s);
+	if (v.oom)
+		d->status = SG_ENOMEM;
+	d->view_ns = sg_now_ns() - t0;
+}
+
+void sg_view_stage(struct sg_pipe *p, struct sg_dlist *d, sg_node root) { sg_view_stage_ex(p, d, root, 0); }
