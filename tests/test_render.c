@@ -1,0 +1,347 @@
+/*
+ * test_render.c — what a pipe draws: golden images and checks computed
+ * from the scene (lit shapes, texture, transparency order, LOD, 2D overlay,
+ * red-blue stereo, a 2x2 wall against one pipe, every processing mode and
+ * both retained paths drawing the same image).
+ */
+#include "render_util.h"
+
+#define W 320
+#define H 240
+
+static sg_scene *scene;
+
+static int setup(void **st)
+{
+	(void)st;
+	return sg_scene_create(NULL, &scene) == SG_OK ? 0 : -1;
+}
+
+static int teardown(void **st)
+{
+	(void)st;
+	return sg_scene_destroy(scene) == SG_OK ? 0 : -1;
+}
+
+static sg_node lit_scene(void)
+{
+	sg_node root, n;
+	sg_prim box;
+	float axis[3] = {1, 1, 0};
+	int i;
+	ROK(sg_node_create(scene, &root));
+	ru_camera(scene, root, 0, 0, 6);
+	box = ru_box(scene, NULL);
+	for (i = 0; i < 3; i++) {
+		n = ru_node(scene, root, (float)(i - 1) * 1.6f, 0, 0);
+		ROK(sg_node_set_rotate(scene, n, 0.6f, axis));
+		ru_diffuse(scene, n, i == 0, i == 1, i == 2, 1);
+		ROK(sg_node_add_prim(scene, n, box));
+	}
+	return root;
+}
+
+static void cfg_init(sg_pipe_config *c, sg_mode mode)
+{
+	sg_pipe_config_default(c, W, H);
+	c->mode = mode;
+}
+
+static void test_lit_golden(void **st)
+{
+	sg_pipe_config c;
+	sg_image im;
+	const unsigned char *px;
+	(void)st;
+	cfg_init(&c, SG_MODE_MULTISTAGE);
+	im = ru_render(scene, lit_scene(), &c);
+	/* The left box is red, the middle green, the right blue. */
+	px = ru_px(&im, 160 - 82, 120);
+	assert_true(px[0] > 100 && px[1] < 40 && px[2] < 40);
+	px = ru_px(&im, 160, 120);
+	assert_true(px[1] > 100 && px[0] < 40 && px[2] < 40);
+	px = ru_px(&im, 160 + 82, 120);
+	assert_true(px[2] > 100 && px[0] < 40 && px[1] < 40);
+	/* Background in the corner. */
+	px = ru_px(&im, 2, 2);
+	assert_true(px[0] == 0 && px[1] == 0 && px[2] == 0 && px[3] == 255);
+	ru_golden(&im, "lit");
+	sg_image_free(&im);
+}
+
+static void test_modes_and_retained_agree(void **st)
+{
+	sg_pipe_config c;
+	sg_image ref, im;
+	sg_node root = lit_scene();
+	int m;
+	long nd;
+	int md;
+	(void)st;
+	cfg_init(&c, SG_MODE_MULTISTAGE);
+	ref = ru_render(scene, root, &c);
+	for (m = 0; m < SG_MODE_COUNT; m++) {
+		int r;
+		for (r = 0; r < 2; r++) {
+			cfg_init(&c, (sg_mode)m);
+			c.retained = r ? SG_RETAINED_BUFFERS : SG_RETAINED_DISPLAY_LISTS;
+			im = ru_render(scene, root, &c);
+			ROK(sg_image_compare(&ref, &im, 0, &nd, &md));
+			if (nd)
+				fail_msg("mode %d retained %d: %ld pixels differ", m, r, nd);
+			sg_image_free(&im);
+		}
+	}
+	sg_image_free(&ref);
+}
+
+static void test_texture(void **st)
+{
+	enum { T = 8 };
+	unsigned char tex[T * T * 4];
+	sg_node root, n;
+	sg_prim q;
+	sg_texture t;
+	sg_texture_params tp = {SG_FILTER_NEAREST, SG_FILTER_NEAREST, SG_WRAP_CLAMP, SG_WRAP_CLAMP, 0};
+	sg_props pr;
+	sg_pipe_config c;
+	sg_image im;
+	int x, y, red = 0, white = 0;
+	(void)st;
+	for (y = 0; y < T; y++)
+		for (x = 0; x < T; x++) {
+			unsigned char *p = tex + 4 * (y * T + x);
+			int odd = (x + y) & 1;
+			p[0] = 255;
+			p[1] = p[2] = odd ? 255 : 0;
+			p[3] = 255;
+		}
+	ROK(sg_node_create(scene, &root));
+	ru_camera(scene, root, 0, 0, 2.5f);
+	n = ru_node(scene, root, 0, 0, 0);
+	memset(&pr, 0, sizeof pr);
+	pr.set = SG_PROP_LIGHTING | SG_PROP_DIFFUSE;
+	pr.lighting = 0;
+	pr.diffuse[0] = pr.diffuse[1] = pr.diffuse[2] = pr.diffuse[3] = 1;
+	ROK(sg_node_set_props(scene, n, &pr));
+	q = ru_quad(scene, 1);
+	ROK(sg_texture_create(scene, T, T, tex, SG_COPY, NULL, NULL, &t));
+	ROK(sg_texture_set_params(scene, t, &tp));
+	ROK(sg_prim_set_texture(scene, q, t));
+	ROK(sg_node_add_prim(scene, n, q));
+	cfg_init(&c, SG_MODE_MULTISTAGE);
+	im = ru_render(scene, root, &c);
+	for (y = 40; y < 200; y++)
+		for (x = 80; x < 240; x++) {
+			const unsigned char *p = ru_px(&im, x, y);
+			red += p[0] > 200 && p[1] < 30 && p[2] < 30;
+			white += p[0] > 200 && p[1] > 200 && p[2] > 200;
+		}
+	/* A checkerboard: about as much red as white, and nothing else. */
+	assert_true(red > 10000 && white > 10000);
+	assert_true(red + white > 160 * 160 * 95 / 100);
+	assert_true(abs(red - white) < (red + white) / 10);
+	ru_golden(&im, "textured");
+	sg_image_free(&im);
+}
+
+static void test_transparency_back_to_front(void **st)
+{
+	sg_node root, near_, far_;
+	sg_prim q = ru_quad(scene, 3);
+	sg_props pr;
+	sg_pipe_config c;
+	sg_image im;
+	const unsigned char *px;
+	(void)st;
+	ROK(sg_node_create(scene, &root));
+	ru_camera(scene, root, 0, 0, 5);
+	memset(&pr, 0, sizeof pr);
+	pr.set = SG_PROP_LIGHTING;
+	pr.lighting = 0;
+	ROK(sg_node_set_props(scene, root, &pr));
+	/* Graph order near first: only sorting draws the far one first. */
+	near_ = ru_node(scene, root, 0, 0, 1);
+	far_ = ru_node(scene, root, 0, 0, 0);
+	ru_diffuse(scene, near_, 0, 0, 1, 0.5f);
+	ru_diffuse(scene, far_, 1, 0, 0, 0.5f);
+	ROK(sg_node_add_prim(scene, near_, q));
+	ROK(sg_node_add_prim(scene, far_, q));
+	cfg_init(&c, SG_MODE_MULTISTAGE);
+	im = ru_render(scene, root, &c);
+	/* red over black = (0.5,0,0); blue over that = (0.25,0,0.5). */
+	px = ru_px(&im, W / 2, H / 2);
+	if (!(px[0] >= 56 && px[0] <= 72 && px[2] >= 120 && px[2] <= 136 && px[1] < 8))
+		fail_msg("blend order wrong: got %d %d %d, want about 64 0 128", px[0], px[1], px[2]);
+	assert_int_equal(px[3], 255);
+	ru_golden(&im, "transparent");
+	sg_image_free(&im);
+}
+
+static void lod_scene(sg_node *root, sg_node *cam)
+{
+	sg_node lod, fine, coarse;
+	float t[2] = {5, 20};
+	ROK(sg_node_create(scene, root));
+	*cam = *root;
+	ROK(sg_node_create(scene, &lod));
+	ROK(sg_node_add_child(scene, *root, lod));
+	fine = ru_node(scene, lod, 0, 0, 0);
+	coarse = ru_node(scene, lod, 0, 0, 0);
+	ru_diffuse(scene, fine, 1, 0, 0, 1);
+	ru_diffuse(scene, coarse, 0, 1, 0, 1);
+	ROK(sg_node_add_prim(scene, fine, ru_box(scene, NULL)));
+	ROK(sg_node_add_prim(scene, coarse, ru_box(scene, NULL)));
+	ROK(sg_node_set_lod(scene, lod, SG_LOD_DISTANCE, t, 2));
+}
+
+static void test_lod_by_distance(void **st)
+{
+	sg_node root, cam;
+	sg_pipe_config c;
+	sg_pipe *p;
+	sg_image im = {0};
+	const float dist[3] = {4, 10, 30};
+	int i;
+	(void)st;
+	lod_scene(&root, &cam);
+	cfg_init(&c, SG_MODE_MULTISTAGE);
+	ROK(sg_pipe_create(scene, &c, &p));
+	for (i = 0; i < 3; i++) {
+		const unsigned char *px;
+		ru_camera(scene, cam, 0, 0.3f, dist[i]);
+		ROK(sg_pipe_frame(p, root));
+		ROK(sg_pipe_read_image(p, 0, &im));
+		px = ru_px(&im, W / 2, H / 2);
+		if (i == 0)
+			assert_true(px[0] > 80 && px[1] < 20); /* near: the fine (red) child */
+		else if (i == 1)
+			assert_true(px[1] > 80 && px[0] < 20); /* middle: the coarse (green) one */
+		else
+			assert_true(px[0] == 0 && px[1] == 0 && px[2] == 0); /* beyond: nothing */
+		sg_image_free(&im);
+	}
+	ROK(sg_pipe_destroy(p));
+}
+
+static void test_overlay_2d(void **st)
+{
+	sg_node root, ov;
+	sg_pipe_config c;
+	sg_image im;
+	sg_props pr;
+	sg_prim q;
+	const unsigned char *px;
+	(void)st;
+	root = lit_scene();
+	ov = ru_node(scene, root, 0.5f, 0.5f, 0);
+	ROK(sg_node_set_mask(scene, ov, SG_PASS_2D | SG_CHANNEL_BOTH));
+	memset(&pr, 0, sizeof pr);
+	pr.set = SG_PROP_LIGHTING | SG_PROP_DIFFUSE;
+	pr.diffuse[0] = pr.diffuse[1] = pr.diffuse[3] = 1;
+	ROK(sg_node_set_props(scene, ov, &pr));
+	q = ru_quad(scene, 0.03f); /* [0.47, 0.53]^2 of the unit square */
+	ROK(sg_node_add_prim(scene, ov, q));
+	cfg_init(&c, SG_MODE_MULTISTAGE);
+	im = ru_render(scene, root, &c);
+	px = ru_px(&im, W / 2, H / 2); /* over the green box: yellow wins */
+	assert_true(px[0] > 240 && px[1] > 240 && px[2] < 10);
+	px = ru_px(&im, W / 2, H / 2 + 15); /* below the square: green box */
+	assert_true(px[1] > 80 && px[0] < 40);
+	sg_image_free(&im);
+}
+
+/* White boxes behind and in front of the zero-parallax plane (z = 0). */
+static sg_node stereo_scene(void)
+{
+	sg_node root, n;
+	sg_prim box = ru_box(scene, NULL);
+	float axis[3] = {0, 1, 0};
+	ROK(sg_node_create(scene, &root));
+	ru_camera(scene, root, 0, 0, 6);
+	n = ru_node(scene, root, -1.2f, 0, -3);
+	ROK(sg_node_set_rotate(scene, n, 0.5f, axis));
+	ROK(sg_node_add_prim(scene, n, box));
+	n = ru_node(scene, root, 1.0f, 0, 2);
+	ROK(sg_node_set_rotate(scene, n, -0.5f, axis));
+	ROK(sg_node_add_prim(scene, n, box));
+	return root;
+}
+
+static void test_stereo(void **st)
+{
+	sg_node root = stereo_scene();
+	sg_pipe_config c;
+	sg_pipe *p;
+	sg_image ana, left = {0}, right = {0};
+	long diff = 0;
+	size_t i;
+	(void)st;
+	cfg_init(&c, SG_MODE_MULTISTAGE);
+	c.stereo = SG_STEREO_ANAGLYPH;
+	ana = ru_render(scene, root, &c);
+	c.stereo = SG_STEREO_PAIR;
+	ROK(sg_pipe_create(scene, &c, &p));
+	ROK(sg_pipe_frame(p, root));
+	ROK(sg_pipe_read_image(p, 0, &left));
+	ROK(sg_pipe_read_image(p, 1, &right));
+	ROK(sg_pipe_destroy(p));
+	/* The anaglyph is the left eye in red and the right eye in blue-green. */
+	for (i = 0; i < (size_t)W * H; i++) {
+		const unsigned char *a = ana.rgba + 4 * i, *l = left.rgba + 4 * i, *r = right.rgba + 4 * i;
+		if (abs(a[0] - l[0]) > 1 || abs(a[1] - r[1]) > 1 || abs(a[2] - r[2]) > 1)
+			fail_msg("anaglyph pixel %zu: %d %d %d vs left %d right %d %d", i, a[0], a[1], a[2], l[0], r[1], r[2]);
+		diff += memcmp(l, r, 3) != 0;
+	}
+	assert_true(diff > 1000); /* the eyes see different images */
+	ru_golden(&ana, "anaglyph");
+	sg_image_free(&ana);
+	sg_image_free(&left);
+	sg_image_free(&right);
+}
+
+static void test_wall_2x2_equals_one_pipe(void **st)
+{
+	sg_node root = lit_scene();
+	sg_pipe_config c;
+	sg_image whole, wall, tile;
+	long nd;
+	int md, tx, ty;
+	(void)st;
+	cfg_init(&c, SG_MODE_MULTISTAGE);
+	whole = ru_render(scene, root, &c);
+	ROK(sg_image_alloc(&wall, W, H));
+	for (ty = 0; ty < 2; ty++)
+		for (tx = 0; tx < 2; tx++) {
+			sg_pipe_config_default(&c, W / 2, H / 2);
+			c.display_width = W;
+			c.display_height = H;
+			c.tile_x = tx * W / 2;
+			c.tile_y = ty * H / 2;
+			tile = ru_render(scene, root, &c);
+			ROK(sg_image_blit(&wall, c.tile_x, c.tile_y, &tile));
+			sg_image_free(&tile);
+		}
+	/* Sub-frusta rasterize the same triangles; allow float noise on a few
+	 * edge pixels (channel diff > 2 on at most 0.2% of pixels). */
+	ROK(sg_image_compare(&whole, &wall, 2, &nd, &md));
+	if (nd > W * H / 500)
+		fail_msg("wall differs from one pipe in %ld pixels (max %d)", nd, md);
+	sg_image_free(&whole);
+	sg_image_free(&wall);
+}
+
+int main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_lit_golden),
+		cmocka_unit_test(test_modes_and_retained_agree),
+		cmocka_unit_test(test_texture),
+		cmocka_unit_test(test_transparency_back_to_front),
+		cmocka_unit_test(test_lod_by_distance),
+		cmocka_unit_test(test_overlay_2d),
+		cmocka_unit_test(test_stereo),
+		cmocka_unit_test(test_wall_2x2_equals_one_pipe),
+	};
+	return cmocka_run_group_tests(tests, setup, teardown);
+}
