@@ -452,7 +452,7 @@ void sg_exec_entry(struct sg_pipe *p, struct sg_dlist *d, const struct sg_dl_ent
 	}
 }
 
-static void drain_deletions(struct sg_pipe *p)
+void sg_exec_drain(struct sg_pipe *p)
 {
 	int budget = p->cfg.delete_budget;
 	pthread_mutex_lock(&p->delq_mtx);
@@ -472,7 +472,7 @@ void sg_exec_begin_channel(struct sg_pipe *p, struct sg_dlist *d, int ch)
 {
 	int anaglyph = p->cfg.stereo == SG_STEREO_ANAGLYPH;
 	if (ch == 0)
-		drain_deletions(p);
+		sg_exec_drain(p);
 	glViewport(0, 0, p->cfg.width, p->cfg.height);
 	if (anaglyph)
 		glColorMask(ch == 0, ch == 1, ch == 1, GL_TRUE);

@@ -146,11 +146,20 @@ static void gl_destroy(struct sg_pipe *p)
 {
 	if (!p->ctx)
 		return;
+	sg_make_current(p);
 	sg_gl_delete_all(p);
 	glFinish();
 	OSMesaMakeCurrent(NULL, NULL, 0, 0, 0);
 	OSMesaDestroyContext(p->ctx);
 	p->ctx = NULL;
+}
+
+/* Several pipes may share one thread (serial, multistage, view-parallel
+ * modes): make ours current before any GL call.  Cheap when it already is. */
+void sg_make_current(struct sg_pipe *p)
+{
+	if (OSMesaGetCurrentContext() != p->ctx)
+		OSMesaMakeCurrent(p->ctx, p->buf, GL_UNSIGNED_BYTE, p->cfg.width, p->cfg.height);
 }
 
 static void job_gl_create(struct sg_pipe *p, void *a) { *(sg_status *)a = gl_create(p); }
@@ -231,7 +240,9 @@ static void render_list(struct sg_pipe *p, struct sg_dlist *d)
 {
 	uint64_t t0 = sg_now_ns();
 	int c;
+	sg_make_current(p);
 	if (d->status == SG_ESTALE) { /* root gone: nothing drawn, keep last image */
+		sg_exec_drain(p);
 		sg_pin_clear(p->s, d->pin);
 		return;
 	}
@@ -288,13 +299,16 @@ sg_status sg_pipe_frame_begin(sg_pipe *p, sg_node root)
 	case SG_MODE_SERIAL:
 		/* Draws as it goes; a stereo pair's eyes are published by the
 		 * traversal after each channel. */
+		sg_make_current(p);
 		sg_view_stage_ex(p, d, root, 1);
 		if (d->status != SG_ESTALE) {
 			if (p->cfg.stereo != SG_STEREO_PAIR)
 				sg_publish_image(p, 0);
 			frame_done(p, d, 0);
-		} else
+		} else {
+			sg_exec_drain(p);
 			sg_pin_clear(p->s, d->pin);
+		}
 		p->frame_status = list_status(d, "sg_pipe_frame");
 		break;
 	case SG_MODE_MULTISTAGE:

@@ -154,10 +154,13 @@ void sg_exec_begin_channel(struct sg_pipe *p, struct sg_dlist *d, int ch);
 /* Draws channel ch's transparent and 2D lists (the serial mode's tail). */
 void sg_render_rest(struct sg_pipe *p, struct sg_dlist *d, int ch);
 void sg_gl_delete_all(struct sg_pipe *p);
+/* Deletes GL objects of destroyed slots, at most delete_budget of them. */
+void sg_exec_drain(struct sg_pipe *p);
 
 /* pipe.c */
 uint64_t sg_now_ns(void);
 /* glFinish, then copies the buffer into the pipe's image of `eye`. */
 void sg_publish_image(struct sg_pipe *p, int eye);
+void sg_make_current(struct sg_pipe *p);
 
 #endif

@@ -1,0 +1,316 @@
+/*
+ * test_render_cache.c — the context cache and its keys (paper 4.1, 4.3):
+ * a change rebuilds its object exactly once per pipe, nothing else is
+ * rebuilt, destroyed objects' GL objects are deleted by each pipe later,
+ * textures re-upload on data keys; and the pipe's refusals.
+ */
+#include <pthread.h>
+
+#include "fault.h"
+#include "render_util.h"
+
+#define W 160
+#define H 120
+
+static sg_scene *scene;
+
+static int setup(void **st)
+{
+	(void)st;
+	return sg_scene_create(NULL, &scene) == SG_OK ? 0 : -1;
+}
+
+static int teardown(void **st)
+{
+	(void)st;
+	return sg_scene_destroy(scene) == SG_OK ? 0 : -1;
+}
+
+static void stats(sg_pipe *p, sg_pipe_stats *s) { ROK(sg_pipe_stats_get(p, s)); }
+
+/* Three coloured boxes side by side, each its own primitive. */
+static sg_node boxes(sg_prim prim[3])
+{
+	static const float col[3][4] = {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}};
+	sg_node root, n;
+	int i;
+	ROK(sg_node_create(scene, &root));
+	ru_camera(scene, root, 0, 0, 6);
+	for (i = 0; i < 3; i++) {
+		n = ru_node(scene, root, (float)(i - 1) * 1.6f, 0, 0);
+		prim[i] = ru_box(scene, col[i]);
+		ROK(sg_node_add_prim(scene, n, prim[i]));
+	}
+	return root;
+}
+
+static void set_colour(sg_prim p, float r, float g, float b)
+{
+	float col[36 * 4];
+	int i;
+	for (i = 0; i < 36; i++) {
+		col[4 * i] = r;
+		col[4 * i + 1] = g;
+		col[4 * i + 2] = b;
+		col[4 * i + 3] = 1;
+	}
+	ROK(sg_prim_set_array(scene, p, SG_ATTR_COLOR, col, 36, SG_COPY, NULL, NULL));
+}
+
+static void test_key_change_rebuilds_once_per_pipe(void **st)
+{
+	sg_prim prim[3];
+	sg_node root = boxes(prim);
+	sg_pipe *p[2];
+	sg_pipe_config c;
+	sg_pipe_stats s0[2], s1[2];
+	int i, f;
+	(void)st;
+	for (i = 0; i < 2; i++) {
+		sg_pipe_config_default(&c, W, H);
+		c.retained = i ? SG_RETAINED_BUFFERS : SG_RETAINED_DISPLAY_LISTS;
+		ROK(sg_pipe_create(scene, &c, &p[i]));
+		ROK(sg_pipe_frame(p[i], root));
+		stats(p[i], &s0[i]);
+		assert_int_equal(s0[i].rebuilds, 3);
+		assert_int_equal(s0[i].gl_alive, 3);
+	}
+	set_colour(prim[1], 1, 1, 0); /* the middle box turns yellow */
+	for (f = 0; f < 3; f++)
+		for (i = 0; i < 2; i++)
+			ROK(sg_pipe_frame(p[i], root));
+	for (i = 0; i < 2; i++) {
+		sg_image im = {0};
+		const unsigned char *px;
+		stats(p[i], &s1[i]);
+		assert_int_equal(s1[i].rebuilds - s0[i].rebuilds, 1); /* exactly once, per pipe */
+		assert_int_equal(s1[i].cache_hits - s0[i].cache_hits, 3 * 3 - 1);
+		assert_int_equal(s1[i].gl_alive, 3);
+		ROK(sg_pipe_read_image(p[i], 0, &im));
+		px = ru_px(&im, W / 2, H / 2);
+		assert_true(px[0] > 60 && px[1] > 60 && px[2] < 20);
+		sg_image_free(&im);
+		ROK(sg_pipe_destroy(p[i]));
+	}
+}
+
+static void test_deferred_deletion(void **st)
+{
+	sg_prim prim[3];
+	sg_node root = boxes(prim), kids[8];
+	sg_pipe *p[2];
+	sg_pipe_config c;
+	sg_pipe_stats s;
+	size_t n, i;
+	int f;
+	(void)st;
+	for (i = 0; i < 2; i++) {
+		sg_pipe_config_default(&c, W, H);
+		c.mode = i ? SG_MODE_MULTISTAGE_PARALLEL : SG_MODE_MULTISTAGE;
+		c.delete_budget = 1; /* one per frame: the queue drains over frames */
+		ROK(sg_pipe_create(scene, &c, &p[i]));
+		ROK(sg_pipe_frame(p[i], root));
+		ROK(sg_pipe_flush(p[i]));
+		stats(p[i], &s);
+		assert_int_equal(s.gl_alive, 3);
+	}
+	ROK(sg_node_get_children(scene, root, kids, 8, &n));
+	for (i = 0; i < n; i++)
+		ROK(sg_node_destroy(scene, kids[i]));
+	for (i = 0; i < 3; i++)
+		ROK(sg_prim_destroy(scene, prim[i]));
+	ROK(sg_scene_quiesce(scene));
+	/* Frames in flight pinned what they drew; render until both pipes have
+	 * let go and been told, then drained at one deletion per frame. */
+	for (f = 0; f < 8; f++)
+		for (i = 0; i < 2; i++) {
+			ROK(sg_pipe_frame(p[i], root));
+			if (f == 2)
+				ROK(sg_scene_quiesce(scene));
+		}
+	for (i = 0; i < 2; i++) {
+		ROK(sg_pipe_flush(p[i]));
+		stats(p[i], &s);
+		assert_int_equal(s.gl_alive, 0);
+		assert_int_equal(s.deletions, 3);
+		ROK(sg_pipe_destroy(p[i]));
+	}
+	ROK(sg_node_destroy(scene, root));
+}
+
+static void test_texture_keys(void **st)
+{
+	unsigned char red[4] = {255, 0, 0, 255}, green[4] = {0, 255, 0, 255};
+	sg_node root, n;
+	sg_prim q = ru_quad(scene, 3);
+	sg_texture t;
+	sg_props pr;
+	sg_pipe *p;
+	sg_pipe_config c;
+	sg_pipe_stats a, b;
+	sg_image im = {0};
+	uint64_t id0, d0, id1, d1;
+	(void)st;
+	ROK(sg_node_create(scene, &root));
+	ru_camera(scene, root, 0, 0, 4);
+	n = ru_node(scene, root, 0, 0, 0);
+	memset(&pr, 0, sizeof pr);
+	pr.set = SG_PROP_LIGHTING | SG_PROP_DIFFUSE;
+	pr.diffuse[0] = pr.diffuse[1] = pr.diffuse[2] = pr.diffuse[3] = 1;
+	ROK(sg_node_set_props(scene, n, &pr));
+	ROK(sg_texture_create(scene, 1, 1, red, SG_COPY, NULL, NULL, &t));
+	ROK(sg_prim_set_texture(scene, q, t));
+	ROK(sg_node_add_prim(scene, n, q));
+	sg_pipe_config_default(&c, W, H);
+	ROK(sg_pipe_create(scene, &c, &p));
+	ROK(sg_pipe_frame(p, root));
+	ROK(sg_pipe_read_image(p, 0, &im));
+	assert_true(ru_px(&im, W / 2, H / 2)[0] > 200 && ru_px(&im, W / 2, H / 2)[1] < 20);
+	sg_image_free(&im);
+	stats(p, &a);
+	ROK(sg_texture_get_keys(scene, t, &id0, &d0));
+	ROK(sg_texture_set_image(scene, t, 1, 1, green, SG_COPY, NULL, NULL));
+	ROK(sg_texture_get_keys(scene, t, &id1, &d1));
+	assert_true(id1 == id0 && d1 > d0); /* same texture object, new texels */
+	ROK(sg_pipe_frame(p, root));
+	ROK(sg_pipe_read_image(p, 0, &im));
+	assert_true(ru_px(&im, W / 2, H / 2)[1] > 200 && ru_px(&im, W / 2, H / 2)[0] < 20);
+	sg_image_free(&im);
+	stats(p, &b);
+	assert_int_equal(b.rebuilds - a.rebuilds, 1); /* a re-upload, the primitive untouched */
+	assert_int_equal(b.gl_alive, a.gl_alive);
+	ROK(sg_pipe_destroy(p));
+}
+
+static void test_malformed_prim_skipped(void **st)
+{
+	sg_node root, n;
+	sg_prim good = ru_box(scene, NULL), bad;
+	float pos[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0}, nrm[6] = {0, 0, 1, 0, 0, 1};
+	uint32_t idx[3] = {0, 1, 7};
+	sg_pipe *p;
+	sg_pipe_config c;
+	sg_pipe_stats s;
+	(void)st;
+	ROK(sg_node_create(scene, &root));
+	ru_camera(scene, root, 0, 0, 6);
+	n = ru_node(scene, root, 0, 0, 0);
+	ROK(sg_node_add_prim(scene, n, good));
+	ROK(sg_prim_create(scene, SG_TRIANGLES, &bad)); /* 3 positions, 2 normals */
+	ROK(sg_prim_set_array(scene, bad, SG_ATTR_POSITION, pos, 3, SG_COPY, NULL, NULL));
+	ROK(sg_prim_set_array(scene, bad, SG_ATTR_NORMAL, nrm, 2, SG_COPY, NULL, NULL));
+	ROK(sg_node_add_prim(scene, n, bad));
+	ROK(sg_prim_create(scene, SG_INDEXED_TRIANGLES, &bad)); /* index out of range */
+	ROK(sg_prim_set_array(scene, bad, SG_ATTR_POSITION, pos, 3, SG_COPY, NULL, NULL));
+	ROK(sg_prim_set_array(scene, bad, SG_ATTR_INDEX, idx, 3, SG_COPY, NULL, NULL));
+	ROK(sg_node_add_prim(scene, n, bad));
+	sg_pipe_config_default(&c, W, H);
+	ROK(sg_pipe_create(scene, &c, &p));
+	ROK(sg_pipe_frame(p, root));
+	stats(p, &s);
+	assert_int_equal(s.errors, 2);
+	assert_int_equal(s.gl_alive, 1); /* the good box was drawn */
+	ROK(sg_pipe_destroy(p));
+}
+
+struct other { sg_pipe *p; sg_node root; sg_status frame, destroy; };
+static void *other_thread(void *arg)
+{
+	struct other *o = arg;
+	o->frame = sg_pipe_frame(o->p, o->root);
+	o->destroy = sg_pipe_destroy(o->p);
+	return NULL;
+}
+
+static void test_pipe_refusals(void **st)
+{
+	sg_pipe_config c;
+	sg_pipe *p;
+	sg_node root;
+	sg_image im = {0};
+	struct other o;
+	pthread_t th;
+	(void)st;
+	ROK(sg_node_create(scene, &root));
+	sg_pipe_config_default(&c, W, H);
+	assert_int_equal(sg_pipe_create(NULL, &c, &p), SG_EINVAL);
+	assert_int_equal(sg_pipe_create(scene, NULL, &p), SG_EINVAL);
+	c.width = 0;
+	assert_int_equal(sg_pipe_create(scene, &c, &p), SG_EINVAL);
+	sg_pipe_config_default(&c, W, H);
+	c.tile_x = 10; /* tile would stick out of its display */
+	assert_int_equal(sg_pipe_create(scene, &c, &p), SG_EINVAL);
+	sg_pipe_config_default(&c, W, H);
+	c.mode = (sg_mode)42;
+	assert_int_equal(sg_pipe_create(scene, &c, &p), SG_EINVAL);
+	sg_pipe_config_default(&c, W, H);
+	setenv("GALLIUM_DRIVER", "nonsense", 1); /* Mesa would crash on it */
+	assert_int_equal(sg_pipe_create(scene, &c, &p), SG_EGL);
+	unsetenv("GALLIUM_DRIVER");
+
+	ROK(sg_pipe_create(scene, &c, &p));
+	assert_int_equal(sg_pipe_read_image(p, 0, &im), SG_ENOENT);
+	assert_int_equal(sg_pipe_wait(p), SG_ESTATE);
+	assert_int_equal(sg_pipe_frame(p, (sg_node){12345}), SG_ESTALE);
+	ROK(sg_pipe_frame_begin(p, root));
+	assert_int_equal(sg_pipe_frame_begin(p, root), SG_ESTATE);
+	ROK(sg_pipe_wait(p));
+	assert_int_equal(sg_pipe_read_image(p, 1, &im), SG_EINVAL); /* mono has no right eye */
+	assert_int_equal(sg_scene_destroy(scene), SG_EBUSY);
+	ROK(sg_txn_begin(scene));
+	assert_int_equal(sg_pipe_frame(p, root), SG_ESTATE); /* would deadlock the baseline */
+	ROK(sg_txn_abort(scene));
+	/* GL contexts are not to be shared between threads. */
+	o.p = p;
+	o.root = root;
+	assert_int_equal(pthread_create(&th, NULL, other_thread, &o), 0);
+	pthread_join(th, NULL);
+	assert_int_equal(o.frame, SG_ETHREAD);
+	assert_int_equal(o.destroy, SG_ETHREAD);
+	ROK(sg_pipe_destroy(p));
+	ROK(sg_pipe_destroy(NULL));
+	ROK(sg_node_destroy(scene, root));
+}
+
+static void test_pipe_create_oom(void **st)
+{
+	sg_pipe_config c;
+	sg_pipe *p = NULL;
+	long n;
+	int done = 0;
+	(void)st;
+	sg_pipe_config_default(&c, W, H);
+	c.mode = SG_MODE_MULTISTAGE_PARALLEL;
+	for (n = 0; n < 64 && !done; n++) {
+		sg_status s;
+		sg_fault_fail_after(n);
+		s = sg_pipe_create(scene, &c, &p);
+		if (sg_fault_hits() == 0) {
+			sg_fault_fail_after(-1);
+			ROK(s);
+			done = 1;
+		} else {
+			sg_fault_fail_after(-1);
+			if (s == SG_OK)
+				ROK(sg_pipe_destroy(p)); /* a tolerated failure (e.g. listener queue) */
+			else
+				assert_int_equal(s, SG_ENOMEM);
+			continue;
+		}
+		ROK(sg_pipe_destroy(p));
+	}
+	assert_true(done);
+}
+
+int main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_key_change_rebuilds_once_per_pipe),
+		cmocka_unit_test(test_deferred_deletion),
+		cmocka_unit_test(test_texture_keys),
+		cmocka_unit_test(test_malformed_prim_skipped),
+		cmocka_unit_test(test_pipe_refusals),
+		cmocka_unit_test(test_pipe_create_oom),
+	};
+	return cmocka_run_group_tests(tests, setup, teardown);
+}
