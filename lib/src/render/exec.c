@@ -56,7 +56,6 @@ sg_status sg_gl_init(struct sg_pipe *p)
 {
 	glEnable(GL_DEPTH_TEST);
 	glDepthFunc(GL_LESS);
-	glEnable(GL_NORMALIZE);
 	glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_FALSE);
 	glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
 	glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
@@ -70,27 +69,48 @@ sg_status sg_gl_init(struct sg_pipe *p)
 }
 
 /* ------------------------------------------------------------ state */
+/*
+ * Material and friends, changing only what differs from what GL has: a
+ * scene of many leaves that differ in diffuse colour alone costs one
+ * glMaterial and one glColor per leaf, as a hand-written program would.
+ */
 static void apply_props(struct sg_pipe *p, const sg_props *pr)
 {
-	float d[4];
+	sg_props *cur = &p->gl.cur;
+	int all = !p->gl.valid;
 	if (p->gl.props == pr)
 		return;
 	p->gl.props = pr;
-	memcpy(d, pr->diffuse, sizeof d);
-	d[3] = pr->opacity;
-	glMaterialfv(GL_FRONT_AND_BACK, GL_AMBIENT, pr->ambient);
-	glMaterialfv(GL_FRONT_AND_BACK, GL_DIFFUSE, d);
-	glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, pr->specular);
-	glMaterialfv(GL_FRONT_AND_BACK, GL_EMISSION, pr->emission);
-	glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, pr->shininess);
-	glColor4fv(d);
-	if (pr->lighting)
-		glEnable(GL_LIGHTING);
-	else
-		glDisable(GL_LIGHTING);
-	glLineWidth(pr->line_width);
-	glPointSize(pr->point_size);
-	glShadeModel(pr->shading == SG_SHADE_FLAT ? GL_FLAT : GL_SMOOTH);
+#define CHANGED(f) (all || memcmp(&cur->f, &pr->f, sizeof pr->f))
+	if (CHANGED(ambient))
+		glMaterialfv(GL_FRONT_AND_BACK, GL_AMBIENT, pr->ambient);
+	if (CHANGED(diffuse) || CHANGED(opacity) || p->gl.color_dirty) {
+		float d[4] = {pr->diffuse[0], pr->diffuse[1], pr->diffuse[2], pr->opacity};
+		glMaterialfv(GL_FRONT_AND_BACK, GL_DIFFUSE, d);
+		glColor4fv(d); /* unlit drawing uses the current colour */
+		p->gl.color_dirty = 0;
+	}
+	if (CHANGED(specular))
+		glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, pr->specular);
+	if (CHANGED(emission))
+		glMaterialfv(GL_FRONT_AND_BACK, GL_EMISSION, pr->emission);
+	if (CHANGED(shininess))
+		glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, pr->shininess);
+	if (CHANGED(lighting)) {
+		if (pr->lighting)
+			glEnable(GL_LIGHTING);
+		else
+			glDisable(GL_LIGHTING);
+	}
+	if (CHANGED(line_width))
+		glLineWidth(pr->line_width);
+	if (CHANGED(point_size))
+		glPointSize(pr->point_size);
+	if (CHANGED(shading))
+		glShadeModel(pr->shading == SG_SHADE_FLAT ? GL_FLAT : GL_SMOOTH);
+#undef CHANGED
+	*cur = *pr;
+	p->gl.valid = 1;
 }
 
 static void apply_lights(const struct sg_params *pa, const float *m)
@@ -406,8 +426,10 @@ static void draw(struct sg_pipe *p, uint32_t slot, const struct sg_prim_ver *pv,
 		client_arrays(pv, c, 1);
 		draw_arrays(pv, c, 1);
 	}
-	if (colors) /* the list left the last vertex colour current */
+	if (colors) { /* the list left its last vertex colour current */
 		p->gl.props = NULL;
+		p->gl.color_dirty = 1;
+	}
 }
 
 /* -------------------------------------------------------------- lists */
@@ -421,6 +443,14 @@ void sg_exec_entry(struct sg_pipe *p, struct sg_dlist *d, const struct sg_dl_ent
 		break;
 	case OP_MATRIX:
 		glLoadMatrixf(d->mat[e->value]);
+		/* Normals need renormalizing only under a scaling modelview. */
+		if ((e->aux != NULL) != p->gl.normalize) {
+			p->gl.normalize = e->aux != NULL;
+			if (p->gl.normalize)
+				glEnable(GL_NORMALIZE);
+						else
+				glDisable(GL_NORMALIZE);
+		}
 		break;
 	case OP_PROPS:
 		apply_props(p, &d->props[e->value]);
@@ -495,6 +525,9 @@ void sg_exec_begin_channel(struct sg_pipe *p, struct sg_dlist *d, int ch)
 	glDisable(GL_FOG);
 	apply_clip(NULL, NULL);
 	p->gl.props = NULL;
+	p->gl.valid = 0;
+	p->gl.normalize = 0;
+	glDisable(GL_NORMALIZE);
 }
 
 void sg_render_rest(struct sg_pipe *p, struct sg_dlist *d, int c)
@@ -526,6 +559,13 @@ void sg_render_rest(struct sg_pipe *p, struct sg_dlist *d, int c)
 			}
 			apply_props(p, &d->props[t->props]);
 			glLoadMatrixf(d->mat[t->matrix]);
+			if (t->normalize != p->gl.normalize) {
+				p->gl.normalize = t->normalize;
+				if (t->normalize)
+					glEnable(GL_NORMALIZE);
+				else
+					glDisable(GL_NORMALIZE);
+			}
 			draw(p, t->slot, t->prim, t->tex);
 		}
 		glDepthMask(GL_TRUE);

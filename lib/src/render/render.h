@@ -18,7 +18,7 @@
 #include "sg/pipe.h"
 
 enum sg_op {
-	OP_MATRIX = 0,  /* value: matrix index (modelview) */
+	OP_MATRIX = 0,  /* value: matrix index (modelview); aux non-NULL: it scales */
 	OP_PROPS,       /* value: props index (effective render properties) */
 	OP_DRAW,        /* data: prim version, aux: texture version or NULL, value: prim slot */
 	OP_LIGHTS,      /* value: matrix index the lights are in; data: params */
@@ -44,6 +44,7 @@ struct sg_dl_sorted {
 	const struct sg_tex_ver *tex;
 	const struct sg_params *lights; /* lights in effect there (NULL: default) */
 	uint32_t lights_mat;
+	int normalize;                  /* the modelview scales */
 };
 
 struct sg_dl_vec { struct sg_dl_entry *e; uint32_t n, cap; };
@@ -117,8 +118,10 @@ struct sg_pipe {
 	/* render-stage state: touched only by the thread that owns the context */
 	struct sg_cache_prim *pc; uint32_t npc;
 	struct sg_cache_tex *tc; uint32_t ntc;
-	struct {
+	struct {                   /* what GL has now, to skip redundant calls */
 		const sg_props *props;
+		sg_props cur;
+		int valid, color_dirty, normalize;
 		int color_material, texture;
 		uint32_t tex_name;
 	} gl;

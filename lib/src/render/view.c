@@ -49,6 +49,7 @@ struct level {
 	mat4 model;            /* node frame -> camera frame */
 	mat4 mv;               /* node frame -> eye */
 	float scale;           /* max axis scale of model */
+	int rigid;             /* model keeps lengths: no renormalizing */
 	uint32_t mask;
 	uint32_t props;        /* index of effective props */
 	uint32_t mat;          /* modelview index, UINT32_MAX until emitted */
@@ -232,6 +233,9 @@ static uint32_t level_matrix(struct vctx *v, struct level *lv, int overlay)
 	return lv->mat;
 }
 
+/* Does the modelview change lengths (so that GL must renormalize normals)? */
+static int scales(const struct level *lv) { return !lv->rigid; }
+
 static void emit_prim(struct vctx *v, struct level *lv, uint32_t slot, const struct sg_prim_ver *pv, int overlay)
 {
 	const struct sg_tex_ver *tex = NULL;
@@ -270,6 +274,7 @@ static void emit_prim(struct vctx *v, struct level *lv, uint32_t slot, const str
 		t->prim = pv;
 		t->tex = tex;
 		t->lights = v->lights;
+		t->normalize = scales(lv);
 		t->lights_mat = v->lights_mat;
 		return;
 	}
@@ -281,7 +286,7 @@ static void emit_prim(struct vctx *v, struct level *lv, uint32_t slot, const str
 			v->last_props[k] = lv->props;
 		}
 		if (v->last_mat[k] != m) {
-			emit(v, l, OP_MATRIX, m, NULL, NULL);
+			emit(v, l, OP_MATRIX, m, NULL, scales(lv) ? (const void *)1 : NULL);
 			v->last_mat[k] = m;
 		}
 		emit(v, l, OP_DRAW, slot, pv, tex);
@@ -322,9 +327,10 @@ static int choose(struct vctx *v, const struct sg_node_ver *n, uint32_t idx, str
 	return -2;
 }
 
-static float max_scale(mat4 m)
+static float max_scale(mat4 m, int *rigid)
 {
 	float a = glm_vec3_norm2(m[0]), b = glm_vec3_norm2(m[1]), c = glm_vec3_norm2(m[2]);
+	*rigid = fabsf(a - 1) < 1e-4f && fabsf(b - 1) < 1e-4f && fabsf(c - 1) < 1e-4f;
 	return sqrtf(a > b ? (a > c ? a : c) : (b > c ? b : c));
 }
 
@@ -390,6 +396,7 @@ static void visit(struct vctx *v, uint32_t idx, const struct level *parent, int 
 		memcpy(lv.model, parent->model, sizeof lv.model);
 		memcpy(lv.mv, parent->mv, sizeof lv.mv);
 		lv.scale = parent->scale;
+		lv.rigid = parent->rigid;
 		lv.mat = parent->overlay == overlay ? parent->mat : UINT32_MAX;
 	} else {
 		mat4 local;
@@ -398,7 +405,7 @@ static void visit(struct vctx *v, uint32_t idx, const struct level *parent, int 
 	}
 	if (lv.has_cam || !n->identity) {
 		glm_mat4_mul(lv.cam ? (vec4 *)lv.cam->view : (vec4 *)GLM_MAT4_IDENTITY, lv.model, lv.mv);
-		lv.scale = max_scale(lv.model);
+		lv.scale = max_scale(lv.model, &lv.rigid);
 	}
 
 	/* Hierarchical culling on the bounding sphere, in the camera frame. */
@@ -558,6 +565,7 @@ void sg_view_stage_ex(struct sg_pipe *p, struct sg_dlist *d, sg_node root, int i
 		glm_mat4_identity(top.model);
 		glm_mat4_identity(top.mv);
 		top.scale = 1;
+		top.rigid = 1;
 		top.mask = SG_MASK_DEFAULT;
 		top.props = 0;
 		top.mat = UINT32_MAX;
