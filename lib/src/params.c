@@ -60,7 +60,10 @@ sg_status sg_node_set_camera3d(sg_scene *s, sg_node n, const sg_camera3d *c)
 		    !(c->zfar > c->znear) || !isfinite(c->zfar) || d[0] * d[0] + d[1] * d[1] + d[2] * d[2] == 0 ||
 		    (c->projection == SG_PERSPECTIVE && !(c->fovy_deg > 0 && c->fovy_deg < 180)) ||
 		    (c->projection == SG_ORTHOGRAPHIC && !(c->ortho_height > 0)) || !(c->aspect >= 0) ||
-		    !(c->eye_sep >= 0) || !(c->focal >= 0))
+		    !(c->eye_sep >= 0) || !(c->focal >= 0) ||
+		    /* Range tests alone let +inf through; every float must be finite. */
+		    !isfinite(c->fovy_deg) || !isfinite(c->ortho_height) || !isfinite(c->aspect) ||
+		    !isfinite(c->eye_sep) || !isfinite(c->focal))
 			return sg_err(SG_EINVAL, "sg_node_set_camera3d: camera is malformed");
 	}
 	PARAM_SETTER(s, n, "sg_node_set_camera3d", {
@@ -109,8 +112,12 @@ sg_status sg_node_set_light(sg_scene *s, sg_node n, int index, const sg_light *l
 {
 	if (index < 0 || index >= SG_MAX_LIGHTS)
 		return sg_err(SG_EINVAL, "sg_node_set_light: index %d out of 0..%d", index, SG_MAX_LIGHTS - 1);
+	/* Every float of the light, colours and spot/attenuation terms included:
+	 * a NaN there would reach GL unchecked. */
 	if (l && (l->type < SG_LIGHT_DIRECTIONAL || l->type > SG_LIGHT_SPOT || !finite_n(l->position, 3) ||
-	          !finite_n(l->direction, 3)))
+	          !finite_n(l->direction, 3) || !finite_n(l->ambient, 4) || !finite_n(l->diffuse, 4) ||
+	          !finite_n(l->specular, 4) || !isfinite(l->spot_cutoff_deg) || !isfinite(l->spot_exponent) ||
+	          !finite_n(l->attenuation, 3)))
 		return sg_err(SG_EINVAL, "sg_node_set_light: light is malformed");
 	PARAM_SETTER(s, n, "sg_node_set_light", {
 		int i, any = 0;
@@ -139,7 +146,7 @@ sg_status sg_node_set_background(sg_scene *s, sg_node n, const float rgba[4])
 sg_status sg_node_set_fog(sg_scene *s, sg_node n, const sg_fog *f)
 {
 	if (f && (f->mode < SG_FOG_LINEAR || f->mode > SG_FOG_EXP2 || !isfinite(f->start) || !isfinite(f->end) ||
-	          !(f->density >= 0)))
+	          !(f->density >= 0) || !isfinite(f->density) || !finite_n(f->color, 4)))
 		return sg_err(SG_EINVAL, "sg_node_set_fog: fog is malformed");
 	PARAM_SETTER(s, n, "sg_node_set_fog", {
 		if (f) {

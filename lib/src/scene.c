@@ -106,10 +106,12 @@ sg_status sg_scene_stats_get(sg_scene *s, sg_scene_stats *out)
 {
 	if (!s || !out)
 		return sg_err(SG_EINVAL, "sg_scene_stats_get: NULL argument");
-	memset(out, 0, sizeof *out);
 	/* Pool counters are writer-private: read them under the write lock. */
 	if (sg_self()->txn || sg_self()->rdepth)
 		return sg_err(SG_ESTATE, "sg_scene_stats_get: inside a transaction or reader section");
+	/* Only now: a refused call leaves the caller's out-parameter as it was
+	 * (status.h); clearing it before the check broke that. */
+	memset(out, 0, sizeof *out);
 	sg_sync_write_lock(s->sync);
 	out->nodes = s->pools[SG_K_NODE].live;
 	out->prims = s->pools[SG_K_PRIM].live;

@@ -448,7 +448,7 @@ void sg_exec_entry(struct sg_pipe *p, struct sg_dlist *d, const struct sg_dl_ent
 			p->gl.normalize = e->aux != NULL;
 			if (p->gl.normalize)
 				glEnable(GL_NORMALIZE);
-						else
+			else
 				glDisable(GL_NORMALIZE);
 		}
 		break;
