@@ -1,3 +1,7 @@
+# The hand-written OSMesa floor and the workload driver.
 add_executable(floor floor.c ${PROJECT_SOURCE_DIR}/lib/src/image.c)
 target_include_directories(floor PRIVATE ${PROJECT_SOURCE_DIR}/lib/include ${PROJECT_SOURCE_DIR}/lib/src)
 target_link_libraries(floor PRIVATE sg)
+
+add_executable(sgbench sgbench.c scene_boxes.c)
+target_link_libraries(sgbench PRIVATE sg)

@@ -114,6 +114,7 @@
 
 #include <errno.h>
 #include <limits.h>
+#include <malloc.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdint.h>
@@ -141,6 +142,7 @@ struct options {
 	int width, height;
 	const char *png;
 	int verbose;
+	int colormaterial; /* --colour colormaterial: glColor + GL_COLOR_MATERIAL */
 };
 
 /* The visible half of the scene, shared read-only by all threads. */
@@ -279,8 +281,14 @@ static void gl_setup(const struct worker *w, GLuint *list, GLuint *vbo)
 	glLightfv(GL_LIGHT0, GL_AMBIENT, black);
 	glEnable(GL_LIGHTING);
 	glEnable(GL_LIGHT0);
-	glColorMaterial(GL_FRONT, GL_AMBIENT_AND_DIFFUSE);
-	glEnable(GL_COLOR_MATERIAL);
+	/* Per-leaf colour: by default as material (glMaterial ambient and
+	 * diffuse per leaf), the GL path the scene graph's render stage takes,
+	 * which on llvmpipe is also the faster one; --colour colormaterial uses
+	 * glColor with GL_COLOR_MATERIAL instead. */
+	if (o->colormaterial) {
+		glColorMaterial(GL_FRONT, GL_AMBIENT_AND_DIFFUSE);
+		glEnable(GL_COLOR_MATERIAL);
+	}
 	glShadeModel(GL_SMOOTH);
 	glEnable(GL_DEPTH_TEST);
 	glDepthFunc(GL_LESS);
@@ -327,7 +335,20 @@ static void render_frame(const struct worker *w, GLuint list)
 	glMatrixMode(GL_MODELVIEW);
 	glLoadIdentity();
 	glTranslated(-s->cx, -s->cy, -s->d);
-	if (w->opt->mode == MODE_DL) {
+	if (!w->opt->colormaterial) {
+		for (long i = 0; i < n; i++) {
+			GLfloat c[4] = {col[3 * i] / 255.0f, col[3 * i + 1] / 255.0f, col[3 * i + 2] / 255.0f, 1.0f};
+			glPushMatrix();
+			glTranslatef(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
+			glMaterialfv(GL_FRONT_AND_BACK, GL_AMBIENT, c);
+			glMaterialfv(GL_FRONT_AND_BACK, GL_DIFFUSE, c);
+			if (w->opt->mode == MODE_DL)
+				glCallList(list);
+			else
+				glDrawArrays(GL_TRIANGLES, 0, 36);
+			glPopMatrix();
+		}
+	} else if (w->opt->mode == MODE_DL) {
 		for (long i = 0; i < n; i++) {
 			glPushMatrix();
 			glTranslatef(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
@@ -496,6 +517,15 @@ static int parse_args(int argc, char **argv, struct options *o)
 						"not '%s'\n", v);
 				return -1;
 			}
+		} else if (strcmp(a, "--colour") == 0) {
+			if (strcmp(v, "material") == 0) {
+				o->colormaterial = 0;
+			} else if (strcmp(v, "colormaterial") == 0) {
+				o->colormaterial = 1;
+			} else {
+				fprintf(stderr, "floor: --colour is material or colormaterial, not '%s'\n", v);
+				return -1;
+			}
 		} else if (strcmp(a, "--png") == 0) {
 			o->png = v;
 		} else {
@@ -525,6 +555,20 @@ static int cmp_double(const void *a, const void *b)
 	return (x > y) - (x < y);
 }
 
+/*
+ * llvmpipe allocates and frees its large binning buffers every frame.  With
+ * glibc's default thresholds a small process serves them with mmap and
+ * munmap, and every frame then page-faults its way through fresh memory
+ * (measured: 3-4x slower frames); a process with a grown heap does not.
+ * Both benchmark programs set the same thresholds, so that neither is
+ * measured against the other's malloc luck.
+ */
+static void bench_malloc_setup(void)
+{
+	mallopt(M_MMAP_THRESHOLD, 256 << 20);
+	mallopt(M_TRIM_THRESHOLD, 512 << 20);
+}
+
 int main(int argc, char **argv)
 {
 	struct options opt;
@@ -534,6 +578,7 @@ int main(int argc, char **argv)
 	}
 	if (check_gallium_driver() != 0)
 		return 2;
+	bench_malloc_setup();
 
 	struct scene scene;
 	if (scene_build(&scene, opt.leaves, opt.width, opt.height) != 0) {

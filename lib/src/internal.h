@@ -106,29 +106,38 @@ struct sg_params { /* scene parameters, shared between versions */
 enum { SG_HAS_CAM3D = 1, SG_HAS_CAM2D = 2, SG_HAS_LIGHTS = 4, SG_HAS_BG = 8, SG_HAS_FOG = 16,
        SG_HAS_CLIP = 32 };
 
+/*
+ * Hot fields first: the view stage reads the first three cache lines of
+ * every visited node (identity, mask, lists, bounds, matrix); names,
+ * transform components and the user value are writers' and getters'.
+ */
 struct sg_node_ver {
 	struct sg_ver v;
-	char name[SG_NAME_MAX];
-	uint8_t kind;          /* sg_node_kind */
+	uint32_t mask;
+	uint8_t kind;            /* sg_node_kind */
 	uint8_t lod_mode;
 	uint8_t lod_count;
+	uint8_t identity;        /* local is the identity (skip it when drawing) */
+	struct sg_blob *children, *prims; /* ids */
+	struct sg_params *params; /* NULL when none */
+	float center[3], radius; /* bounding sphere, node frame */
+	float local[16];         /* T*R*S*M, kept current */
+	sg_view_cb_t view_pre, view_post;
+	sg_render_cb_t render_pre, render_post;
+	sg_switch_cb_t switch_cb;
 	int32_t switch_index;
+	sg_props props;
 	float lod[SG_LOD_MAX];
-	uint32_t mask;
-	struct sg_blob *children, *parents, *prims; /* ids */
+	struct sg_box box;       /* bounds, node frame */
+	void *view_user, *render_user, *switch_user;
+	/* cold */
+	struct sg_blob *parents;
 	float t[3], r[4], sc[3]; /* translate, rotate (quaternion xyzw), scale */
 	float m[16];             /* explicit matrix */
-	float local[16];         /* T*R*S*M, kept current */
-	int identity;            /* local is the identity (skip it when drawing) */
-	struct sg_box box;       /* bounds, node frame */
-	float center[3], radius; /* bounding sphere, node frame */
-	sg_props props;
-	struct sg_params *params; /* NULL when none */
-	sg_view_cb_t view_pre, view_post; void *view_user;
-	sg_render_cb_t render_pre, render_post; void *render_user;
-	sg_switch_cb_t switch_cb; void *switch_user;
+	char name[SG_NAME_MAX];
 	uint64_t user;
 };
+
 
 struct sg_prim_ver {
 	struct sg_ver v;

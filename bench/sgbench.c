@@ -1,0 +1,752 @@
+/*
+ * sgbench — one configurable workload on this build's backend, reported as
+ * one JSON object.  It measures; it never judges.
+ *
+ *   sgbench [--scenario NAME] [--leaves N] [--size WxH] [--pipes 1|2|4]
+ *           [--mode serial|multistage|parallel|viewparallel] [--retained dl|vbo]
+ *           [--stereo mono|anaglyph] [--writers W] [--ops LIST] [--rate R]
+ *           [--seconds S] [--warmup S] [--frames F] [--no-check] [--broken]
+ *           [--png PATH]
+ *
+ * Scene: the renderer issue's box hierarchy (scene_boxes.c), plus
+ *   - probes: K quads in the 2D pass whose colours every checked
+ *     transaction changes together; a frame showing two colours is torn;
+ *   - counters: nodes whose user values writers increment in transactions;
+ *     at the end the sum must equal the increments made, or updates were lost;
+ *   - a dynamic group of leaves with their own primitives, for payload,
+ *     topology and merge operations.
+ * Writers: W threads, each doing ops from LIST (xform,material,payload,
+ * topology,merge) at R ops/s (0: as fast as they can), every 8th op a
+ * probe transaction and a counter increment (unless --no-check).
+ * --broken makes both of those skip the transaction (test-only: proves the
+ * detectors detect).
+ * Pipes: P pipes, each in its own thread, tiles of one display (2: 2x1,
+ * 4: 2x2).  Warm-up seconds are not counted.
+ */
+#include <malloc.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdatomic.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "scene_boxes.h"
+#include "sg/sg.h"
+
+#define NPROBE 8
+#define NCOUNTER 4
+#define NDYN 64
+
+enum { OP_XFORM = 1, OP_MATERIAL = 2, OP_PAYLOAD = 4, OP_TOPOLOGY = 8, OP_MERGE = 16 };
+
+struct opts {
+	const char *scenario;
+	long leaves;
+	int width, height, pipes;
+	sg_mode mode;
+	sg_retained retained;
+	sg_stereo stereo;
+	int writers, ops;
+	double rate, seconds, warmup;
+	long frames;
+	int check, broken, plain;
+	const char *png;
+};
+
+struct samples { double *v; size_t n, cap; };
+
+static void push(struct samples *s, double x)
+{
+	if (s->n == s->cap) {
+		size_t nc = s->cap ? s->cap * 2 : 4096;
+		double *nv = realloc(s->v, nc * sizeof *nv);
+		if (!nv)
+			return;
+		s->v = nv;
+		s->cap = nc;
+	}
+	s->v[s->n++] = x;
+}
+
+static int cmpd(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+	return x < y ? -1 : x > y;
+}
+
+static double pct(struct samples *s, double p)
+{
+	size_t i;
+	if (!s->n)
+		return 0;
+	qsort(s->v, s->n, sizeof *s->v, cmpd);
+	i = (size_t)(p * (double)(s->n - 1) + 0.5);
+	return s->v[i];
+}
+
+static double now(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+/* ------------------------------------------------------------- world */
+static struct opts O;
+static sg_scene *S;
+static struct boxes B;
+static sg_node probes[NPROBE], counters[NCOUNTER], dyn_group;
+static sg_node dyn_leaf[NDYN];
+static sg_prim dyn_prim[NDYN], quad;
+static pthread_mutex_t dyn_mtx = PTHREAD_MUTEX_INITIALIZER; /* which dyn slot is which node */
+static atomic_int phase; /* 0 warm-up, 1 measuring, 2 stop */
+static atomic_long increments, failures;
+static atomic_long probe_value;
+
+#define CHECKED(call)                                                                   \
+	do {                                                                            \
+		sg_status s_ = (call);                                                  \
+		if (s_ != SG_OK && s_ != SG_ESTALE && s_ != SG_ENOENT) {                \
+			fprintf(stderr, "sgbench: %s: %s\n", #call, sg_errmsg());       \
+			atomic_fetch_add(&failures, 1);                                 \
+		}                                                                       \
+	} while (0)
+
+static void probe_colour(long v, float c[4])
+{
+	c[0] = (float)(20 + v % 200) / 255.0f;
+	c[1] = (float)(20 + (v / 200) % 200) / 255.0f;
+	c[2] = 0.5f;
+	c[3] = 1;
+}
+
+static void set_unlit(sg_node n, const float c[4])
+{
+	sg_props pr;
+	memset(&pr, 0, sizeof pr);
+	pr.set = SG_PROP_LIGHTING | SG_PROP_DIFFUSE;
+	memcpy(pr.diffuse, c, sizeof pr.diffuse);
+	CHECKED(sg_node_set_props(S, n, &pr));
+}
+
+static sg_prim make_quad(float h)
+{
+	float pos[12] = {-h, -h, 0, h, -h, 0, h, h, 0, -h, h, 0};
+	sg_prim p;
+	if (sg_prim_create(S, SG_QUADS, &p) || sg_prim_set_array(S, p, SG_ATTR_POSITION, pos, 4, SG_COPY, NULL, NULL))
+		return SG_NULL_PRIM;
+	return p;
+}
+
+static void dyn_colours(sg_prim p, unsigned *seed)
+{
+	float col[36 * 4];
+	int k;
+	for (k = 0; k < 36 * 4; k++)
+		col[k] = k % 4 == 3 ? 1.0f : 0.3f + 0.7f * (float)(rand_r(seed) % 256) / 255.0f;
+	CHECKED(sg_prim_set_array(S, p, SG_ATTR_COLOR, col, 36, SG_COPY, NULL, NULL));
+}
+
+static sg_node dyn_node(int j)
+{
+	sg_node n;
+	float t[3], sc[3] = {0.5f, 0.5f, 0.5f};
+	t[0] = (float)(B.cx * 2 * (j % 8 + 0.5) / 8.0);
+	t[1] = (float)(B.cy * 2 * (j / 8 + 0.5) / 8.0);
+	t[2] = 0.8f;
+	if (sg_node_create(S, &n))
+		return SG_NULL_NODE;
+	CHECKED(sg_node_set_translate(S, n, t));
+	CHECKED(sg_node_set_scale(S, n, sc));
+	CHECKED(sg_node_add_prim(S, n, dyn_prim[j]));
+	return n;
+}
+
+static int build_world(void)
+{
+	int i;
+	unsigned seed = 7;
+	float c[4];
+	if (boxes_build(S, &B, O.leaves, O.width * (O.pipes >= 2 ? 2 : 1), O.height * (O.pipes == 4 ? 2 : 1)))
+		return -1;
+	if (O.plain) /* the renderer issue's scene alone, as the floor draws it */
+		return 0;
+	if (!(quad = make_quad(0.02f)).id)
+		return -1;
+	probe_colour(0, c);
+	for (i = 0; i < NPROBE; i++) {
+		float t[3] = {(float)(i + 0.5) / NPROBE, 0.95f, 0};
+		if (sg_node_create(S, &probes[i]) || sg_node_set_mask(S, probes[i], SG_PASS_2D | SG_CHANNEL_BOTH) ||
+		    sg_node_set_translate(S, probes[i], t) || sg_node_add_prim(S, probes[i], quad) ||
+		    sg_node_add_child(S, B.root, probes[i]))
+			return -1;
+		set_unlit(probes[i], c);
+	}
+	for (i = 0; i < NCOUNTER; i++)
+		if (sg_node_create(S, &counters[i]))
+			return -1;
+	if (sg_node_create(S, &dyn_group) || sg_node_add_child(S, B.root, dyn_group))
+		return -1;
+	for (i = 0; i < NDYN; i++) {
+		float pos[108];
+		if (sg_prim_create(S, SG_TRIANGLES, &dyn_prim[i]))
+			return -1;
+		/* the shared box's arrays, copied, so each can change alone */
+		if (sg_prim_read_array(S, B.box, SG_ATTR_POSITION, 0, pos, 36) ||
+		    sg_prim_set_array(S, dyn_prim[i], SG_ATTR_POSITION, pos, 36, SG_COPY, NULL, NULL) ||
+		    sg_prim_read_array(S, B.box, SG_ATTR_NORMAL, 0, pos, 36) ||
+		    sg_prim_set_array(S, dyn_prim[i], SG_ATTR_NORMAL, pos, 36, SG_COPY, NULL, NULL))
+			return -1;
+		dyn_colours(dyn_prim[i], &seed);
+		if (!(dyn_leaf[i] = dyn_node(i)).id || sg_node_add_child(S, dyn_group, dyn_leaf[i]))
+			return -1;
+	}
+	return 0;
+}
+
+/* ------------------------------------------------------------ writers */
+struct writer { int id; struct samples lat; long ops; };
+
+static sg_node merged[16];
+static int nmerged;
+
+static void op_probe(void)
+{
+	long v = atomic_fetch_add(&probe_value, 1) + 1;
+	float c[4];
+	int i;
+	probe_colour(v, c);
+	if (!O.broken)
+		CHECKED(sg_txn_begin(S));
+	for (i = 0; i < NPROBE; i++)
+		set_unlit(probes[i], c);
+	if (!O.broken)
+		CHECKED(sg_txn_commit(S));
+}
+
+static void op_counter(unsigned *seed)
+{
+	sg_node c = counters[rand_r(seed) % NCOUNTER];
+	uint64_t v = 0;
+	if (!O.broken)
+		CHECKED(sg_txn_begin(S));
+	CHECKED(sg_node_get_user(S, c, &v));
+	if (O.broken)
+		sched_yield(); /* widen the window a broken writer leaves open */
+	CHECKED(sg_node_set_user(S, c, v + 1));
+	if (!O.broken)
+		CHECKED(sg_txn_commit(S));
+	atomic_fetch_add(&increments, 1);
+}
+
+static void op_topology(unsigned *seed)
+{
+	int j = (int)(rand_r(seed) % NDYN);
+	sg_node old, nn;
+	pthread_mutex_lock(&dyn_mtx);
+	CHECKED(sg_txn_begin(S));
+	old = dyn_leaf[j];
+	if ((nn = dyn_node(j)).id) {
+		CHECKED(sg_node_destroy(S, old));
+		CHECKED(sg_node_add_child(S, dyn_group, nn));
+		dyn_leaf[j] = nn;
+	}
+	CHECKED(sg_txn_commit(S));
+	pthread_mutex_unlock(&dyn_mtx);
+}
+
+static void op_merge(unsigned *seed)
+{
+	sg_node g, l;
+	int k;
+	/* A loader builds a detached subgraph outside any transaction... */
+	if (sg_node_create(S, &g))
+		return;
+	for (k = 0; k < 4; k++) {
+		float t[3] = {(float)(rand_r(seed) % 1000) * 0.001f * (float)B.cx * 2,
+		              (float)(rand_r(seed) % 1000) * 0.001f * (float)B.cy * 2, 0.4f};
+		if (sg_node_create(S, &l) == SG_OK) {
+			CHECKED(sg_node_set_translate(S, l, t));
+			CHECKED(sg_node_add_prim(S, l, B.box));
+			CHECKED(sg_node_add_child(S, g, l));
+		}
+	}
+	/* ...and merges it in one call; the oldest merge goes. */
+	CHECKED(sg_node_merge(S, dyn_group, g));
+	pthread_mutex_lock(&dyn_mtx);
+	if (nmerged == 16) {
+		sg_node kids[8], old = merged[0];
+		size_t n = 0, i;
+		memmove(merged, merged + 1, 15 * sizeof *merged);
+		nmerged--;
+		CHECKED(sg_txn_begin(S));
+		CHECKED(sg_node_get_children(S, old, kids, 8, &n));
+		for (i = 0; i < n && i < 8; i++)
+			CHECKED(sg_node_destroy(S, kids[i]));
+		CHECKED(sg_node_destroy(S, old));
+		CHECKED(sg_txn_commit(S));
+	}
+	merged[nmerged++] = g;
+	pthread_mutex_unlock(&dyn_mtx);
+}
+
+static void do_op(int op, unsigned *seed)
+{
+	long i = (long)(rand_r(seed) % (unsigned)(B.visible ? B.visible : 1));
+	switch (op) {
+	case OP_XFORM: {
+		float t[3];
+		memcpy(t, B.home[i], sizeof t);
+		t[0] += (float)(rand_r(seed) % 100) * 0.002f;
+		CHECKED(sg_node_set_translate(S, B.leaf[i], t));
+		break;
+	}
+	case OP_MATERIAL: {
+		sg_props pr;
+		memset(&pr, 0, sizeof pr);
+		pr.set = SG_PROP_AMBIENT | SG_PROP_DIFFUSE;
+		pr.diffuse[0] = pr.ambient[0] = (float)(rand_r(seed) % 256) / 255.0f;
+		pr.diffuse[1] = pr.ambient[1] = (float)(rand_r(seed) % 256) / 255.0f;
+		pr.diffuse[2] = pr.ambient[2] = 0.5f;
+		pr.diffuse[3] = pr.ambient[3] = 1;
+		CHECKED(sg_node_set_props(S, B.leaf[i], &pr));
+		break;
+	}
+	case OP_PAYLOAD:
+		dyn_colours(dyn_prim[rand_r(seed) % NDYN], seed);
+		break;
+	case OP_TOPOLOGY:
+		op_topology(seed);
+		break;
+	case OP_MERGE:
+		op_merge(seed);
+		break;
+	}
+}
+
+static void *writer_main(void *a)
+{
+	struct writer *w = a;
+	unsigned seed = 99u + (unsigned)w->id * 7919u;
+	int kinds[5], nk = 0, k;
+	long n = 0;
+	double next = now();
+	for (k = 0; k < 5; k++)
+		if (O.ops & (1 << k))
+			kinds[nk++] = 1 << k;
+	while (atomic_load(&phase) < 2) {
+		int op;
+		double t0, t1;
+		if (O.rate > 0) {
+			double d = next - now();
+			next += 1.0 / O.rate;
+			if (d > 0) {
+				struct timespec ts = {(time_t)d, (long)((d - (double)(time_t)d) * 1e9)};
+				nanosleep(&ts, NULL);
+			}
+		}
+		op = nk ? kinds[rand_r(&seed) % (unsigned)nk] : 0;
+		t0 = now();
+		if (O.check && n++ % 8 == 7) {
+			op_probe();
+			op_counter(&seed);
+		} else if (op)
+			do_op(op, &seed);
+		t1 = now();
+		if (atomic_load(&phase) == 1) { /* warm-up ops are not counted */
+			push(&w->lat, (t1 - t0) * 1e6);
+			w->ops++;
+		}
+	}
+	return NULL;
+}
+
+/* -------------------------------------------------------------- pipes */
+struct piper {
+	int id;
+	struct samples frame_ms, view_ms, render_ms, view_ns_leaf;
+	long frames, torn, checked;
+	sg_image img;
+	sg_status err;
+};
+
+static int check_probes(sg_pipe *p)
+{
+	sg_image im = {0};
+	int i, torn_ = 0;
+	const unsigned char *first = NULL;
+	if (sg_pipe_read_image(p, 0, &im) != SG_OK)
+		return -1;
+	for (i = 0; i < NPROBE; i++) {
+		int x = (int)((i + 0.5) / NPROBE * im.width), y = (int)(0.05 * im.height);
+		const unsigned char *px = im.rgba + 4 * ((size_t)y * im.width + x);
+		if (!first)
+			first = px;
+		else if (abs(px[0] - first[0]) > 4 || abs(px[1] - first[1]) > 4)
+			torn_ = 1;
+	}
+	sg_image_free(&im);
+	return torn_;
+}
+
+static void *pipe_main(void *a)
+{
+	struct piper *pp = a;
+	sg_pipe_config c;
+	sg_pipe *p;
+	int tx = pp->id % 2, ty = pp->id / 2;
+	sg_pipe_config_default(&c, O.width, O.height);
+	c.mode = O.mode;
+	c.retained = O.retained;
+	c.stereo = O.stereo;
+	c.display_width = O.width * (O.pipes >= 2 ? 2 : 1);
+	c.display_height = O.height * (O.pipes == 4 ? 2 : 1);
+	c.tile_x = tx * O.width;
+	c.tile_y = ty * O.height;
+	if ((pp->err = sg_pipe_create(S, &c, &p)) != SG_OK) {
+		fprintf(stderr, "sgbench: pipe: %s\n", sg_errmsg());
+		atomic_fetch_add(&failures, 1);
+		return NULL;
+	}
+	while (atomic_load(&phase) < 2) {
+		int measuring = atomic_load(&phase) == 1;
+		double t0 = now(), t1;
+		sg_status st = sg_pipe_frame(p, B.root);
+		sg_pipe_stats ps;
+		t1 = now();
+		if (st != SG_OK) {
+			fprintf(stderr, "sgbench: frame: %s\n", sg_errmsg());
+			atomic_fetch_add(&failures, 1);
+			break;
+		}
+		if (!measuring || atomic_load(&phase) != 1)
+			continue;
+		sg_pipe_stats_get(p, &ps);
+		push(&pp->frame_ms, (t1 - t0) * 1e3);
+		push(&pp->view_ms, (double)ps.view_ns * 1e-6);
+		push(&pp->render_ms, (double)ps.render_ns * 1e-6);
+		if (ps.draws)
+			push(&pp->view_ns_leaf, (double)ps.view_ns / (double)ps.draws);
+		pp->frames++;
+		if (O.check && O.writers && ps.frames > 0) {
+			int t = check_probes(p);
+			if (t >= 0) {
+				pp->checked++;
+				pp->torn += t;
+			}
+		}
+		if (O.frames && pp->id == 0 && pp->frames >= O.frames)
+			atomic_store(&phase, 2);
+	}
+	sg_pipe_flush(p);
+	if (O.png)
+		sg_pipe_read_image(p, 0, &pp->img);
+	sg_pipe_destroy(p);
+	return NULL;
+}
+
+/* --------------------------------------------------------------- main */
+static double rss_mb(void)
+{
+	FILE *f = fopen("/proc/self/status", "r");
+	char line[256];
+	double kb = 0;
+	if (!f)
+		return 0;
+	while (fgets(line, sizeof line, f))
+		if (!strncmp(line, "VmHWM:", 6))
+			kb = atof(line + 6);
+	fclose(f);
+	return kb / 1024.0;
+}
+
+static void usage(void)
+{
+	fprintf(stderr,
+	        "usage: sgbench [--scenario NAME] [--leaves N] [--size WxH] [--pipes 1|2|4]\n"
+	        "               [--mode serial|multistage|parallel|viewparallel] [--retained dl|vbo]\n"
+	        "               [--stereo mono|anaglyph] [--writers W] [--ops xform,material,payload,topology,merge]\n"
+	        "               [--rate OPS_PER_S] [--seconds S] [--warmup S] [--frames F] [--no-check] [--broken]\n"
+	        "               [--plain] [--png PATH]\n"
+	        "  --plain: the box scene alone (no probes, counters or dynamic leaves; implies\n"
+	        "           --no-check), for comparing with the hand-written floor program\n");
+}
+
+static int parse(int argc, char **argv)
+{
+	int i;
+	O.scenario = "custom";
+	O.leaves = 1000;
+	O.width = 800;
+	O.height = 600;
+	O.pipes = 1;
+	O.mode = SG_MODE_MULTISTAGE;
+	O.retained = SG_RETAINED_DISPLAY_LISTS;
+	O.ops = OP_XFORM;
+	O.seconds = 2;
+	O.warmup = 0.5;
+	O.check = 1;
+	for (i = 1; i < argc; i++) {
+		const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+		char *end = NULL;
+#define NEED                                                                    \
+	if (!v) {                                                               \
+		fprintf(stderr, "sgbench: %s needs a value\n", a);              \
+		return -1;                                                      \
+	}                                                                       \
+	i++
+		if (!strcmp(a, "--scenario")) {
+			NEED;
+			O.scenario = v;
+		} else if (!strcmp(a, "--leaves")) {
+			NEED;
+			O.leaves = strtol(v, &end, 10);
+			if (*end || O.leaves < 1 || O.leaves > 2000000)
+				goto bad;
+		} else if (!strcmp(a, "--size")) {
+			NEED;
+			if (sscanf(v, "%dx%d", &O.width, &O.height) != 2 || O.width < 8 || O.height < 8 ||
+			    O.width > 4096 || O.height > 4096)
+				goto bad;
+		} else if (!strcmp(a, "--pipes")) {
+			NEED;
+			O.pipes = atoi(v);
+			if (O.pipes != 1 && O.pipes != 2 && O.pipes != 4)
+				goto bad;
+		} else if (!strcmp(a, "--mode")) {
+			NEED;
+			if (!strcmp(v, "serial"))
+				O.mode = SG_MODE_SERIAL;
+			else if (!strcmp(v, "multistage"))
+				O.mode = SG_MODE_MULTISTAGE;
+			else if (!strcmp(v, "parallel"))
+				O.mode = SG_MODE_MULTISTAGE_PARALLEL;
+			else if (!strcmp(v, "viewparallel"))
+				O.mode = SG_MODE_VIEW_PARALLEL;
+			else
+				goto bad;
+		} else if (!strcmp(a, "--retained")) {
+			NEED;
+			if (!strcmp(v, "dl"))
+				O.retained = SG_RETAINED_DISPLAY_LISTS;
+			else if (!strcmp(v, "vbo"))
+				O.retained = SG_RETAINED_BUFFERS;
+			else
+				goto bad;
+		} else if (!strcmp(a, "--stereo")) {
+			NEED;
+			if (!strcmp(v, "mono"))
+				O.stereo = SG_STEREO_MONO;
+			else if (!strcmp(v, "anaglyph"))
+				O.stereo = SG_STEREO_ANAGLYPH;
+			else
+				goto bad;
+		} else if (!strcmp(a, "--writers")) {
+			NEED;
+			O.writers = (int)strtol(v, &end, 10);
+			if (*end || O.writers < 0 || O.writers > 64)
+				goto bad;
+		} else if (!strcmp(a, "--ops")) {
+			char buf[256], *tok, *save;
+			NEED;
+			snprintf(buf, sizeof buf, "%s", v);
+			O.ops = 0;
+			for (tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+				if (!strcmp(tok, "xform"))
+					O.ops |= OP_XFORM;
+				else if (!strcmp(tok, "material"))
+					O.ops |= OP_MATERIAL;
+				else if (!strcmp(tok, "payload"))
+					O.ops |= OP_PAYLOAD;
+				else if (!strcmp(tok, "topology"))
+					O.ops |= OP_TOPOLOGY;
+				else if (!strcmp(tok, "merge"))
+					O.ops |= OP_MERGE;
+				else
+					goto bad;
+			}
+		} else if (!strcmp(a, "--rate")) {
+			NEED;
+			O.rate = strtod(v, &end);
+			if (*end || O.rate < 0)
+				goto bad;
+		} else if (!strcmp(a, "--seconds")) {
+			NEED;
+			O.seconds = strtod(v, &end);
+			if (*end || O.seconds <= 0 || O.seconds > 3600)
+				goto bad;
+		} else if (!strcmp(a, "--warmup")) {
+			NEED;
+			O.warmup = strtod(v, &end);
+			if (*end || O.warmup < 0 || O.warmup > 600)
+				goto bad;
+		} else if (!strcmp(a, "--frames")) {
+			NEED;
+			O.frames = strtol(v, &end, 10);
+			if (*end || O.frames < 1)
+				goto bad;
+		} else if (!strcmp(a, "--no-check")) {
+			O.check = 0;
+		} else if (!strcmp(a, "--plain")) {
+			O.plain = 1;
+			O.check = 0;
+		} else if (!strcmp(a, "--broken")) {
+			O.broken = 1;
+		} else if (!strcmp(a, "--png")) {
+			NEED;
+			O.png = v;
+		} else if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
+			usage();
+			exit(0);
+		} else {
+			fprintf(stderr, "sgbench: unknown option %s\n", a);
+			usage();
+			return -1;
+		}
+		continue;
+	bad:
+		fprintf(stderr, "sgbench: bad value for %s: %s\n", a, v);
+		return -1;
+	}
+	return 0;
+}
+
+/*
+ * llvmpipe allocates and frees its large binning buffers every frame.  With
+ * glibc's default thresholds a small process serves them with mmap and
+ * munmap, and every frame then page-faults its way through fresh memory
+ * (measured: 3-4x slower frames); a process with a grown heap does not.
+ * Both benchmark programs set the same thresholds, so that neither is
+ * measured against the other's malloc luck.
+ */
+static void bench_malloc_setup(void)
+{
+	mallopt(M_MMAP_THRESHOLD, 256 << 20);
+	mallopt(M_TRIM_THRESHOLD, 512 << 20);
+}
+
+int main(int argc, char **argv)
+{
+	pthread_t pt[4], *wt;
+	struct piper pp[4];
+	struct writer *wr;
+	struct samples fm = {0}, vm = {0}, rm = {0}, vl = {0}, wl = {0};
+	double t0, t1, elapsed;
+	long frames = 0, tornf = 0, checkedf = 0, wops = 0;
+	uint64_t total = 0;
+	int i, tty = isatty(2);
+	static const char *const mode_name[] = {"serial", "multistage", "parallel", "viewparallel"};
+	sg_scene_stats ss;
+
+	bench_malloc_setup();
+	if (parse(argc, argv))
+		return 2;
+	if (sg_scene_create(NULL, &S) != SG_OK || build_world()) {
+		fprintf(stderr, "sgbench: cannot build the scene: %s\n", sg_errmsg());
+		return 1;
+	}
+	memset(pp, 0, sizeof pp);
+	wr = calloc((size_t)O.writers + 1, sizeof *wr);
+	wt = calloc((size_t)O.writers + 1, sizeof *wt);
+	for (i = 0; i < O.pipes; i++) {
+		pp[i].id = i;
+		pthread_create(&pt[i], NULL, pipe_main, &pp[i]);
+	}
+	for (i = 0; i < O.writers; i++) {
+		wr[i].id = i;
+		pthread_create(&wt[i], NULL, writer_main, &wr[i]);
+	}
+	usleep((useconds_t)(O.warmup * 1e6));
+	t0 = now();
+	atomic_store(&phase, 1);
+	while (atomic_load(&phase) == 1) {
+		double el = now() - t0;
+		if (!O.frames && el >= O.seconds)
+			break;
+		if (O.frames && el > 600)
+			break;
+		if (tty) {
+			fprintf(stderr, "\r%s: %.1f s, %ld frames, %.1f frames/s   ", O.scenario, el, pp[0].frames,
+			        el > 0 ? (double)pp[0].frames / el : 0.0);
+		}
+		usleep(100000);
+	}
+	atomic_store(&phase, 2);
+	t1 = now();
+	if (tty)
+		fprintf(stderr, "\r%60s\r", "");
+	for (i = 0; i < O.writers; i++)
+		pthread_join(wt[i], NULL);
+	for (i = 0; i < O.pipes; i++)
+		pthread_join(pt[i], NULL);
+	elapsed = t1 - t0;
+
+	for (i = 0; i < O.pipes; i++) {
+		size_t k;
+		frames += pp[i].frames;
+		tornf += pp[i].torn;
+		checkedf += pp[i].checked;
+		for (k = 0; k < pp[i].frame_ms.n; k++) {
+			push(&fm, pp[i].frame_ms.v[k]);
+			push(&vm, pp[i].view_ms.v[k]);
+			push(&rm, pp[i].render_ms.v[k]);
+		}
+		for (k = 0; k < pp[i].view_ns_leaf.n; k++)
+			push(&vl, pp[i].view_ns_leaf.v[k]);
+	}
+	for (i = 0; i < O.writers; i++) {
+		size_t k;
+		wops += wr[i].ops;
+		for (k = 0; k < wr[i].lat.n; k++)
+			push(&wl, wr[i].lat.v[k]);
+	}
+	for (i = 0; i < NCOUNTER && !O.plain; i++) {
+		uint64_t v = 0;
+		sg_node_get_user(S, counters[i], &v);
+		total += v;
+	}
+	if (O.png && pp[0].img.rgba) {
+		sg_image wall = {0};
+		int dw = O.width * (O.pipes >= 2 ? 2 : 1), dh = O.height * (O.pipes == 4 ? 2 : 1);
+		if (sg_image_alloc(&wall, dw, dh) == SG_OK) {
+			for (i = 0; i < O.pipes; i++)
+				if (pp[i].img.rgba)
+					sg_image_blit(&wall, (i % 2) * O.width, (i / 2) * O.height, &pp[i].img);
+			if (sg_image_write_png(&wall, O.png) != SG_OK) {
+				fprintf(stderr, "sgbench: cannot write %s: %s\n", O.png, sg_errmsg());
+				atomic_fetch_add(&failures, 1);
+			}
+			sg_image_free(&wall);
+		}
+	}
+	for (i = 0; i < O.pipes; i++)
+		sg_image_free(&pp[i].img);
+	sg_scene_stats_get(S, &ss);
+
+	printf("{\"backend\":\"%s\",\"scenario\":\"%s\",\"leaves\":%ld,\"visible\":%ld,\"width\":%d,\"height\":%d,"
+	       "\"pipes\":%d,\"writers\":%d,\"mode\":\"%s\",\"retained\":\"%s\",\"stereo\":\"%s\",\"rate\":%g,"
+	       "\"seconds\":%.3f,\"frames\":%ld,\"fps\":%.3f,\"fps_aggregate\":%.3f,"
+	       "\"frame_ms_p50\":%.4f,\"frame_ms_p99\":%.4f,\"view_ms_p50\":%.4f,\"render_ms_p50\":%.4f,"
+	       "\"view_ns_per_leaf_p50\":%.2f,\"write_us_p50\":%.3f,\"write_us_p99\":%.3f,\"write_us_max\":%.3f,"
+	       "\"writes_per_s\":%.1f,\"torn_frames\":%ld,\"checked_frames\":%ld,\"lost_updates\":%lld,"
+	       "\"rss_mb\":%.1f,\"versions_live\":%llu,\"failures\":%ld}\n",
+	       sg_backend_name(), O.scenario, O.leaves, B.visible, O.width, O.height, O.pipes, O.writers,
+	       mode_name[O.mode], O.retained ? "vbo" : "dl", O.stereo ? "anaglyph" : "mono", O.rate, elapsed, frames,
+	       (double)frames / O.pipes / elapsed, (double)frames / elapsed, pct(&fm, 0.5), pct(&fm, 0.99),
+	       pct(&vm, 0.5), pct(&rm, 0.5), pct(&vl, 0.5), pct(&wl, 0.5), pct(&wl, 0.99), pct(&wl, 1.0),
+	       (double)wops / elapsed, tornf, checkedf, (long long)atomic_load(&increments) - (long long)total,
+	       rss_mb(), (unsigned long long)ss.versions_live, (long)atomic_load(&failures));
+	boxes_free(&B);
+	sg_scene_destroy(S);
+	free(wr);
+	free(wt);
+	free(fm.v);
+	free(vm.v);
+	free(rm.v);
+	free(vl.v);
+	free(wl.v);
+	return atomic_load(&failures) ? 1 : 0;
+}
