@@ -78,6 +78,15 @@ void sg_sync_grace_period(struct sg_sync *y);
  */
 uint64_t sg_sync_key_next(struct sg_sync *y);
 
+/*
+ * The reader/writer policy for frames.  1: a whole frame, from its begin to
+ * its last stage, is one reader section (the paper's policy: updates and
+ * rendering do not overlap; the pipe holds the section in the caller's
+ * thread and its stage threads read under it).  0: only traversals are
+ * reader sections, and writers commit while frames render.
+ */
+int sg_sync_frame_exclusive(void);
+
 /* Called by a thread that used reader sections, before it exits (optional:
  * the backend also cleans up at thread exit by itself). */
 void sg_sync_thread_offline(struct sg_sync *y);

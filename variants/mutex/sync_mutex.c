@@ -21,10 +21,25 @@
  *     threads' waits; the core counts nesting per thread and takes the lock
  *     once, so a thread never re-locks shared behind a waiting writer.
  *
- *   - Grace period: nothing to wait for.  The reclaimer runs after the
- *     writer released the lock; any reader section that could have seen a
- *     superseded version ended before that writer got the lock exclusively,
- *     and rwlock unlock/lock is a happens-before edge TSan sees.
+ *   - Grace period: take the lock exclusively and give it back, which
+ *     returns once every reader section open at the call has ended (the
+ *     contract in sync.h).  For versions superseded by a writer this
+ *     would be free: any section that could see them ended before that
+ *     writer got the lock.  But the reclaimer also unpublishes by itself,
+ *     outside the lock: UNLINK stores NULL into a destroyed object's head
+ *     and frees the tombstone after "one more grace period" (reclaim.c).
+ *     A section that loaded the tombstone just before that store is still
+ *     reading it; a grace period that did not wait let the reclaimer free
+ *     it under the reader (TSan saw it: test_concurrency's stale lookups).
+ *     The reclaimer calls this once per batch, and the critical section is
+ *     empty, so writers lose next to nothing.  rwlock unlock/lock is the
+ *     happens-before edge TSan sees.
+ *
+ *   - Frames: a frame is one reader section from its begin to its end
+ *     (sg_sync_frame_exclusive), so that writers never commit while a pipe
+ *     renders — the paper's policy, enforced instead of left to the
+ *     application.  A writer's wait is therefore bounded by the longest
+ *     frame in progress, and a thread inside a frame cannot write.
  *
  *   - Keys: a counter under its own mutex, as in the paper (4.3).
  */
@@ -72,7 +87,13 @@ void sg_sync_write_lock(struct sg_sync *y) { pthread_rwlock_wrlock(&y->rw); }
 void sg_sync_write_unlock(struct sg_sync *y) { pthread_rwlock_unlock(&y->rw); }
 void sg_sync_read_lock(struct sg_sync *y) { pthread_rwlock_rdlock(&y->rw); }
 void sg_sync_read_unlock(struct sg_sync *y) { pthread_rwlock_unlock(&y->rw); }
-void sg_sync_grace_period(struct sg_sync *y) { (void)y; }
+void sg_sync_grace_period(struct sg_sync *y)
+{
+	/* Waits out every open reader section (see the header comment). */
+	pthread_rwlock_wrlock(&y->rw);
+	pthread_rwlock_unlock(&y->rw);
+}
+int sg_sync_frame_exclusive(void) { return 1; }
 void sg_sync_thread_offline(struct sg_sync *y) { (void)y; }
 
 uint64_t sg_sync_key_next(struct sg_sync *y)

@@ -124,6 +124,10 @@ void sg_sync_grace_period(struct sg_sync *y)
 	sg_tsan_acquire(&gp_token);
 }
 
+/* Frames are not reader sections: writers commit while pipes render, and
+ * each frame reads the snapshot it took (pins keep it alive). */
+int sg_sync_frame_exclusive(void) { return 0; }
+
 void sg_sync_thread_offline(struct sg_sync *y)
 {
 	(void)y;

@@ -263,6 +263,27 @@ static void job_view(struct sg_pipe *p, void *a)
 
 static void job_render(struct sg_pipe *p, void *a) { render_list(p, a); }
 
+/*
+ * The backend's frame policy (sync.h): with exclusive frames the caller's
+ * thread holds a reader section from the frame's begin to its wait, and the
+ * pipe's stage threads work under it.
+ */
+static void frame_section_begin(struct sg_pipe *p)
+{
+	if (sg_sync_frame_exclusive()) {
+		p->frame_snap = sg_core_read_begin(p->s);
+		p->frame_locked = 1;
+	}
+}
+
+static void frame_section_end(struct sg_pipe *p)
+{
+	if (p->frame_locked) {
+		p->frame_locked = 0;
+		sg_core_read_end(p->s);
+	}
+}
+
 static sg_status check_owner(struct sg_pipe *p, const char *fn)
 {
 	if (!p)
@@ -293,6 +314,7 @@ sg_status sg_pipe_frame_begin(sg_pipe *p, sg_node root)
 		return sg_err(SG_ESTATE, "sg_pipe_frame_begin: inside a transaction or reader section");
 	p->in_frame = 1;
 	p->root = root;
+	frame_section_begin(p);
 	d = &p->dl[p->cur];
 	d->frame = ++p->frame_no;
 	switch (p->cfg.mode) {
@@ -329,6 +351,8 @@ sg_status sg_pipe_frame_begin(sg_pipe *p, sg_node root)
 	default:
 		break;
 	}
+	if (p->cfg.mode == SG_MODE_SERIAL || p->cfg.mode == SG_MODE_MULTISTAGE)
+		frame_section_end(p);
 	return SG_OK;
 }
 
@@ -345,6 +369,7 @@ sg_status sg_pipe_wait(sg_pipe *p)
 		p->frame_status = list_status(&p->dl[p->cur], "sg_pipe_frame");
 		p->pending_render = p->cur;
 		p->cur ^= 1;
+		frame_section_end(p);
 	}
 	p->in_frame = 0;
 	return p->frame_status;
@@ -367,11 +392,15 @@ sg_status sg_pipe_flush(sg_pipe *p)
 		return sg_err(SG_ESTATE, "sg_pipe_flush: a frame is begun and not waited for");
 	if (p->pending_render < 0)
 		return SG_OK;
+	if (sg_self()->txn || sg_self()->rdepth)
+		return sg_err(SG_ESTATE, "sg_pipe_flush: inside a transaction or reader section");
+	frame_section_begin(p); /* rendering, as a frame does */
 	if (p->cfg.mode == SG_MODE_MULTISTAGE_PARALLEL) {
 		stage_post(&p->renderer, job_render, &p->dl[p->pending_render]);
 		stage_wait(&p->renderer);
 	} else
 		render_list(p, &p->dl[p->pending_render]);
+	frame_section_end(p);
 	p->pending_render = -1;
 	return SG_OK;
 }

@@ -111,6 +111,8 @@ struct sg_pipe {
 	int cur;                   /* list the next view stage fills */
 	int pending_render;        /* a list waiting for its render stage (latency modes) */
 	int in_frame;              /* a begin without its wait */
+	int frame_locked;          /* the caller holds an exclusive frame section */
+	uint64_t frame_snap;       /* its snapshot */
 	sg_node root;
 	struct sg_stage_thread viewer, renderer; /* pipe threads, by mode */
 	sg_status frame_status;

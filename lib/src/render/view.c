@@ -540,7 +540,11 @@ void sg_view_stage_ex(struct sg_pipe *p, struct sg_dlist *d, sg_node root, int i
 	v.d = d;
 	v.s = s;
 	v.immediate = immediate;
-	v.snap = sg_core_read_begin(s);
+	/* Under an exclusive frame section (pipe.c) the caller's thread holds
+	 * the reader section and no writer can commit until the frame ends: take
+	 * its snapshot, not a section of our own (a second shared lock from this
+	 * thread could queue behind a waiting writer and deadlock). */
+	v.snap = p->frame_locked ? p->frame_snap : sg_core_read_begin(s);
 	d->seq = v.snap;
 	/* Inside the section: see reclaim.c for why the reclaimer sees it. */
 	sg_pin_set(s, d->pin, v.snap);
@@ -595,7 +599,8 @@ void sg_view_stage_ex(struct sg_pipe *p, struct sg_dlist *d, sg_node root, int i
 		}
 	}
 out:
-	sg_core_read_end(s);
+	if (!p->frame_locked)
+		sg_core_read_end(s);
 	if (v.oom)
 		d->status = SG_ENOMEM;
 	d->view_ns = sg_now_ns() - t0;
