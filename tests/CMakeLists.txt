@@ -8,22 +8,37 @@ function(sg_test name)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
+  set(T_ENV "MESA_SHADER_CACHE_DISABLE=true;CMOCKA_MESSAGE_OUTPUT=stdout")
+  if(SG_SANITIZE STREQUAL "thread")
+    # Stop at the first report, with both stacks of a lock-order inversion.
+    list(APPEND T_ENV "TSAN_OPTIONS=halt_on_error=1 second_deadlock_stack=1")
+  endif()
   set_tests_properties(${name} PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS}"
-    ENVIRONMENT "MESA_SHADER_CACHE_DISABLE=true;CMOCKA_MESSAGE_OUTPUT=stdout")
+    ENVIRONMENT "${T_ENV}")
 endfunction()
 
 sg_test(test_image LABELS unit)
 
 # Renderer tests (golden images live in tests/golden).
-foreach(t test_render test_render_cache test_render_stress)
+foreach(t test_render test_render_cache test_render_stress test_frame_accuracy)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.c)
     sg_test(${t} LABELS render)
     target_compile_definitions(${t} PRIVATE SG_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
   endif()
 endforeach()
+
+# The core suite (one source for every backend).  unit: single calls, their
+# error paths, allocation-failure injection.  stress: threads, each test
+# bounded by time (SG_STRESS_SCALE stretches it), so it ends under TSan too.
 sg_test(test_scene LABELS unit)
 sg_test(test_node LABELS unit)
 sg_test(test_params LABELS unit)
 sg_test(test_prim LABELS unit)
 sg_test(test_texture LABELS unit)
 sg_test(test_txn LABELS unit)
+sg_test(test_locks LABELS unit)
+sg_test(test_fault LABELS unit)
+sg_test(test_concurrency LABELS stress)
+sg_test(test_keys LABELS stress)
+sg_test(test_overlap LABELS stress)
+sg_test(test_memory LABELS stress)
