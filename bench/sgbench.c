@@ -53,7 +53,8 @@ struct opts {
 	double rate, seconds, warmup;
 	long frames;
 	int check, broken, plain;
-	const char *png;
+	int same;          /* --layout same: every pipe draws the whole view */
+	const char *png, *lat_out;
 };
 
 struct samples { double *v; size_t n, cap; };
@@ -132,6 +133,11 @@ static void set_unlit(sg_node n, const float c[4])
 	CHECKED(sg_node_set_props(S, n, &pr));
 }
 
+/* The display the pipes tile: 2x1 for 2 pipes, 2x2 for 4 (one tile each),
+ * or, with --layout same, one view that every pipe draws whole. */
+static int display_w(void) { return O.same ? O.width : O.width * (O.pipes >= 2 ? 2 : 1); }
+static int display_h(void) { return O.same ? O.height : O.height * (O.pipes == 4 ? 2 : 1); }
+
 static sg_prim make_quad(float h)
 {
 	float pos[12] = {-h, -h, 0, h, -h, 0, h, h, 0, -h, h, 0};
@@ -170,7 +176,7 @@ static int build_world(void)
 	int i;
 	unsigned seed = 7;
 	float c[4];
-	if (boxes_build(S, &B, O.leaves, O.width * (O.pipes >= 2 ? 2 : 1), O.height * (O.pipes == 4 ? 2 : 1)))
+	if (boxes_build(S, &B, O.leaves, display_w(), display_h()))
 		return -1;
 	if (O.plain) /* the renderer issue's scene alone, as the floor draws it */
 		return 0;
@@ -402,10 +408,10 @@ static void *pipe_main(void *a)
 	c.mode = O.mode;
 	c.retained = O.retained;
 	c.stereo = O.stereo;
-	c.display_width = O.width * (O.pipes >= 2 ? 2 : 1);
-	c.display_height = O.height * (O.pipes == 4 ? 2 : 1);
-	c.tile_x = tx * O.width;
-	c.tile_y = ty * O.height;
+	c.display_width = display_w();
+	c.display_height = display_h();
+	c.tile_x = O.same ? 0 : tx * O.width;
+	c.tile_y = O.same ? 0 : ty * O.height;
 	if ((pp->err = sg_pipe_create(S, &c, &p)) != SG_OK) {
 		fprintf(stderr, "sgbench: pipe: %s\n", sg_errmsg());
 		atomic_fetch_add(&failures, 1);
@@ -470,7 +476,9 @@ static void usage(void)
 	        "               [--mode serial|multistage|parallel|viewparallel] [--retained dl|vbo]\n"
 	        "               [--stereo mono|anaglyph] [--writers W] [--ops xform,material,payload,topology,merge]\n"
 	        "               [--rate OPS_PER_S] [--seconds S] [--warmup S] [--frames F] [--no-check] [--broken]\n"
-	        "               [--plain] [--png PATH]\n"
+	        "               [--plain] [--layout wall|same] [--png PATH] [--lat-out PATH]\n"
+	        "  --layout same: every pipe draws the whole view (default wall: tiles)\n"
+	        "  --lat-out: writes the writer-latency distribution (percentile, us) for plots\n"
 	        "  --plain: the box scene alone (no probes, counters or dynamic leaves; implies\n"
 	        "           --no-check), for comparing with the hand-written floor program\n");
 }
@@ -598,6 +606,17 @@ static int parse(int argc, char **argv)
 		} else if (!strcmp(a, "--png")) {
 			NEED;
 			O.png = v;
+		} else if (!strcmp(a, "--lat-out")) {
+			NEED;
+			O.lat_out = v;
+		} else if (!strcmp(a, "--layout")) {
+			NEED;
+			if (!strcmp(v, "wall"))
+				O.same = 0;
+			else if (!strcmp(v, "same"))
+				O.same = 1;
+			else
+				goto bad;
 		} else if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
 			usage();
 			exit(0);
@@ -703,6 +722,18 @@ int main(int argc, char **argv)
 		for (k = 0; k < wr[i].lat.n; k++)
 			push(&wl, wr[i].lat.v[k]);
 	}
+	if (O.lat_out && wl.n) {
+		FILE *f = fopen(O.lat_out, "w");
+		if (!f) {
+			fprintf(stderr, "sgbench: cannot write %s\n", O.lat_out);
+			atomic_fetch_add(&failures, 1);
+		} else {
+			int q;
+			for (q = 0; q <= 1000; q++)
+				fprintf(f, "%.4f %.3f\n", q / 10.0, pct(&wl, q / 1000.0));
+			fclose(f);
+		}
+	}
 	for (i = 0; i < NCOUNTER && !O.plain; i++) {
 		uint64_t v = 0;
 		sg_node_get_user(S, counters[i], &v);
@@ -710,9 +741,9 @@ int main(int argc, char **argv)
 	}
 	if (O.png && pp[0].img.rgba) {
 		sg_image wall = {0};
-		int dw = O.width * (O.pipes >= 2 ? 2 : 1), dh = O.height * (O.pipes == 4 ? 2 : 1);
+		int dw = display_w(), dh = display_h();
 		if (sg_image_alloc(&wall, dw, dh) == SG_OK) {
-			for (i = 0; i < O.pipes; i++)
+			for (i = 0; i < (O.same ? 1 : O.pipes); i++)
 				if (pp[i].img.rgba)
 					sg_image_blit(&wall, (i % 2) * O.width, (i / 2) * O.height, &pp[i].img);
 			if (sg_image_write_png(&wall, O.png) != SG_OK) {
@@ -727,13 +758,13 @@ int main(int argc, char **argv)
 	sg_scene_stats_get(S, &ss);
 
 	printf("{\"backend\":\"%s\",\"scenario\":\"%s\",\"leaves\":%ld,\"visible\":%ld,\"width\":%d,\"height\":%d,"
-	       "\"pipes\":%d,\"writers\":%d,\"mode\":\"%s\",\"retained\":\"%s\",\"stereo\":\"%s\",\"rate\":%g,"
+	       "\"pipes\":%d,\"layout\":\"%s\",\"writers\":%d,\"mode\":\"%s\",\"retained\":\"%s\",\"stereo\":\"%s\",\"rate\":%g,"
 	       "\"seconds\":%.3f,\"frames\":%ld,\"fps\":%.3f,\"fps_aggregate\":%.3f,"
 	       "\"frame_ms_p50\":%.4f,\"frame_ms_p99\":%.4f,\"view_ms_p50\":%.4f,\"render_ms_p50\":%.4f,"
 	       "\"view_ns_per_leaf_p50\":%.2f,\"write_us_p50\":%.3f,\"write_us_p99\":%.3f,\"write_us_max\":%.3f,"
 	       "\"writes_per_s\":%.1f,\"torn_frames\":%ld,\"checked_frames\":%ld,\"lost_updates\":%lld,"
 	       "\"rss_mb\":%.1f,\"versions_live\":%llu,\"failures\":%ld}\n",
-	       sg_backend_name(), O.scenario, O.leaves, B.visible, O.width, O.height, O.pipes, O.writers,
+	       sg_backend_name(), O.scenario, O.leaves, B.visible, O.width, O.height, O.pipes, O.same ? "same" : "wall", O.writers,
 	       mode_name[O.mode], O.retained ? "vbo" : "dl", O.stereo ? "anaglyph" : "mono", O.rate, elapsed, frames,
 	       (double)frames / O.pipes / elapsed, (double)frames / elapsed, pct(&fm, 0.5), pct(&fm, 0.99),
 	       pct(&vm, 0.5), pct(&rm, 0.5), pct(&vl, 0.5), pct(&wl, 0.5), pct(&wl, 0.99), pct(&wl, 1.0),

@@ -122,13 +122,13 @@ struct sg_node_ver {
 	struct sg_params *params; /* NULL when none */
 	float center[3], radius; /* bounding sphere, node frame */
 	float local[16];         /* T*R*S*M, kept current */
+	struct sg_box box;       /* bounds, node frame */
 	sg_view_cb_t view_pre, view_post;
 	sg_render_cb_t render_pre, render_post;
 	sg_switch_cb_t switch_cb;
 	int32_t switch_index;
 	sg_props props;
 	float lod[SG_LOD_MAX];
-	struct sg_box box;       /* bounds, node frame */
 	void *view_user, *render_user, *switch_user;
 	/* cold */
 	struct sg_blob *parents;

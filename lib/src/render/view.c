@@ -349,6 +349,18 @@ static void visit_children(struct vctx *v, const struct sg_node_ver *n, uint32_t
 			visit(v, ids[pick], lv, depth + 1);
 		return;
 	}
+	/* The traversal is bound by memory, not arithmetic: start every
+	 * child's first lines on their way before visiting the first, so that
+	 * the misses of siblings overlap instead of queueing. */
+	for (i = 0; i < c; i++) {
+		const char *h = (const char *)atomic_load_explicit(
+			&sg_pool_slot(&v->s->pools[SG_K_NODE], ids[i])->head, memory_order_acquire);
+		if (h) {
+			__builtin_prefetch(h);
+			__builtin_prefetch(h + 64);
+			__builtin_prefetch(h + 128);
+		}
+	}
 	for (i = 0; i < c; i++)
 		visit(v, ids[i], lv, depth + 1);
 }

@@ -1,0 +1,176 @@
+#!/usr/bin/env python3
+"""report.py - turns scripts/compare's raw JSON lines into docs/bench/results.md
+and gnuplot plots.  Standard library only.  Medians over repetitions; ratios
+are taken to the baseline (mutex) measured in the same run."""
+import argparse, collections, json, os, platform, statistics, subprocess, glob
+
+ap = argparse.ArgumentParser()
+ap.add_argument("--raw", required=True)
+ap.add_argument("--lat", required=True)
+ap.add_argument("--out", required=True)
+ap.add_argument("--mode", default="quick")
+ap.add_argument("--seconds", default="?")
+a = ap.parse_args()
+
+rows = [json.loads(l) for l in open(a.raw) if l.strip()]
+by = collections.defaultdict(list)
+for r in rows:
+    by[(r["scenario"], r["backend"])].append(r)
+backends = []
+for r in rows:
+    if r["backend"] not in backends and r["backend"] != "floor":
+        backends.append(r["backend"])
+
+def med(sc, b, k):
+    v = [r[k] for r in by.get((sc, b), []) if k in r]
+    return statistics.median(v) if v else None
+
+def fmt(x, d=2):
+    if x is None:
+        return "-"
+    if isinstance(x, float) and (abs(x) >= 1000 or x == int(x)):
+        return f"{x:.0f}" if abs(x) >= 1000 else f"{x:.{d}f}"
+    return f"{x:.{d}f}" if isinstance(x, float) else str(x)
+
+def ratio(x, y):
+    return None if x is None or y in (None, 0) else x / y
+
+def machine():
+    cpu = "?"
+    try:
+        for l in open("/proc/cpuinfo"):
+            if l.startswith("model name"):
+                cpu = l.split(":", 1)[1].strip(); break
+    except OSError:
+        pass
+    mesa = "?"
+    try:
+        mesa = subprocess.run(["dpkg-query", "-W", "-f=${Version}", "libosmesa6"], capture_output=True, text=True).stdout or "?"
+    except OSError:
+        pass
+    return f"{os.cpu_count()} CPUs ({cpu}), {platform.system()} {platform.release()}, OSMesa {mesa} (llvmpipe)"
+
+out = []
+w = out.append
+w("# Backend comparison\n")
+w(f"Produced by `scripts/compare --{a.mode}` in {a.seconds} s on {machine()}. "
+  "Backends ran alternately, point by point; figures are medians over repetitions, "
+  "ratios are to the baseline (`mutex`) from the same run. The machine is shared and noisy: "
+  "read ratios, not absolute times. Nothing here is asserted; see docs/bench/README.md for how to read it.\n")
+
+cols = [("fps", "frames/s"), ("frame_ms_p50", "frame ms p50"), ("frame_ms_p99", "frame ms p99"),
+        ("view_ms_p50", "view ms"), ("render_ms_p50", "render ms"), ("write_us_p50", "write us p50"),
+        ("write_us_p99", "write us p99"), ("write_us_max", "write us max"), ("writes_per_s", "writes/s"),
+        ("torn_frames", "torn"), ("checked_frames", "checked"), ("lost_updates", "lost"), ("rss_mb", "RSS MB")]
+
+def scenario_table(sc, title):
+    if not any((sc, b) in by for b in backends):
+        return
+    w(f"\n## {title}\n")
+    w("| backend | " + " | ".join(c[1] for c in cols) + " |")
+    w("|---|" + "---|" * len(cols))
+    for b in backends:
+        w(f"| {b} | " + " | ".join(fmt(med(sc, b, k)) for k, _ in cols) + " |")
+    for b in backends[1:]:
+        w(f"| {b} / mutex | " + " | ".join(fmt(ratio(med(sc, b, k), med(sc, "mutex", k)), 3) for k, _ in cols) + " |")
+
+scenario_table("read-only", "Read-only (10k leaves, 1 pipe, no writers)")
+scenario_table("read-mostly", "Read-mostly (2 writers editing transforms at 1000/s each)")
+scenario_table("write-heavy", "Write-heavy (2 writers: payload replacement, topology churn, merges; full rate)")
+
+# Targets.
+w("\n## Targets\n")
+w("| target | measured | met |")
+w("|---|---|---|")
+def target(name, val, ok):
+    w(f"| {name} | {fmt(val, 3)} | {'-' if val is None else ('yes' if ok(val) else 'no')} |")
+for b in backends:
+    for n in (1000, 10000, 100000):
+        sc = f"scale-{n}"
+        target(f"{b}: frame time / floor, {n} leaves (<= 1.10)", ratio(med(sc, b, "frame_ms_p50"), med(sc, "floor", "frame_ms_p50")), lambda v: v <= 1.10)
+    for p in (2, 4):
+        sc = f"threads-{p}"
+        target(f"{b}: aggregate frames/s of {p} pipes / floor's {p} threads (>= 0.95)", ratio(med(sc, b, "fps_aggregate"), med(sc, "floor", "fps_aggregate")), lambda v: v >= 0.95)
+    target(f"{b}: view stage ns per visible leaf, 10k leaves (<= 70)", med("scale-10000", b, "view_ns_per_leaf_p50"), lambda v: v <= 70)
+for b in backends[1:]:
+    target(f"{b}: writer p99 / mutex's, read-mostly (<= 0.01)", ratio(med("read-mostly", b, "write_us_p99"), med("read-mostly", "mutex", "write_us_p99")), lambda v: v <= 0.01)
+    target(f"{b}: frames/s with 2 writers / with none (>= 0.95)", ratio(med("writers-2", b, "fps"), med("writers-0", b, "fps")), lambda v: v >= 0.95)
+    target(f"{b}: frames/s, no writers / mutex's (>= 0.98)", ratio(med("read-only", b, "fps"), med("read-only", "mutex", "fps")), lambda v: v >= 0.98)
+for b in backends:
+    t = sum(r.get("torn_frames", 0) for r in rows if r["backend"] == b)
+    c = sum(r.get("checked_frames", 0) for r in rows if r["backend"] == b)
+    l = sum(r.get("lost_updates", 0) for r in rows if r["backend"] == b)
+    w(f"| {b}: torn frames / checked frames, all scenarios (0) | {t} / {c} | {'yes' if t == 0 else 'no'} |")
+    w(f"| {b}: lost updates, all scenarios (0) | {l} | {'yes' if l == 0 else 'no'} |")
+
+def series_table(title, prefix, values, keys, with_floor=False):
+    w(f"\n## {title}\n")
+    hdr = ["point"] + [f"{b} {kn}" for b in backends for _, kn in keys]
+    if with_floor:
+        hdr += [f"floor {kn}" for k, kn in keys if k in ("fps_aggregate", "frame_ms_p50")]
+    w("| " + " | ".join(hdr) + " |")
+    w("|" + "---|" * len(hdr))
+    for v in values:
+        sc = f"{prefix}-{v}"
+        cells = [str(v)] + [fmt(med(sc, b, k)) for b in backends for k, _ in keys]
+        if with_floor:
+            cells += [fmt(med(sc, "floor", k)) for k, _ in keys if k in ("fps_aggregate", "frame_ms_p50")]
+        w("| " + " | ".join(cells) + " |")
+
+series_table("Frames/s against writers (xform+material at 1000/s each)", "writers", [0, 1, 2],
+             [("fps", "fps"), ("write_us_p99", "write us p99")])
+series_table("Scale (renderer issue's scene; floor = hand-written OSMesa)", "scale", [1000, 10000, 100000],
+             [("frame_ms_p50", "frame ms"), ("view_ns_per_leaf_p50", "view ns/leaf"), ("render_ms_p50", "render ms")], True)
+series_table("Pipes as tiles of one 800x600 wall (10k leaves)", "pipes", [1, 2, 4],
+             [("fps", "wall fps"), ("fps_aggregate", "pipe-frames/s")])
+series_table("Pipes each drawing the whole view, against the floor's threads", "threads", [1, 2, 4],
+             [("fps_aggregate", "aggregate fps"), ("frame_ms_p50", "frame ms")], True)
+
+# Plots.
+def dat(name, lines):
+    p = os.path.join(a.out, name)
+    with open(p, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    return p
+
+def plot(png, title, xlabel, ylabel, series, logx=False, logy=False):
+    script = [f"set terminal pngcairo size 720,440 font 'sans,10'" , f"set output '{os.path.join(a.out, png)}'",
+              f"set title '{title}'", f"set xlabel '{xlabel}'", f"set ylabel '{ylabel}'", "set grid", "set key left top"]
+    if logx: script.append("set logscale x")
+    if logy: script.append("set logscale y")
+    parts = [f"'{p}' using 1:2 with linespoints title '{t}'" for p, t in series]
+    script.append("plot " + ", ".join(parts))
+    try:
+        subprocess.run(["gnuplot"], input="\n".join(script), text=True, check=True, capture_output=True)
+        return True
+    except (OSError, subprocess.CalledProcessError) as e:
+        print("report: gnuplot failed:", e)
+        return False
+
+plots = []
+s = [(dat(f"writers_{b}.dat", [f"{x} {med(f'writers-{x}', b, 'fps') or 0}" for x in (0, 1, 2)]), b) for b in backends]
+if plot("fps_vs_writers.png", "Frames/s against writer count", "writers (1000 edits/s each)", "frames/s", s): plots.append("fps_vs_writers.png")
+s = []
+for b in backends:
+    f = sorted(glob.glob(os.path.join(a.lat, f"read-mostly.{b}.*.txt")))
+    if f:
+        lines = []
+        for l in open(f[0]):
+            q, us = l.split()
+            lines.append(f"{max(float(us), 0.1)} {float(q) / 100}")
+        s.append((dat(f"latcdf_{b}.dat", lines), b))
+if s and plot("writer_latency_cdf.png", "Writer latency, read-mostly (CDF)", "latency (us)", "fraction of writes", s, logx=True): plots.append("writer_latency_cdf.png")
+s = [(dat(f"scale_{b}.dat", [f"{n} {med(f'scale-{n}', b, 'view_ns_per_leaf_p50') or 0}" for n in (1000, 10000, 100000)]), b) for b in backends]
+if plot("view_cost_vs_nodes.png", "View stage cost per visible leaf", "leaves", "ns per visible leaf", s, logx=True): plots.append("view_cost_vs_nodes.png")
+s = [(dat(f"threads_{b}.dat", [f"{p} {med(f'threads-{p}', b, 'fps_aggregate') or 0}" for p in (1, 2, 4)]), b) for b in backends]
+s.append((dat("threads_floor.dat", [f"{p} {med(f'threads-{p}', 'floor', 'fps_aggregate') or 0}" for p in (1, 2, 4)]), "floor (hand-written)"))
+if plot("fps_vs_pipes.png", "Aggregate frames/s against pipes (10k leaves, each the whole view)", "pipes", "frames/s", s): plots.append("fps_vs_pipes.png")
+
+w("\n## Plots and frames\n")
+for p in plots:
+    w(f"![{p}]({p})\n")
+for f in ("wall_mono.png", "wall_anaglyph.png"):
+    if os.path.exists(os.path.join(a.out, f)):
+        w(f"![{f}]({f})\n")
+open(os.path.join(a.out, "results.md"), "w").write("\n".join(out) + "\n")
+print(f"report: {len(rows)} runs -> {os.path.join(a.out, 'results.md')}")
