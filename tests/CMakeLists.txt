@@ -42,3 +42,9 @@ sg_test(test_concurrency LABELS stress)
 sg_test(test_keys LABELS stress)
 sg_test(test_overlap LABELS stress)
 sg_test(test_memory LABELS stress)
+
+# Outside the suite on purpose: scripts/planted-race runs it under TSan and
+# passes only if TSan reports the race planted in it.
+add_executable(planted_race planted_race.c)
+target_include_directories(planted_race PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
+target_link_libraries(planted_race PRIVATE sg)
