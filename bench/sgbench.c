@@ -118,8 +118,10 @@ static atomic_long probe_value;
 
 static void probe_colour(long v, float c[4])
 {
-	c[0] = (float)(20 + v % 200) / 255.0f;
-	c[1] = (float)(20 + (v / 200) % 200) / 255.0f;
+	/* Consecutive values must look far apart, or a frame torn between
+	 * them would pass the pixel check. */
+	c[0] = (float)(20 + (v * 37) % 200) / 255.0f;
+	c[1] = (float)(20 + (v * 91 + 50) % 200) / 255.0f;
 	c[2] = 0.5f;
 	c[3] = 1;
 }
@@ -227,8 +229,11 @@ static void op_probe(void)
 	probe_colour(v, c);
 	if (!O.broken)
 		CHECKED(sg_txn_begin(S));
-	for (i = 0; i < NPROBE; i++)
+	for (i = 0; i < NPROBE; i++) {
 		set_unlit(probes[i], c);
+		if (O.broken && i == NPROBE / 2)
+			usleep(2000); /* widen the window a broken writer leaves open */
+	}
 	if (!O.broken)
 		CHECKED(sg_txn_commit(S));
 }

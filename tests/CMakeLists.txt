@@ -1,10 +1,18 @@
 # One suite, compiled and run against whichever backend this build has.
+# sg_test(name [LABELS ...] [TIMEOUT s] [RUN program] [ARGS ...]): builds name.c
+# and runs it; with RUN, runs that test's program instead (with ARGS), and an
+# exit status of 77 counts as skipped.
 function(sg_test name)
-  cmake_parse_arguments(T "" "TIMEOUT" "LABELS" ${ARGN})
-  add_executable(${name} ${name}.c)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
-  target_link_libraries(${name} PRIVATE sg PkgConfig::CMOCKA)
-  add_test(NAME ${name} COMMAND ${name})
+  cmake_parse_arguments(T "" "TIMEOUT;RUN" "LABELS;ARGS" ${ARGN})
+  if(T_RUN)
+    add_test(NAME ${name} COMMAND ${T_RUN} ${T_ARGS})
+    set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77)
+  else()
+    add_executable(${name} ${name}.c)
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
+    target_link_libraries(${name} PRIVATE sg PkgConfig::CMOCKA)
+    add_test(NAME ${name} COMMAND ${name} ${T_ARGS})
+  endif()
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
@@ -40,7 +48,11 @@ sg_test(test_locks LABELS unit)
 sg_test(test_fault LABELS unit)
 sg_test(test_concurrency LABELS stress)
 sg_test(test_keys LABELS stress)
-sg_test(test_overlap LABELS stress)
+# Each backend's half of the overlap test is its own ctest entry, skipped
+# (not passed) on the other backend.
+sg_test(test_overlap LABELS stress ARGS common)
+sg_test(test_overlap_rcu LABELS stress RUN test_overlap ARGS rcu)
+sg_test(test_overlap_mutex LABELS stress RUN test_overlap ARGS mutex)
 sg_test(test_memory LABELS stress)
 
 # Outside the suite on purpose: scripts/planted-race runs it under TSan and
@@ -48,3 +60,7 @@ sg_test(test_memory LABELS stress)
 add_executable(planted_race planted_race.c)
 target_include_directories(planted_race PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
 target_link_libraries(planted_race PRIVATE sg)
+
+# The benchmark's own logic (bench/): JSON, detectors, arguments, compare.
+add_test(NAME test_bench COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bench.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(test_bench PROPERTIES TIMEOUT 600 LABELS bench)

@@ -1,0 +1,92 @@
+#!/usr/bin/env bash
+# test_bench.sh BUILD_DIR — tests the benchmark's own logic (not its speed):
+# every scenario kind prints valid JSON with every field; the torn-frame and
+# lost-update detectors catch a writer that skips its transactions; bad
+# arguments get a message and exit 2; the compare command's tiny mode runs
+# and writes its table and plots.
+set -uo pipefail
+build=$1
+src=$(cd "$(dirname "$0")/.." && pwd)
+sgb=$build/bench/sgbench
+export MESA_SHADER_CACHE_DISABLE=true
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0 fail=0
+ok() { echo "ok   $1"; pass=$((pass + 1)); }
+bad() { echo "FAIL $1"; fail=$((fail + 1)); }
+
+fields='backend scenario leaves pipes writers mode frames fps frame_ms_p50 frame_ms_p99 view_ms_p50
+render_ms_p50 write_us_p50 write_us_p99 write_us_max writes_per_s torn_frames lost_updates rss_mb'
+check_json() { # check_json NAME FILE [python condition on d]
+	python3 - "$2" "$fields" "${3:-True}" <<'PY'
+import json, sys
+lines = [l for l in open(sys.argv[1]) if l.strip()]
+assert len(lines) == 1, f"{len(lines)} lines"
+d = json.loads(lines[0])
+for k in sys.argv[2].split():
+    assert k in d, f"missing {k}"
+    if k not in ("backend", "scenario", "mode"):
+        assert isinstance(d[k], (int, float)), f"{k} not a number"
+assert d["frames"] > 0, "no frames"
+assert eval(sys.argv[3]), f"condition failed: {sys.argv[3]} on {d}"
+PY
+}
+
+short=(--leaves 200 --seconds 0.4 --warmup 0.1)
+i=0
+while read -r name args; do
+	i=$((i + 1))
+	# shellcheck disable=SC2086
+	if "$sgb" --scenario "$name" "${short[@]}" $args >"$tmp/$i.json" 2>"$tmp/$i.err" &&
+		check_json "$name" "$tmp/$i.json" 'd["torn_frames"] == 0 and d["lost_updates"] == 0' 2>>"$tmp/$i.err"; then
+		ok "scenario $name"
+	else
+		bad "scenario $name: $(tail -3 "$tmp/$i.err")"
+	fi
+done <<'EOF2'
+read-only
+read-mostly --writers 2 --ops xform --rate 1000
+write-heavy --writers 2 --ops payload,topology,merge
+material --writers 1 --ops material
+plain --plain
+pipes-2 --pipes 2 --size 160x120
+pipes-4-same --pipes 4 --layout same --size 160x120 --seconds 2
+anaglyph --stereo anaglyph --writers 1
+serial --mode serial --writers 1
+parallel --mode parallel --writers 1
+viewparallel --mode viewparallel --writers 1 --retained vbo
+EOF2
+
+# The detectors: a writer that skips its transactions must be caught.
+caught=0
+for try in 1 2 3 4 5; do
+	"$sgb" --scenario broken --leaves 200 --seconds 1 --warmup 0.1 --writers 2 --ops xform --broken \
+		>"$tmp/broken.json" 2>/dev/null
+	if check_json broken "$tmp/broken.json" 'd["torn_frames"] > 0 and d["lost_updates"] > 0' 2>/dev/null; then
+		caught=1
+		break
+	fi
+done
+((caught)) && ok "broken writer: torn frames and lost updates detected" || bad "broken writer not detected: $(cat "$tmp/broken.json")"
+
+# Bad arguments: a message and exit 2, never a crash.
+for args in "--pipes 3" "--leaves abc" "--mode fast" "--size 10" "--nonsense" "--png"; do
+	# shellcheck disable=SC2086
+	"$sgb" $args >/dev/null 2>"$tmp/err"
+	rc=$?
+	if [[ $rc == 2 && -s $tmp/err ]]; then ok "bad args '$args'"; else bad "bad args '$args': rc=$rc"; fi
+done
+"$sgb" --leaves 100 --seconds 0.2 --warmup 0 --png /nonexistent/dir/x.png >/dev/null 2>"$tmp/err"
+rc=$?
+if [[ $rc == 1 ]] && grep -q "cannot write" "$tmp/err"; then ok "unwritable PNG path"; else bad "unwritable PNG path: rc=$rc"; fi
+
+# The compare command's tiny mode on this build.
+if "$src/scripts/compare" --tiny --build-dir "$build" --out "$tmp/cmp" >"$tmp/cmp.log" 2>&1 &&
+	grep -q "^## Targets" "$tmp/cmp/results.md" && [[ -s $tmp/cmp/fps_vs_writers.png && -s $tmp/cmp/wall_mono.png ]]; then
+	ok "compare --tiny"
+else
+	bad "compare --tiny: $(tail -5 "$tmp/cmp.log")"
+fi
+
+echo "$pass passed, $fail failed"
+((fail == 0))
