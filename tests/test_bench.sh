@@ -32,7 +32,7 @@ assert eval(sys.argv[3]), f"condition failed: {sys.argv[3]} on {d}"
 PY
 }
 
-short=(--leaves 200 --seconds 0.4 --warmup 0.1)
+short=(--leaves 200 --frames 4 --warmup 0.1) # frames, not seconds: a loaded machine still gets some
 i=0
 while read -r name args; do
 	i=$((i + 1))
@@ -50,7 +50,7 @@ write-heavy --writers 2 --ops payload,topology,merge
 material --writers 1 --ops material
 plain --plain
 pipes-2 --pipes 2 --size 160x120
-pipes-4-same --pipes 4 --layout same --size 160x120 --seconds 2
+pipes-4-same --pipes 4 --layout same --size 160x120
 anaglyph --stereo anaglyph --writers 1
 serial --mode serial --writers 1
 parallel --mode parallel --writers 1
