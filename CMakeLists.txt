@@ -34,12 +34,15 @@ pkg_check_modules(CGLM REQUIRED IMPORTED_TARGET cglm)
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)
+pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
+find_package(meshoptimizer REQUIRED)
 include(variants/${SG_SYNC}/backend.cmake)
 
 file(GLOB SG_CORE_SOURCES CONFIGURE_DEPENDS lib/src/*.c lib/src/render/*.c)
 add_library(sg STATIC ${SG_CORE_SOURCES} ${SG_BACKEND_SOURCES})
 target_include_directories(sg PUBLIC lib/include PRIVATE lib/src)
-target_link_libraries(sg PUBLIC PkgConfig::CGLM PkgConfig::OSMESA PkgConfig::SPNG Threads::Threads m
+target_link_libraries(sg PUBLIC PkgConfig::CGLM PkgConfig::OSMESA PkgConfig::SPNG PkgConfig::ASSIMP
+                      meshoptimizer::meshoptimizer Threads::Threads m
                       PRIVATE ${SG_BACKEND_LIBS})
 
 enable_testing()

@@ -121,7 +121,7 @@ int boxes_build(sg_scene *s, struct boxes *b, long n, int width, int height)
 	cam.znear = 0.1f;
 	cam.zfar = 1000;
 	cam.eye_sep = 0.5f;
-	cam.focal = (float)b->d;
+	cam.focal = (float)(0.8 * b->d); /* the grid lies behind the zero-parallax plane */
 	TRY(sg_node_set_camera3d(s, b->root, &cam));
 	{
 		float bg[4] = {0.1f, 0.1f, 0.15f, 1};

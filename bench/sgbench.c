@@ -55,6 +55,8 @@ struct opts {
 	int check, broken, plain;
 	int same;          /* --layout same: every pipe draws the whole view */
 	const char *png, *lat_out;
+	const char *model; /* --model: instances of a model file replace the boxes */
+	int lods;
 };
 
 struct samples { double *v; size_t n, cap; };
@@ -180,6 +182,32 @@ static int build_world(void)
 	float c[4];
 	if (boxes_build(S, &B, O.leaves, display_w(), display_h()))
 		return -1;
+	if (O.model) {
+		/* Every visible leaf draws the model instead of its box: one
+		 * loaded subgraph, shared by all of them (a DAG), with LOD levels
+		 * made by meshoptimizer. */
+		sg_model_options mo;
+		sg_model_info mi;
+		sg_node model;
+		long k;
+		sg_model_options_default(&mo);
+		mo.size = 1.2f;
+		mo.lod_levels = O.lods;
+		if (sg_model_load(S, O.model, &mo, &model, &mi) != SG_OK) {
+			fprintf(stderr, "sgbench: %s\n", sg_errmsg());
+			return -1;
+		}
+		for (k = 0; k < B.visible; k++) {
+			float rx[3] = {1, 0, 0};
+			if (sg_txn_begin(S) || sg_node_remove_prim(S, B.leaf[k], B.box) ||
+			    sg_node_set_rotate(S, B.leaf[k], -0.6f + 0.05f * (float)(k % 7), rx) ||
+			    sg_node_add_child(S, B.leaf[k], model) || sg_txn_commit(S))
+				return -1;
+		}
+		fprintf(stderr, "sgbench: %s: %u meshes, %u triangles (levels %u %u %u %u), %ld instances\n", O.model,
+		        mi.meshes, mi.triangles, mi.lod_triangles[0], mi.lod_triangles[1], mi.lod_triangles[2],
+		        mi.lod_triangles[3], B.visible);
+	}
 	if (O.plain) /* the renderer issue's scene alone, as the floor draws it */
 		return 0;
 	if (!(quad = make_quad(0.02f)).id)
@@ -482,6 +510,9 @@ static void usage(void)
 	        "               [--stereo mono|anaglyph] [--writers W] [--ops xform,material,payload,topology,merge]\n"
 	        "               [--rate OPS_PER_S] [--seconds S] [--warmup S] [--frames F] [--no-check] [--broken]\n"
 	        "               [--plain] [--layout wall|same] [--png PATH] [--lat-out PATH]\n"
+	        "               [--model FILE [--lods 1-4]]\n"
+	        "  --model: each visible leaf draws the model (OBJ, PLY, STL, glTF...) instead\n"
+	        "           of its box, with --lods levels of detail (default 3)\n"
 	        "  --layout same: every pipe draws the whole view (default wall: tiles)\n"
 	        "  --lat-out: writes the writer-latency distribution (percentile, us) for plots\n"
 	        "  --plain: the box scene alone (no probes, counters or dynamic leaves; implies\n"
@@ -502,6 +533,7 @@ static int parse(int argc, char **argv)
 	O.seconds = 2;
 	O.warmup = 0.5;
 	O.check = 1;
+	O.lods = 3;
 	for (i = 1; i < argc; i++) {
 		const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
 		char *end = NULL;
@@ -611,6 +643,14 @@ static int parse(int argc, char **argv)
 		} else if (!strcmp(a, "--png")) {
 			NEED;
 			O.png = v;
+		} else if (!strcmp(a, "--model")) {
+			NEED;
+			O.model = v;
+		} else if (!strcmp(a, "--lods")) {
+			NEED;
+			O.lods = (int)strtol(v, &end, 10);
+			if (*end || O.lods < 1 || O.lods > SG_MODEL_MAX_LODS)
+				goto bad;
 		} else if (!strcmp(a, "--lat-out")) {
 			NEED;
 			O.lat_out = v;
@@ -669,7 +709,7 @@ int main(int argc, char **argv)
 	if (parse(argc, argv))
 		return 2;
 	if (sg_scene_create(NULL, &S) != SG_OK || build_world()) {
-		fprintf(stderr, "sgbench: cannot build the scene: %s\n", sg_errmsg());
+		fprintf(stderr, "sgbench: cannot build the scene%s%s\n", O.model ? " with " : "", O.model ? O.model : "");
 		return 1;
 	}
 	memset(pp, 0, sizeof pp);
@@ -768,13 +808,13 @@ int main(int argc, char **argv)
 	       "\"frame_ms_p50\":%.4f,\"frame_ms_p99\":%.4f,\"view_ms_p50\":%.4f,\"render_ms_p50\":%.4f,"
 	       "\"view_ns_per_leaf_p50\":%.2f,\"write_us_p50\":%.3f,\"write_us_p99\":%.3f,\"write_us_max\":%.3f,"
 	       "\"writes_per_s\":%.1f,\"torn_frames\":%ld,\"checked_frames\":%ld,\"lost_updates\":%lld,"
-	       "\"rss_mb\":%.1f,\"versions_live\":%llu,\"failures\":%ld}\n",
+	       "\"model\":\"%s\",\"rss_mb\":%.1f,\"versions_live\":%llu,\"failures\":%ld}\n",
 	       sg_backend_name(), O.scenario, O.leaves, B.visible, O.width, O.height, O.pipes, O.same ? "same" : "wall", O.writers,
 	       mode_name[O.mode], O.retained ? "vbo" : "dl", O.stereo ? "anaglyph" : "mono", O.rate, elapsed, frames,
 	       (double)frames / O.pipes / elapsed, (double)frames / elapsed, pct(&fm, 0.5), pct(&fm, 0.99),
 	       pct(&vm, 0.5), pct(&rm, 0.5), pct(&vl, 0.5), pct(&wl, 0.5), pct(&wl, 0.99), pct(&wl, 1.0),
 	       (double)wops / elapsed, tornf, checkedf, (long long)atomic_load(&increments) - (long long)total,
-	       rss_mb(), (unsigned long long)ss.versions_live, (long)atomic_load(&failures));
+	       O.model ? O.model : "", rss_mb(), (unsigned long long)ss.versions_live, (long)atomic_load(&failures));
 	boxes_free(&B);
 	sg_scene_destroy(S);
 	free(wr);

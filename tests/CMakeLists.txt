@@ -16,19 +16,21 @@ function(sg_test name)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
-  set(T_ENV "MESA_SHADER_CACHE_DISABLE=true;CMOCKA_MESSAGE_OUTPUT=stdout")
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS}"
+    ENVIRONMENT "MESA_SHADER_CACHE_DISABLE=true;CMOCKA_MESSAGE_OUTPUT=stdout")
   if(SG_SANITIZE STREQUAL "thread")
     # Stop at the first report, with both stacks of a lock-order inversion.
-    list(APPEND T_ENV "TSAN_OPTIONS=halt_on_error=1 second_deadlock_stack=1")
+    # Appended to whatever TSAN_OPTIONS the caller set (presets,
+    # scripts/test-all), not in place of it.
+    set_property(TEST ${name} PROPERTY ENVIRONMENT_MODIFICATION
+      "TSAN_OPTIONS=string_append::halt_on_error=1:second_deadlock_stack=1")
   endif()
-  set_tests_properties(${name} PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS}"
-    ENVIRONMENT "${T_ENV}")
 endfunction()
 
 sg_test(test_image LABELS unit)
 
 # Renderer tests (golden images live in tests/golden).
-foreach(t test_render test_render_cache test_render_stress test_frame_accuracy)
+foreach(t test_render test_render_cache test_render_stress test_frame_accuracy test_model)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.c)
     sg_test(${t} LABELS render)
     target_compile_definitions(${t} PRIVATE SG_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")

@@ -10,4 +10,5 @@
 #include "sg/txn.h"
 #include "sg/image.h"
 #include "sg/pipe.h"
+#include "sg/model.h"
 #endif
