@@ -98,6 +98,30 @@ sg_status sg_pipe_flush(sg_pipe *p);
  */
 sg_status sg_pipe_read_image(sg_pipe *p, int eye, sg_image *out);
 
+/*
+ * Picking (as OpenRM's rmFramePick): the primitives under pixel (x, y) of
+ * this pipe's image (row 0 at the top), for the graph below `root` as the
+ * pipe's next frame would draw it — same camera, tile, masks, culling,
+ * switch and LOD choices (mono, or the left eye).  It reads one snapshot,
+ * inside a reader section, so it sees the same consistent version a frame
+ * does and never blocks writers on the rcu backend.  Triangles, strips,
+ * indexed triangles and quads are hit; points and lines are not.
+ * Call from the pipe's thread, not between a frame's begin and its wait.
+ */
+typedef struct sg_pick_hit {
+	sg_node node;       /* the node holding the primitive */
+	sg_prim prim;
+	uint32_t triangle;  /* index of the triangle within the primitive */
+	float depth;        /* window depth, 0 near .. 1 far, as GL's depth buffer */
+	float distance;     /* from the ray's start on the near plane, camera units */
+	float point[3];     /* hit point in the camera node's frame ("world") */
+} sg_pick_hit;
+
+/* The nearest hit; SG_ENOENT if the ray hits nothing. */
+sg_status sg_pipe_pick(sg_pipe *p, sg_node root, int x, int y, sg_pick_hit *hit);
+/* Every hit along the ray, nearest first: up to cap in out, all in *count. */
+sg_status sg_pipe_pick_all(sg_pipe *p, sg_node root, int x, int y, sg_pick_hit *out, size_t cap, size_t *count);
+
 typedef struct sg_pipe_stats {
 	uint64_t frames;        /* frames whose render stage completed */
 	uint64_t cache_hits;    /* draws that found a current retained object */

@@ -150,6 +150,20 @@ void sg_view_stage(struct sg_pipe *p, struct sg_dlist *d, sg_node root);
 /* Serial mode: the same traversal drawing as it goes (context current). */
 void sg_view_stage_ex(struct sg_pipe *p, struct sg_dlist *d, sg_node root, int immediate);
 
+/* pick.c: the ray and the hits of a pick traversal. */
+struct sg_pick {
+	int x, y;                 /* pixel, row 0 at the top */
+	sg_pick_hit *hits;
+	size_t n, cap;
+	int oom;
+};
+/* Called by the view traversal for each primitive it would draw. */
+void sg_pick_prim(struct sg_pick *pk, const float ray_o[3], const float ray_d[3], const float model[16],
+                  const float proj_view[16], uint32_t node_slot, uint32_t node_gen, uint32_t prim_slot,
+                  const struct sg_prim_ver *pv);
+/* The view stage's traversal, picking instead of emitting (view.c). */
+void sg_view_pick(struct sg_pipe *p, sg_node root, struct sg_pick *pk, sg_status *st);
+
 /* exec.c: with the pipe's context current. */
 sg_status sg_gl_init(struct sg_pipe *p);
 void sg_gl_fini(struct sg_pipe *p);

@@ -27,6 +27,8 @@ struct camera {
 	float tan_half, ortho_h; /* for LOD by pixels */
 	int ortho;
 	uint32_t proj_idx;
+	mat4 pv;        /* proj * view (picking: window depth of hits) */
+	float ray_o[3], ray_d[3]; /* picking: the pixel's ray, camera frame */
 };
 
 struct vctx {
@@ -42,6 +44,7 @@ struct vctx {
 	int immediate;            /* serial mode: execute opaque entries at once */
 	const struct sg_params *lights; /* lights in effect (NULL: default) */
 	uint32_t lights_mat;
+	struct sg_pick *pick;     /* picking: collect hits instead of drawing */
 	int oom;
 };
 
@@ -185,6 +188,23 @@ static void setup_camera(struct vctx *v, const sg_camera3d *c, struct camera *ca
 	}
 	glm_mat4_mul(cam->proj, cam->view, pv);
 	glm_frustum_planes(pv, cam->planes);
+	glm_mat4_copy(pv, cam->pv);
+	if (v->pick) {
+		/* The pixel's centre, unprojected at the near and far planes. */
+		mat4 inv;
+		vec4 a = {((float)v->pick->x + 0.5f) / (float)cf->width * 2 - 1,
+		          1 - ((float)v->pick->y + 0.5f) / (float)cf->height * 2, -1, 1},
+		     b, pa, pb;
+		glm_vec4_copy(a, b);
+		b[2] = 1;
+		glm_mat4_inv(pv, inv);
+		glm_mat4_mulv(inv, a, pa);
+		glm_mat4_mulv(inv, b, pb);
+		for (int k = 0; k < 3; k++) {
+			cam->ray_o[k] = pa[k] / pa[3];
+			cam->ray_d[k] = pb[k] / pb[3] - cam->ray_o[k];
+		}
+	}
 	{
 		/* The eye in the camera frame (for LOD distances): the inverse view's
 		 * translation. */
@@ -469,19 +489,24 @@ static void visit(struct vctx *v, uint32_t idx, const struct level *parent, int 
 			clip = 1;
 		}
 	}
-	if (n->render_pre)
+	if (n->render_pre && !v->pick)
 		emit(v, overlay ? &v->ch->overlay : &v->ch->opaque, OP_CALLBACK, idx, n, NULL);
 
 	c = sg_ids_count(n->prims);
 	for (i = 0; i < c; i++) {
 		uint32_t pi = sg_ids_data(n->prims)[i];
 		const struct sg_ver *pv = sg_read_ver(v->s, SG_K_PRIM, pi, v->snap);
-		if (pv && !pv->dead)
+		if (!pv || pv->dead)
+			continue;
+		if (!v->pick)
 			emit_prim(v, &lv, pi, CPRIM(pv), overlay);
+		else if (lv.cam && !overlay)
+			sg_pick_prim(v->pick, lv.cam->ray_o, lv.cam->ray_d, (const float *)lv.model,
+			             (const float *)lv.cam->pv, idx, n->v.gen, pi, CPRIM(pv));
 	}
 	visit_children(v, n, idx, &lv, depth);
 
-	if (n->render_post)
+	if (n->render_post && !v->pick)
 		emit(v, overlay ? &v->ch->overlay : &v->ch->opaque, OP_CALLBACK, idx, n, (const void *)1);
 	/* Lights, fog and clip planes end with the subtree. */
 	if (lit) {
@@ -619,3 +644,48 @@ out:
 }
 
 void sg_view_stage(struct sg_pipe *p, struct sg_dlist *d, sg_node root) { sg_view_stage_ex(p, d, root, 0); }
+
+/*
+ * Picking is the view stage's own traversal — the same camera, culling,
+ * masks, switch and LOD choices — with primitives tested against the
+ * pixel's ray instead of listed.  It runs on a scratch list (the pipe's
+ * lists may belong to a frame in flight) in the caller's thread, inside one
+ * reader section.
+ */
+void sg_view_pick(struct sg_pipe *p, sg_node root, struct sg_pick *pk, sg_status *st)
+{
+	sg_scene *s = p->s;
+	struct sg_dlist d;
+	struct vctx v;
+	struct level top;
+	const struct sg_ver *rv;
+	memset(&d, 0, sizeof d);
+	memset(&v, 0, sizeof v);
+	sg_dlist_reset(&d);
+	d.nchan = 1;
+	v.p = p;
+	v.d = &d;
+	v.s = s;
+	v.pick = pk;
+	v.snap = sg_core_read_begin(s);
+	add_props(&v, &default_props);
+	rv = sg_read_ver(s, SG_K_NODE, sg_handle_idx(root.id), v.snap);
+	if (!root.id || !rv || rv->dead || rv->gen != sg_handle_gen(root.id)) {
+		*st = sg_err(SG_ESTALE, "sg_pipe_pick: root node is stale or invalid");
+	} else {
+		v.ch = &d.ch[0];
+		v.chan_bit = SG_CHANNEL_BOTH;
+		v.last_props[0] = v.last_props[1] = v.last_mat[0] = v.last_mat[1] = UINT32_MAX;
+		memset(&top, 0, sizeof top);
+		glm_mat4_identity(top.model);
+		glm_mat4_identity(top.mv);
+		top.scale = 1;
+		top.rigid = 1;
+		top.mask = SG_MASK_DEFAULT;
+		top.mat = UINT32_MAX;
+		visit(&v, sg_handle_idx(root.id), &top, 0);
+		*st = v.oom || pk->oom ? sg_err(SG_ENOMEM, "sg_pipe_pick") : SG_OK;
+	}
+	sg_core_read_end(s);
+	sg_dlist_free(&d);
+}
