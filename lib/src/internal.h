@@ -184,6 +184,8 @@ struct sg_slot {
 	uint64_t stamp;                /* W: visit stamp for graph walks */
 	_Atomic uint64_t lock_owner;   /* W (under write lock): node lock holder tid */
 	uint32_t lock_depth;           /* owner only */
+	_Atomic uint64_t sub_owner;    /* W (under write lock): subtree lock holder tid */
+	uint32_t sub_depth;            /* owner only */
 	uint32_t flags;                /* W: per-transaction change bits */
 };
 enum { SG_CH_DATA = 1, SG_CH_BOUNDS = 2, SG_CH_XFORM = 4, SG_CH_TEXID = 8 };
@@ -259,6 +261,10 @@ struct sg_scene {
 	pthread_mutex_t lock_mtx; /* node-lock waits */
 	pthread_cond_t lock_cond;
 	_Atomic int pipes;        /* pipes attached (scene_destroy refuses) */
+	/* Locks held now (node and subtree), W: lock.c. */
+	struct sg_held { uint32_t idx; uint8_t subtree; uint64_t owner; } *held;
+	uint32_t nheld, capheld, nsub;
+	uint64_t lock_visits;     /* W: nodes visited by lock checks (tests: cost) */
 };
 
 /* Per-thread state. */
@@ -268,6 +274,7 @@ struct sg_thread {
 	sg_scene *rscene;    /* scene of the open reader section */
 	int rdepth;
 	uint64_t rsnap;
+	int locks_held;      /* node and subtree locks this thread holds */
 };
 struct sg_thread *sg_self(void);
 

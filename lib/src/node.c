@@ -271,11 +271,24 @@ static sg_status do_node_destroy(struct sg_txn *tx, sg_node n)
 	if ((st = sg_w_check(tx, SG_K_NODE, n.id, fn, &idx)))
 		return st;
 	if (atomic_load_explicit(&sg_pool_slot(&tx->s->pools[SG_K_NODE], idx)->lock_owner,
+	                         memory_order_relaxed) == sg_self()->tid ||
+	    atomic_load_explicit(&sg_pool_slot(&tx->s->pools[SG_K_NODE], idx)->sub_owner,
 	                         memory_order_relaxed) == sg_self()->tid)
 		return sg_err(SG_EBUSY, "%s: the calling thread holds the node's lock; unlock it first", fn);
 	if ((st = sg_w_lockcheck(tx, idx, fn)))
 		return st;
 	v = CNODE(sg_w_peek(tx, SG_K_NODE, idx));
+	/* Destroying edits every parent's and child's version (their lists
+	 * lose us), so their locks count as add_child's and prim_destroy's
+	 * do; checking only our own let another thread change a locked
+	 * node's children under its holder.  Before any edit, so that an
+	 * implicit call may still wait and start over. */
+	for (i = 0; i < sg_ids_count(v->parents); i++)
+		if ((st = sg_w_lockcheck(tx, sg_ids_data(v->parents)[i], fn)))
+			return st;
+	for (i = 0; i < sg_ids_count(v->children); i++)
+		if ((st = sg_w_lockcheck(tx, sg_ids_data(v->children)[i], fn)))
+			return st;
 	par = sg_blob_ref(v->parents);
 	chi = sg_blob_ref(v->children);
 	pri = sg_blob_ref(v->prims);
@@ -545,68 +558,4 @@ sg_status sg_node_set_group(sg_scene *s, sg_node n)
 sg_status sg_node_set_user(sg_scene *s, sg_node n, uint64_t value)
 {
 	NODE_SETTER(s, n, "sg_node_set_user", 0, e->user = value);
-}
-
-/* ----------------------------------------------------------- node locks */
-static sg_status do_lock(struct sg_txn *tx, sg_node n, int try, const char *fn)
-{
-	uint32_t idx;
-	struct sg_slot *sl;
-	uint64_t me = sg_self()->tid, owner;
-	sg_status st;
-	if ((st = sg_w_check(tx, SG_K_NODE, n.id, fn, &idx)))
-		return st;
-	sl = sg_pool_slot(&tx->s->pools[SG_K_NODE], idx);
-	owner = atomic_load_explicit(&sl->lock_owner, memory_order_relaxed);
-	if (owner == me) {
-		sl->lock_depth++;
-		return SG_OK;
-	}
-	if (owner != 0) {
-		if (try)
-			return sg_err(SG_EBUSY, "%s: node is locked by another thread", fn);
-		return sg_w_lockcheck(tx, idx, fn);
-	}
-	/* Relaxed: lock_owner is only written under the write lock; waiters
-	 * re-read it under lock_mtx after the unlocker's broadcast. */
-	atomic_store_explicit(&sl->lock_owner, me, memory_order_relaxed);
-	sl->lock_depth = 1;
-	return SG_OK;
-}
-
-sg_status sg_node_lock(sg_scene *s, sg_node n) { SG_WRITER(s, do_lock(tx, n, 0, "sg_node_lock")); }
-sg_status sg_node_trylock(sg_scene *s, sg_node n) { SG_WRITER(s, do_lock(tx, n, 1, "sg_node_trylock")); }
-
-static sg_status do_unlock(struct sg_txn *tx, sg_node n, int *released)
-{
-	uint32_t idx;
-	struct sg_slot *sl;
-	sg_status st;
-	if ((st = sg_w_check(tx, SG_K_NODE, n.id, "sg_node_unlock", &idx)))
-		return st;
-	sl = sg_pool_slot(&tx->s->pools[SG_K_NODE], idx);
-	if (atomic_load_explicit(&sl->lock_owner, memory_order_relaxed) != sg_self()->tid)
-		return sg_err(SG_ESTATE, "sg_node_unlock: the calling thread does not hold the lock");
-	if (--sl->lock_depth == 0) {
-		atomic_store_explicit(&sl->lock_owner, 0, memory_order_relaxed);
-		*released = 1;
-	}
-	return SG_OK;
-}
-
-static sg_status unlock_call(sg_scene *s, sg_node n, int *released)
-{
-	SG_WRITER(s, do_unlock(tx, n, released));
-}
-
-sg_status sg_node_unlock(sg_scene *s, sg_node n)
-{
-	int released = 0;
-	sg_status st = unlock_call(s, n, &released);
-	if (released) {
-		pthread_mutex_lock(&s->lock_mtx);
-		pthread_cond_broadcast(&s->lock_cond);
-		pthread_mutex_unlock(&s->lock_mtx);
-	}
-	return st;
 }

@@ -32,6 +32,7 @@ static int add_block(struct sg_pool *p)
 		atomic_init(&b[i].head, NULL);
 		atomic_init(&b[i].gen, 0);
 		atomic_init(&b[i].lock_owner, 0);
+		atomic_init(&b[i].sub_owner, 0);
 	}
 	/* Release: a reader that sees the new nslots sees the block. */
 	atomic_store_explicit(&p->blocks[bi], b, memory_order_release);
@@ -145,6 +146,8 @@ sg_status sg_pool_alloc(struct sg_pool *p, uint32_t *out)
 	sl->flags = 0;
 	sl->lock_depth = 0;
 	atomic_store_explicit(&sl->lock_owner, 0, memory_order_relaxed);
+	atomic_store_explicit(&sl->sub_owner, 0, memory_order_relaxed);
+	sl->sub_depth = 0;
 	link_alloc(p, idx);
 	p->live++;
 	*out = idx;

@@ -14,10 +14,23 @@ static const uint32_t elem_size[SG_ATTR_COUNT] = {12, 12, 16, 8, 4};
 static const char *const attr_name[SG_ATTR_COUNT] = {"positions", "normals", "colours", "texcoords",
                                                      "indices"};
 
+/* A primitive belongs to every subtree that holds it: another thread's
+ * subtree lock over any owner forbids changing it. */
+static sg_status owners_check(struct sg_txn *tx, uint32_t idx, const char *fn)
+{
+	const struct sg_blob *o = CPRIM(sg_w_peek(tx, SG_K_PRIM, idx))->owners;
+	uint32_t i;
+	sg_status st;
+	for (i = 0; i < sg_ids_count(o); i++)
+		if ((st = sg_w_subcheck(tx, sg_ids_data(o)[i], fn)))
+			return st;
+	return SG_OK;
+}
+
 static sg_status edit_prim(struct sg_txn *tx, sg_prim p, const char *fn, uint32_t *idx, struct sg_prim_ver **out)
 {
 	sg_status st;
-	if ((st = sg_w_check(tx, SG_K_PRIM, p.id, fn, idx)))
+	if ((st = sg_w_check(tx, SG_K_PRIM, p.id, fn, idx)) || (st = owners_check(tx, *idx, fn)))
 		return st;
 	if (!(*out = PRIM(sg_w_edit(tx, SG_K_PRIM, *idx))))
 		return sg_err(SG_ENOMEM, "%s", fn);
@@ -119,7 +132,9 @@ static sg_status do_set_array(struct sg_txn *tx, sg_prim p, sg_attrib a, struct 
 	if (st)
 		return st;
 	sg_blob_unref(e->a[a]);
-	e->a[a] = nb;
+	/* The version takes its own reference; the caller keeps and drops its
+	 * own (see sg_prim_set_array). */
+	e->a[a] = sg_blob_ref(nb);
 	if (a == SG_ATTR_POSITION)
 		positions_box(e);
 	sg_w_flag(tx, SG_K_PRIM, idx, SG_CH_DATA | (a == SG_ATTR_POSITION ? SG_CH_BOUNDS : 0));
@@ -156,8 +171,14 @@ sg_status sg_prim_set_array(sg_scene *s, sg_prim p, sg_attrib a, const void *dat
 		borrowed = 0; /* the blob owns the free function now */
 	}
 	st = set_array_call(s, p, a, nb);
-	if (st != SG_OK)
-		sg_blob_unref(nb); /* the version did not take it: borrowed data is freed here */
+	/* Our reference goes whatever happened.  Unref'ing only on failure was
+	 * wrong: the body can succeed (the version then owned the blob) and
+	 * the implicit commit fail (ENOMEM), whose abort already freed the
+	 * version and the blob with it, so the blob was unref'd twice.  With
+	 * the version holding its own reference, this drop frees the blob (and
+	 * calls a borrowed array's free function) exactly when no version
+	 * took it. */
+	sg_blob_unref(nb);
 	return st;
 fail:
 	if (borrowed)
@@ -174,7 +195,7 @@ static sg_status do_edit_array(struct sg_txn *tx, sg_prim p, sg_attrib a, uint32
 	struct sg_blob *nb;
 	struct sg_prim_ver *e;
 	sg_status st;
-	if ((st = sg_w_check(tx, SG_K_PRIM, p.id, fn, &idx)))
+	if ((st = sg_w_check(tx, SG_K_PRIM, p.id, fn, &idx)) || (st = owners_check(tx, idx, fn)))
 		return st;
 	cur = CPRIM(sg_w_peek(tx, SG_K_PRIM, idx))->a[a];
 	if (!cur)

@@ -98,6 +98,7 @@ sg_status sg_scene_destroy(sg_scene *s)
 	pthread_cond_destroy(&s->lock_cond);
 	pthread_mutex_destroy(&s->lock_mtx);
 	sg_sync_destroy(s->sync);
+	sg_free(s->held);
 	sg_free(s);
 	return SG_OK;
 }

@@ -43,7 +43,7 @@ static sg_status do_create(struct sg_txn *tx, int w, int h, struct sg_blob *b, s
 		return sg_err(st, "sg_texture_create%s", st == SG_EFULL ? ": texture pool is full" : "");
 	TEX(v)->width = w;
 	TEX(v)->height = h;
-	TEX(v)->texels = b;
+	TEX(v)->texels = sg_blob_ref(b); /* its own reference: see sg_texture_create */
 	TEX(v)->params.min_filter = TEX(v)->params.mag_filter = SG_FILTER_LINEAR;
 	out->id = sg_w_handle(tx, SG_K_TEX, idx);
 	return SG_OK;
@@ -66,8 +66,12 @@ sg_status sg_texture_create(sg_scene *s, int width, int height, const void *texe
 	}
 	if ((st = make_blob(width, height, texels, mode, free_fn, free_arg, "sg_texture_create", &b)))
 		return st;
-	if ((st = create_call(s, width, height, b, out)))
-		sg_blob_unref(b);
+	st = create_call(s, width, height, b, out);
+	/* Our reference goes whatever happened: the version took its own if
+	 * it got that far.  Dropping it only on failure unref'd twice when the
+	 * body succeeded and the implicit commit then failed (its abort had
+	 * freed the version's reference already). */
+	sg_blob_unref(b);
 	return st;
 }
 
@@ -94,7 +98,7 @@ static sg_status do_set_image(struct sg_txn *tx, sg_texture t, int w, int h, str
 	if (!(e = TEX(sg_w_edit(tx, SG_K_TEX, idx))))
 		return sg_err(SG_ENOMEM, "sg_texture_set_image");
 	sg_blob_unref(e->texels);
-	e->texels = b;
+	e->texels = sg_blob_ref(b); /* its own reference: see sg_texture_create */
 	e->width = w;
 	e->height = h;
 	sg_w_flag(tx, SG_K_TEX, idx, SG_CH_DATA);
@@ -113,8 +117,8 @@ sg_status sg_texture_set_image(sg_scene *s, sg_texture t, int width, int height,
 	sg_status st;
 	if ((st = make_blob(width, height, texels, mode, free_fn, free_arg, "sg_texture_set_image", &b)))
 		return st;
-	if ((st = set_image_call(s, t, width, height, b)))
-		sg_blob_unref(b);
+	st = set_image_call(s, t, width, height, b);
+	sg_blob_unref(b); /* as in sg_texture_create */
 	return st;
 }
 

@@ -256,23 +256,21 @@ sg_status sg_w_kill(struct sg_txn *tx, int kind, uint32_t idx)
 	return SG_OK;
 }
 
-sg_status sg_w_lockcheck(struct sg_txn *tx, uint32_t idx, const char *fn)
+sg_status sg_w_wait(struct sg_txn *tx, _Atomic uint64_t *field, uint64_t value, const char *fn, const char *what)
 {
 	sg_scene *s = tx->s;
-	struct sg_slot *sl = slot(tx, SG_K_NODE, idx);
-	uint64_t me = sg_self()->tid, owner;
-	owner = atomic_load_explicit(&sl->lock_owner, memory_order_relaxed);
-	if (owner == 0 || owner == me)
-		return SG_OK;
 	if (!tx->implicit || tx->n)
-		return sg_err(SG_EBUSY, "%s: node is locked by another thread", fn);
+		return sg_err(SG_EBUSY, "%s: %s by another thread", fn, what);
+	if (sg_self()->locks_held)
+		return sg_err(SG_EBUSY, "%s: %s by another thread, and the caller holds a lock (waiting could deadlock)",
+		              fn, what);
 	/* Implicit and nothing touched yet: give the write lock back, wait for
 	 * the owner's unlock, and have the caller start over.  lock_mtx is
 	 * taken before the write lock is released, and the unlocker broadcasts
 	 * under it after clearing the owner, so no wakeup is lost. */
 	pthread_mutex_lock(&s->lock_mtx);
 	txn_close(tx);
-	while (atomic_load_explicit(&sl->lock_owner, memory_order_relaxed) == owner)
+	while (atomic_load_explicit(field, memory_order_relaxed) == value)
 		pthread_cond_wait(&s->lock_cond, &s->lock_mtx);
 	pthread_mutex_unlock(&s->lock_mtx);
 	return SG__RETRY;

@@ -59,6 +59,16 @@ void sg_w_flag(struct sg_txn *tx, int kind, uint32_t idx, uint32_t flags);
 /* SG_OK if no other thread holds the node's lock; otherwise SG_EBUSY in an
  * explicit transaction, or waits and answers SG__RETRY. */
 sg_status sg_w_lockcheck(struct sg_txn *tx, uint32_t idx, const char *fn);
+/* The subtree part alone: no other thread's subtree lock covers node idx
+ * (any ancestor-or-self).  Primitive edits check it for every owner. */
+sg_status sg_w_subcheck(struct sg_txn *tx, uint32_t idx, const char *fn);
+/*
+ * A conflict with another thread's lock whose owner field is *field (now
+ * `value`).  Waits for it to change and answers SG__RETRY — only in an
+ * implicit transaction that has touched nothing, by a thread that holds no
+ * lock itself (no hold-and-wait, so no deadlock); SG_EBUSY otherwise.
+ */
+sg_status sg_w_wait(struct sg_txn *tx, _Atomic uint64_t *field, uint64_t value, const char *fn, const char *what);
 uint64_t sg_w_handle(struct sg_txn *tx, int kind, uint32_t idx);
 
 /* Getter side: reads the caller's own transaction if open, its reader

@@ -11,4 +11,5 @@
 #include "sg/image.h"
 #include "sg/pipe.h"
 #include "sg/model.h"
+#include "sg/lock.h"
 #endif

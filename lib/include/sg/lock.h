@@ -1,0 +1,48 @@
+/*
+ * sg/lock.h — subtree locks: one call locks a whole subtree against other
+ * writers (the hierarchical locking the paper leaves open, 4.4).
+ *
+ * While a thread holds a subtree lock on R, no other thread's writer call
+ * may change a node of R's subtree (R and everything below it, through
+ * every path: a node shared by two parents is inside both subtrees), a
+ * primitive held by such a node, or the subtree's topology — moving a node
+ * into or out of it counts.  Those calls wait, or answer SG_EBUSY where
+ * waiting could deadlock (see below); writers elsewhere in the graph go on.
+ * Readers are never blocked on the rcu backend; on the baseline they follow
+ * its frame policy as always.
+ *
+ * Conflicts: subtree locks of different threads on an ancestor and a
+ * descendant (or the same node) conflict; disjoint subtrees do not.  A
+ * subtree lock also conflicts with another thread's node lock
+ * (sg_node_lock) on any node of the subtree.  Locks are recursive for
+ * their owner.
+ *
+ * No deadlock, by construction rather than by lock order: a thread waits
+ * for another's lock only while it holds no lock itself.  A thread that
+ * holds any node or subtree lock and meets another thread's lock gets
+ * SG_EBUSY instead (no hold-and-wait), as does any call inside an explicit
+ * transaction.  All lock state lives under the scene's writer
+ * serialization, so taking a lock is atomic with respect to every writer.
+ *
+ * Cost: locking visits the ancestors of R and, for each lock held by other
+ * threads, that lock's ancestors — never R's subtree, whatever its size.
+ * Writer calls pay one upward walk per touched node while any subtree lock
+ * is held, and nothing when none is.
+ */
+#ifndef SG_LOCK_H
+#define SG_LOCK_H
+
+#include "sg/node.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+sg_status sg_subtree_lock(sg_scene *s, sg_node root);
+sg_status sg_subtree_trylock(sg_scene *s, sg_node root); /* SG_EBUSY instead of waiting */
+sg_status sg_subtree_unlock(sg_scene *s, sg_node root);  /* SG_ESTATE if not the owner */
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,301 @@
+/*
+ * lock.c — node locks and subtree locks (sg/node.h, sg/lock.h), and the
+ * checks every writer call makes against them.
+ *
+ * Invariants and why they hold:
+ *
+ *   - Every lock's state (a slot's lock_owner / sub_owner and depth, the
+ *     scene's table of held locks) changes only under the scene's writer
+ *     serialization, and every check reads it there.  So a lock granted is
+ *     granted atomically with respect to every writer call, and a call that
+ *     passed its checks cannot be overtaken by a lock on what it changes.
+ *
+ *   - A subtree lock on R covers every node with R among its ancestors-or-
+ *     self, through every parent.  A writer call on node X therefore
+ *     conflicts iff some ancestor-or-self of X is subtree-locked by another
+ *     thread: one upward walk (visit stamps make a DAG's shared ancestors
+ *     count once).  The walk is skipped while no subtree lock is held.
+ *
+ *   - Granting a subtree lock on R conflicts iff (a) an ancestor-or-self of
+ *     R is subtree-locked by another thread, or (b) some lock of another
+ *     thread — subtree or node — lies on a node with R among its ancestors-
+ *     or-self.  (b) walks up from each held lock, not down from R, so the
+ *     cost never grows with R's subtree.
+ *
+ *   - No deadlock: waiting (sg_w_wait) happens only in an implicit
+ *     transaction that holds nothing — no write lock across the wait, no
+ *     node or subtree lock of its own — so no thread ever waits while
+ *     holding something another waiter needs.
+ *
+ *   - Waiters sleep on lock_cond under lock_mtx; an unlocker clears the
+ *     owner under the write lock, then broadcasts under lock_mtx (see
+ *     sg_w_wait for why no wakeup is lost).  Owner fields are atomics only
+ *     so that waiters can re-read them outside the write lock; relaxed
+ *     order suffices, the mutexes order everything else.
+ */
+#include <stdlib.h>
+
+#include "write.h"
+
+static struct sg_slot *nslot(sg_scene *s, uint32_t idx) { return sg_pool_slot(&s->pools[SG_K_NODE], idx); }
+
+/*
+ * Walks the ancestors-or-self of `from` (writer view).  For each visited
+ * node calls stop(arg, idx); stops and returns that node when it answers 1,
+ * else returns SG_NIL.  *nomem is set if the walk's stack could not grow.
+ */
+static uint32_t walk_up(struct sg_txn *tx, uint32_t from, int (*stop)(struct sg_txn *, uint32_t, void *), void *arg,
+                        int *nomem)
+{
+	uint32_t local[64], *stack = local, n = 0, cap = 64, found = SG_NIL;
+	uint64_t stamp = ++tx->s->stamp;
+	*nomem = 0;
+	stack[n++] = from;
+	nslot(tx->s, from)->stamp = stamp;
+	while (n) {
+		uint32_t i = stack[--n], k, c;
+		const struct sg_node_ver *v = CNODE(sg_w_peek(tx, SG_K_NODE, i));
+		tx->s->lock_visits++;
+		if (stop(tx, i, arg)) {
+			found = i;
+			break;
+		}
+		c = v ? sg_ids_count(v->parents) : 0;
+		for (k = 0; k < c; k++) {
+			uint32_t p = sg_ids_data(v->parents)[k];
+			struct sg_slot *sl = nslot(tx->s, p);
+			if (sl->stamp == stamp)
+				continue;
+			sl->stamp = stamp;
+			if (n == cap) {
+				uint32_t *ns = sg_malloc(2 * cap * sizeof *ns);
+				if (!ns) {
+					*nomem = 1;
+					goto out;
+				}
+				memcpy(ns, stack, n * sizeof *ns);
+				if (stack != local)
+					sg_free(stack);
+				stack = ns;
+				cap *= 2;
+			}
+			stack[n++] = p;
+		}
+	}
+out:
+	if (stack != local)
+		sg_free(stack);
+	return found;
+}
+
+static int sub_locked_by_other(struct sg_txn *tx, uint32_t idx, void *me)
+{
+	uint64_t o = atomic_load_explicit(&nslot(tx->s, idx)->sub_owner, memory_order_relaxed);
+	return o && o != *(uint64_t *)me;
+}
+
+static int is_target(struct sg_txn *tx, uint32_t idx, void *target)
+{
+	(void)tx;
+	return idx == *(uint32_t *)target;
+}
+
+sg_status sg_w_subcheck(struct sg_txn *tx, uint32_t idx, const char *fn)
+{
+	uint64_t me = sg_self()->tid;
+	uint32_t at;
+	int nomem;
+	if (!tx->s->nsub)
+		return SG_OK;
+	at = walk_up(tx, idx, sub_locked_by_other, &me, &nomem);
+	if (nomem)
+		return sg_err(SG_ENOMEM, "%s", fn);
+	if (at == SG_NIL)
+		return SG_OK;
+	{
+		_Atomic uint64_t *f = &nslot(tx->s, at)->sub_owner;
+		return sg_w_wait(tx, f, atomic_load_explicit(f, memory_order_relaxed), fn, "subtree is locked");
+	}
+}
+
+sg_status sg_w_lockcheck(struct sg_txn *tx, uint32_t idx, const char *fn)
+{
+	struct sg_slot *sl = nslot(tx->s, idx);
+	uint64_t owner = atomic_load_explicit(&sl->lock_owner, memory_order_relaxed);
+	if (owner && owner != sg_self()->tid)
+		return sg_w_wait(tx, &sl->lock_owner, owner, fn, "node is locked");
+	return sg_w_subcheck(tx, idx, fn);
+}
+
+/* ------------------------------------------------------- the held table */
+static sg_status held_add(sg_scene *s, uint32_t idx, int subtree, uint64_t me)
+{
+	if (s->nheld == s->capheld) {
+		uint32_t nc = s->capheld ? 2 * s->capheld : 16;
+		struct sg_held *nh = sg_realloc(s->held, nc * sizeof *nh);
+		if (!nh)
+			return SG_ENOMEM;
+		s->held = nh;
+		s->capheld = nc;
+	}
+	s->held[s->nheld].idx = idx;
+	s->held[s->nheld].subtree = (uint8_t)subtree;
+	s->held[s->nheld].owner = me;
+	s->nheld++;
+	s->nsub += (uint32_t)subtree;
+	return SG_OK;
+}
+
+static void held_remove(sg_scene *s, uint32_t idx, int subtree)
+{
+	uint32_t i;
+	for (i = 0; i < s->nheld; i++)
+		if (s->held[i].idx == idx && s->held[i].subtree == subtree) {
+			s->held[i] = s->held[--s->nheld];
+			s->nsub -= (uint32_t)subtree;
+			return;
+		}
+}
+
+static void broadcast(sg_scene *s)
+{
+	pthread_mutex_lock(&s->lock_mtx);
+	pthread_cond_broadcast(&s->lock_cond);
+	pthread_mutex_unlock(&s->lock_mtx);
+}
+
+/* ----------------------------------------------------------- node locks */
+static sg_status do_node_lock(struct sg_txn *tx, sg_node n, int try, const char *fn)
+{
+	struct sg_thread *t = sg_self();
+	uint32_t idx;
+	struct sg_slot *sl;
+	uint64_t owner;
+	sg_status st;
+	if ((st = sg_w_check(tx, SG_K_NODE, n.id, fn, &idx)))
+		return st;
+	sl = nslot(tx->s, idx);
+	owner = atomic_load_explicit(&sl->lock_owner, memory_order_relaxed);
+	if (owner == t->tid) {
+		sl->lock_depth++;
+		return SG_OK;
+	}
+	if (owner) {
+		if (try)
+			return sg_err(SG_EBUSY, "%s: node is locked by another thread", fn);
+		return sg_w_wait(tx, &sl->lock_owner, owner, fn, "node is locked");
+	}
+	/* Inside another thread's locked subtree: that writer owns this node. */
+	if (try && tx->s->nsub) {
+		int nomem;
+		if (walk_up(tx, idx, sub_locked_by_other, &t->tid, &nomem) != SG_NIL || nomem)
+			return sg_err(nomem ? SG_ENOMEM : SG_EBUSY, "%s: node lies in a subtree locked by another thread", fn);
+	} else if ((st = sg_w_subcheck(tx, idx, fn)))
+		return st;
+	if ((st = held_add(tx->s, idx, 0, t->tid)))
+		return sg_err(st, "%s", fn);
+	atomic_store_explicit(&sl->lock_owner, t->tid, memory_order_relaxed);
+	sl->lock_depth = 1;
+	t->locks_held++;
+	return SG_OK;
+}
+
+sg_status sg_node_lock(sg_scene *s, sg_node n) { SG_WRITER(s, do_node_lock(tx, n, 0, "sg_node_lock")); }
+sg_status sg_node_trylock(sg_scene *s, sg_node n) { SG_WRITER(s, do_node_lock(tx, n, 1, "sg_node_trylock")); }
+
+static sg_status do_unlock(struct sg_txn *tx, sg_node n, int subtree, int *released, const char *fn)
+{
+	struct sg_thread *t = sg_self();
+	uint32_t idx;
+	struct sg_slot *sl;
+	_Atomic uint64_t *owner;
+	uint32_t *depth;
+	sg_status st;
+	if ((st = sg_w_check(tx, SG_K_NODE, n.id, fn, &idx)))
+		return st;
+	sl = nslot(tx->s, idx);
+	owner = subtree ? &sl->sub_owner : &sl->lock_owner;
+	depth = subtree ? &sl->sub_depth : &sl->lock_depth;
+	if (atomic_load_explicit(owner, memory_order_relaxed) != t->tid)
+		return sg_err(SG_ESTATE, "%s: the calling thread does not hold the lock", fn);
+	if (--*depth == 0) {
+		atomic_store_explicit(owner, 0, memory_order_relaxed);
+		held_remove(tx->s, idx, subtree);
+		t->locks_held--;
+		*released = 1;
+	}
+	return SG_OK;
+}
+
+static sg_status unlock_call(sg_scene *s, sg_node n, int subtree, int *released, const char *fn)
+{
+	SG_WRITER(s, do_unlock(tx, n, subtree, released, fn));
+}
+
+static sg_status unlock(sg_scene *s, sg_node n, int subtree, const char *fn)
+{
+	int released = 0;
+	sg_status st = unlock_call(s, n, subtree, &released, fn);
+	if (released)
+		broadcast(s);
+	return st;
+}
+
+sg_status sg_node_unlock(sg_scene *s, sg_node n) { return unlock(s, n, 0, "sg_node_unlock"); }
+
+/* -------------------------------------------------------- subtree locks */
+static sg_status do_subtree_lock(struct sg_txn *tx, sg_node n, int try, const char *fn)
+{
+	struct sg_thread *t = sg_self();
+	sg_scene *s = tx->s;
+	uint32_t idx, i, at;
+	struct sg_slot *sl;
+	uint64_t owner;
+	int nomem;
+	sg_status st;
+	if ((st = sg_w_check(tx, SG_K_NODE, n.id, fn, &idx)))
+		return st;
+	sl = nslot(s, idx);
+	owner = atomic_load_explicit(&sl->sub_owner, memory_order_relaxed);
+	if (owner == t->tid) {
+		sl->sub_depth++;
+		return SG_OK;
+	}
+	/* (a) an ancestor-or-self locked by another thread */
+	at = s->nsub ? walk_up(tx, idx, sub_locked_by_other, &t->tid, &nomem) : SG_NIL;
+	if (s->nsub && nomem)
+		return sg_err(SG_ENOMEM, "%s", fn);
+	if (at != SG_NIL) {
+		_Atomic uint64_t *f = &nslot(s, at)->sub_owner;
+		if (try)
+			return sg_err(SG_EBUSY, "%s: an enclosing subtree is locked by another thread", fn);
+		return sg_w_wait(tx, f, atomic_load_explicit(f, memory_order_relaxed), fn, "an enclosing subtree is locked");
+	}
+	/* (b) another thread's lock inside the subtree: walk up from each. */
+	for (i = 0; i < s->nheld; i++) {
+		const struct sg_held *h = &s->held[i];
+		if (h->owner == t->tid)
+			continue;
+		if (walk_up(tx, h->idx, is_target, &idx, &nomem) != SG_NIL || nomem) {
+			_Atomic uint64_t *f = h->subtree ? &nslot(s, h->idx)->sub_owner : &nslot(s, h->idx)->lock_owner;
+			if (nomem)
+				return sg_err(SG_ENOMEM, "%s", fn);
+			if (try)
+				return sg_err(SG_EBUSY, "%s: a lock of another thread lies inside the subtree", fn);
+			return sg_w_wait(tx, f, h->owner, fn, "a node inside the subtree is locked");
+		}
+	}
+	if ((st = held_add(s, idx, 1, t->tid)))
+		return sg_err(st, "%s", fn);
+	atomic_store_explicit(&sl->sub_owner, t->tid, memory_order_relaxed);
+	sl->sub_depth = 1;
+	t->locks_held++;
+	return SG_OK;
+}
+
+sg_status sg_subtree_lock(sg_scene *s, sg_node root) { SG_WRITER(s, do_subtree_lock(tx, root, 0, "sg_subtree_lock")); }
+sg_status sg_subtree_trylock(sg_scene *s, sg_node root)
+{
+	SG_WRITER(s, do_subtree_lock(tx, root, 1, "sg_subtree_trylock"));
+}
+sg_status sg_subtree_unlock(sg_scene *s, sg_node root) { return unlock(s, root, 1, "sg_subtree_unlock"); }
