@@ -158,7 +158,8 @@ sg_status sg_pipe_pick_all(sg_pipe *p, sg_node root, int x, int y, sg_pick_hit *
 	if (!count || (cap && !out))
 		return sg_err(SG_EINVAL, "sg_pipe_pick_all: count is NULL, or out is NULL with cap > 0");
 	if ((st = pick(p, root, x, y, &pk, "sg_pipe_pick_all")) == SG_OK) {
-		memcpy(out, pk.hits, (pk.n < cap ? pk.n : cap) * sizeof *out);
+		if (pk.n && cap) /* hits is NULL when nothing was hit */
+			memcpy(out, pk.hits, (pk.n < cap ? pk.n : cap) * sizeof *out);
 		*count = pk.n;
 	}
 	sg_free(pk.hits);
