@@ -1,0 +1,374 @@
+/*
+ * test_locks.c — node locks (sg/node.h, paper 4.4): recursive for the
+ * owner, SG_EBUSY for trylock from another thread and for another thread's
+ * writer call inside its transaction, SG_ESTATE for unlock by a non-owner,
+ * SG_EBUSY for destroy by the holder; other threads' writer calls wait
+ * until the unlock; readers are never blocked.
+ */
+#include "sgt.h"
+
+/* A helper thread runs one call and reports when it returned. */
+enum op { OP_TRYLOCK, OP_LOCK, OP_UNLOCK, OP_SET_NAME, OP_SET_USER, OP_DESTROY, OP_ADD_CHILD, OP_ADD_PRIM,
+          OP_PRIM_DESTROY, OP_GET_USER, OP_TXN_SET_USER };
+
+struct call {
+	sg_scene *s;
+	enum op op;
+	sg_node n, other;
+	sg_prim p;
+	_Atomic int done;
+	int st, st2;
+	uint64_t value;
+	pthread_t th;
+};
+
+static void *run_call(void *arg)
+{
+	struct call *c = arg;
+	switch (c->op) {
+	case OP_TRYLOCK: c->st = sg_node_trylock(c->s, c->n); break;
+	case OP_LOCK:
+		c->st = sg_node_lock(c->s, c->n);
+		if (c->st == SG_OK)
+			c->st2 = sg_node_unlock(c->s, c->n);
+		break;
+	case OP_UNLOCK: c->st = sg_node_unlock(c->s, c->n); break;
+	case OP_SET_NAME: c->st = sg_node_set_name(c->s, c->n, "from B"); break;
+	case OP_SET_USER: c->st = sg_node_set_user(c->s, c->n, c->value); break;
+	case OP_DESTROY: c->st = sg_node_destroy(c->s, c->n); break;
+	case OP_ADD_CHILD: c->st = sg_node_add_child(c->s, c->other, c->n); break;
+	case OP_ADD_PRIM: c->st = sg_node_add_prim(c->s, c->n, c->p); break;
+	case OP_PRIM_DESTROY: c->st = sg_prim_destroy(c->s, c->p); break;
+	case OP_GET_USER: c->st = sg_node_get_user(c->s, c->n, &c->value); break;
+	case OP_TXN_SET_USER:
+		/* Inside a transaction: no waiting (it could deadlock), SG_EBUSY,
+		 * and the transaction stays open for its other edits. */
+		c->st2 = sg_txn_begin(c->s);
+		c->st = sg_node_set_user(c->s, c->n, 5);
+		if (sg_node_set_user(c->s, c->other, 6) != SG_OK)
+			c->st2 = -1;
+		if (sg_txn_commit(c->s) != SG_OK)
+			c->st2 = -2;
+		break;
+	}
+	atomic_store(&c->done, 1);
+	return NULL;
+}
+
+static void start(struct call *c) { assert_int_equal(pthread_create(&c->th, NULL, run_call, c), 0); }
+static int finish(struct call *c)
+{
+	pthread_join(c->th, NULL);
+	return c->st;
+}
+/* Runs a call on another thread to completion. */
+static int elsewhere(sg_scene *s, enum op op, sg_node n)
+{
+	struct call c = {.s = s, .op = op, .n = n};
+	start(&c);
+	return finish(&c);
+}
+
+/* A thread that holds a node's lock until told to let go. */
+struct holder {
+	sg_scene *s;
+	sg_node n;
+	_Atomic int held, release;
+	int st_lock, st_unlock;
+	pthread_t th;
+};
+
+static void *holder_thread(void *arg)
+{
+	struct holder *h = arg;
+	h->st_lock = sg_node_lock(h->s, h->n);
+	atomic_store(&h->held, 1);
+	while (!atomic_load(&h->release))
+		sgt_sleep_ms(1);
+	h->st_unlock = sg_node_unlock(h->s, h->n);
+	return NULL;
+}
+
+static void hold(struct holder *h)
+{
+	assert_int_equal(pthread_create(&h->th, NULL, holder_thread, h), 0);
+	while (!atomic_load(&h->held))
+		sgt_sleep_ms(1);
+	OK(h->st_lock);
+}
+
+static void release(struct holder *h)
+{
+	atomic_store(&h->release, 1);
+	pthread_join(h->th, NULL);
+	OK(h->st_unlock);
+}
+
+static void test_recursive(void **state)
+{
+	sg_scene *s = *state;
+	sg_node n;
+	OK(sg_node_create(s, &n));
+	OK(sg_node_lock(s, n));
+	OK(sg_node_lock(s, n));
+	OK(sg_node_trylock(s, n)); /* the owner's trylock nests too */
+	OK(sg_node_set_user(s, n, 1)); /* the owner writes freely */
+	OK(sg_node_unlock(s, n));
+	OK(sg_node_unlock(s, n));
+	EXPECT(SG_EBUSY, elsewhere(s, OP_TRYLOCK, n)); /* depth 1: still held (EBUSY: takes nothing) */
+	OK(sg_node_unlock(s, n));
+	EXPECT(SG_ESTATE, sg_node_unlock(s, n));
+	assert_non_null(strstr(sg_errmsg(), "does not hold"));
+	/* Free now: another thread takes it and gives it back. */
+	OK(elsewhere(s, OP_LOCK, n));
+	/* Held by a live thread: not ours to take or to give back. */
+	{
+		struct holder h = {.s = s, .n = n};
+		hold(&h);
+		EXPECT(SG_EBUSY, sg_node_trylock(s, n));
+		EXPECT(SG_ESTATE, sg_node_unlock(s, n));
+		EXPECT(SG_ESTATE, elsewhere(s, OP_UNLOCK, n)); /* nor a third thread's */
+		EXPECT(SG_EBUSY, elsewhere(s, OP_TRYLOCK, n));
+		release(&h);
+	}
+	OK(sg_node_trylock(s, n));
+	OK(sg_node_unlock(s, n));
+	OK(sg_node_destroy(s, n));
+}
+
+static void test_errors(void **state)
+{
+	sg_scene *s = *state;
+	sg_node n, dead;
+	OK(sg_node_create(s, &n));
+	OK(sg_node_create(s, &dead));
+	OK(sg_node_destroy(s, dead));
+	EXPECT(SG_EINVAL, sg_node_lock(NULL, n));
+	EXPECT(SG_EINVAL, sg_node_trylock(NULL, n));
+	EXPECT(SG_EINVAL, sg_node_unlock(NULL, n));
+	EXPECT(SG_ESTALE, sg_node_lock(s, SG_NULL_NODE));
+	EXPECT(SG_ESTALE, sg_node_trylock(s, SG_NULL_NODE));
+	EXPECT(SG_ESTALE, sg_node_unlock(s, SG_NULL_NODE));
+	EXPECT(SG_ESTALE, sg_node_lock(s, dead));
+	EXPECT(SG_ESTALE, sg_node_trylock(s, dead));
+	EXPECT(SG_ESTALE, sg_node_unlock(s, dead));
+	EXPECT(SG_ESTATE, sg_node_unlock(s, n)); /* nobody holds it */
+	OK(sg_node_destroy(s, n));
+}
+
+/* The holder cannot destroy the node (SG_EBUSY, nothing changes) until it
+ * has fully unlocked it. */
+static void test_destroy_while_held(void **state)
+{
+	sg_scene *s = *state;
+	sg_node p, n;
+	size_t c;
+	OK(sg_node_create(s, &p));
+	OK(sg_node_create(s, &n));
+	OK(sg_node_add_child(s, p, n));
+	OK(sg_node_lock(s, n));
+	OK(sg_node_lock(s, n));
+	EXPECT(SG_EBUSY, sg_node_destroy(s, n));
+	assert_non_null(strstr(sg_errmsg(), "lock"));
+	OK(sg_node_unlock(s, n));
+	EXPECT(SG_EBUSY, sg_node_destroy(s, n));
+	OK(sg_txn_begin(s));
+	EXPECT(SG_EBUSY, sg_node_destroy(s, n));
+	OK(sg_txn_commit(s));
+	OK(sg_node_get_children(s, p, NULL, 0, &c));
+	assert_int_equal(c, 1);
+	OK(sg_node_unlock(s, n));
+	OK(sg_node_destroy(s, n));
+	OK(sg_node_destroy(s, p));
+}
+
+/* Other threads' writer calls on a locked node wait until the unlock;
+ * the owner keeps writing meanwhile; readers are not blocked. */
+static void test_writers_wait(void **state)
+{
+	sg_scene *s = *state;
+	sg_node n, parent, spare;
+	sg_prim p;
+	struct call c[6];
+	char name[SG_NAME_MAX];
+	uint64_t v;
+	int i;
+	OK(sg_node_create(s, &n));
+	OK(sg_node_create(s, &parent));
+	OK(sg_node_create(s, &spare));
+	OK(sg_prim_create(s, SG_POINTS, &p));
+	OK(sg_node_lock(s, n));
+	memset(c, 0, sizeof c);
+	for (i = 0; i < 6; i++) {
+		c[i].s = s;
+		c[i].n = n;
+		c[i].other = parent;
+		c[i].p = p;
+	}
+	c[0].op = OP_SET_NAME;
+	c[1].op = OP_SET_USER;
+	c[1].value = 9;
+	c[2].op = OP_ADD_CHILD;  /* n as the child */
+	c[3].op = OP_ADD_PRIM;
+	c[4].op = OP_LOCK;       /* lock, then unlock */
+	c[5].op = OP_GET_USER;   /* a reader: not blocked */
+	for (i = 0; i < 6; i++)
+		start(&c[i]);
+	OK(finish(&c[5]));
+	sgt_sleep_ms(200);
+	for (i = 0; i < 5; i++)
+		assert_int_equal(atomic_load(&c[i].done), 0);
+	/* Meanwhile the owner writes, and other nodes are writable by all. */
+	OK(sg_node_set_user(s, n, 1));
+	OK(sg_node_set_name(s, n, "owner"));
+	OK(sg_node_get_user(s, n, &v));
+	assert_int_equal(v, 1);
+	OK(elsewhere(s, OP_SET_NAME, spare));
+	OK(sg_node_unlock(s, n));
+	for (i = 0; i < 5; i++)
+		OK(finish(&c[i]));
+	OK(c[4].st2);
+	OK(sg_node_get_name(s, n, name, sizeof name));
+	assert_string_equal(name, "from B");
+	OK(sg_node_get_user(s, n, &v));
+	assert_int_equal(v, 9);
+	{
+		size_t cnt;
+		OK(sg_node_get_parents(s, n, NULL, 0, &cnt));
+		assert_int_equal(cnt, 1);
+		OK(sg_node_get_prims(s, n, NULL, 0, &cnt));
+		assert_int_equal(cnt, 1);
+	}
+	/* Destroy from another thread waits too; so does destroying a prim
+	 * that a locked node holds (it edits the node). */
+	OK(sg_node_lock(s, n));
+	{
+		struct call d = {.s = s, .op = OP_DESTROY, .n = n}, pd = {.s = s, .op = OP_PRIM_DESTROY, .p = p};
+		start(&d);
+		start(&pd);
+		sgt_sleep_ms(150);
+		assert_int_equal(atomic_load(&d.done), 0);
+		assert_int_equal(atomic_load(&pd.done), 0);
+		OK(sg_node_unlock(s, n));
+		OK(finish(&pd));
+		OK(finish(&d));
+	}
+	EXPECT(SG_ESTALE, sg_node_get_user(s, n, &v));
+	OK(sg_node_destroy(s, parent));
+	OK(sg_node_destroy(s, spare));
+}
+
+/* Destroying a node edits its parents' and children's versions (their
+ * lists lose it), as add_child and prim_destroy edit theirs: so it waits
+ * for a lock on any of them, like those calls do.  The holder sees its
+ * node's children change only when it lets go. */
+static void test_neighbour_destroy_waits(void **state)
+{
+	sg_scene *s = *state;
+	sg_node parent, n, child;
+	size_t c;
+	OK(sg_node_create(s, &parent));
+	OK(sg_node_create(s, &n));
+	OK(sg_node_create(s, &child));
+	OK(sg_node_add_child(s, parent, n));
+	OK(sg_node_add_child(s, n, child));
+	/* The parent is locked: destroying its child waits. */
+	OK(sg_node_lock(s, parent));
+	{
+		struct call d = {.s = s, .op = OP_DESTROY, .n = n};
+		start(&d);
+		sgt_sleep_ms(150);
+		assert_int_equal(atomic_load(&d.done), 0);
+		OK(sg_node_get_children(s, parent, NULL, 0, &c));
+		assert_int_equal(c, 1);
+		OK(sg_node_unlock(s, parent));
+		OK(finish(&d));
+	}
+	OK(sg_node_get_children(s, parent, NULL, 0, &c));
+	assert_int_equal(c, 0);
+	/* The child is locked: destroying its parent waits. */
+	OK(sg_node_add_child(s, parent, child));
+	OK(sg_node_lock(s, child));
+	{
+		struct call d = {.s = s, .op = OP_DESTROY, .n = parent};
+		start(&d);
+		sgt_sleep_ms(150);
+		assert_int_equal(atomic_load(&d.done), 0);
+		OK(sg_node_get_parents(s, child, NULL, 0, &c));
+		assert_int_equal(c, 1);
+		OK(sg_node_unlock(s, child));
+		OK(finish(&d));
+	}
+	OK(sg_node_get_parents(s, child, NULL, 0, &c));
+	assert_int_equal(c, 0);
+	/* Inside a transaction: SG_EBUSY, nothing changed. */
+	OK(sg_node_create(s, &parent));
+	OK(sg_node_add_child(s, parent, child));
+	{
+		struct holder h = {.s = s, .n = child};
+		hold(&h);
+		OK(sg_txn_begin(s));
+		EXPECT(SG_EBUSY, sg_node_destroy(s, parent));
+		OK(sg_txn_commit(s));
+		release(&h);
+	}
+	OK(sg_node_get_parents(s, child, NULL, 0, &c));
+	assert_int_equal(c, 1);
+	OK(sg_node_destroy(s, parent));
+	OK(sg_node_destroy(s, child));
+}
+
+/* Inside another thread's transaction the call does not wait: SG_EBUSY,
+ * and that transaction goes on. */
+static void test_busy_in_txn(void **state)
+{
+	sg_scene *s = *state;
+	sg_node n, m;
+	struct call c;
+	uint64_t v;
+	OK(sg_node_create(s, &n));
+	OK(sg_node_create(s, &m));
+	OK(sg_node_lock(s, n));
+	memset(&c, 0, sizeof c);
+	c.s = s;
+	c.op = OP_TXN_SET_USER;
+	c.n = n;
+	c.other = m;
+	start(&c);
+	EXPECT(SG_EBUSY, finish(&c));
+	OK(c.st2);
+	OK(sg_node_get_user(s, n, &v));
+	assert_int_equal(v, 0);
+	OK(sg_node_get_user(s, m, &v));
+	assert_int_equal(v, 6);
+	OK(sg_node_unlock(s, n));
+	OK(sg_node_destroy(s, n));
+	OK(sg_node_destroy(s, m));
+}
+
+/* A lock taken inside a transaction outlives its commit and its abort. */
+static void test_lock_in_txn(void **state)
+{
+	sg_scene *s = *state;
+	sg_node n;
+	OK(sg_node_create(s, &n));
+	OK(sg_txn_begin(s));
+	OK(sg_node_lock(s, n));
+	OK(sg_txn_abort(s));
+	EXPECT(SG_EBUSY, elsewhere(s, OP_TRYLOCK, n));
+	OK(sg_txn_begin(s));
+	OK(sg_node_unlock(s, n));
+	OK(sg_txn_commit(s));
+	OK(elsewhere(s, OP_LOCK, n));
+	OK(sg_node_destroy(s, n));
+}
+
+int main(void)
+{
+#define T(f) cmocka_unit_test_setup_teardown(f, sgt_setup_scene, sgt_teardown_scene)
+	const struct CMUnitTest tests[] = {
+		T(test_recursive),    T(test_errors),      T(test_destroy_while_held),
+		T(test_writers_wait), T(test_neighbour_destroy_waits), T(test_busy_in_txn), T(test_lock_in_txn),
+	};
+	return cmocka_run_group_tests_name("locks", tests, NULL, NULL);
+}
