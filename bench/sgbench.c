@@ -56,6 +56,7 @@ struct opts {
 	int same;          /* --layout same: every pipe draws the whole view */
 	const char *png, *lat_out;
 	const char *model; /* --model: instances of a model file replace the boxes */
+	const char *samples; /* --samples: one line a second: time, RSS, versions, GL objects */
 	int lods;
 };
 
@@ -107,6 +108,7 @@ static sg_prim dyn_prim[NDYN], quad;
 static pthread_mutex_t dyn_mtx = PTHREAD_MUTEX_INITIALIZER; /* which dyn slot is which node */
 static atomic_int phase; /* 0 warm-up, 1 measuring, 2 stop */
 static atomic_long increments, failures;
+static atomic_ullong gl_alive0; /* pipe 0's GL objects, for --samples */
 static atomic_long probe_value;
 
 #define CHECKED(call)                                                                   \
@@ -464,6 +466,8 @@ static void *pipe_main(void *a)
 		if (!measuring || atomic_load(&phase) != 1)
 			continue;
 		sg_pipe_stats_get(p, &ps);
+		if (pp->id == 0)
+			atomic_store(&gl_alive0, ps.gl_alive);
 		push(&pp->frame_ms, (t1 - t0) * 1e3);
 		push(&pp->view_ms, (double)ps.view_ns * 1e-6);
 		push(&pp->render_ms, (double)ps.render_ns * 1e-6);
@@ -488,6 +492,20 @@ static void *pipe_main(void *a)
 }
 
 /* --------------------------------------------------------------- main */
+static double rss_now_mb(void)
+{
+	FILE *f = fopen("/proc/self/status", "r");
+	char line[256];
+	double kb = 0;
+	if (!f)
+		return 0;
+	while (fgets(line, sizeof line, f))
+		if (!strncmp(line, "VmRSS:", 6))
+			kb = atof(line + 6);
+	fclose(f);
+	return kb / 1024.0;
+}
+
 static double rss_mb(void)
 {
 	FILE *f = fopen("/proc/self/status", "r");
@@ -510,7 +528,7 @@ static void usage(void)
 	        "               [--stereo mono|anaglyph] [--writers W] [--ops xform,material,payload,topology,merge]\n"
 	        "               [--rate OPS_PER_S] [--seconds S] [--warmup S] [--frames F] [--no-check] [--broken]\n"
 	        "               [--plain] [--layout wall|same] [--png PATH] [--lat-out PATH]\n"
-	        "               [--model FILE [--lods 1-4]]\n"
+	        "               [--model FILE [--lods 1-4]] [--samples FILE]\n"
 	        "  --model: each visible leaf draws the model (OBJ, PLY, STL, glTF...) instead\n"
 	        "           of its box, with --lods levels of detail (default 3)\n"
 	        "  --layout same: every pipe draws the whole view (default wall: tiles)\n"
@@ -643,6 +661,9 @@ static int parse(int argc, char **argv)
 		} else if (!strcmp(a, "--png")) {
 			NEED;
 			O.png = v;
+		} else if (!strcmp(a, "--samples")) {
+			NEED;
+			O.samples = v;
 		} else if (!strcmp(a, "--model")) {
 			NEED;
 			O.model = v;
@@ -702,6 +723,8 @@ int main(int argc, char **argv)
 	long frames = 0, tornf = 0, checkedf = 0, wops = 0;
 	uint64_t total = 0;
 	int i, tty = isatty(2);
+	FILE *samples_f = NULL;
+	double next_sample = 0;
 	static const char *const mode_name[] = {"serial", "multistage", "parallel", "viewparallel"};
 	sg_scene_stats ss;
 
@@ -726,8 +749,23 @@ int main(int argc, char **argv)
 	usleep((useconds_t)(O.warmup * 1e6));
 	t0 = now();
 	atomic_store(&phase, 1);
+	if (O.samples && !(samples_f = fopen(O.samples, "w"))) {
+		fprintf(stderr, "sgbench: cannot write %s\n", O.samples);
+		atomic_fetch_add(&failures, 1);
+	}
+	if (samples_f)
+		fprintf(samples_f, "# seconds rss_mb versions_live retired_pending gl_alive_pipe0 frames_pipe0\n");
 	while (atomic_load(&phase) == 1) {
 		double el = now() - t0;
+		if (samples_f && el >= next_sample) {
+			sg_scene_stats st;
+			sg_scene_stats_get(S, &st);
+			fprintf(samples_f, "%.1f %.1f %llu %llu %llu %ld\n", el, rss_now_mb(),
+			        (unsigned long long)st.versions_live, (unsigned long long)st.retired_pending,
+			        (unsigned long long)atomic_load(&gl_alive0), pp[0].frames);
+			fflush(samples_f);
+			next_sample += 1.0;
+		}
 		if (!O.frames && el >= O.seconds)
 			break;
 		if (O.frames && el > 600)
@@ -740,6 +778,8 @@ int main(int argc, char **argv)
 	}
 	atomic_store(&phase, 2);
 	t1 = now();
+	if (samples_f)
+		fclose(samples_f);
 	if (tty)
 		fprintf(stderr, "\r%60s\r", "");
 	for (i = 0; i < O.writers; i++)

@@ -241,6 +241,7 @@ struct sg_reclaim {
 	pthread_cond_t cond;       /* new work / stop */
 	pthread_cond_t idle_cond;  /* quiesce waiters */
 	struct sg_retired *queue;  /* under mtx: handed over by writers */
+	struct sg_retired *queue_tail;
 	uint64_t retired, processed; /* under mtx */
 	_Atomic uint64_t pins[SG_MAX_PINS]; /* UINT64_MAX: idle */
 	uint8_t pin_used[SG_MAX_PINS];      /* under mtx */
