@@ -28,6 +28,7 @@ function(sg_test name)
 endfunction()
 
 sg_test(test_image LABELS unit)
+sg_test(test_handles LABELS unit)
 
 # Renderer tests (golden images live in tests/golden).
 foreach(t test_render test_render_cache test_render_stress test_frame_accuracy test_model test_pick test_subtree_lock)

@@ -192,6 +192,7 @@ enum { SG_CH_DATA = 1, SG_CH_BOUNDS = 2, SG_CH_XFORM = 4, SG_CH_TEXID = 8 };
 
 struct sg_pool {
 	uint8_t kind;
+	uint8_t tag;             /* the scene's, in every generation (pool.c) */
 	sg_pool_config cfg;
 	_Atomic(struct sg_slot *) blocks[SG_POOL_MAX_BLOCKS];
 	_Atomic uint32_t nslots; /* slots with storage; readers bound-check here */
@@ -280,7 +281,7 @@ struct sg_thread {
 struct sg_thread *sg_self(void);
 
 /* ------------------------------------------------------ core functions */
-int sg_pool_init(struct sg_pool *p, int kind, const sg_pool_config *cfg);
+int sg_pool_init(struct sg_pool *p, int kind, const sg_pool_config *cfg, uint8_t tag);
 void sg_pool_fini(struct sg_pool *p);
 sg_status sg_pool_alloc(struct sg_pool *p, uint32_t *idx); /* W */
 void sg_pool_unalloc(struct sg_pool *p, uint32_t idx);     /* W: never-published slot */

@@ -40,10 +40,11 @@ static int add_block(struct sg_pool *p)
 	return 0;
 }
 
-int sg_pool_init(struct sg_pool *p, int kind, const sg_pool_config *cfg)
+int sg_pool_init(struct sg_pool *p, int kind, const sg_pool_config *cfg, uint8_t tag)
 {
 	memset(p, 0, sizeof *p);
 	p->kind = (uint8_t)kind;
+	p->tag = tag;
 	p->cfg = *cfg;
 	p->free_head = p->alloc_head = p->ret_head = SG_NIL;
 	atomic_init(&p->nslots, 0);
@@ -134,12 +135,13 @@ sg_status sg_pool_alloc(struct sg_pool *p, uint32_t *out)
 		idx = p->used++;
 	}
 	sl = sg_pool_slot(p, idx);
-	/* Generation 0 is never used, so the all-zero handle is never valid. */
+	/* A generation is the scene's tag (high 8 bits, never 0) and a reuse
+	 * count (low 24): a handle from another scene answers SG_ESTALE instead
+	 * of reaching this scene's object in the same slot (unless 256 scenes
+	 * apart), and generation 0 — the all-zero handle — never exists. */
 	{
-		uint32_t g = atomic_load_explicit(&sl->gen, memory_order_relaxed) + 1;
-		if (g == 0)
-			g = 1;
-		atomic_store_explicit(&sl->gen, g, memory_order_relaxed);
+		uint32_t g = (atomic_load_explicit(&sl->gen, memory_order_relaxed) + 1) & 0xFFFFFFu;
+		atomic_store_explicit(&sl->gen, (uint32_t)p->tag << 24 | g, memory_order_relaxed);
 	}
 	sl->live = 1;
 	sl->pending = NULL;

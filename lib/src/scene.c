@@ -25,9 +25,11 @@ static sg_status check_pool(const sg_pool_config *p, const char *what)
 
 sg_status sg_scene_create(const sg_scene_config *cfg, sg_scene **out)
 {
+	static _Atomic unsigned next_tag;
 	sg_scene_config d;
 	sg_scene *s;
 	sg_status st;
+	uint8_t tag;
 	int k;
 	if (!out)
 		return sg_err(SG_EINVAL, "sg_scene_create: out is NULL");
@@ -42,13 +44,14 @@ sg_status sg_scene_create(const sg_scene_config *cfg, sg_scene **out)
 	if (!s)
 		return sg_err(SG_ENOMEM, "sg_scene_create");
 	atomic_init(&s->seq, 1);
+	tag = (uint8_t)(atomic_fetch_add(&next_tag, 1) % 255 + 1); /* 1..255 */
 	atomic_init(&s->versions_live, 0);
 	atomic_init(&s->pipes, 0);
 	if (sg_sync_create(&s->sync) != 0)
 		goto fail_free;
 	for (k = 0; k < SG_K_COUNT; k++) {
 		const sg_pool_config *pc = k == SG_K_NODE ? &cfg->nodes : k == SG_K_PRIM ? &cfg->prims : &cfg->textures;
-		if (sg_pool_init(&s->pools[k], k, pc) != 0)
+		if (sg_pool_init(&s->pools[k], k, pc, tag) != 0)
 			goto fail_pools;
 	}
 	if (pthread_mutex_init(&s->lock_mtx, NULL) != 0)
