@@ -838,8 +838,15 @@ int main(int argc, char **argv)
 			sg_image_free(&wall);
 		}
 	}
-	for (i = 0; i < O.pipes; i++)
+	for (i = 0; i < O.pipes; i++) {
 		sg_image_free(&pp[i].img);
+		free(pp[i].frame_ms.v);
+		free(pp[i].view_ms.v);
+		free(pp[i].render_ms.v);
+		free(pp[i].view_ns_leaf.v);
+	}
+	for (i = 0; i < O.writers; i++)
+		free(wr[i].lat.v);
 	sg_scene_stats_get(S, &ss);
 
 	printf("{\"backend\":\"%s\",\"scenario\":\"%s\",\"leaves\":%ld,\"visible\":%ld,\"width\":%d,\"height\":%d,"

@@ -76,7 +76,7 @@ for args in "--pipes 3" "--leaves abc" "--mode fast" "--size 10" "--nonsense" "-
 	rc=$?
 	if [[ $rc == 2 && -s $tmp/err ]]; then ok "bad args '$args'"; else bad "bad args '$args': rc=$rc"; fi
 done
-"$sgb" --leaves 100 --seconds 0.2 --warmup 0 --png /nonexistent/dir/x.png >/dev/null 2>"$tmp/err"
+"$sgb" --leaves 100 --frames 2 --warmup 0 --png /nonexistent/dir/x.png >/dev/null 2>"$tmp/err"
 rc=$?
 if [[ $rc == 1 ]] && grep -q "cannot write" "$tmp/err"; then ok "unwritable PNG path"; else bad "unwritable PNG path: rc=$rc"; fi
 

@@ -19,6 +19,9 @@
 #include "sgt.h"
 
 static int is_backend(const char *name) { return strcmp(sg_backend_name(), name) == 0; }
+/* The non-blocking backends (rcu, epoch) make the promises the "rcu" tests
+ * check; only the baseline makes writers wait for readers. */
+static int writers_overlap(void) { return !is_backend("mutex"); }
 
 /* Waits up to `sec` seconds for *flag; returns whether it was set. */
 static int wait_flag(_Atomic int *flag, double sec)
@@ -121,7 +124,7 @@ static void test_rcu_writer_overlaps_reader(void **state)
 	sg_scene_stats st;
 	uint64_t v;
 	(void)state;
-	if (!is_backend("rcu")) {
+	if (!writers_overlap()) {
 		print_message("skipped: the %s backend makes writers wait for readers by design "
 		              "(test_mutex_writer_waits_for_reader checks that)\n",
 		              sg_backend_name());
@@ -258,7 +261,7 @@ static void test_getter_during_txn(void **state)
 	sg_scene *s = sgt_scene_new();
 	struct getter g;
 	pthread_t th;
-	int rcu = is_backend("rcu");
+	int rcu = writers_overlap();
 	(void)state;
 	memset(&g, 0, sizeof g);
 	g.s = s;
@@ -299,7 +302,7 @@ int main(int argc, char **argv)
 	};
 	const char *which = argc > 1 ? argv[1] : "";
 	if (!strcmp(which, "rcu") || !strcmp(which, "mutex")) {
-		if (!is_backend(which)) {
+		if (!strcmp(which, "rcu") ? !writers_overlap() : !is_backend(which)) {
 			printf("SKIPPED: test_%s: the %s backend promises the opposite (test_overlap_%s checks it)\n",
 			       !strcmp(which, "rcu") ? "rcu_writer_overlaps_reader" : "mutex_writer_waits_for_reader",
 			       sg_backend_name(), sg_backend_name());

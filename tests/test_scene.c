@@ -114,7 +114,7 @@ static void test_backend_name(void **state)
 	const char *b = sg_backend_name();
 	(void)state;
 	assert_non_null(b);
-	assert_true(strcmp(b, "mutex") == 0 || strcmp(b, "rcu") == 0);
+	assert_true(strcmp(b, "mutex") == 0 || strcmp(b, "rcu") == 0 || strcmp(b, "epoch") == 0);
 	print_message("backend: %s\n", b);
 }
 

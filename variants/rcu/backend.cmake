@@ -1,4 +1,5 @@
 # RCU backend: liburcu, memb flavour (see sync_rcu.c for why).
 pkg_check_modules(URCU REQUIRED IMPORTED_TARGET liburcu)
-set(SG_BACKEND_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/variants/rcu/sync_rcu.c)
+set(SG_BACKEND_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/variants/rcu/sync_rcu.c
+                       ${CMAKE_CURRENT_SOURCE_DIR}/variants/common/thread_reg.c)
 set(SG_BACKEND_LIBS PkgConfig::URCU)

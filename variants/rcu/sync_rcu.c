@@ -24,11 +24,12 @@
  *   - Registration: memb needs each reader thread registered.  Threads are
  *     registered lazily at their first section and unregistered by a
  *     pthread key destructor when they exit (or by thread_offline), so any
- *     thread may read without ceremony.
+ *     thread may read without ceremony (variants/common/thread_reg.c, shared
+ *     with the epoch backend).
  *
- *   - Keys: an atomic counter; fetch_add is unique without a lock.
- *     Relaxed order suffices: a key is published inside a version, whose
- *     store-release orders it.
+ *   - Keys: an atomic counter (thread_reg.c); fetch_add is unique without a
+ *     lock.  Relaxed order suffices: a key is published inside a version,
+ *     whose store-release orders it.
  *
  * Flavour: memb (membarrier-based) — readers pay no fence, threads need no
  * quiescent-state calls (qsbr would force the application to announce
@@ -36,10 +37,10 @@
  * measurement is in docs/rcu.md.
  */
 #include <pthread.h>
-#include <stdatomic.h>
 #include <stdlib.h>
 #include <urcu.h>
 
+#include "../common/thread_reg.h"
 #include "sync.h"
 #include "tsan.h"
 
@@ -47,32 +48,20 @@ struct sg_sync {
 	pthread_mutex_t wlock;
 };
 
-static _Atomic uint64_t key_counter;
-static pthread_key_t reg_key;
-static pthread_once_t reg_once = PTHREAD_ONCE_INIT;
-static _Thread_local int registered;
 static char gp_token; /* TSan's name for the grace-period edge: see above */
 
-static void reg_exit(void *arg)
+/* thread_reg.c's hooks.  liburcu keeps the registration in its own TLS,
+ * so the token only says "registered". */
+void *sg_backend_thread_register(void)
 {
-	(void)arg;
-	if (registered) {
-		rcu_unregister_thread();
-		registered = 0;
-	}
+	rcu_register_thread();
+	return (void *)1;
 }
 
-static void reg_init(void) { pthread_key_create(&reg_key, reg_exit); }
-
-static void ensure_registered(void)
+void sg_backend_thread_unregister(void *token)
 {
-	if (registered)
-		return;
-	pthread_once(&reg_once, reg_init);
-	rcu_register_thread();
-	registered = 1;
-	/* Any non-NULL value makes the destructor run at thread exit. */
-	pthread_setspecific(reg_key, (void *)1);
+	(void)token;
+	rcu_unregister_thread();
 }
 
 const char *sg_sync_name(void) { return "rcu"; }
@@ -104,7 +93,7 @@ void sg_sync_write_unlock(struct sg_sync *y) { pthread_mutex_unlock(&y->wlock); 
 void sg_sync_read_lock(struct sg_sync *y)
 {
 	(void)y;
-	ensure_registered();
+	sg_thread_reg_self();
 	rcu_read_lock();
 }
 
@@ -131,11 +120,11 @@ int sg_sync_frame_exclusive(void) { return 0; }
 void sg_sync_thread_offline(struct sg_sync *y)
 {
 	(void)y;
-	reg_exit(NULL);
+	sg_thread_reg_offline();
 }
 
 uint64_t sg_sync_key_next(struct sg_sync *y)
 {
 	(void)y;
-	return atomic_fetch_add_explicit(&key_counter, 1, memory_order_relaxed) + 1;
+	return sg_key_counter_next();
 }

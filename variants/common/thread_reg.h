@@ -1,0 +1,46 @@
+/*
+ * thread_reg.h — what the backends built on a reclamation library (rcu,
+ * epoch) share: lazy per-thread registration undone at thread exit, and
+ * the lock-free key counter.  Compiled into the library by the backend.cmake
+ * of each backend that uses it (at most one backend is linked, so the
+ * helper's one pthread key belongs to that backend).
+ *
+ * Registration.  Such libraries need every reader thread registered before
+ * its first section (liburcu's rcu_register_thread, ck_epoch's records),
+ * and the core lets any thread read without ceremony.  So the backend asks
+ * sg_thread_reg_self() at each outermost section: the first call in a
+ * thread runs the backend's sg_backend_thread_register() and keeps its
+ * token in a pthread key; the key's destructor runs
+ * sg_backend_thread_unregister(token) when the thread exits, and
+ * sg_thread_reg_offline() does it early (sg_sync_thread_offline).  A thread
+ * that reads again after going offline registers again.  The key is only
+ * ever touched by its own thread, so it needs no ordering.
+ */
+#ifndef SG_THREAD_REG_H
+#define SG_THREAD_REG_H
+
+#include <stdint.h>
+
+/*
+ * Defined by the backend.  register: registers the calling thread, returns
+ * its token (never NULL: the key holds NULL for "not registered").
+ * unregister: undoes it, in the same thread, outside any reader section.
+ */
+void *sg_backend_thread_register(void);
+void sg_backend_thread_unregister(void *token);
+
+/* The calling thread's token; registers it first if needed. */
+void *sg_thread_reg_self(void);
+
+/* Unregisters the calling thread now if it is registered. */
+void sg_thread_reg_offline(void);
+
+/*
+ * Context cache keys (sync.h: sg_sync_key_next): unique for the life of the
+ * process, increasing, across scenes.  A relaxed fetch_add is unique
+ * without a lock; no other order is needed, because a key reaches readers
+ * only inside a version, whose store-release publishes it.
+ */
+uint64_t sg_key_counter_next(void);
+
+#endif
