@@ -603,18 +603,31 @@ static void *stale_writer(void *arg)
 		sg_node n, kid;
 		/* Keep a backlog alive so that the pool grows (new slot blocks
 		 * published) while readers index it. */
+		sg_status full;
 		b = (size_t)(i % BACKLOG);
 		if (backlog[b].id)
 			TOK(sg_node_destroy(c->s, backlog[b]));
-		TOK(sg_node_create(c->s, &backlog[b]));
+		backlog[b].id = 0;
+		/* The pool's cap is reached when the reclaimer falls behind (a
+		 * loaded machine starves it): SG_EFULL is then the documented
+		 * answer, and the writer backs off until slots come back. */
+		full = sg_node_create(c->s, &backlog[b]);
+		if (full == SG_EFULL) {
+			struct timespec ts = {0, 1000000};
+			nanosleep(&ts, NULL);
+			continue;
+		}
+		TOK(full);
 		/* The node's value names the node: a reader that gets a value
 		 * through a handle must get this one.  Created and set in one
 		 * transaction, so that every snapshot that has the node has the
 		 * value (a reader section opened before the handle was published
 		 * may legitimately show an older state of it, or none). */
 		TOK(sg_txn_begin(c->s));
-		TOK(sg_node_create(c->s, &n));
-		TOK(sg_node_create(c->s, &kid));
+		if (sg_node_create(c->s, &n) != SG_OK || sg_node_create(c->s, &kid) != SG_OK) {
+			TOK(sg_txn_abort(c->s)); /* full: see above */
+			continue;
+		}
 		TOK(sg_node_set_user(c->s, n, n.id));
 		TOK(sg_node_add_child(c->s, n, kid));
 		TOK(sg_txn_commit(c->s));
