@@ -302,9 +302,64 @@ static void test_pipe_create_oom(void **st)
 	assert_true(done);
 }
 
+/* The N-th allocation fails during a frame, for every N a frame reaches:
+ * the frame answers SG_OK or SG_ENOMEM (drawing what it could), never
+ * crashes, and the next frames draw the whole scene again.  Covers the
+ * view stage's lists, the cache tables, rebuilds and the deletion queue. */
+static void test_frame_alloc_failures(void **st)
+{
+	sg_prim prim[3];
+	sg_node root = boxes(prim);
+	unsigned char texels[16] = {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255};
+	sg_texture t;
+	sg_pipe_config c;
+	long n;
+	int done = 0, mode;
+	(void)st;
+	ROK(sg_texture_create(scene, 2, 2, texels, SG_COPY, NULL, NULL, &t));
+	ROK(sg_prim_set_texture(scene, prim[0], t));
+	for (mode = 0; mode < SG_MODE_COUNT; mode++) {
+		sg_pipe *p;
+		sg_image ref = {0}, im = {0};
+		long nd;
+		int md;
+		sg_pipe_config_default(&c, W, H);
+		c.mode = (sg_mode)mode;
+		ROK(sg_pipe_create(scene, &c, &p));
+		ROK(sg_pipe_frame(p, root));
+		ROK(sg_pipe_flush(p));
+		ROK(sg_pipe_read_image(p, 0, &ref));
+		for (n = 0, done = 0; n < 400 && !done; n++) {
+			sg_status s;
+			set_colour(prim[1], (float)(n % 7) / 7.0f, 1, 0); /* a rebuild in every frame */
+			sg_fault_fail_after(n);
+			s = sg_pipe_frame(p, root);
+			done = sg_fault_hits() == 0;
+			sg_fault_fail_after(-1);
+			if (s != SG_OK)
+				assert_int_equal(s, SG_ENOMEM);
+		}
+		assert_true(done);
+		/* Whatever failed, the pipe recovers: the same scene, the same image. */
+		set_colour(prim[1], 0, 1, 0);
+		ROK(sg_pipe_frame(p, root));
+		ROK(sg_pipe_frame(p, root));
+		ROK(sg_pipe_flush(p));
+		ROK(sg_pipe_read_image(p, 0, &im));
+		ROK(sg_image_compare(&ref, &im, 0, &nd, &md));
+		assert_int_equal(nd, 0);
+		sg_image_free(&ref);
+		sg_image_free(&im);
+		ROK(sg_pipe_destroy(p));
+	}
+	ROK(sg_prim_set_texture(scene, prim[0], SG_NULL_TEXTURE));
+	ROK(sg_texture_destroy(scene, t));
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_frame_alloc_failures),
 		cmocka_unit_test(test_key_change_rebuilds_once_per_pipe),
 		cmocka_unit_test(test_deferred_deletion),
 		cmocka_unit_test(test_texture_keys),

@@ -586,7 +586,8 @@ void sg_view_stage_ex(struct sg_pipe *p, struct sg_dlist *d, sg_node root, int i
 	/* Inside the section: see reclaim.c for why the reclaimer sees it. */
 	sg_pin_set(s, d->pin, v.snap);
 
-	add_props(&v, &default_props); /* index 0 */
+	if (add_props(&v, &default_props) == UINT32_MAX) /* index 0, which every level starts from */
+		goto out;
 	rv = sg_read_ver(s, SG_K_NODE, ridx, v.snap);
 	if (!root.id || !rv || rv->dead || rv->gen != sg_handle_gen(root.id)) {
 		d->status = SG_ESTALE;
@@ -668,9 +669,10 @@ void sg_view_pick(struct sg_pipe *p, sg_node root, struct sg_pick *pk, sg_status
 	v.s = s;
 	v.pick = pk;
 	v.snap = sg_core_read_begin(s);
-	add_props(&v, &default_props);
 	rv = sg_read_ver(s, SG_K_NODE, sg_handle_idx(root.id), v.snap);
-	if (!root.id || !rv || rv->dead || rv->gen != sg_handle_gen(root.id)) {
+	if (add_props(&v, &default_props) == UINT32_MAX) {
+		*st = sg_err(SG_ENOMEM, "sg_pipe_pick");
+	} else if (!root.id || !rv || rv->dead || rv->gen != sg_handle_gen(root.id)) {
 		*st = sg_err(SG_ESTALE, "sg_pipe_pick: root node is stale or invalid");
 	} else {
 		v.ch = &d.ch[0];
