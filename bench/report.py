@@ -73,6 +73,9 @@ def scenario_table(sc, title):
         w(f"| {b} | " + " | ".join(fmt(med(sc, b, k)) for k, _ in cols) + " |")
     for b in backends[1:]:
         w(f"| {b} / mutex | " + " | ".join(fmt(ratio(med(sc, b, k), med(sc, "mutex", k)), 3) for k, _ in cols) + " |")
+    for b in backends[1:]:
+        if b != "rcu" and "rcu" in backends:
+            w(f"| {b} / rcu | " + " | ".join(fmt(ratio(med(sc, b, k), med(sc, "rcu", k)), 3) for k, _ in cols) + " |")
 
 scenario_table("read-only", "Read-only (10k leaves, 1 pipe, no writers)")
 scenario_table("read-mostly", "Read-mostly (2 writers editing transforms at 1000/s each)")
@@ -116,6 +119,14 @@ def series_table(title, prefix, values, keys, with_floor=False):
         if with_floor:
             cells += [fmt(med(sc, "floor", k)) for k, _ in keys if k in ("fps_aggregate", "frame_ms_p50")]
         w("| " + " | ".join(cells) + " |")
+
+w("\n## Subtree locks (lock + unlock, while a pipe renders and a writer writes)\n")
+w("| backend | whole scene (10k leaves) us p50 | one leaf us p50 |")
+w("|---|---|---|")
+for b in backends:
+    w(f"| {b} | {fmt(med('locks', b, 'lock_root_us_p50'))} | {fmt(med('locks', b, 'lock_leaf_us_p50'))} |")
+w("\nThe baseline's lock takes the writer serialization, which waits for frames in progress; "
+  "on the other backends the cost is the same for the whole scene as for a leaf (sg/lock.h).\n")
 
 series_table("Frames/s against writers (xform+material at 1000/s each)", "writers", [0, 1, 2],
              [("fps", "fps"), ("write_us_p99", "write us p99")])

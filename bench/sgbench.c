@@ -58,6 +58,7 @@ struct opts {
 	const char *model; /* --model: instances of a model file replace the boxes */
 	const char *samples; /* --samples: one line a second: time, RSS, versions, GL objects */
 	int lods;
+	int lock_bench; /* --lock-bench: time subtree lock+unlock of the root and a leaf */
 };
 
 struct samples { double *v; size_t n, cap; };
@@ -528,7 +529,7 @@ static void usage(void)
 	        "               [--stereo mono|anaglyph] [--writers W] [--ops xform,material,payload,topology,merge]\n"
 	        "               [--rate OPS_PER_S] [--seconds S] [--warmup S] [--frames F] [--no-check] [--broken]\n"
 	        "               [--plain] [--layout wall|same] [--png PATH] [--lat-out PATH]\n"
-	        "               [--model FILE [--lods 1-4]] [--samples FILE]\n"
+	        "               [--model FILE [--lods 1-4]] [--samples FILE] [--lock-bench]\n"
 	        "  --model: each visible leaf draws the model (OBJ, PLY, STL, glTF...) instead\n"
 	        "           of its box, with --lods levels of detail (default 3)\n"
 	        "  --layout same: every pipe draws the whole view (default wall: tiles)\n"
@@ -661,6 +662,8 @@ static int parse(int argc, char **argv)
 		} else if (!strcmp(a, "--png")) {
 			NEED;
 			O.png = v;
+		} else if (!strcmp(a, "--lock-bench")) {
+			O.lock_bench = 1;
 		} else if (!strcmp(a, "--samples")) {
 			NEED;
 			O.samples = v;
@@ -718,7 +721,7 @@ int main(int argc, char **argv)
 	pthread_t pt[4], *wt;
 	struct piper pp[4];
 	struct writer *wr;
-	struct samples fm = {0}, vm = {0}, rm = {0}, vl = {0}, wl = {0};
+	struct samples fm = {0}, vm = {0}, rm = {0}, vl = {0}, wl = {0}, lock_root = {0}, lock_leaf = {0};
 	double t0, t1, elapsed;
 	long frames = 0, tornf = 0, checkedf = 0, wops = 0;
 	uint64_t total = 0;
@@ -774,7 +777,24 @@ int main(int argc, char **argv)
 			fprintf(stderr, "\r%s: %.1f s, %ld frames, %.1f frames/s   ", O.scenario, el, pp[0].frames,
 			        el > 0 ? (double)pp[0].frames / el : 0.0);
 		}
-		usleep(100000);
+		if (O.lock_bench) {
+			/* Subtree lock and unlock of the whole scene and of one leaf,
+			 * while pipes render and writers write: the cost must not
+			 * depend on the subtree's size (sg/lock.h). */
+			int k;
+			for (k = 0; k < 10; k++) {
+				double a = now();
+				if (sg_subtree_lock(S, B.root) == SG_OK)
+					sg_subtree_unlock(S, B.root);
+				push(&lock_root, (now() - a) * 1e6);
+				a = now();
+				if (sg_subtree_lock(S, B.leaf[k % (B.n ? B.n : 1)]) == SG_OK)
+					sg_subtree_unlock(S, B.leaf[k % (B.n ? B.n : 1)]);
+				push(&lock_leaf, (now() - a) * 1e6);
+				usleep(10000);
+			}
+		} else
+			usleep(100000);
 	}
 	atomic_store(&phase, 2);
 	t1 = now();
@@ -855,13 +875,13 @@ int main(int argc, char **argv)
 	       "\"frame_ms_p50\":%.4f,\"frame_ms_p99\":%.4f,\"view_ms_p50\":%.4f,\"render_ms_p50\":%.4f,"
 	       "\"view_ns_per_leaf_p50\":%.2f,\"write_us_p50\":%.3f,\"write_us_p99\":%.3f,\"write_us_max\":%.3f,"
 	       "\"writes_per_s\":%.1f,\"torn_frames\":%ld,\"checked_frames\":%ld,\"lost_updates\":%lld,"
-	       "\"model\":\"%s\",\"rss_mb\":%.1f,\"versions_live\":%llu,\"failures\":%ld}\n",
+	       "\"lock_root_us_p50\":%.3f,\"lock_leaf_us_p50\":%.3f,\"model\":\"%s\",\"rss_mb\":%.1f,\"versions_live\":%llu,\"failures\":%ld}\n",
 	       sg_backend_name(), O.scenario, O.leaves, B.visible, O.width, O.height, O.pipes, O.same ? "same" : "wall", O.writers,
 	       mode_name[O.mode], O.retained ? "vbo" : "dl", O.stereo ? "anaglyph" : "mono", O.rate, elapsed, frames,
 	       (double)frames / O.pipes / elapsed, (double)frames / elapsed, pct(&fm, 0.5), pct(&fm, 0.99),
 	       pct(&vm, 0.5), pct(&rm, 0.5), pct(&vl, 0.5), pct(&wl, 0.5), pct(&wl, 0.99), pct(&wl, 1.0),
 	       (double)wops / elapsed, tornf, checkedf, (long long)atomic_load(&increments) - (long long)total,
-	       O.model ? O.model : "", rss_mb(), (unsigned long long)ss.versions_live, (long)atomic_load(&failures));
+	       pct(&lock_root, 0.5), pct(&lock_leaf, 0.5), O.model ? O.model : "", rss_mb(), (unsigned long long)ss.versions_live, (long)atomic_load(&failures));
 	boxes_free(&B);
 	sg_scene_destroy(S);
 	free(wr);
@@ -871,5 +891,7 @@ int main(int argc, char **argv)
 	free(rm.v);
 	free(vl.v);
 	free(wl.v);
+	free(lock_root.v);
+	free(lock_leaf.v);
 	return atomic_load(&failures) ? 1 : 0;
 }
