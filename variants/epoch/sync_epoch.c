@@ -49,7 +49,8 @@
  *   - Grace period = ck_epoch_synchronize_wait(&global, poll_wait, &backoff).
  *     It is ck's own ck_epoch_synchronize (which is exactly this call with
  *     no callback), except that where ck_epoch_synchronize spins on a
- *     record still in an older epoch, ck calls poll_wait, which sleeps
+ *     record still in an older epoch, ck calls poll_wait, which yields the
+ *     CPU a few times (short sections end within microseconds), then sleeps
  *     (100 us, doubling to 500 us, per grace period) before ck looks at the
  *     record again.  The reclaimer therefore does not burn a core for the
  *     length of a frame's view stage (docs/epoch.md: CPU time measured).
@@ -95,6 +96,7 @@
  */
 #include <ck_epoch.h>
 #include <pthread.h>
+#include <sched.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
@@ -197,7 +199,14 @@ void sg_sync_read_unlock(struct sg_sync *y)
 
 struct poll_backoff {
 	long ns;
+	int yields;
 };
+
+/* Short reader sections (getters, small view stages) end within
+ * microseconds: yield a few times before sleeping, so that grace periods
+ * keep up with a full-rate writer (tests/test_memory.c) without spinning a
+ * core through a long frame. */
+#define SG_EPOCH_POLL_YIELDS 64
 
 /* Called by ck_epoch_synchronize_wait instead of spinning while record cr
  * is still active in an older epoch; ck scans again when it returns. */
@@ -207,6 +216,11 @@ static void poll_wait(ck_epoch_t *g, ck_epoch_record_t *cr, void *ct)
 	struct timespec ts = { 0, b->ns };
 	(void)g;
 	(void)cr;
+	if (b->yields < SG_EPOCH_POLL_YIELDS) {
+		b->yields++;
+		sched_yield();
+		return;
+	}
 	nanosleep(&ts, NULL);
 	if (b->ns < SG_EPOCH_POLL_MAX_NS) {
 		b->ns *= 2;
@@ -217,7 +231,7 @@ static void poll_wait(ck_epoch_t *g, ck_epoch_record_t *cr, void *ct)
 
 void sg_sync_grace_period(struct sg_sync *y)
 {
-	struct poll_backoff b = { SG_EPOCH_POLL_MIN_NS };
+	struct poll_backoff b = { SG_EPOCH_POLL_MIN_NS, 0 };
 	(void)y;
 	/* Called on the reclaimer thread, never inside a reader section (ck
 	 * requires it: our own record, if any, would hold us back). */
