@@ -33,6 +33,7 @@
  * the queue (a short mutex).
  */
 #include <errno.h>
+#include <sched.h>
 #include <stdlib.h>
 #include <time.h>
 
@@ -201,9 +202,12 @@ void sg_reclaim_stop(sg_scene *s)
 	pthread_mutex_destroy(&rc->mtx);
 }
 
+#define SG_RETIRE_HIGH 32768u
+
 void sg_reclaim_hand(sg_scene *s, struct sg_retired *list, uint64_t n)
 {
 	struct sg_reclaim *rc = &s->rc;
+	uint64_t backlog;
 	if (!list)
 		return;
 	struct sg_retired *tail = list;
@@ -219,8 +223,15 @@ void sg_reclaim_hand(sg_scene *s, struct sg_retired *list, uint64_t n)
 		rc->queue = list;
 	rc->queue_tail = tail;
 	rc->retired += n;
+	backlog = rc->retired - rc->processed;
 	pthread_cond_signal(&rc->cond);
 	pthread_mutex_unlock(&rc->mtx);
+	/* Backpressure without waiting: on a small machine a full-rate writer
+	 * can starve the reclaimer of CPU, and memory then grows with every
+	 * commit.  Past a high-water mark the writer offers the CPU once per
+	 * commit; it never waits for a grace period or a frame. */
+	if (backlog > SG_RETIRE_HIGH)
+		sched_yield();
 }
 
 sg_status sg_scene_quiesce(sg_scene *s)
