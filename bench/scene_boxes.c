@@ -109,8 +109,10 @@ int boxes_build(sg_scene *s, struct boxes *b, long n, int width, int height)
 	}
 	TRY(sg_node_create(s, &b->root));
 	b->camera = b->root;
-	if (n)
+	if (n) {
 		TRY(sg_node_add_child(s, b->root, level[0]));
+		b->top = level[0];
+	}
 	free(level);
 	memset(&cam, 0, sizeof cam);
 	cam.eye[0] = cam.at[0] = (float)b->cx;

@@ -11,6 +11,7 @@
 
 struct boxes {
 	sg_node root, camera;
+	sg_node top;           /* the hierarchy's top group, below root */
 	sg_prim box;           /* shared by every leaf, as the floor's one list */
 	long n, visible, side;
 	double d, cx, cy;      /* eye at (cx, cy, d) */

@@ -784,8 +784,10 @@ int main(int argc, char **argv)
 			int k;
 			for (k = 0; k < 10; k++) {
 				double a = now();
-				if (sg_subtree_lock(S, B.root) == SG_OK)
-					sg_subtree_unlock(S, B.root);
+				/* The box hierarchy (every leaf), not the root: the probe
+				 * transactions under the root must not meet the lock. */
+				if (sg_subtree_lock(S, B.top) == SG_OK)
+					sg_subtree_unlock(S, B.top);
 				push(&lock_root, (now() - a) * 1e6);
 				a = now();
 				if (sg_subtree_lock(S, B.leaf[k % (B.n ? B.n : 1)]) == SG_OK)
