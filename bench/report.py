@@ -20,6 +20,8 @@ backends = []
 for r in rows:
     if r["backend"] not in backends and r["backend"] != "floor":
         backends.append(r["backend"])
+# The baseline first: every ratio is to it.
+backends.sort(key=lambda b: (b != "mutex", b != "rcu", b))
 
 def med(sc, b, k):
     v = [r[k] for r in by.get((sc, b), []) if k in r]
