@@ -109,10 +109,6 @@
 #define SG_EPOCH_POLL_MIN_NS 100000L
 #define SG_EPOCH_POLL_MAX_NS 500000L
 
-struct sg_sync {
-	pthread_mutex_t wlock;
-};
-
 static ck_epoch_t epoch_global;
 static pthread_once_t epoch_once = PTHREAD_ONCE_INIT;
 static char gp_token; /* TSan's name for the grace-period edge: see above */
@@ -153,31 +149,7 @@ void sg_backend_thread_unregister(void *token)
 
 const char *sg_sync_name(void) { return "epoch"; }
 
-int sg_sync_create(struct sg_sync **out)
-{
-	struct sg_sync *y;
-	pthread_once(&epoch_once, epoch_init);
-	y = calloc(1, sizeof *y);
-	if (!y)
-		return -1;
-	if (pthread_mutex_init(&y->wlock, NULL) != 0) {
-		free(y);
-		return -1;
-	}
-	*out = y;
-	return 0;
-}
-
-void sg_sync_destroy(struct sg_sync *y)
-{
-	if (!y)
-		return;
-	pthread_mutex_destroy(&y->wlock);
-	free(y);
-}
-
-void sg_sync_write_lock(struct sg_sync *y) { pthread_mutex_lock(&y->wlock); }
-void sg_sync_write_unlock(struct sg_sync *y) { pthread_mutex_unlock(&y->wlock); }
+/* sg_sync_create/destroy and the writer lock: variants/common/writer_mutex.c. */
 
 void sg_sync_read_lock(struct sg_sync *y)
 {
@@ -233,6 +205,7 @@ void sg_sync_grace_period(struct sg_sync *y)
 {
 	struct poll_backoff b = { SG_EPOCH_POLL_MIN_NS, 0 };
 	(void)y;
+	pthread_once(&epoch_once, epoch_init); /* before any reader, too */
 	/* Called on the reclaimer thread, never inside a reader section (ck
 	 * requires it: our own record, if any, would hold us back). */
 	ck_epoch_synchronize_wait(&epoch_global, poll_wait, &b);

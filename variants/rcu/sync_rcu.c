@@ -44,10 +44,6 @@
 #include "sync.h"
 #include "tsan.h"
 
-struct sg_sync {
-	pthread_mutex_t wlock;
-};
-
 static char gp_token; /* TSan's name for the grace-period edge: see above */
 
 /* thread_reg.c's hooks.  liburcu keeps the registration in its own TLS,
@@ -66,29 +62,7 @@ void sg_backend_thread_unregister(void *token)
 
 const char *sg_sync_name(void) { return "rcu"; }
 
-int sg_sync_create(struct sg_sync **out)
-{
-	struct sg_sync *y = calloc(1, sizeof *y);
-	if (!y)
-		return -1;
-	if (pthread_mutex_init(&y->wlock, NULL) != 0) {
-		free(y);
-		return -1;
-	}
-	*out = y;
-	return 0;
-}
-
-void sg_sync_destroy(struct sg_sync *y)
-{
-	if (!y)
-		return;
-	pthread_mutex_destroy(&y->wlock);
-	free(y);
-}
-
-void sg_sync_write_lock(struct sg_sync *y) { pthread_mutex_lock(&y->wlock); }
-void sg_sync_write_unlock(struct sg_sync *y) { pthread_mutex_unlock(&y->wlock); }
+/* sg_sync_create/destroy and the writer lock: variants/common/writer_mutex.c. */
 
 void sg_sync_read_lock(struct sg_sync *y)
 {

@@ -1,0 +1,38 @@
+/*
+ * writer_mutex.c — the per-scene state of the backends whose writers
+ * serialize on one mutex and nothing else (rcu, epoch): their readers
+ * never take it, so it orders writers among themselves only.  Compiled in
+ * by each such backend's backend.cmake.
+ */
+#include <pthread.h>
+#include <stdlib.h>
+
+#include "sync.h"
+
+struct sg_sync {
+	pthread_mutex_t wlock;
+};
+
+int sg_sync_create(struct sg_sync **out)
+{
+	struct sg_sync *y = calloc(1, sizeof *y);
+	if (!y)
+		return -1;
+	if (pthread_mutex_init(&y->wlock, NULL) != 0) {
+		free(y);
+		return -1;
+	}
+	*out = y;
+	return 0;
+}
+
+void sg_sync_destroy(struct sg_sync *y)
+{
+	if (!y)
+		return;
+	pthread_mutex_destroy(&y->wlock);
+	free(y);
+}
+
+void sg_sync_write_lock(struct sg_sync *y) { pthread_mutex_lock(&y->wlock); }
+void sg_sync_write_unlock(struct sg_sync *y) { pthread_mutex_unlock(&y->wlock); }
