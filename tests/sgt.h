@@ -51,6 +51,7 @@
 static const char *const sgt_status_names[SG_STATUS_COUNT] __attribute__((unused)) = {
 	"SG_OK",    "SG_EINVAL", "SG_ESTALE", "SG_ENOMEM", "SG_ECYCLE",  "SG_EFULL", "SG_EBUSY",
 	"SG_EEXIST", "SG_ENOENT", "SG_ESTATE", "SG_ETHREAD", "SG_EIO",   "SG_EGL",   "SG_ETIMEDOUT",
+	"SG_EREMOTE",
 };
 
 static inline const char *sgt_name(int st)

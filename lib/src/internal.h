@@ -251,6 +251,7 @@ struct sg_reclaim {
 
 /* ------------------------------------------------------------- scene */
 struct sg_txn;
+struct sg_repl_ops;
 
 struct sg_scene {
 	struct sg_sync *sync;
@@ -267,6 +268,10 @@ struct sg_scene {
 	struct sg_held { uint32_t idx; uint8_t subtree; uint64_t owner; } *held;
 	uint32_t nheld, capheld, nsub;
 	uint64_t lock_visits;     /* W: nodes visited by lock checks (tests: cost) */
+	/* A replica of a graph held by several processes (repl.h); set before
+	 * any writer, then read-only. */
+	const struct sg_repl_ops *repl;
+	void *repl_arg;
 };
 
 /* Per-thread state. */
@@ -285,6 +290,10 @@ int sg_pool_init(struct sg_pool *p, int kind, const sg_pool_config *cfg, uint8_t
 void sg_pool_fini(struct sg_pool *p);
 sg_status sg_pool_alloc(struct sg_pool *p, uint32_t *idx); /* W */
 void sg_pool_unalloc(struct sg_pool *p, uint32_t idx);     /* W: never-published slot */
+/* W: SG_OK if slot idx can be taken now (growing the pool if needed),
+ * SG_EBUSY while the reclaimer still has it; then takes it with gen. */
+sg_status sg_pool_free_at(struct sg_pool *p, uint32_t idx);
+sg_status sg_pool_alloc_at(struct sg_pool *p, uint32_t idx, uint32_t gen);
 void sg_pool_release(struct sg_pool *p, uint32_t idx);     /* W: destroy committed */
 void sg_pool_return(struct sg_pool *p, uint32_t idx);      /* reclaimer */
 
@@ -292,6 +301,7 @@ void sg_pool_return(struct sg_pool *p, uint32_t idx);      /* reclaimer */
 struct sg_ver *sg_ver_new(int kind);
 struct sg_ver *sg_ver_clone(const struct sg_ver *v);
 void sg_ver_free(struct sg_ver *v);
+void sg_params_unref(struct sg_params *p);
 
 /*
  * Reader path: the newest version of slot idx visible at snapshot `snap`,

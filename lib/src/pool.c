@@ -111,27 +111,50 @@ static void drain_returns(struct sg_pool *p)
 	}
 }
 
+static sg_status grow(struct sg_pool *p, uint32_t need)
+{
+	while (p->cap < need) {
+		uint32_t g = p->cfg.block ? p->cfg.block : SG_SLOT_BLOCK;
+		if (!p->cfg.grow || p->cap >= p->cfg.max)
+			return SG_EFULL;
+		if (g > p->cfg.max - p->cap)
+			g = p->cfg.max - p->cap;
+		while (atomic_load_explicit(&p->nslots, memory_order_relaxed) < p->cap + g)
+			if (add_block(p) != 0)
+				return SG_ENOMEM;
+		p->cap += g;
+	}
+	return SG_OK;
+}
+
+/* The slot leaves the free state: fresh lock fields, allocated list. */
+static void take(struct sg_pool *p, uint32_t idx)
+{
+	struct sg_slot *sl = sg_pool_slot(p, idx);
+	sl->live = 1;
+	sl->pending = NULL;
+	sl->flags = 0;
+	sl->lock_depth = 0;
+	atomic_store_explicit(&sl->lock_owner, 0, memory_order_relaxed);
+	atomic_store_explicit(&sl->sub_owner, 0, memory_order_relaxed);
+	sl->sub_depth = 0;
+	link_alloc(p, idx);
+	p->live++;
+}
+
 sg_status sg_pool_alloc(struct sg_pool *p, uint32_t *out)
 {
 	uint32_t idx;
 	struct sg_slot *sl;
+	sg_status st;
 	if (p->free_head == SG_NIL)
 		drain_returns(p);
 	if (p->free_head != SG_NIL) {
 		idx = p->free_head;
 		p->free_head = sg_pool_slot(p, idx)->next;
 	} else {
-		if (p->used >= p->cap) {
-			uint32_t grow = p->cfg.block ? p->cfg.block : SG_SLOT_BLOCK;
-			if (!p->cfg.grow || p->cap >= p->cfg.max)
-				return SG_EFULL;
-			if (grow > p->cfg.max - p->cap)
-				grow = p->cfg.max - p->cap;
-			while (atomic_load_explicit(&p->nslots, memory_order_relaxed) < p->cap + grow)
-				if (add_block(p) != 0)
-					return SG_ENOMEM;
-			p->cap += grow;
-		}
+		if (p->used >= p->cap && (st = grow(p, p->used + 1)) != SG_OK)
+			return st;
 		idx = p->used++;
 	}
 	sl = sg_pool_slot(p, idx);
@@ -143,17 +166,50 @@ sg_status sg_pool_alloc(struct sg_pool *p, uint32_t *out)
 		uint32_t g = (atomic_load_explicit(&sl->gen, memory_order_relaxed) + 1) & 0xFFFFFFu;
 		atomic_store_explicit(&sl->gen, (uint32_t)p->tag << 24 | g, memory_order_relaxed);
 	}
-	sl->live = 1;
-	sl->pending = NULL;
-	sl->flags = 0;
-	sl->lock_depth = 0;
-	atomic_store_explicit(&sl->lock_owner, 0, memory_order_relaxed);
-	atomic_store_explicit(&sl->sub_owner, 0, memory_order_relaxed);
-	sl->sub_depth = 0;
-	link_alloc(p, idx);
-	p->live++;
+	take(p, idx);
 	*out = idx;
 	return SG_OK;
+}
+
+/*
+ * A replica takes the slot its origin chose (repl.c).  The slot is free in
+ * the replicated state, but here it may still wait for the reclaimer: then
+ * SG_EBUSY, and the caller comes back after the grace period.  The free
+ * list is singly linked, so this is a scan; replicas only, one per create.
+ */
+sg_status sg_pool_alloc_at(struct sg_pool *p, uint32_t idx, uint32_t gen)
+{
+	sg_status st = sg_pool_free_at(p, idx);
+	if (st)
+		return st;
+	if (idx >= p->used) {
+		while (p->used < idx) { /* the skipped slots are free, in order */
+			sg_pool_slot(p, p->used)->next = p->free_head;
+			p->free_head = p->used++;
+		}
+		p->used++;
+	} else {
+		uint32_t *link = &p->free_head;
+		while (*link != idx)
+			link = &sg_pool_slot(p, *link)->next;
+		*link = sg_pool_slot(p, idx)->next;
+	}
+	atomic_store_explicit(&sg_pool_slot(p, idx)->gen, gen, memory_order_relaxed);
+	take(p, idx);
+	return SG_OK;
+}
+
+sg_status sg_pool_free_at(struct sg_pool *p, uint32_t idx)
+{
+	uint32_t i;
+	sg_status st;
+	if (idx >= p->used)
+		return idx >= p->cap && (st = grow(p, idx + 1)) != SG_OK ? st : SG_OK;
+	drain_returns(p);
+	for (i = p->free_head; i != SG_NIL; i = sg_pool_slot(p, i)->next)
+		if (i == idx)
+			return SG_OK;
+	return SG_EBUSY;
 }
 
 void sg_pool_unalloc(struct sg_pool *p, uint32_t idx)

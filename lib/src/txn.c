@@ -11,14 +11,23 @@
 static const char *const kind_name[SG_K_COUNT] = {"node", "primitive", "texture"};
 
 /* ------------------------------------------------------------- begin/end */
-static sg_status txn_open(sg_scene *s, int implicit, struct sg_txn **out)
+/* A replicated scene's writer first waits for the cluster-wide turn
+ * (repl.h), before the write lock: a replica applying change sets takes
+ * the write lock while this thread waits. */
+static sg_status txn_open(sg_scene *s, int implicit, int replay, struct sg_txn **out)
 {
 	struct sg_thread *t = sg_self();
 	struct sg_txn *tx = sg_calloc(1, sizeof *tx);
+	sg_status st;
 	if (!tx)
-		return SG_ENOMEM;
+		return sg_err(SG_ENOMEM, "no memory for the transaction");
 	tx->s = s;
 	tx->implicit = implicit;
+	tx->replay = replay;
+	if (s->repl && !replay && (st = s->repl->acquire(s->repl_arg)) != SG_OK) {
+		sg_free(tx);
+		return st;
+	}
 	sg_sync_write_lock(s->sync);
 	t->txn = tx;
 	*out = tx;
@@ -29,6 +38,9 @@ static void txn_close(struct sg_txn *tx)
 {
 	sg_scene *s = tx->s;
 	sg_self()->txn = NULL;
+	if (s->repl && !tx->replay)
+		s->repl->release(s->repl_arg, &tx->cs);
+	sg_cs_free(&tx->cs);
 	sg_sync_write_unlock(s->sync);
 	sg_free(tx->t);
 	sg_free(tx);
@@ -37,6 +49,8 @@ static void txn_close(struct sg_txn *tx)
 static void txn_abort(struct sg_txn *tx)
 {
 	size_t i;
+	if (tx->s->repl && !tx->replay)
+		sg_cs_encode_abort(tx, &tx->cs);
 	for (i = 0; i < tx->n; i++) {
 		struct sg_pool *p = &tx->s->pools[tx->t[i].kind];
 		struct sg_slot *sl = sg_pool_slot(p, tx->t[i].idx);
@@ -67,9 +81,7 @@ sg_status sg_w_enter(sg_scene *s, const char *fn, struct sg_txn **out)
 	}
 	if (t->rdepth)
 		return sg_err(SG_ESTATE, "%s: writer call inside a reader section", fn);
-	if (txn_open(s, 1, out) != SG_OK)
-		return sg_err(SG_ENOMEM, "%s: no memory for the transaction", fn);
-	return SG_OK;
+	return txn_open(s, 1, 0, out);
 }
 
 sg_status sg_w_leave(struct sg_txn *tx, sg_status st)
@@ -94,9 +106,7 @@ sg_status sg_txn_begin(sg_scene *s)
 		return sg_err(SG_ESTATE, "sg_txn_begin: transactions do not nest");
 	if (t->rdepth)
 		return sg_err(SG_ESTATE, "sg_txn_begin: inside a reader section");
-	if (txn_open(s, 0, &tx) != SG_OK)
-		return sg_err(SG_ENOMEM, "sg_txn_begin");
-	return SG_OK;
+	return txn_open(s, 0, 0, &tx);
 }
 
 static sg_status own_txn(sg_scene *s, const char *fn, struct sg_txn **tx)
@@ -256,6 +266,58 @@ sg_status sg_w_kill(struct sg_txn *tx, int kind, uint32_t idx)
 	return SG_OK;
 }
 
+/* ------------------------------------------------------------- replay */
+sg_status sg_w_replay_open(sg_scene *s, struct sg_txn **out)
+{
+	struct sg_thread *t = sg_self();
+	if (t->txn || t->rdepth)
+		return sg_err(SG_ESTATE, "sg_repl_apply: inside a transaction or reader section");
+	return txn_open(s, 0, 1, out);
+}
+
+sg_status sg_w_install(struct sg_txn *tx, int kind, uint32_t idx, int created, uint32_t gen, uint32_t flags,
+                       struct sg_ver *v)
+{
+	struct sg_pool *p = &tx->s->pools[kind];
+	struct sg_slot *sl;
+	sg_status st;
+	if (created) {
+		if ((st = sg_pool_alloc_at(p, idx, gen)) != SG_OK) {
+			sg_ver_free(v);
+			return sg_err(st, "sg_repl_apply: slot %u is not free on this replica", idx);
+		}
+	}
+	sl = sg_pool_slot(p, idx);
+	if (!v && (v = sg_ver_new(kind)) != NULL)
+		v->dead = 1; /* a tombstone, as sg_w_kill makes */
+	if (!v || touch(tx, kind, idx) != 0) {
+		if (created)
+			sg_pool_unalloc(p, idx);
+		sg_ver_free(v);
+		return sg_err(SG_ENOMEM, "sg_repl_apply: no memory");
+	}
+	if (created) {
+		sl->created = 1;
+		sl->was_live = 0;
+	}
+	if (v->dead)
+		sl->live = 0;
+	sl->pending = v;
+	sl->flags = flags;
+	return SG_OK;
+}
+
+sg_status sg_w_replay_end(struct sg_txn *tx, int do_commit)
+{
+	sg_status st = SG_OK;
+	if (do_commit)
+		st = commit(tx);
+	else
+		txn_abort(tx);
+	txn_close(tx);
+	return st;
+}
+
 sg_status sg_w_wait(struct sg_txn *tx, _Atomic uint64_t *field, uint64_t value, const char *fn, const char *what)
 {
 	sg_scene *s = tx->s;
@@ -409,6 +471,11 @@ static sg_status commit(struct sg_txn *tx)
 
 	if (tx->n == 0)
 		return SG_OK;
+	/* Before anything is derived: replicas derive it themselves (repl.h). */
+	if (s->repl && !tx->replay && sg_cs_encode_commit(tx, &tx->cs) != 0) {
+		st = sg_err(SG_ENOMEM, "sg_txn_commit: no memory for the change set; transaction aborted");
+		goto abort;
+	}
 	if ((st = propagate_bounds(tx)) != SG_OK)
 		goto abort;
 	/* Allocate every retire record now, so that publishing cannot fail. */

@@ -60,6 +60,7 @@ static const char *const messages[SG_STATUS_COUNT] = {
 	[SG_EIO] = "input/output error or malformed file",
 	[SG_EGL] = "graphics layer failure",
 	[SG_ETIMEDOUT] = "timed out",
+	[SG_EREMOTE] = "another rank failed or a change set did not apply",
 };
 
 const char *sg_strerror(int status)

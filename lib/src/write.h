@@ -15,6 +15,7 @@
 #define SG_WRITE_H
 
 #include "internal.h"
+#include "repl.h"
 
 /* Internal status: the call waited for a node lock and must start over. */
 #define SG__RETRY ((sg_status)1000)
@@ -24,6 +25,8 @@ struct sg_touch { uint8_t kind; uint32_t idx; };
 struct sg_txn {
 	sg_scene *s;
 	int implicit;
+	int replay;       /* applying another process's change set (repl.c) */
+	struct sg_cs cs;  /* replicated scenes: what release() hands on */
 	struct sg_touch *t;
 	size_t n, cap;
 };
@@ -70,6 +73,14 @@ sg_status sg_w_subcheck(struct sg_txn *tx, uint32_t idx, const char *fn);
  */
 sg_status sg_w_wait(struct sg_txn *tx, _Atomic uint64_t *field, uint64_t value, const char *fn, const char *what);
 uint64_t sg_w_handle(struct sg_txn *tx, int kind, uint32_t idx);
+
+/* Replicas (repl.c): a transaction that applies a change set.  install
+ * takes the slot (created: at generation gen) with version v (NULL: a
+ * tombstone) and change bits; it owns v whatever it answers. */
+sg_status sg_w_replay_open(sg_scene *s, struct sg_txn **out);
+sg_status sg_w_install(struct sg_txn *tx, int kind, uint32_t idx, int created, uint32_t gen, uint32_t flags,
+                       struct sg_ver *v);
+sg_status sg_w_replay_end(struct sg_txn *tx, int commit);
 
 /* Getter side: reads the caller's own transaction if open, its reader
  * section's snapshot if open, else a fresh snapshot. */

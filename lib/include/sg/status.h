@@ -29,6 +29,7 @@ typedef enum sg_status {
 	SG_EIO,      /* reading or writing a file failed, or it is malformed */
 	SG_EGL,      /* the GL/OSMesa layer failed */
 	SG_ETIMEDOUT,/* a bounded wait ran out */
+	SG_EREMOTE,  /* another rank failed, or a change set did not apply (sg/cluster.h) */
 	SG_STATUS_COUNT
 } sg_status;
 

@@ -1,0 +1,560 @@
+/*
+ * repl.c — change sets: encoding a transaction, applying it on a replica,
+ * and the digest that tells whether replicas are equal.  repl.h has the
+ * argument; this file has the format:
+ *
+ *   header   u32 magic, u32 committed, u32 records
+ *   record   u8 kind, u8 created, u8 dead, u8 0, u32 idx, u32 gen, u32 flags,
+ *            then, unless dead, the version's bytes and its references
+ *   ref      u8 code: 0 none, 1 the same as the slot's current version's,
+ *            2 inline: u32 count, u32 elem, count*elem bytes (a blob), or
+ *            the parameter block's bytes
+ *
+ * Versions travel as their struct's bytes: the ranks of one cluster run one
+ * binary, so layouts agree; every pointer in them is replaced on arrival.
+ * "The same as the current version's" is what keeps an edit small: a
+ * colour change does not send the vertex arrays again.
+ */
+#include <stdlib.h>
+
+#include "write.h"
+
+#define CS_MAGIC 0x53474353u /* "SGCS" */
+
+enum { REF_NONE = 0, REF_SAME = 1, REF_INLINE = 2 };
+
+static const size_t ver_bytes[SG_K_COUNT] = {
+	[SG_K_NODE] = sizeof(struct sg_node_ver),
+	[SG_K_PRIM] = sizeof(struct sg_prim_ver),
+	[SG_K_TEX] = sizeof(struct sg_tex_ver),
+};
+
+sg_status sg_repl_attach(sg_scene *s, const struct sg_repl_ops *ops, void *arg, uint8_t tag)
+{
+	int k;
+	if (!s)
+		return sg_err(SG_EINVAL, "sg_repl_attach: scene is NULL");
+	if (ops) {
+		for (k = 0; k < SG_K_COUNT; k++)
+			if (s->pools[k].used)
+				return sg_err(SG_ESTATE, "sg_repl_attach: the scene has objects already; "
+				                         "attach a new scene, before any writer call");
+		if (!tag)
+			return sg_err(SG_EINVAL, "sg_repl_attach: tag 0 is no scene's");
+		for (k = 0; k < SG_K_COUNT; k++)
+			s->pools[k].tag = tag;
+	}
+	s->repl = ops;
+	s->repl_arg = arg;
+	return SG_OK;
+}
+
+/* ------------------------------------------------------------- encoding */
+static int put(struct sg_cs *cs, const void *p, size_t n)
+{
+	if (cs->failed)
+		return -1;
+	if (cs->len + n > cs->cap) {
+		size_t nc = cs->cap ? cs->cap : 256;
+		unsigned char *nb;
+		while (nc < cs->len + n)
+			nc *= 2;
+		if (!(nb = sg_realloc(cs->buf, nc))) {
+			cs->failed = 1;
+			return -1;
+		}
+		cs->buf = nb;
+		cs->cap = nc;
+	}
+	if (n)
+		memcpy(cs->buf + cs->len, p, n);
+	cs->len += n;
+	return 0;
+}
+
+static int put_u32(struct sg_cs *cs, uint32_t v) { return put(cs, &v, sizeof v); }
+static int put_u8(struct sg_cs *cs, uint8_t v) { return put(cs, &v, 1); }
+
+static int put_blob(struct sg_cs *cs, const struct sg_blob *b, const struct sg_blob *cur)
+{
+	if (!b)
+		return put_u8(cs, REF_NONE);
+	if (b == cur)
+		return put_u8(cs, REF_SAME);
+	return put_u8(cs, REF_INLINE) | put_u32(cs, b->count) | put_u32(cs, b->elem) |
+	       put(cs, b->data, (size_t)b->count * b->elem);
+}
+
+static int put_body(struct sg_cs *cs, const struct sg_ver *v, const struct sg_ver *cur)
+{
+	int r = put(cs, v, ver_bytes[v->kind]), i;
+	switch (v->kind) {
+	case SG_K_NODE: {
+		const struct sg_node_ver *n = CNODE(v), *c = cur ? CNODE(cur) : NULL;
+		r |= put_blob(cs, n->children, c ? c->children : NULL);
+		r |= put_blob(cs, n->prims, c ? c->prims : NULL);
+		r |= put_blob(cs, n->parents, c ? c->parents : NULL);
+		if (!n->params)
+			r |= put_u8(cs, REF_NONE);
+		else if (c && n->params == c->params)
+			r |= put_u8(cs, REF_SAME);
+		else
+			r |= put_u8(cs, REF_INLINE) | put(cs, n->params, sizeof *n->params);
+		break;
+	}
+	case SG_K_PRIM: {
+		const struct sg_prim_ver *p = CPRIM(v), *c = cur ? CPRIM(cur) : NULL;
+		for (i = 0; i < SG_ATTR_COUNT; i++)
+			r |= put_blob(cs, p->a[i], c ? c->a[i] : NULL);
+		r |= put_blob(cs, p->owners, c ? c->owners : NULL);
+		break;
+	}
+	case SG_K_TEX: {
+		const struct sg_tex_ver *t = CTEX(v), *c = cur ? CTEX(cur) : NULL;
+		r |= put_blob(cs, t->texels, c ? c->texels : NULL);
+		r |= put_blob(cs, t->owners, c ? c->owners : NULL);
+		break;
+	}
+	}
+	return r;
+}
+
+static void cs_begin(struct sg_cs *cs, int committed)
+{
+	sg_cs_free(cs);
+	cs->committed = committed;
+	put_u32(cs, CS_MAGIC);
+	put_u32(cs, (uint32_t)committed);
+	put_u32(cs, 0);
+}
+
+static void cs_count(struct sg_cs *cs, uint32_t n)
+{
+	if (!cs->failed)
+		memcpy(cs->buf + 8, &n, sizeof n);
+}
+
+int sg_cs_encode_commit(struct sg_txn *tx, struct sg_cs *cs)
+{
+	uint32_t n = 0;
+	size_t i;
+	cs_begin(cs, 1);
+	for (i = 0; i < tx->n; i++) {
+		struct sg_slot *sl = sg_pool_slot(&tx->s->pools[tx->t[i].kind], tx->t[i].idx);
+		const struct sg_ver *v = sl->pending;
+		const struct sg_ver *cur = sl->created ? NULL : atomic_load_explicit(&sl->head, memory_order_relaxed);
+		if (!v)
+			continue;
+		put_u8(cs, tx->t[i].kind);
+		put_u8(cs, sl->created);
+		put_u8(cs, v->dead);
+		put_u8(cs, 0);
+		put_u32(cs, tx->t[i].idx);
+		put_u32(cs, atomic_load_explicit(&sl->gen, memory_order_relaxed));
+		put_u32(cs, sl->flags);
+		if (!v->dead)
+			put_body(cs, v, cur);
+		n++;
+	}
+	cs_count(cs, n);
+	return cs->failed ? -1 : 0;
+}
+
+/* An aborted transaction changed one thing other processes must know: the
+ * generations of the slots it created and gave back.  Burnt generations
+ * keep a handle from an aborted transaction stale on every replica. */
+void sg_cs_encode_abort(struct sg_txn *tx, struct sg_cs *cs)
+{
+	uint32_t n = 0;
+	size_t i;
+	cs_begin(cs, 0);
+	for (i = 0; i < tx->n; i++) {
+		struct sg_slot *sl = sg_pool_slot(&tx->s->pools[tx->t[i].kind], tx->t[i].idx);
+		if (!sl->created)
+			continue;
+		put_u8(cs, tx->t[i].kind);
+		put_u8(cs, 1);
+		put_u8(cs, 1);
+		put_u8(cs, 0);
+		put_u32(cs, tx->t[i].idx);
+		put_u32(cs, atomic_load_explicit(&sl->gen, memory_order_relaxed));
+		put_u32(cs, 0);
+		n++;
+	}
+	cs_count(cs, n);
+	if (!n)
+		sg_cs_free(cs);
+}
+
+void sg_cs_free(struct sg_cs *cs)
+{
+	sg_free(cs->buf);
+	memset(cs, 0, sizeof *cs);
+}
+
+/* ------------------------------------------------------------- decoding */
+struct rd { const unsigned char *p, *end; int bad; };
+
+static const void *get(struct rd *r, size_t n)
+{
+	const void *p = r->p;
+	if (r->bad || (size_t)(r->end - r->p) < n) {
+		r->bad = 1;
+		return NULL;
+	}
+	r->p += n;
+	return p;
+}
+
+static uint32_t get_u32(struct rd *r)
+{
+	const void *p = get(r, 4);
+	uint32_t v = 0;
+	if (p)
+		memcpy(&v, p, 4);
+	return v;
+}
+
+static uint8_t get_u8(struct rd *r)
+{
+	const uint8_t *p = get(r, 1);
+	return p ? *p : 0;
+}
+
+/* 0 on success; -1 malformed; -2 out of memory. */
+static int get_blob(struct rd *r, struct sg_blob **out, struct sg_blob *cur)
+{
+	uint8_t code = get_u8(r);
+	uint32_t count, elem;
+	const void *data;
+	*out = NULL;
+	if (code == REF_NONE)
+		return r->bad ? -1 : 0;
+	if (code == REF_SAME) {
+		if (!cur)
+			return -1;
+		*out = sg_blob_ref(cur);
+		return 0;
+	}
+	if (code != REF_INLINE)
+		return -1;
+	count = get_u32(r);
+	elem = get_u32(r);
+	if (r->bad || elem == 0 || elem > 64 || (uint64_t)count * elem > (uint64_t)(r->end - r->p))
+		return -1;
+	data = get(r, (size_t)count * elem);
+	return (*out = sg_blob_copy(data, count, elem)) ? 0 : -2;
+}
+
+static int get_params(struct rd *r, struct sg_params **out, struct sg_params *cur)
+{
+	uint8_t code = get_u8(r);
+	const void *data;
+	*out = NULL;
+	if (code == REF_NONE)
+		return r->bad ? -1 : 0;
+	if (code == REF_SAME) {
+		if (!cur)
+			return -1;
+		atomic_fetch_add_explicit(&cur->refs, 1, memory_order_relaxed);
+		*out = cur;
+		return 0;
+	}
+	if (code != REF_INLINE || !(data = get(r, sizeof **out)))
+		return -1;
+	if (!(*out = sg_malloc(sizeof **out)))
+		return -2;
+	memcpy(*out, data, sizeof **out);
+	atomic_init(&(*out)->refs, 1);
+	return 0;
+}
+
+/* A version from its bytes; every pointer either decoded or the replica's
+ * own (callbacks).  On failure *out is NULL and nothing is left behind. */
+static int get_body(struct rd *r, int kind, const struct sg_ver *cur, struct sg_ver **out)
+{
+	const void *raw = get(r, ver_bytes[kind]);
+	struct sg_ver *v;
+	int e = 0, i;
+	*out = NULL;
+	if (!raw || ((const struct sg_ver *)raw)->kind != kind)
+		return -1;
+	if (!(v = sg_malloc(ver_bytes[kind])))
+		return -2;
+	memcpy(v, raw, ver_bytes[kind]);
+	v->older = NULL;
+	v->dead = 0; /* tombstones travel as records, never as bodies */
+	switch (kind) {
+	case SG_K_NODE: {
+		struct sg_node_ver *n = NODE(v);
+		const struct sg_node_ver *c = cur ? CNODE(cur) : NULL;
+		n->children = n->prims = n->parents = NULL;
+		n->params = NULL;
+		n->view_pre = c ? c->view_pre : NULL;
+		n->view_post = c ? c->view_post : NULL;
+		n->render_pre = c ? c->render_pre : NULL;
+		n->render_post = c ? c->render_post : NULL;
+		n->switch_cb = c ? c->switch_cb : NULL;
+		n->view_user = c ? c->view_user : NULL;
+		n->render_user = c ? c->render_user : NULL;
+		n->switch_user = c ? c->switch_user : NULL;
+		if ((e = get_blob(r, &n->children, c ? c->children : NULL)) ||
+		    (e = get_blob(r, &n->prims, c ? c->prims : NULL)) ||
+		    (e = get_blob(r, &n->parents, c ? c->parents : NULL)) ||
+		    (e = get_params(r, &n->params, c ? c->params : NULL)))
+			break;
+		break;
+	}
+	case SG_K_PRIM: {
+		struct sg_prim_ver *p = PRIM(v);
+		const struct sg_prim_ver *c = cur ? CPRIM(cur) : NULL;
+		for (i = 0; i < SG_ATTR_COUNT; i++)
+			p->a[i] = NULL;
+		p->owners = NULL;
+		for (i = 0; i < SG_ATTR_COUNT && !e; i++)
+			e = get_blob(r, &p->a[i], c ? c->a[i] : NULL);
+		if (!e)
+			e = get_blob(r, &p->owners, c ? c->owners : NULL);
+		break;
+	}
+	case SG_K_TEX: {
+		struct sg_tex_ver *t = TEX(v);
+		const struct sg_tex_ver *c = cur ? CTEX(cur) : NULL;
+		t->texels = t->owners = NULL;
+		if (!(e = get_blob(r, &t->texels, c ? c->texels : NULL)))
+			e = get_blob(r, &t->owners, c ? c->owners : NULL);
+		break;
+	}
+	}
+	if (e) {
+		sg_ver_free(v);
+		return e;
+	}
+	*out = v;
+	return 0;
+}
+
+struct rec { uint8_t kind, created, dead; uint32_t idx, gen, flags; };
+
+static int get_rec(struct rd *r, struct rec *x)
+{
+	x->kind = get_u8(r);
+	x->created = get_u8(r);
+	x->dead = get_u8(r);
+	(void)get_u8(r);
+	x->idx = get_u32(r);
+	x->gen = get_u32(r);
+	x->flags = get_u32(r);
+	return r->bad || x->kind >= SG_K_COUNT || x->created > 1 || x->dead > 1 ? -1 : 0;
+}
+
+/* Skips a record's body without building it (the availability scan). */
+static int skip_body(struct rd *r, int kind)
+{
+	int i, nref = kind == SG_K_NODE ? 3 : kind == SG_K_PRIM ? SG_ATTR_COUNT + 1 : 2;
+	if (!get(r, ver_bytes[kind]))
+		return -1;
+	for (i = 0; i < nref; i++) {
+		uint8_t code = get_u8(r);
+		if (code == REF_INLINE) {
+			uint32_t count = get_u32(r), elem = get_u32(r);
+			if ((uint64_t)count * elem > (uint64_t)(r->end - r->p) || !get(r, (size_t)count * elem))
+				return -1;
+		} else if (code > REF_INLINE)
+			return -1;
+	}
+	if (kind == SG_K_NODE) {
+		uint8_t code = get_u8(r);
+		if (code == REF_INLINE && !get(r, sizeof(struct sg_params)))
+			return -1;
+		if (code > REF_INLINE)
+			return -1;
+	}
+	return r->bad ? -1 : 0;
+}
+
+static sg_status malformed(const char *why)
+{
+	return sg_err(SG_EREMOTE, "change set does not apply: %s", why);
+}
+
+/* Every slot the change set creates must be free here; they may still be
+ * with the reclaimer (SG_EBUSY).  Also checks the whole format once. */
+static sg_status scan(sg_scene *s, const unsigned char *buf, size_t len, uint32_t *committed, uint32_t *nrec)
+{
+	struct rd r = {buf, buf + len, 0};
+	struct rec x;
+	uint32_t i;
+	sg_status st = SG_OK;
+	if (get_u32(&r) != CS_MAGIC)
+		return malformed("bad magic");
+	*committed = get_u32(&r);
+	*nrec = get_u32(&r);
+	if (r.bad || *committed > 1)
+		return malformed("bad header");
+	for (i = 0; i < *nrec; i++) {
+		if (get_rec(&r, &x) || (!x.dead && skip_body(&r, x.kind)))
+			return malformed("truncated or bad record");
+		if (x.created && st == SG_OK) {
+			struct sg_pool *p = &s->pools[x.kind];
+			sg_status a = sg_pool_free_at(p, x.idx);
+			if (a == SG_EFULL)
+				return malformed("a created slot is beyond this replica's pool");
+			if (a)
+				st = a;
+		}
+	}
+	if (r.p != r.end)
+		return malformed("trailing bytes");
+	return st;
+}
+
+sg_status sg_repl_apply(sg_scene *s, const void *buf, size_t len, uint64_t *seq)
+{
+	struct sg_txn *tx;
+	struct rd r = {buf, (const unsigned char *)buf + len, 0};
+	uint32_t committed = 0, nrec = 0, i;
+	sg_status st;
+	if (!s || !buf)
+		return sg_err(SG_EINVAL, "sg_repl_apply: NULL argument");
+	if ((st = sg_w_replay_open(s, &tx)) != SG_OK)
+		return st;
+	if ((st = scan(s, buf, len, &committed, &nrec)) != SG_OK)
+		goto fail;
+	(void)get(&r, 12);
+	for (i = 0; i < nrec; i++) {
+		struct rec x;
+		struct sg_ver *v = NULL;
+		const struct sg_ver *cur = NULL;
+		struct sg_slot *sl;
+		int e;
+		get_rec(&r, &x);
+		sl = sg_pool_slot(&s->pools[x.kind], x.idx);
+		if (!committed) { /* burnt: take and give back, as the origin did */
+			if ((st = sg_pool_alloc_at(&s->pools[x.kind], x.idx, x.gen)) != SG_OK)
+				goto fail;
+			sg_pool_unalloc(&s->pools[x.kind], x.idx);
+			continue;
+		}
+		if (!x.created) {
+			if (x.idx >= s->pools[x.kind].used || !sl->live || sl->touched ||
+			    atomic_load_explicit(&sl->gen, memory_order_relaxed) != x.gen) {
+				st = malformed("it edits an object this replica does not have");
+				goto fail;
+			}
+			cur = atomic_load_explicit(&sl->head, memory_order_relaxed);
+		}
+		if (!x.dead && (e = get_body(&r, x.kind, cur, &v)) != 0) {
+			st = e == -2 ? sg_err(SG_ENOMEM, "sg_repl_apply: no memory") : malformed("bad reference");
+			goto fail;
+		}
+		if ((st = sg_w_install(tx, x.kind, x.idx, x.created, x.gen, x.flags, v)) != SG_OK)
+			goto fail; /* install took v, or freed it */
+	}
+	if (!committed) {
+		sg_w_replay_end(tx, 0);
+		*seq = atomic_load_explicit(&s->seq, memory_order_relaxed);
+		return SG_OK;
+	}
+	st = sg_w_replay_end(tx, 1);
+	*seq = atomic_load_explicit(&s->seq, memory_order_relaxed);
+	return st;
+fail:
+	sg_w_replay_end(tx, 0);
+	return st;
+}
+
+/* --------------------------------------------------------------- digest */
+struct fnv { uint64_t h; };
+static void mix(struct fnv *f, const void *p, size_t n)
+{
+	const unsigned char *b = p;
+	size_t i;
+	for (i = 0; i < n; i++)
+		f->h = (f->h ^ b[i]) * 0x100000001b3ull;
+}
+#define MIX(f, x) mix((f), &(x), sizeof(x))
+
+static void mix_blob(struct fnv *f, const struct sg_blob *b)
+{
+	uint32_t c = b ? b->count : 0;
+	MIX(f, c);
+	if (b)
+		mix(f, b->data, (size_t)b->count * b->elem);
+}
+
+static void mix_ver(struct fnv *f, const struct sg_ver *v)
+{
+	int i;
+	MIX(f, v->gen);
+	switch (v->kind) {
+	case SG_K_NODE: {
+		const struct sg_node_ver *n = CNODE(v);
+		MIX(f, n->mask);
+		MIX(f, n->kind);
+		MIX(f, n->lod_mode);
+		MIX(f, n->lod_count);
+		mix_blob(f, n->children);
+		mix_blob(f, n->prims);
+		mix_blob(f, n->parents);
+		if (n->params)
+			mix(f, &n->params->has, sizeof *n->params - offsetof(struct sg_params, has));
+		MIX(f, n->center);
+		MIX(f, n->radius);
+		MIX(f, n->local);
+		MIX(f, n->box);
+		MIX(f, n->switch_index);
+		MIX(f, n->props);
+		MIX(f, n->lod);
+		MIX(f, n->t);
+		MIX(f, n->r);
+		MIX(f, n->sc);
+		MIX(f, n->m);
+		MIX(f, n->name);
+		MIX(f, n->user);
+		break;
+	}
+	case SG_K_PRIM: {
+		const struct sg_prim_ver *p = CPRIM(v);
+		MIX(f, p->type);
+		for (i = 0; i < SG_ATTR_COUNT; i++)
+			mix_blob(f, p->a[i]);
+		MIX(f, p->tex);
+		MIX(f, p->tex_gen);
+		mix_blob(f, p->owners);
+		MIX(f, p->box);
+		/* Not the key: keys name cache entries of this process's pipes and
+		 * are unique across its scenes, so replicas draw their own. */
+		break;
+	}
+	case SG_K_TEX: {
+		const struct sg_tex_ver *t = CTEX(v);
+		MIX(f, t->width);
+		MIX(f, t->height);
+		mix_blob(f, t->texels);
+		MIX(f, t->params);
+		mix_blob(f, t->owners);
+		break;
+	}
+	}
+}
+
+uint64_t sg_repl_digest(sg_scene *s)
+{
+	struct fnv f = {0xcbf29ce484222325ull};
+	uint64_t snap = sg_core_read_begin(s);
+	int k;
+	MIX(&f, snap);
+	for (k = 0; k < SG_K_COUNT; k++) {
+		uint32_t i, n = atomic_load_explicit(&s->pools[k].nslots, memory_order_acquire);
+		for (i = 0; i < n; i++) {
+			const struct sg_ver *v = sg_read_ver(s, k, i, snap);
+			if (!v || v->dead)
+				continue;
+			MIX(&f, i);
+			mix_ver(&f, v);
+		}
+	}
+	sg_core_read_end(s);
+	return f.h;
+}

@@ -1,0 +1,299 @@
+/*
+ * test_repl.c — change sets without MPI: a writer's scene hands its change
+ * sets to a list, a second scene of the same process applies them, and the
+ * two must be equal after every step (digest, seq, what the getters say
+ * through the writer's own handles).  Malformed change sets must be
+ * refused and change nothing.  This is the core half of the MPI module;
+ * tests/mpi/ runs the other half between processes.
+ */
+#include "sgt.h"
+
+#include "repl.h"
+
+struct log { unsigned char **buf; size_t *len; size_t n, cap; long turns; };
+
+static sg_status acquire(void *arg)
+{
+	((struct log *)arg)->turns++;
+	return SG_OK;
+}
+
+static void release(void *arg, struct sg_cs *cs)
+{
+	struct log *l = arg;
+	if (!cs->len)
+		return;
+	if (l->n == l->cap) {
+		l->cap = l->cap ? 2 * l->cap : 64;
+		l->buf = realloc(l->buf, l->cap * sizeof *l->buf);
+		l->len = realloc(l->len, l->cap * sizeof *l->len);
+	}
+	l->buf[l->n] = cs->buf; /* taken over */
+	l->len[l->n++] = cs->len;
+	cs->buf = NULL;
+}
+
+static const struct sg_repl_ops ops = {acquire, release};
+
+struct pair { sg_scene *a, *b; struct log log; };
+
+static void pair_open(struct pair *p)
+{
+	memset(p, 0, sizeof *p);
+	OK(sg_scene_create(NULL, &p->a));
+	OK(sg_scene_create(NULL, &p->b));
+	OK(sg_repl_attach(p->a, &ops, &p->log, 77));
+	OK(sg_repl_attach(p->b, &ops, &p->log, 77));
+}
+
+/* Applies everything logged to b; a slot still with b's reclaimer answers
+ * SG_EBUSY, and a quiesce (one grace period) frees it. */
+static void pair_sync(struct pair *p)
+{
+	size_t i;
+	for (i = 0; i < p->log.n; i++) {
+		uint64_t seq;
+		sg_status st;
+		int tries = 0;
+		while ((st = sg_repl_apply(p->b, p->log.buf[i], p->log.len[i], &seq)) == SG_EBUSY && tries++ < 100)
+			OK(sg_scene_quiesce(p->b));
+		OK(st);
+		free(p->log.buf[i]);
+	}
+	p->log.n = 0;
+	{
+		sg_scene_stats sa, sb;
+		OK(sg_scene_stats_get(p->a, &sa));
+		OK(sg_scene_stats_get(p->b, &sb));
+		assert_int_equal(sa.seq, sb.seq);
+	}
+	if (sg_repl_digest(p->a) != sg_repl_digest(p->b))
+		fail_msg("replicas differ at seq %llu", (unsigned long long)sg_read_seq(p->a));
+}
+
+static void pair_close(struct pair *p)
+{
+	size_t i;
+	for (i = 0; i < p->log.n; i++)
+		free(p->log.buf[i]);
+	free(p->log.buf);
+	free(p->log.len);
+	OK(sg_scene_destroy(p->a));
+	OK(sg_scene_destroy(p->b));
+}
+
+static const float tri[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+
+static void test_attach_rules(void **state)
+{
+	sg_scene *s;
+	sg_node n;
+	struct log l = {0};
+	(void)state;
+	OK(sg_scene_create(NULL, &s));
+	EXPECT(SG_EINVAL, sg_repl_attach(s, &ops, &l, 0));
+	OK(sg_node_create(s, &n));
+	EXPECT(SG_ESTATE, sg_repl_attach(s, &ops, &l, 5)); /* has objects */
+	OK(sg_scene_destroy(s));
+}
+
+/* Every kind of writer call, one by one; equal after each. */
+static void test_calls_replicate(void **state)
+{
+	struct pair p;
+	sg_node root, a, b, sub;
+	sg_prim pr;
+	sg_texture tx;
+	sg_camera3d cam = {{0, 0, 5}, {0, 0, 0}, {0, 1, 0}, SG_PERSPECTIVE, 45, 0, 0, 0.1f, 100, 0, 0};
+	sg_props props = {.set = SG_PROP_DIFFUSE, .diffuse = {1, 0, 0, 1}};
+	unsigned char texels[4 * 4 * 4] = {1, 2, 3, 4};
+	char name[32];
+	float t[3] = {1, 2, 3}, min[3], max[3];
+	(void)state;
+	pair_open(&p);
+	OK(sg_node_create(p.a, &root));
+	OK(sg_node_create(p.a, &a));
+	OK(sg_node_add_child(p.a, root, a));
+	pair_sync(&p);
+	OK(sg_node_set_name(p.a, a, "arm"));
+	OK(sg_node_set_translate(p.a, a, t));
+	OK(sg_node_set_camera3d(p.a, root, &cam));
+	OK(sg_node_set_props(p.a, a, &props));
+	OK(sg_node_set_mask(p.a, a, 6));
+	OK(sg_node_set_user(p.a, a, 42));
+	pair_sync(&p);
+	OK(sg_prim_create(p.a, SG_TRIANGLES, &pr));
+	OK(sg_prim_set_array(p.a, pr, SG_ATTR_POSITION, tri, 3, SG_COPY, NULL, NULL));
+	OK(sg_node_add_prim(p.a, a, pr));
+	OK(sg_texture_create(p.a, 4, 4, texels, SG_COPY, NULL, NULL, &tx));
+	OK(sg_prim_set_texture(p.a, pr, tx));
+	pair_sync(&p);
+	/* The writer's handles name the same objects on the replica. */
+	OK(sg_node_get_name(p.b, a, name, sizeof name));
+	assert_string_equal(name, "arm");
+	OK(sg_prim_get_bounds(p.b, pr, min, max));
+	assert_true(max[0] == 1 && max[1] == 1);
+	{
+		/* Keys are each process's own (unique across its scenes), but an
+		 * edit must give the replica's pipes a new one too. */
+		uint64_t k0, k1;
+		OK(sg_prim_get_key(p.b, pr, &k0));
+		OK(sg_prim_edit_array(p.a, pr, SG_ATTR_POSITION, 0, tri + 3, 1));
+		pair_sync(&p);
+		OK(sg_prim_get_key(p.b, pr, &k1));
+		assert_true(k1 != k0);
+	}
+	/* Refused calls and aborted transactions replicate as nothing (or as
+	 * burnt generations). */
+	EXPECT(SG_ECYCLE, sg_node_add_child(p.a, a, root));
+	OK(sg_txn_begin(p.a));
+	OK(sg_node_create(p.a, &b));
+	OK(sg_node_add_child(p.a, a, b));
+	OK(sg_txn_abort(p.a));
+	pair_sync(&p);
+	EXPECT(SG_ESTALE, sg_node_set_mask(p.b, b, 1)); /* burnt there too */
+	OK(sg_txn_begin(p.a));
+	OK(sg_node_create(p.a, &b));
+	OK(sg_node_create(p.a, &sub));
+	OK(sg_node_add_child(p.a, b, sub));
+	OK(sg_node_merge(p.a, a, b));
+	OK(sg_txn_commit(p.a));
+	pair_sync(&p);
+	OK(sg_node_remove_prim(p.a, a, pr));
+	OK(sg_prim_destroy(p.a, pr));
+	OK(sg_texture_destroy(p.a, tx));
+	OK(sg_node_destroy(p.a, a));
+	pair_sync(&p);
+	EXPECT(SG_ESTALE, sg_node_set_mask(p.b, a, 1));
+	pair_close(&p);
+}
+
+/* Random churn: creates, destroys (so slots come back from the reclaimers
+ * at different times on the two sides), edits, topology, transactions. */
+static void test_random_churn(void **state)
+{
+	struct pair p;
+	enum { N = 64 };
+	sg_node nodes[N] = {{0}};
+	sg_prim prims[N] = {{0}};
+	unsigned seed = 12345;
+	int step;
+	(void)state;
+	pair_open(&p);
+	for (step = 0; step < 3000; step++) {
+		int i = rand_r(&seed) % N, j = rand_r(&seed) % N, op = rand_r(&seed) % 9;
+		float v[3] = {(float)(rand_r(&seed) % 10), 1, 2};
+		switch (op) {
+		case 0:
+			if (!nodes[i].id)
+				(void)sg_node_create(p.a, &nodes[i]);
+			break;
+		case 1:
+			if (nodes[i].id && sg_node_destroy(p.a, nodes[i]) == SG_OK)
+				nodes[i].id = 0;
+			break;
+		case 2:
+			(void)sg_node_add_child(p.a, nodes[i], nodes[j]); /* cycles refused */
+			break;
+		case 3:
+			(void)sg_node_remove_child(p.a, nodes[i], nodes[j]);
+			break;
+		case 4:
+			(void)sg_node_set_translate(p.a, nodes[i], v);
+			break;
+		case 5:
+			if (!prims[i].id && sg_prim_create(p.a, SG_TRIANGLES, &prims[i]) == SG_OK)
+				(void)sg_prim_set_array(p.a, prims[i], SG_ATTR_POSITION, tri, 3, SG_COPY, NULL, NULL);
+			break;
+		case 6:
+			(void)sg_node_add_prim(p.a, nodes[i], prims[j]);
+			break;
+		case 7:
+			if (prims[i].id && sg_prim_destroy(p.a, prims[i]) == SG_OK)
+				prims[i].id = 0;
+			break;
+		case 8: /* a transaction of several calls, committed or aborted */
+			OK(sg_txn_begin(p.a));
+			(void)sg_node_set_translate(p.a, nodes[i], v);
+			(void)sg_node_add_child(p.a, nodes[j], nodes[i]);
+			if (!nodes[j].id)
+				(void)sg_node_create(p.a, &nodes[j]);
+			if (rand_r(&seed) % 3)
+				OK(sg_txn_commit(p.a));
+			else {
+				OK(sg_txn_abort(p.a));
+				nodes[j].id = 0; /* maybe created inside: gone */
+			}
+			break;
+		}
+		if (step % 50 == 0)
+			pair_sync(&p);
+	}
+	pair_sync(&p);
+	assert_true(p.log.turns > 3000 / 2);
+	pair_close(&p);
+}
+
+/* A change set that is cut short or damaged is refused whole. */
+static void test_malformed_refused(void **state)
+{
+	struct pair p;
+	sg_node n, c;
+	unsigned char *cs;
+	size_t len, cut;
+	uint64_t before, seq;
+	(void)state;
+	pair_open(&p);
+	OK(sg_node_create(p.a, &n));
+	pair_sync(&p);
+	OK(sg_txn_begin(p.a));
+	OK(sg_node_create(p.a, &c));
+	OK(sg_node_add_child(p.a, n, c));
+	OK(sg_node_set_name(p.a, c, "child"));
+	OK(sg_txn_commit(p.a));
+	assert_int_equal(p.log.n, 1);
+	cs = p.log.buf[0];
+	len = p.log.len[0];
+	before = sg_repl_digest(p.b);
+	for (cut = 0; cut < len; cut += 7) {
+		EXPECT(SG_EREMOTE, sg_repl_apply(p.b, cs, cut, &seq));
+		assert_true(sg_repl_digest(p.b) == before);
+	}
+	cs[0] ^= 0xFF; /* magic */
+	EXPECT(SG_EREMOTE, sg_repl_apply(p.b, cs, len, &seq));
+	cs[0] ^= 0xFF;
+	cs[12] = 9; /* a record's kind */
+	EXPECT(SG_EREMOTE, sg_repl_apply(p.b, cs, len, &seq));
+	assert_true(sg_repl_digest(p.b) == before);
+	assert_string_not_equal(sg_errmsg(), "");
+	pair_close(&p); /* frees the damaged one */
+}
+
+/* A change set that edits an object the replica does not have (replicas
+ * diverged) is refused, not applied to whatever holds the slot. */
+static void test_divergence_detected(void **state)
+{
+	struct pair p;
+	sg_node n;
+	uint64_t seq;
+	(void)state;
+	pair_open(&p);
+	OK(sg_node_create(p.a, &n));
+	OK(sg_node_set_mask(p.a, n, 3));
+	/* Skip the create: b never saw the node. */
+	EXPECT(SG_EREMOTE, sg_repl_apply(p.b, p.log.buf[1], p.log.len[1], &seq));
+	assert_non_null(strstr(sg_errmsg(), "does not have"));
+	pair_close(&p);
+}
+
+int main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_attach_rules),
+		cmocka_unit_test(test_calls_replicate),
+		cmocka_unit_test(test_random_churn),
+		cmocka_unit_test(test_malformed_refused),
+		cmocka_unit_test(test_divergence_detected),
+	};
+	return cmocka_run_group_tests(tests, NULL, NULL);
+}
