@@ -31,7 +31,7 @@ sg_test(test_image LABELS unit)
 sg_test(test_handles LABELS unit)
 
 # Renderer tests (golden images live in tests/golden).
-foreach(t test_render test_render_cache test_render_stress test_frame_accuracy test_model test_pick test_subtree_lock)
+foreach(t test_render test_render_cache test_render_stress test_frame_accuracy test_model test_pick test_subtree_lock test_wall)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.c)
     sg_test(${t} LABELS render)
     target_compile_definitions(${t} PRIVATE SG_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")

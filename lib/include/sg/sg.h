@@ -12,4 +12,5 @@
 #include "sg/pipe.h"
 #include "sg/model.h"
 #include "sg/lock.h"
+#include "sg/wall.h"
 #endif

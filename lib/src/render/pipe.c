@@ -317,6 +317,8 @@ sg_status sg_pipe_frame_begin(sg_pipe *p, sg_node root)
 	frame_section_begin(p);
 	d = &p->dl[p->cur];
 	d->frame = ++p->frame_no;
+	d->want = p->want_snap;
+	p->want_snap = 0;
 	switch (p->cfg.mode) {
 	case SG_MODE_SERIAL:
 		/* Draws as it goes; a stereo pair's eyes are published by the
@@ -354,6 +356,17 @@ sg_status sg_pipe_frame_begin(sg_pipe *p, sg_node root)
 	if (p->cfg.mode == SG_MODE_SERIAL || p->cfg.mode == SG_MODE_MULTISTAGE)
 		frame_section_end(p);
 	return SG_OK;
+}
+
+sg_status sg_pipe_frame_at(sg_pipe *p, sg_node root, uint64_t snap)
+{
+	sg_status st;
+	if ((st = check_owner(p, "sg_pipe_frame")))
+		return st;
+	p->want_snap = snap;
+	st = sg_pipe_frame(p, root);
+	p->want_snap = 0;
+	return st;
 }
 
 sg_status sg_pipe_wait(sg_pipe *p)

@@ -65,6 +65,7 @@ struct sg_dlist {
 	sg_props *props; uint32_t nprops, capprops;
 	float clear[4];
 	uint64_t seq;         /* snapshot drawn */
+	uint64_t want;        /* nonzero: draw this snapshot (a wall's, pinned by it) */
 	int pin;              /* keeps what this list references alive */
 	uint64_t draws, culled, errors;
 	uint64_t view_ns;
@@ -139,6 +140,7 @@ struct sg_pipe {
 	pthread_mutex_t stats_mtx;
 	sg_pipe_stats stats;       /* published copy, under stats_mtx */
 	uint64_t frame_no;
+	uint64_t want_snap;        /* the next frame's snapshot, from a wall */
 };
 
 /* view.c */
@@ -181,5 +183,7 @@ uint64_t sg_now_ns(void);
 /* glFinish, then copies the buffer into the pipe's image of `eye`. */
 void sg_publish_image(struct sg_pipe *p, int eye);
 void sg_make_current(struct sg_pipe *p);
+/* Frames a snapshot the caller keeps pinned until this returns (wall.c). */
+sg_status sg_pipe_frame_at(struct sg_pipe *p, sg_node root, uint64_t snap);
 
 #endif

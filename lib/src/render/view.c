@@ -582,6 +582,10 @@ void sg_view_stage_ex(struct sg_pipe *p, struct sg_dlist *d, sg_node root, int i
 	 * its snapshot, not a section of our own (a second shared lock from this
 	 * thread could queue behind a waiting writer and deadlock). */
 	v.snap = p->frame_locked ? p->frame_snap : sg_core_read_begin(s);
+	/* A wall draws every tile from one snapshot, older than ours perhaps:
+	 * the wall holds a pin on it until this frame has its own (wall.c). */
+	if (d->want)
+		v.snap = d->want;
 	d->seq = v.snap;
 	/* Inside the section: see reclaim.c for why the reclaimer sees it. */
 	sg_pin_set(s, d->pin, v.snap);

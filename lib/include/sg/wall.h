@@ -1,0 +1,77 @@
+/*
+ * sg/wall.h — a tiled display: one pipe per tile, all tiles in one frame.
+ *
+ * A wall of cols x rows tiles renders the graph below a root as one virtual
+ * display; each tile is a pipe (sg/pipe.h) drawing its off-centre part of
+ * the display's frustum.  Every tile of a frame draws the same snapshot of
+ * the scene — frame accuracy across the wall, not just within a pipe — and
+ * sg_wall_frame returns when every tile has finished (the swap barrier).
+ *
+ * Where the tiles run is configuration, not code:
+ *   cluster == NULL   each tile's pipe is a thread of this process;
+ *   cluster != NULL   the tiles are spread over the cluster's ranks (tile t
+ *                     on rank t % ranks), each rank driving its own as
+ *                     threads, on its replica of the scene (sg/cluster.h).
+ * The same program runs either way: create the scene, attach it to the
+ * cluster if there is one, write from any thread of any rank, call
+ * sg_wall_frame on every rank.
+ *
+ * Threads.  A wall belongs to the thread that created it; with a cluster,
+ * sg_wall_create, sg_wall_frame and sg_wall_destroy are collective: every
+ * rank calls them, in the same order.
+ */
+#ifndef SG_WALL_H
+#define SG_WALL_H
+
+#include "sg/pipe.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct sg_wall sg_wall;
+typedef struct sg_cluster sg_cluster;
+
+typedef struct sg_wall_config {
+	int cols, rows;                 /* tiles across and down */
+	int tile_width, tile_height;    /* pixels of one tile */
+	sg_pipe_config pipe;            /* every tile's mode, passes, retained path, clear
+	                                   (its size and tile fields are the wall's) */
+	sg_cluster *cluster;            /* NULL: all tiles in this process */
+	int gather;                     /* 1 (default): assemble the wall image on rank 0 */
+} sg_wall_config;
+
+void sg_wall_config_default(sg_wall_config *cfg, int cols, int rows, int tile_width, int tile_height);
+
+sg_status sg_wall_create(sg_scene *s, const sg_wall_config *cfg, sg_wall **out);
+/* Stops the tiles' threads and destroys their pipes.  NULL is accepted. */
+sg_status sg_wall_destroy(sg_wall *w);
+
+/* Renders one frame on every tile from one snapshot and waits for all of
+ * them (and, with a cluster, for every rank's tiles and the gather). */
+sg_status sg_wall_frame(sg_wall *w, sg_node root);
+
+/*
+ * The last frame's whole wall (cols*tile_width x rows*tile_height, rows
+ * top-down) into `out` (free with sg_image_free).  With a cluster, on rank 0
+ * only (SG_ENOENT elsewhere, and without gather); SG_ENOENT before a frame.
+ */
+sg_status sg_wall_read_image(sg_wall *w, sg_image *out);
+
+typedef struct sg_wall_stats {
+	uint64_t frames;
+	uint64_t seq;          /* the snapshot every tile of the last frame drew */
+	int tiles, local_tiles;
+	uint64_t sync_ns;      /* last frame: agreeing on the snapshot (cluster) */
+	uint64_t render_ns;    /* last frame: this process's tiles */
+	uint64_t swap_ns;      /* last frame: waiting at the swap barrier */
+	uint64_t gather_ns;    /* last frame: assembling the wall image */
+	uint64_t swap_ns_total, sync_ns_total;
+} sg_wall_stats;
+
+sg_status sg_wall_stats_get(sg_wall *w, sg_wall_stats *out);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,342 @@
+/*
+ * wall.c — tiled displays: a thread per tile, one snapshot per frame.
+ *
+ * Frame accuracy across tiles: the wall takes one snapshot S (or, with a
+ * cluster, all ranks agree on S) and pins it before any tile starts; each
+ * tile's view stage draws S exactly (render.h: dlist.want) and sets its own
+ * pin while the wall's is still held, so nothing S needs can be reclaimed
+ * in between.  The wall's pin is dropped once every tile's frame returned.
+ *
+ * A tile's pipe is created, used and destroyed in the tile's thread (a GL
+ * context stays in one thread); the wall hands it frames through `go` and
+ * collects them through `done`, both under w->mtx.
+ */
+#include <stdlib.h>
+
+#include "../cluster_hooks.h"
+#include "render.h"
+#include "sg/wall.h"
+
+enum { CMD_NONE = 0, CMD_FRAME, CMD_QUIT };
+
+struct tile {
+	struct sg_wall *w;
+	int id;            /* row-major index on the wall */
+	pthread_t th;
+	sg_pipe *pipe;
+	sg_status st;
+	sg_image img;
+	uint64_t seen;     /* last command number done */
+};
+
+struct sg_wall {
+	sg_scene *s;
+	sg_wall_config cfg;
+	pthread_t owner;
+	int rank, ranks;
+	int n;             /* this process's tiles */
+	struct tile *t;
+	int pin;
+	pthread_mutex_t mtx;
+	pthread_cond_t go, done;
+	int cmd;
+	uint64_t cmd_no;   /* under mtx */
+	int ndone;         /* under mtx */
+	sg_node root;
+	uint64_t snap;
+	sg_image img;      /* the whole wall */
+	int have_img;
+	sg_wall_stats st;
+};
+
+void sg_wall_config_default(sg_wall_config *cfg, int cols, int rows, int tile_width, int tile_height)
+{
+	if (!cfg)
+		return;
+	memset(cfg, 0, sizeof *cfg);
+	cfg->cols = cols;
+	cfg->rows = rows;
+	cfg->tile_width = tile_width;
+	cfg->tile_height = tile_height;
+	sg_pipe_config_default(&cfg->pipe, tile_width, tile_height);
+	cfg->gather = 1;
+}
+
+static void tile_report(struct tile *t, sg_status st, uint64_t no)
+{
+	struct sg_wall *w = t->w;
+	pthread_mutex_lock(&w->mtx);
+	t->st = st;
+	t->seen = no;
+	w->ndone++;
+	pthread_cond_broadcast(&w->done);
+	pthread_mutex_unlock(&w->mtx);
+}
+
+static void *tile_main(void *arg)
+{
+	struct tile *t = arg;
+	struct sg_wall *w = t->w;
+	sg_pipe_config pc = w->cfg.pipe;
+	uint64_t no = 0;
+	sg_status st;
+	pc.width = w->cfg.tile_width;
+	pc.height = w->cfg.tile_height;
+	pc.display_width = w->cfg.cols * w->cfg.tile_width;
+	pc.display_height = w->cfg.rows * w->cfg.tile_height;
+	pc.tile_x = (t->id % w->cfg.cols) * w->cfg.tile_width;
+	pc.tile_y = (t->id / w->cfg.cols) * w->cfg.tile_height;
+	st = sg_pipe_create(w->s, &pc, &t->pipe);
+	tile_report(t, st, 0);
+	if (st)
+		return NULL;
+	for (;;) {
+		int cmd;
+		pthread_mutex_lock(&w->mtx);
+		while (w->cmd_no == no)
+			pthread_cond_wait(&w->go, &w->mtx);
+		no = w->cmd_no;
+		cmd = w->cmd;
+		pthread_mutex_unlock(&w->mtx);
+		if (cmd == CMD_QUIT)
+			break;
+		st = sg_pipe_frame_at(t->pipe, w->root, w->snap);
+		if (st == SG_OK) {
+			sg_image_free(&t->img);
+			st = sg_pipe_read_image(t->pipe, 0, &t->img);
+			if (st == SG_ENOENT) /* a latency mode's first frame: nothing yet */
+				st = SG_OK;
+		}
+		tile_report(t, st, no);
+	}
+	sg_pipe_destroy(t->pipe);
+	t->pipe = NULL;
+	return NULL;
+}
+
+/* Runs a command on every tile and waits for all; the first error wins. */
+static sg_status run_tiles(struct sg_wall *w, int cmd)
+{
+	sg_status st = SG_OK;
+	int i;
+	pthread_mutex_lock(&w->mtx);
+	w->cmd = cmd;
+	w->cmd_no++;
+	w->ndone = 0;
+	pthread_cond_broadcast(&w->go);
+	if (cmd != CMD_QUIT)
+		while (w->ndone < w->n)
+			pthread_cond_wait(&w->done, &w->mtx);
+	pthread_mutex_unlock(&w->mtx);
+	for (i = 0; cmd != CMD_QUIT && i < w->n; i++)
+		if (w->t[i].st && !st)
+			st = w->t[i].st;
+	return st;
+}
+
+static void stop_tiles(struct sg_wall *w, int started)
+{
+	int i;
+	run_tiles(w, CMD_QUIT);
+	for (i = 0; i < started; i++)
+		pthread_join(w->t[i].th, NULL);
+}
+
+static const struct sg_cluster_hooks *hooks(struct sg_wall *w) { return w->cfg.cluster ? w->cfg.cluster->hooks : NULL; }
+
+sg_status sg_wall_create(sg_scene *s, const sg_wall_config *cfg, sg_wall **out)
+{
+	struct sg_wall *w;
+	sg_status st = SG_OK;
+	int i, started = 0, id;
+	if (!s || !cfg || !out)
+		return sg_err(SG_EINVAL, "sg_wall_create: NULL argument");
+	if (cfg->cols < 1 || cfg->rows < 1 || cfg->cols * cfg->rows > 256 || cfg->tile_width < 1 ||
+	    cfg->tile_height < 1 || cfg->tile_width > 8192 || cfg->tile_height > 8192)
+		return sg_err(SG_EINVAL, "sg_wall_create: bad wall geometry %dx%d tiles of %dx%d", cfg->cols, cfg->rows,
+		              cfg->tile_width, cfg->tile_height);
+	if (cfg->pipe.stereo == SG_STEREO_PAIR)
+		return sg_err(SG_EINVAL, "sg_wall_create: stereo pairs are not supported on a wall (use anaglyph)");
+	if (!(w = sg_calloc(1, sizeof *w)))
+		return sg_err(SG_ENOMEM, "sg_wall_create");
+	w->s = s;
+	w->cfg = *cfg;
+	w->owner = pthread_self();
+	w->ranks = 1;
+	if (cfg->cluster) {
+		w->rank = hooks(w)->rank(cfg->cluster);
+		w->ranks = hooks(w)->size(cfg->cluster);
+	}
+	for (id = w->rank; id < cfg->cols * cfg->rows; id += w->ranks)
+		w->n++;
+	w->t = sg_calloc(w->n ? (size_t)w->n : 1, sizeof *w->t);
+	if (!w->t || sg_pin_acquire(s, &w->pin) != SG_OK) {
+		sg_free(w->t);
+		sg_free(w);
+		return sg_err(SG_ENOMEM, "sg_wall_create: no memory or no pin for the wall");
+	}
+	pthread_mutex_init(&w->mtx, NULL);
+	pthread_cond_init(&w->go, NULL);
+	pthread_cond_init(&w->done, NULL);
+	for (i = 0; i < w->n; i++) {
+		w->t[i].w = w;
+		w->t[i].id = w->rank + i * w->ranks;
+	}
+	/* Pipes are created one at a time: each waits for the last, so that a
+	 * failure leaves no half-made tile behind. */
+	for (i = 0; i < w->n && !st; i++) {
+		pthread_mutex_lock(&w->mtx);
+		w->ndone = 0;
+		pthread_mutex_unlock(&w->mtx);
+		if (pthread_create(&w->t[i].th, NULL, tile_main, &w->t[i]) != 0) {
+			st = sg_err(SG_ENOMEM, "sg_wall_create: no thread for tile %d", w->t[i].id);
+			break;
+		}
+		started++;
+		pthread_mutex_lock(&w->mtx);
+		while (w->ndone == 0)
+			pthread_cond_wait(&w->done, &w->mtx);
+		pthread_mutex_unlock(&w->mtx);
+		st = w->t[i].st;
+	}
+	if (cfg->cluster) {
+		sg_status bs = hooks(w)->barrier(cfg->cluster, "sg_wall_create");
+		if (!st)
+			st = bs;
+	}
+	if (st) {
+		stop_tiles(w, started);
+		sg_pin_release(s, w->pin);
+		pthread_mutex_destroy(&w->mtx);
+		pthread_cond_destroy(&w->go);
+		pthread_cond_destroy(&w->done);
+		sg_free(w->t);
+		sg_free(w);
+		return st;
+	}
+	w->st.tiles = cfg->cols * cfg->rows;
+	w->st.local_tiles = w->n;
+	*out = w;
+	return SG_OK;
+}
+
+sg_status sg_wall_destroy(sg_wall *w)
+{
+	int i;
+	if (!w)
+		return SG_OK;
+	if (!pthread_equal(pthread_self(), w->owner))
+		return sg_err(SG_ETHREAD, "sg_wall_destroy: wall used from a thread other than its creator");
+	stop_tiles(w, w->n);
+	for (i = 0; i < w->n; i++)
+		sg_image_free(&w->t[i].img);
+	sg_pin_release(w->s, w->pin);
+	sg_image_free(&w->img);
+	pthread_mutex_destroy(&w->mtx);
+	pthread_cond_destroy(&w->go);
+	pthread_cond_destroy(&w->done);
+	sg_free(w->t);
+	sg_free(w);
+	return SG_OK;
+}
+
+static sg_status local_snapshot(struct sg_wall *w, uint64_t *snap)
+{
+	/* Inside a reader section, as reclaim.c requires of a new pin. */
+	*snap = sg_core_read_begin(w->s);
+	sg_pin_set(w->s, w->pin, *snap);
+	sg_core_read_end(w->s);
+	return SG_OK;
+}
+
+static sg_status assemble(struct sg_wall *w)
+{
+	struct sg_wall_geom g = {w->cfg.cols, w->cfg.rows, w->cfg.tile_width, w->cfg.tile_height};
+	int W = g.cols * g.tile_width, H = g.rows * g.tile_height, i;
+	sg_status st;
+	if (w->rank == 0 && !w->img.rgba && (st = sg_image_alloc(&w->img, W, H)) != SG_OK)
+		return st;
+	if (w->cfg.cluster) {
+		sg_image *imgs = sg_calloc(w->n ? (size_t)w->n : 1, sizeof *imgs);
+		int *ids = sg_calloc(w->n ? (size_t)w->n : 1, sizeof *ids);
+		if (!imgs || !ids) {
+			sg_free(imgs);
+			sg_free(ids);
+			return sg_err(SG_ENOMEM, "sg_wall_frame: no memory to gather");
+		}
+		for (i = 0; i < w->n; i++) {
+			imgs[i] = w->t[i].img;
+			ids[i] = w->t[i].id;
+		}
+		st = hooks(w)->gather(w->cfg.cluster, &g, imgs, ids, w->n, w->rank == 0 ? &w->img : NULL);
+		sg_free(imgs);
+		sg_free(ids);
+		if (st)
+			return st;
+	} else {
+		for (i = 0; i < w->n; i++)
+			if (w->t[i].img.rgba)
+				sg_image_blit(&w->img, (w->t[i].id % g.cols) * g.tile_width,
+				              (w->t[i].id / g.cols) * g.tile_height, &w->t[i].img);
+	}
+	w->have_img = w->rank == 0;
+	return SG_OK;
+}
+
+sg_status sg_wall_frame(sg_wall *w, sg_node root)
+{
+	uint64_t t0, t1, t2, t3;
+	sg_status st, rs;
+	if (!w)
+		return sg_err(SG_EINVAL, "sg_wall_frame: wall is NULL");
+	if (!pthread_equal(pthread_self(), w->owner))
+		return sg_err(SG_ETHREAD, "sg_wall_frame: wall used from a thread other than its creator");
+	if (sg_self()->txn || sg_self()->rdepth)
+		return sg_err(SG_ESTATE, "sg_wall_frame: inside a transaction or reader section");
+	t0 = sg_now_ns();
+	st = w->cfg.cluster ? hooks(w)->frame_sync(w->cfg.cluster, w->s, w->pin, &w->snap)
+	                    : local_snapshot(w, &w->snap);
+	if (st)
+		return st;
+	t1 = sg_now_ns();
+	w->root = root;
+	rs = run_tiles(w, CMD_FRAME);
+	sg_pin_clear(w->s, w->pin); /* every tile pinned S itself by now */
+	t2 = sg_now_ns();
+	/* The swap barrier and the gather run even after a tile failed, so no
+	 * other rank waits for this one in vain. */
+	st = w->cfg.cluster ? hooks(w)->swap(w->cfg.cluster) : SG_OK;
+	t3 = sg_now_ns();
+	if (!st && w->cfg.gather)
+		st = assemble(w);
+	w->st.frames++;
+	w->st.seq = w->snap;
+	w->st.sync_ns = t1 - t0;
+	w->st.render_ns = t2 - t1;
+	w->st.swap_ns = t3 - t2;
+	w->st.gather_ns = sg_now_ns() - t3;
+	w->st.sync_ns_total += w->st.sync_ns;
+	w->st.swap_ns_total += w->st.swap_ns;
+	return rs ? rs : st;
+}
+
+sg_status sg_wall_read_image(sg_wall *w, sg_image *out)
+{
+	sg_status st;
+	if (!w || !out)
+		return sg_err(SG_EINVAL, "sg_wall_read_image: NULL argument");
+	if (!w->have_img)
+		return sg_err(SG_ENOENT, "sg_wall_read_image: no wall image here (before a frame, not rank 0, or no gather)");
+	if ((st = sg_image_alloc(out, w->img.width, w->img.height)) != SG_OK)
+		return st;
+	memcpy(out->rgba, w->img.rgba, (size_t)w->img.width * w->img.height * 4);
+	return SG_OK;
+}
+
+sg_status sg_wall_stats_get(sg_wall *w, sg_wall_stats *out)
+{
+	if (!w || !out)
+		return sg_err(SG_EINVAL, "sg_wall_stats_get: NULL argument");
+	*out = w->st;
+	return SG_OK;
+}

@@ -1,0 +1,185 @@
+/*
+ * test_wall.c — tiled walls in one process (sg/wall.h): the wall's image is
+ * the image its tiles' pipes draw one by one, every tile of a frame shows
+ * the same snapshot while a writer commits, and bad use is refused.
+ */
+#include "render_util.h"
+
+#include <pthread.h>
+#include <stdatomic.h>
+#include <time.h>
+
+static sg_node build(sg_scene *s)
+{
+	sg_node root = ru_node(s, (sg_node){0}, 0, 0, 0), n;
+	int x, y;
+	ru_camera(s, root, 0, 0, 12);
+	for (y = -2; y <= 2; y++)
+		for (x = -3; x <= 3; x++) {
+			float c[4] = {(x + 3) / 6.0f, (y + 2) / 4.0f, 0.5f, 1};
+			n = ru_node(s, root, x * 1.6f, y * 1.6f, 0);
+			ROK(sg_node_add_prim(s, n, ru_box(s, c)));
+		}
+	return root;
+}
+
+static void test_wall_is_its_tiles(void **state)
+{
+	enum { TW = 96, TH = 64 };
+	sg_scene *s;
+	sg_node root;
+	sg_wall_config wc;
+	sg_wall *w;
+	sg_wall_stats st;
+	sg_image wall = {0}, ref = {0}, tile;
+	int t, mode;
+	(void)state;
+	ROK(sg_scene_create(NULL, &s));
+	root = build(s);
+	ROK(sg_image_alloc(&ref, 2 * TW, 2 * TH));
+	for (t = 0; t < 4; t++) {
+		sg_pipe_config c;
+		sg_pipe_config_default(&c, TW, TH);
+		c.display_width = 2 * TW;
+		c.display_height = 2 * TH;
+		c.tile_x = (t % 2) * TW;
+		c.tile_y = (t / 2) * TH;
+		tile = ru_render(s, root, &c);
+		ROK(sg_image_blit(&ref, c.tile_x, c.tile_y, &tile));
+		sg_image_free(&tile);
+	}
+	for (mode = SG_MODE_SERIAL; mode <= SG_MODE_MULTISTAGE; mode++) {
+		sg_wall_config_default(&wc, 2, 2, TW, TH);
+		wc.pipe.mode = (sg_mode)mode;
+		ROK(sg_wall_create(s, &wc, &w));
+		assert_int_equal(sg_wall_read_image(w, &wall), SG_ENOENT);
+		ROK(sg_wall_frame(w, root));
+		ROK(sg_wall_read_image(w, &wall));
+		assert_int_equal(wall.width, 2 * TW);
+		{
+			long nd = -1;
+			int md = -1;
+			ROK(sg_image_compare(&wall, &ref, 0, &nd, &md));
+			assert_int_equal(nd, 0); /* pixel-identical */
+		}
+		ROK(sg_wall_stats_get(w, &st));
+		assert_int_equal(st.frames, 1);
+		assert_int_equal(st.local_tiles, 4);
+		assert_int_equal(st.seq, sg_read_seq(s));
+		sg_image_free(&wall);
+		ROK(sg_wall_destroy(w));
+	}
+	sg_image_free(&ref);
+	ROK(sg_scene_destroy(s));
+}
+
+struct writer { sg_scene *s; sg_node root; atomic_int stop; long commits; };
+
+static void colour(long k, float rgba[4])
+{
+	rgba[0] = (float)(20 + k % 200) / 255;
+	rgba[1] = (float)(20 + (k * 7) % 200) / 255;
+	rgba[2] = (float)(20 + (k * 13) % 200) / 255;
+	rgba[3] = 1;
+}
+
+static void *writer_main(void *arg)
+{
+	struct writer *wr = arg;
+	while (!atomic_load(&wr->stop)) {
+		float c[4];
+		colour(++wr->commits, c);
+		if (sg_node_set_background(wr->s, wr->root, c) != SG_OK)
+			break;
+	}
+	return NULL;
+}
+
+/* Every tile of a frame shows the same background, i.e. the same commit,
+ * while a writer changes it as fast as it can. */
+static void test_wall_frame_accurate(void **state)
+{
+	sg_scene *s;
+	sg_wall_config wc;
+	sg_wall *w;
+	sg_image im = {0};
+	struct writer wr = {0};
+	pthread_t th;
+	int f, mode, t;
+	long distinct = 0;
+	(void)state;
+	ROK(sg_scene_create(NULL, &s));
+	wr.s = s;
+	wr.root = build(s);
+	for (mode = SG_MODE_SERIAL; mode < SG_MODE_COUNT; mode++) {
+		unsigned char last[4] = {0};
+		sg_wall_config_default(&wc, 2, 2, 48, 32);
+		wc.pipe.mode = (sg_mode)mode;
+		ROK(sg_wall_create(s, &wc, &w));
+		atomic_store(&wr.stop, 0);
+		pthread_create(&th, NULL, writer_main, &wr);
+		for (f = 0; f < 30; f++) {
+			ROK(sg_wall_frame(w, wr.root));
+			if (sg_wall_read_image(w, &im) != SG_OK)
+				continue;
+			for (t = 1; t < 4; t++) {
+				/* each tile's outer corner: background, never a box */
+				const unsigned char *a = ru_px(&im, 0, 0), *b = ru_px(&im, (t % 2) * 95, (t / 2) * 63);
+				if (memcmp(a, b, 3))
+					fail_msg("mode %d frame %d: tile %d shows another version (%u,%u,%u vs %u,%u,%u)",
+					         mode, f, t, a[0], a[1], a[2], b[0], b[1], b[2]);
+			}
+			distinct += memcmp(last, ru_px(&im, 0, 0), 3) != 0;
+			memcpy(last, ru_px(&im, 0, 0), 3);
+			sg_image_free(&im);
+		}
+		atomic_store(&wr.stop, 1);
+		pthread_join(th, NULL);
+		ROK(sg_wall_destroy(w));
+	}
+	assert_true(distinct > 10); /* the writer really overlapped the frames */
+	ROK(sg_scene_destroy(s));
+}
+
+static void *destroy_elsewhere(void *w) { return (void *)(intptr_t)sg_wall_destroy(w); }
+
+static void test_wall_bad_use(void **state)
+{
+	sg_scene *s;
+	sg_wall_config wc;
+	sg_wall *w;
+	sg_node root;
+	pthread_t th;
+	void *ret;
+	(void)state;
+	ROK(sg_scene_create(NULL, &s));
+	root = build(s);
+	sg_wall_config_default(&wc, 0, 2, 32, 32);
+	assert_int_equal(sg_wall_create(s, &wc, &w), SG_EINVAL);
+	sg_wall_config_default(&wc, 2, 1, 32, 32);
+	assert_int_equal(sg_wall_create(NULL, &wc, &w), SG_EINVAL);
+	wc.pipe.stereo = SG_STEREO_PAIR;
+	assert_int_equal(sg_wall_create(s, &wc, &w), SG_EINVAL);
+	wc.pipe.stereo = SG_STEREO_MONO;
+	ROK(sg_wall_create(s, &wc, &w));
+	pthread_create(&th, NULL, destroy_elsewhere, w);
+	pthread_join(th, &ret);
+	assert_int_equal((intptr_t)ret, SG_ETHREAD);
+	ROK(sg_txn_begin(s));
+	assert_int_equal(sg_wall_frame(w, root), SG_ESTATE);
+	ROK(sg_txn_abort(s));
+	assert_int_equal(sg_wall_frame(w, (sg_node){12345}), SG_ESTALE);
+	ROK(sg_wall_destroy(w));
+	ROK(sg_wall_destroy(NULL));
+	ROK(sg_scene_destroy(s));
+}
+
+int main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_wall_is_its_tiles),
+		cmocka_unit_test(test_wall_frame_accurate),
+		cmocka_unit_test(test_wall_bad_use),
+	};
+	return cmocka_run_group_tests(tests, NULL, NULL);
+}
