@@ -53,6 +53,20 @@ target_link_libraries(sg PUBLIC PkgConfig::CGLM PkgConfig::OSMESA PkgConfig::SPN
                       meshoptimizer::meshoptimizer Threads::Threads m
                       PRIVATE ${SG_BACKEND_LIBS})
 
+# The MPI scale-out (sg/cluster.h) is optional: built when Open MPI is found.
+option(SG_CLUSTER "build the MPI cluster module if MPI is found" ON)
+if(SG_CLUSTER)
+  find_package(MPI COMPONENTS C)
+endif()
+if(MPI_C_FOUND)
+  add_library(sg_cluster STATIC lib/src/cluster/cluster.c)
+  target_include_directories(sg_cluster PRIVATE lib/src)
+  target_link_libraries(sg_cluster PUBLIC sg MPI::MPI_C)
+  message(STATUS "sg_cluster: MPI ${MPI_C_VERSION} (${MPIEXEC_EXECUTABLE})")
+else()
+  message(STATUS "sg_cluster: MPI not found, the cluster module and its tests are skipped")
+endif()
+
 enable_testing()
 add_subdirectory(tests)
 add_subdirectory(bench)

@@ -68,3 +68,27 @@ target_link_libraries(planted_race PRIVATE sg)
 # The benchmark's own logic (bench/): JSON, detectors, arguments, compare.
 add_test(NAME test_bench COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bench.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(test_bench PROPERTIES TIMEOUT 600 LABELS bench)
+
+# The MPI module (sg/cluster.h), under mpirun on loopback: only where MPI
+# was found (the install script installs Open MPI, so CI runs them).
+if(TARGET sg_cluster)
+  add_executable(test_cluster mpi/test_cluster.c)
+  target_include_directories(test_cluster PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
+  target_link_libraries(test_cluster PRIVATE sg_cluster)
+  set(run ${CMAKE_CURRENT_SOURCE_DIR}/mpi/run.sh $<TARGET_FILE:test_cluster>)
+  foreach(np 2 4)
+    foreach(c wall writers torn)
+      add_test(NAME test_mpi_${c}_np${np} COMMAND ${run} ${np} ${c} ok)
+    endforeach()
+  endforeach()
+  add_test(NAME test_mpi_timeout_np2 COMMAND ${run} 2 timeout abort "refused as expected: .*within 1500 ms")
+  add_test(NAME test_mpi_diverge_np2 COMMAND ${run} 2 diverge abort "did not apply")
+  add_test(NAME test_mpi_die_np2 COMMAND ${run} 2 die died)
+  get_property(mpi_tests DIRECTORY PROPERTY TESTS)
+  list(FILTER mpi_tests INCLUDE REGEX "^test_mpi_")
+  set_tests_properties(${mpi_tests} PROPERTIES TIMEOUT 150 LABELS mpi
+    ENVIRONMENT "MESA_SHADER_CACHE_DISABLE=true")
+else()
+  add_test(NAME test_mpi_skipped COMMAND sh -c "echo 'MPI not found: the cluster tests are skipped'; exit 77")
+  set_tests_properties(test_mpi_skipped PROPERTIES SKIP_RETURN_CODE 77 LABELS mpi)
+endif()

@@ -187,6 +187,7 @@ struct sg_slot {
 	_Atomic uint64_t sub_owner;    /* W (under write lock): subtree lock holder tid */
 	uint32_t sub_depth;            /* owner only */
 	uint32_t flags;                /* W: per-transaction change bits */
+	uint64_t freed;                /* W: commit that destroyed the last object here */
 };
 enum { SG_CH_DATA = 1, SG_CH_BOUNDS = 2, SG_CH_XFORM = 4, SG_CH_TEXID = 8 };
 
@@ -203,6 +204,10 @@ struct sg_pool {
 	uint32_t live;           /* W */
 	pthread_mutex_t ret_mtx; /* slots handed back by the reclaimer */
 	uint32_t ret_head;       /* under ret_mtx */
+	/* Replicated scenes: a slot freed by commit F is reused only once
+	 * F <= gate, the smallest pin on every rank (cluster.c); UINT64_MAX
+	 * otherwise.  Relaxed: a stale, smaller gate only delays reuse. */
+	_Atomic uint64_t gate;
 };
 
 static inline struct sg_slot *sg_pool_slot(struct sg_pool *p, uint32_t idx)

@@ -48,6 +48,7 @@ int sg_pool_init(struct sg_pool *p, int kind, const sg_pool_config *cfg, uint8_t
 	p->cfg = *cfg;
 	p->free_head = p->alloc_head = p->ret_head = SG_NIL;
 	atomic_init(&p->nslots, 0);
+	atomic_init(&p->gate, UINT64_MAX);
 	if (pthread_mutex_init(&p->ret_mtx, NULL) != 0)
 		return -1;
 	p->cap = cfg->initial;
@@ -142,6 +143,24 @@ static void take(struct sg_pool *p, uint32_t idx)
 	p->live++;
 }
 
+/* The first free slot the gate allows, among the first `scan`; unlinked.
+ * Without a gate that is the head, at once. */
+static uint32_t pick_free(struct sg_pool *p, uint32_t scan)
+{
+	uint64_t gate = atomic_load_explicit(&p->gate, memory_order_relaxed);
+	uint32_t *link = &p->free_head;
+	while (*link != SG_NIL && scan--) {
+		struct sg_slot *sl = sg_pool_slot(p, *link);
+		if (sl->freed <= gate) {
+			uint32_t idx = *link;
+			*link = sl->next;
+			return idx;
+		}
+		link = &sl->next;
+	}
+	return SG_NIL;
+}
+
 sg_status sg_pool_alloc(struct sg_pool *p, uint32_t *out)
 {
 	uint32_t idx;
@@ -149,13 +168,12 @@ sg_status sg_pool_alloc(struct sg_pool *p, uint32_t *out)
 	sg_status st;
 	if (p->free_head == SG_NIL)
 		drain_returns(p);
-	if (p->free_head != SG_NIL) {
-		idx = p->free_head;
-		p->free_head = sg_pool_slot(p, idx)->next;
-	} else {
-		if (p->used >= p->cap && (st = grow(p, p->used + 1)) != SG_OK)
+	if ((idx = pick_free(p, 64)) == SG_NIL) {
+		if (p->used >= p->cap && (st = grow(p, p->used + 1)) != SG_OK &&
+		    (idx = pick_free(p, UINT32_MAX)) == SG_NIL)
 			return st;
-		idx = p->used++;
+		if (idx == SG_NIL)
+			idx = p->used++;
 	}
 	sl = sg_pool_slot(p, idx);
 	/* A generation is the scene's tag (high 8 bits, never 0) and a reuse

@@ -554,6 +554,7 @@ static sg_status commit(struct sg_txn *tx)
 			e->next = list;
 			list = e;
 			nret++;
+			sl->freed = seq;
 			sg_pool_release(p, idx);
 		}
 	}
