@@ -273,11 +273,12 @@ static int get_params(struct rd *r, struct sg_params **out, struct sg_params *cu
  * own (callbacks).  On failure *out is NULL and nothing is left behind. */
 static int get_body(struct rd *r, int kind, const struct sg_ver *cur, struct sg_ver **out)
 {
-	const void *raw = get(r, ver_bytes[kind]);
+	const unsigned char *raw = get(r, ver_bytes[kind]);
 	struct sg_ver *v;
 	int e = 0, i;
 	*out = NULL;
-	if (!raw || ((const struct sg_ver *)raw)->kind != kind)
+	/* Bytes in a message are not aligned: read the kind as a byte. */
+	if (!raw || raw[offsetof(struct sg_ver, kind)] != kind)
 		return -1;
 	if (!(v = sg_malloc(ver_bytes[kind])))
 		return -2;

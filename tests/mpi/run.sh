@@ -11,6 +11,20 @@ set -u
 bin=$1 np=$2 case=$3 expect=$4 pattern=${5:-}
 flags=(--oversubscribe --bind-to none --mca plm isolated -np "$np")
 [[ $(id -u) == 0 ]] && flags=(--allow-run-as-root "${flags[@]}")
+# ASan builds.  Open MPI leaks in MPI_Init_thread (tsan/lsan.supp), and it
+# has no frame pointers: LeakSanitizer's fast unwinder stops short of the
+# frames the suppressions name, so leak checking needs the slow unwinder.
+# That makes llvmpipe (which allocates all the time) too slow to finish, so
+# leaks are checked in the case that exercises all of the replication
+# machinery without GL (writers: create, attach, turns, change sets,
+# sync, verify, destroy); the rendering cases check memory errors only.
+if [[ -n ${ASAN_OPTIONS:-} ]]; then
+	if [[ $case == writers ]]; then
+		export ASAN_OPTIONS="$ASAN_OPTIONS:fast_unwind_on_malloc=0"
+	else
+		export ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0"
+	fi
+fi
 out=$(mktemp)
 trap 'rm -f "$out"' EXIT
 start=$SECONDS
