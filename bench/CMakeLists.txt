@@ -5,3 +5,9 @@ target_link_libraries(floor PRIVATE sg)
 
 add_executable(sgbench sgbench.c scene_boxes.c)
 target_link_libraries(sgbench PRIVATE sg)
+
+# Scale-out (sg/cluster.h): the same wall as threads or as MPI ranks.
+if(TARGET sg_cluster)
+  add_executable(mpibench mpibench.c scene_boxes.c)
+  target_link_libraries(mpibench PRIVATE sg_cluster)
+endif()

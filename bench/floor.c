@@ -6,6 +6,9 @@
  *
  *   floor --leaves N --threads T --frames F --mode dl|vbo
  *         [--width 800] [--height 600] [--png PATH] [--verbose]
+ *         [--tile COLS ROWS INDEX]   (draw tile INDEX of a COLS x ROWS wall of
+ *                                     width x height tiles, row-major from
+ *                                     the top left, culled to the tile)
  *
  * prints one JSON line on stdout:
  *   {"program":"floor","leaves":N,"threads":T,"mode":"dl","width":800,
@@ -143,6 +146,7 @@ struct options {
 	const char *png;
 	int verbose;
 	int colormaterial; /* --colour colormaterial: glColor + GL_COLOR_MATERIAL */
+	int tile_cols, tile_rows, tile; /* --tile C R I: tile I of a C x R wall */
 };
 
 /* The visible half of the scene, shared read-only by all threads. */
@@ -164,6 +168,7 @@ struct worker {
 	double *frame_ms;   /* opt->frames entries */
 	double t_start, t_end;
 	sg_image image;     /* the OSMesa buffer; thread 0's is kept */
+	long *draw, ndraw;  /* --tile: the leaves a perfect culler keeps */
 	char err[256];
 	char renderer[128];
 };
@@ -257,7 +262,36 @@ static void scene_free(struct scene *s)
 
 /* ---- rendering -------------------------------------------------------- */
 
-static void gl_setup(const struct worker *w, GLuint *list, GLuint *vbo)
+/* The leaves whose boxes reach into the tile's part of the near plane:
+ * what a perfect per-tile culler would draw (see the header: the floor
+ * stays a lower bound for a culling scene graph). */
+static void tile_cull(struct worker *w, double l, double r, double b, double t)
+{
+	const struct scene *s = w->scene;
+	long i;
+	w->draw = malloc((size_t)(s->n_visible ? s->n_visible : 1) * sizeof *w->draw);
+	w->ndraw = 0;
+	if (!w->draw)
+		return;
+	for (i = 0; i < s->n_visible; i++) {
+		double x0 = 1e30, x1 = -1e30, y0 = 1e30, y1 = -1e30;
+		int c;
+		for (c = 0; c < 8; c++) {
+			double ex = s->pos[3 * i] + (c & 1 ? .5 : -.5) - s->cx;
+			double ey = s->pos[3 * i + 1] + (c & 2 ? .5 : -.5) - s->cy;
+			double ez = s->pos[3 * i + 2] + (c & 4 ? .5 : -.5) - s->d;
+			double px = Z_NEAR * ex / -ez, py = Z_NEAR * ey / -ez;
+			x0 = px < x0 ? px : x0;
+			x1 = px > x1 ? px : x1;
+			y0 = py < y0 ? py : y0;
+			y1 = py > y1 ? py : y1;
+		}
+		if (x1 >= l && x0 <= r && y1 >= b && y0 <= t)
+			w->draw[w->ndraw++] = i;
+	}
+}
+
+static void gl_setup(struct worker *w, GLuint *list, GLuint *vbo)
 {
 	const struct options *o = w->opt;
 	const GLsizei stride = 6 * sizeof(GLfloat);
@@ -265,10 +299,15 @@ static void gl_setup(const struct worker *w, GLuint *list, GLuint *vbo)
 	glViewport(0, 0, o->width, o->height);
 	glMatrixMode(GL_PROJECTION);
 	glLoadIdentity();
-	double aspect = (double)o->width / (double)o->height;
+	double aspect = (double)o->width * o->tile_cols / ((double)o->height * o->tile_rows);
 	double top = Z_NEAR * tan(FOVY_DEG * 0.5 * PI / 180.0);
 	double right = top * aspect;
-	glFrustum(-right, right, -top, top, Z_NEAR, Z_FAR);
+	/* A tile is its part of the display's frustum (row 0 at the top). */
+	double tw = 2 * right / o->tile_cols, th = 2 * top / o->tile_rows;
+	double l = -right + tw * (o->tile % o->tile_cols), t = top - th * (o->tile / o->tile_cols);
+	glFrustum(l, l + tw, t - th, t, Z_NEAR, Z_FAR);
+	if (o->tile_cols * o->tile_rows > 1)
+		tile_cull(w, l, l + tw, t - th, t);
 
 	glMatrixMode(GL_MODELVIEW);
 	glLoadIdentity();
@@ -329,14 +368,16 @@ static void render_frame(const struct worker *w, GLuint list)
 	const struct scene *s = w->scene;
 	const GLfloat *pos = s->pos;
 	const GLubyte *col = s->col;
-	const long n = s->n_visible;
+	const long n = w->draw ? w->ndraw : s->n_visible;
+#define LEAF(k) (w->draw ? w->draw[k] : (k))
 
 	glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 	glMatrixMode(GL_MODELVIEW);
 	glLoadIdentity();
 	glTranslated(-s->cx, -s->cy, -s->d);
 	if (!w->opt->colormaterial) {
-		for (long i = 0; i < n; i++) {
+		for (long k = 0; k < n; k++) {
+			long i = LEAF(k);
 			GLfloat c[4] = {col[3 * i] / 255.0f, col[3 * i + 1] / 255.0f, col[3 * i + 2] / 255.0f, 1.0f};
 			glPushMatrix();
 			glTranslatef(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
@@ -349,7 +390,8 @@ static void render_frame(const struct worker *w, GLuint list)
 			glPopMatrix();
 		}
 	} else if (w->opt->mode == MODE_DL) {
-		for (long i = 0; i < n; i++) {
+		for (long k = 0; k < n; k++) {
+			long i = LEAF(k);
 			glPushMatrix();
 			glTranslatef(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
 			glColor3ubv(&col[3 * i]);
@@ -357,7 +399,8 @@ static void render_frame(const struct worker *w, GLuint list)
 			glPopMatrix();
 		}
 	} else {
-		for (long i = 0; i < n; i++) {
+		for (long k = 0; k < n; k++) {
+			long i = LEAF(k);
 			glPushMatrix();
 			glTranslatef(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
 			glColor3ubv(&col[3 * i]);
@@ -366,6 +409,7 @@ static void render_frame(const struct worker *w, GLuint list)
 		}
 	}
 	glFinish();
+#undef LEAF
 }
 
 static void *worker_main(void *arg)
@@ -434,6 +478,8 @@ wait:
 	}
 	if (w->id != 0 || o->png == NULL)
 		sg_image_free(&w->image);
+	free(w->draw);
+	w->draw = NULL;
 	return NULL;
 }
 
@@ -469,7 +515,8 @@ static int parse_long(const char *name, const char *s, long lo, long hi,
 static int parse_args(int argc, char **argv, struct options *o)
 {
 	*o = (struct options){.leaves = 1000, .threads = 1, .frames = 50,
-			      .mode = MODE_DL, .width = 800, .height = 600};
+			      .mode = MODE_DL, .width = 800, .height = 600,
+			      .tile_cols = 1, .tile_rows = 1};
 	for (int i = 1; i < argc; i++) {
 		const char *a = argv[i];
 		if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
@@ -528,6 +575,14 @@ static int parse_args(int argc, char **argv, struct options *o)
 			}
 		} else if (strcmp(a, "--png") == 0) {
 			o->png = v;
+		} else if (strcmp(a, "--tile") == 0) {
+			if (i + 2 >= argc || sscanf(v, "%d", &o->tile_cols) != 1 ||
+			    sscanf(argv[i + 1], "%d", &o->tile_rows) != 1 || sscanf(argv[i + 2], "%d", &o->tile) != 1 ||
+			    o->tile_cols < 1 || o->tile_rows < 1 || o->tile < 0 || o->tile >= o->tile_cols * o->tile_rows) {
+				fprintf(stderr, "floor: --tile COLS ROWS INDEX, INDEX < COLS*ROWS\n");
+				return -1;
+			}
+			i += 2;
 		} else {
 			fprintf(stderr, "floor: unknown option %s\n", a);
 			return -1;
@@ -581,7 +636,7 @@ int main(int argc, char **argv)
 	bench_malloc_setup();
 
 	struct scene scene;
-	if (scene_build(&scene, opt.leaves, opt.width, opt.height) != 0) {
+	if (scene_build(&scene, opt.leaves, opt.width * opt.tile_cols, opt.height * opt.tile_rows) != 0) {
 		fprintf(stderr, "floor: out of memory building the scene\n");
 		scene_free(&scene);
 		return 1;

@@ -84,6 +84,8 @@ typedef struct sg_cluster_stats {
 } sg_cluster_stats;
 
 sg_status sg_cluster_stats_get(sg_cluster *c, sg_cluster_stats *out);
+/* Zeroes this rank's counters (a benchmark's timed window). */
+sg_status sg_cluster_stats_reset(sg_cluster *c);
 
 #ifdef __cplusplus
 }

@@ -834,6 +834,17 @@ sg_status sg_cluster_stats_get(sg_cluster *cl, sg_cluster_stats *out)
 	return SG_OK;
 }
 
+sg_status sg_cluster_stats_reset(sg_cluster *cl)
+{
+	struct cl *c = (struct cl *)cl;
+	if (!c)
+		return sg_err(SG_EINVAL, "sg_cluster_stats_reset: cluster is NULL");
+	pthread_mutex_lock(&c->mtx);
+	memset(&c->st, 0, sizeof c->st);
+	pthread_mutex_unlock(&c->mtx);
+	return SG_OK;
+}
+
 sg_status sg_cluster_destroy(sg_cluster *cl)
 {
 	struct cl *c = (struct cl *)cl;

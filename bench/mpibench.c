@@ -1,0 +1,288 @@
+/*
+ * mpibench.c — scale-out: the benchmark scene (scene_boxes.h, the floor's)
+ * on a wall of tiles, either as pipe threads of one process or as MPI
+ * ranks with one replica each (sg/cluster.h), while writers move leaves.
+ *
+ *   mpibench --how threads|ranks --tiles C R [--size WxH] [--leaves N]
+ *            [--frames F] [--writers K] [--rate OPS] [--png PATH]
+ *
+ * With --how ranks it runs under mpirun, one rank per tile (C*R ranks), and
+ * writer thread i runs on rank i % ranks.  Rank 0 (or the process) prints
+ * one JSON line:
+ *   fps_aggregate     tiles * frames / seconds (every tile is a pipe);
+ *   frame_ms_p50      one wall frame, sync to gather;
+ *   swap_ms_mean      waiting at the swap barrier (ranks);
+ *   sync_ms_mean      agreeing on the frame's snapshot (ranks);
+ *   repl_latency_ms   origin's commit to a replica's apply, mean and max
+ *                     over every apply on every rank (one host's clock);
+ *   cs_bytes_per_frame  change-set bytes sent by all ranks per frame;
+ *   writes_per_s      transactions committed by all writers.
+ * It measures; it asserts nothing about speed.
+ */
+#include <malloc.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdatomic.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <mpi.h>
+
+#include "scene_boxes.h"
+#include "sg/cluster.h"
+#include "sg/sg.h"
+
+static double now_s(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+struct opts {
+	int ranks_mode, cols, rows, w, h, frames, writers;
+	long leaves;
+	double rate;
+	const char *png;
+};
+
+struct writer {
+	sg_scene *s;
+	const sg_node *leaf;
+	const float (*home)[3];
+	long n;
+	double rate;
+	int id;
+	atomic_int stop;
+	long commits;
+};
+
+static void *writer_main(void *arg)
+{
+	struct writer *w = arg;
+	unsigned seed = 1234u + (unsigned)w->id;
+	double next = now_s();
+	while (!atomic_load(&w->stop)) {
+		long i = rand_r(&seed) % w->n;
+		float t[3] = {w->home[i][0], w->home[i][1], w->home[i][2] + 0.1f * (float)(rand_r(&seed) % 3)};
+		if (sg_node_set_translate(w->s, w->leaf[i], t) != SG_OK) {
+			fprintf(stderr, "mpibench: writer %d: %s\n", w->id, sg_errmsg());
+			break;
+		}
+		w->commits++;
+		next += 1.0 / w->rate;
+		{
+			double d = next - now_s();
+			if (d > 0)
+				usleep((useconds_t)(d * 1e6));
+		}
+	}
+	return NULL;
+}
+
+static int cmp_d(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+	return x < y ? -1 : x > y;
+}
+
+static int parse(int argc, char **argv, struct opts *o)
+{
+	int i;
+	*o = (struct opts){0, 2, 1, 400, 300, 60, 0, 10000, 200, NULL};
+	for (i = 1; i < argc; i++) {
+		const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+		if (!strcmp(a, "--how") && v) {
+			o->ranks_mode = !strcmp(v, "ranks");
+			if (!o->ranks_mode && strcmp(v, "threads"))
+				return -1;
+			i++;
+		} else if (!strcmp(a, "--tiles") && v && i + 2 < argc) {
+			o->cols = atoi(v);
+			o->rows = atoi(argv[i + 2]);
+			i += 2;
+		} else if (!strcmp(a, "--size") && v && sscanf(v, "%dx%d", &o->w, &o->h) == 2)
+			i++;
+		else if (!strcmp(a, "--leaves") && v)
+			o->leaves = atol(argv[++i]);
+		else if (!strcmp(a, "--frames") && v)
+			o->frames = atoi(argv[++i]);
+		else if (!strcmp(a, "--writers") && v)
+			o->writers = atoi(argv[++i]);
+		else if (!strcmp(a, "--rate") && v)
+			o->rate = atof(argv[++i]);
+		else if (!strcmp(a, "--png") && v)
+			o->png = argv[++i];
+		else
+			return -1;
+	}
+	return o->cols < 1 || o->rows < 1 || o->frames < 1 || o->leaves < 1 || o->rate <= 0 ? -1 : 0;
+}
+
+#define TRY(x)                                                                                  \
+	do {                                                                                    \
+		sg_status st_ = (x);                                                            \
+		if (st_ != SG_OK) {                                                             \
+			fprintf(stderr, "mpibench: rank %d: %s: %s\n", rank, #x, sg_errmsg());    \
+			if (cl)                                                                 \
+				MPI_Abort(MPI_COMM_WORLD, 1);                                   \
+			return 1;                                                               \
+		}                                                                               \
+	} while (0)
+
+int main(int argc, char **argv)
+{
+	struct opts o;
+	sg_cluster *cl = NULL;
+	sg_scene *s;
+	struct boxes b;
+	sg_wall_config wc;
+	sg_wall *w;
+	sg_wall_stats ws;
+	struct writer *wr = NULL;
+	pthread_t *th = NULL;
+	double *ms, t0, secs;
+	int rank = 0, size = 1, f, i, mine = 0;
+	long commits = 0;
+	uint64_t root = 0;
+
+	if (parse(argc, argv, &o)) {
+		fprintf(stderr, "usage: mpibench --how threads|ranks --tiles C R [--size WxH] [--leaves N] "
+		                "[--frames F] [--writers K] [--rate OPS] [--png PATH]\n");
+		return 2;
+	}
+	/* The same malloc thresholds as sgbench and floor (llvmpipe's per-frame
+	 * buffers would otherwise page-fault in a small process). */
+	mallopt(M_MMAP_THRESHOLD, 64 << 20);
+	mallopt(M_TRIM_THRESHOLD, 128 << 20);
+	setenv("MESA_SHADER_CACHE_DISABLE", "true", 0);
+	if (o.ranks_mode) {
+		TRY(sg_cluster_create(&argc, &argv, NULL, &cl));
+		rank = sg_cluster_rank(cl);
+		size = sg_cluster_size(cl);
+	}
+	TRY(sg_scene_create(NULL, &s));
+	if (cl)
+		TRY(sg_cluster_attach(cl, s));
+	memset(&b, 0, sizeof b);
+	/* Every rank needs the leaves' handles (writers run anywhere): rank 0
+	 * builds, the rest learn the handles (equal on every replica). */
+	if (rank == 0 && boxes_build(s, &b, o.leaves, o.w * o.cols, o.h * o.rows) != 0) {
+		fprintf(stderr, "mpibench: building the scene failed: %s\n", sg_errmsg());
+		return 1;
+	}
+	if (cl) {
+		if (rank != 0) {
+			b.n = o.leaves;
+			b.leaf = calloc((size_t)b.n, sizeof *b.leaf);
+			b.home = calloc((size_t)b.n, sizeof *b.home);
+		}
+		root = b.root.id;
+		MPI_Bcast(&root, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+		MPI_Bcast(b.leaf, (int)b.n, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+		MPI_Bcast(b.home, (int)b.n * 3, MPI_FLOAT, 0, MPI_COMM_WORLD);
+		b.root.id = root;
+		TRY(sg_cluster_sync(cl));
+	}
+	sg_wall_config_default(&wc, o.cols, o.rows, o.w, o.h);
+	wc.pipe.mode = SG_MODE_MULTISTAGE;
+	wc.cluster = cl;
+	TRY(sg_wall_create(s, &wc, &w));
+	for (f = 0; f < 3; f++) /* warm-up: shaders, caches */
+		TRY(sg_wall_frame(w, b.root));
+	if (o.writers) {
+		wr = calloc((size_t)o.writers, sizeof *wr);
+		th = calloc((size_t)o.writers, sizeof *th);
+		for (i = 0; i < o.writers; i++) {
+			if (i % size != rank)
+				continue;
+			wr[i] = (struct writer){s, b.leaf, (const float(*)[3])b.home, b.n, o.rate, i, 0, 0};
+			pthread_create(&th[i], NULL, writer_main, &wr[i]);
+			mine++;
+		}
+	}
+	ms = calloc((size_t)o.frames, sizeof *ms);
+	if (cl) { /* the build's replication is not the timed window's */
+		TRY(sg_cluster_stats_reset(cl));
+		MPI_Barrier(MPI_COMM_WORLD);
+	}
+	t0 = now_s();
+	{
+		sg_wall_stats w0;
+		TRY(sg_wall_stats_get(w, &w0));
+		for (f = 0; f < o.frames; f++) {
+			double a = now_s();
+			TRY(sg_wall_frame(w, b.root));
+			ms[f] = (now_s() - a) * 1e3;
+		}
+		secs = now_s() - t0;
+		TRY(sg_wall_stats_get(w, &ws));
+		ws.swap_ns_total -= w0.swap_ns_total;
+		ws.sync_ns_total -= w0.sync_ns_total;
+	}
+	for (i = 0; o.writers && i < o.writers; i++)
+		if (i % size == rank) {
+			atomic_store(&wr[i].stop, 1);
+			pthread_join(th[i], NULL);
+			commits += wr[i].commits;
+		}
+	(void)mine;
+	if (o.png && rank == 0) {
+		sg_image im = {0};
+		if (sg_wall_read_image(w, &im) == SG_OK) {
+			sg_image_write_png(&im, o.png);
+			sg_image_free(&im);
+		}
+	}
+	{
+		double lat_sum = 0, lat_max = 0, bytes = 0, applied = 0, all_commits = (double)commits;
+		if (cl) {
+			sg_cluster_stats cs;
+			double mine_v[4], sum_v[4], mx;
+			TRY(sg_cluster_sync(cl));
+			TRY(sg_cluster_stats_get(cl, &cs));
+			mine_v[0] = (double)cs.latency_ns_sum;
+			mine_v[1] = (double)cs.applied;
+			mine_v[2] = (double)cs.bytes_sent;
+			mine_v[3] = (double)commits;
+			mx = (double)cs.latency_ns_max;
+			MPI_Reduce(mine_v, sum_v, 4, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
+			MPI_Reduce(&mx, &lat_max, 1, MPI_DOUBLE, MPI_MAX, 0, MPI_COMM_WORLD);
+			lat_sum = sum_v[0];
+			applied = sum_v[1];
+			bytes = sum_v[2];
+			all_commits = sum_v[3];
+		}
+		if (rank == 0) {
+			qsort(ms, (size_t)o.frames, sizeof *ms, cmp_d);
+			printf("{\"program\":\"mpibench\",\"backend\":\"%s\",\"how\":\"%s\",\"pipes\":%d,\"ranks\":%d,"
+			       "\"leaves\":%ld,\"width\":%d,\"height\":%d,\"frames\":%d,\"seconds\":%.3f,"
+			       "\"fps_aggregate\":%.2f,\"frame_ms_p50\":%.3f,\"swap_ms_mean\":%.4f,\"sync_ms_mean\":%.4f,"
+			       "\"writers\":%d,\"writes_per_s\":%.1f,\"repl_latency_ms_mean\":%.4f,"
+			       "\"repl_latency_ms_max\":%.4f,\"cs_bytes_per_frame\":%.1f}\n",
+			       sg_backend_name(), o.ranks_mode ? "ranks" : "threads", o.cols * o.rows, size, o.leaves, o.w,
+			       o.h, o.frames, secs, o.cols * o.rows * o.frames / secs, ms[o.frames / 2],
+			       ws.swap_ns_total / 1e6 / o.frames, ws.sync_ns_total / 1e6 / o.frames, o.writers,
+			       all_commits / secs, applied ? lat_sum / applied / 1e6 : 0, lat_max / 1e6,
+			       bytes / o.frames);
+			fflush(stdout);
+		}
+	}
+	free(ms);
+	free(wr);
+	free(th);
+	TRY(sg_wall_destroy(w));
+	if (cl)
+		TRY(sg_cluster_destroy(cl));
+	if (rank == 0)
+		boxes_free(&b);
+	else {
+		free(b.leaf);
+		free(b.home);
+	}
+	TRY(sg_scene_destroy(s));
+	return 0;
+}
