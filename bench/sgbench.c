@@ -61,10 +61,25 @@ struct opts {
 	int lock_bench; /* --lock-bench: time subtree lock+unlock of the root and a leaf */
 };
 
-struct samples { double *v; size_t n, cap; };
+/*
+ * A series of measurements, bounded: the first SAMPLES_CAP values, then a
+ * uniform reservoir (Algorithm R) of that size, with the maximum kept
+ * exactly.  Unbounded arrays made a 10-minute soak's RSS grow by their own
+ * doublings (4 writers x 500 samples/s), which read like a leak.
+ */
+#define SAMPLES_CAP ((size_t)1 << 16)
+struct samples { double *v; size_t n, cap; unsigned long long seen; double max; unsigned seed; };
 
 static void push(struct samples *s, double x)
 {
+	if (!s->seen++ || x > s->max)
+		s->max = x;
+	if (s->n == SAMPLES_CAP) {
+		unsigned long long j = ((unsigned long long)rand_r(&s->seed) << 31 ^ (unsigned)rand_r(&s->seed)) % s->seen;
+		if (j < SAMPLES_CAP)
+			s->v[j] = x;
+		return;
+	}
 	if (s->n == s->cap) {
 		size_t nc = s->cap ? s->cap * 2 : 4096;
 		double *nv = realloc(s->v, nc * sizeof *nv);
@@ -74,6 +89,16 @@ static void push(struct samples *s, double x)
 		s->cap = nc;
 	}
 	s->v[s->n++] = x;
+}
+
+/* Pools one series into another; the maximum stays the true one. */
+static void merge(struct samples *dst, const struct samples *src)
+{
+	size_t k;
+	for (k = 0; k < src->n; k++)
+		push(dst, src->v[k]);
+	if (src->seen && src->max > dst->max)
+		dst->max = src->max;
 }
 
 static int cmpd(const void *a, const void *b)
@@ -87,6 +112,8 @@ static double pct(struct samples *s, double p)
 	size_t i;
 	if (!s->n)
 		return 0;
+	if (p >= 1.0)
+		return s->max;
 	qsort(s->v, s->n, sizeof *s->v, cmpd);
 	i = (size_t)(p * (double)(s->n - 1) + 0.5);
 	return s->v[i];
@@ -507,6 +534,14 @@ static double rss_now_mb(void)
 	return kb / 1024.0;
 }
 
+/* Bytes the heap has handed out and not got back (RSS keeps the heap's
+ * high-water mark, as the mallopt thresholds above disable trimming). */
+static double heap_mb(void)
+{
+	struct mallinfo2 mi = mallinfo2();
+	return (double)mi.uordblks / 1048576.0;
+}
+
 static double rss_mb(void)
 {
 	FILE *f = fopen("/proc/self/status", "r");
@@ -757,15 +792,15 @@ int main(int argc, char **argv)
 		atomic_fetch_add(&failures, 1);
 	}
 	if (samples_f)
-		fprintf(samples_f, "# seconds rss_mb versions_live retired_pending gl_alive_pipe0 frames_pipe0\n");
+		fprintf(samples_f, "# seconds rss_mb versions_live retired_pending gl_alive_pipe0 frames_pipe0 heap_in_use_mb\n");
 	while (atomic_load(&phase) == 1) {
 		double el = now() - t0;
 		if (samples_f && el >= next_sample) {
 			sg_scene_stats st;
 			sg_scene_stats_get(S, &st);
-			fprintf(samples_f, "%.1f %.1f %llu %llu %llu %ld\n", el, rss_now_mb(),
+			fprintf(samples_f, "%.1f %.1f %llu %llu %llu %ld %.1f\n", el, rss_now_mb(),
 			        (unsigned long long)st.versions_live, (unsigned long long)st.retired_pending,
-			        (unsigned long long)atomic_load(&gl_alive0), pp[0].frames);
+			        (unsigned long long)atomic_load(&gl_alive0), pp[0].frames, heap_mb());
 			fflush(samples_f);
 			next_sample += 1.0;
 		}
@@ -815,19 +850,15 @@ int main(int argc, char **argv)
 		frames += pp[i].frames;
 		tornf += pp[i].torn;
 		checkedf += pp[i].checked;
-		for (k = 0; k < pp[i].frame_ms.n; k++) {
-			push(&fm, pp[i].frame_ms.v[k]);
-			push(&vm, pp[i].view_ms.v[k]);
-			push(&rm, pp[i].render_ms.v[k]);
-		}
-		for (k = 0; k < pp[i].view_ns_leaf.n; k++)
-			push(&vl, pp[i].view_ns_leaf.v[k]);
+		(void)k;
+		merge(&fm, &pp[i].frame_ms);
+		merge(&vm, &pp[i].view_ms);
+		merge(&rm, &pp[i].render_ms);
+		merge(&vl, &pp[i].view_ns_leaf);
 	}
 	for (i = 0; i < O.writers; i++) {
-		size_t k;
 		wops += wr[i].ops;
-		for (k = 0; k < wr[i].lat.n; k++)
-			push(&wl, wr[i].lat.v[k]);
+		merge(&wl, &wr[i].lat);
 	}
 	if (O.lat_out && wl.n) {
 		FILE *f = fopen(O.lat_out, "w");
