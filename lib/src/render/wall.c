@@ -296,8 +296,10 @@ sg_status sg_wall_frame(sg_wall *w, sg_node root)
 	t0 = sg_now_ns();
 	st = w->cfg.cluster ? hooks(w)->frame_sync(w->cfg.cluster, w->s, w->pin, &w->snap)
 	                    : local_snapshot(w, &w->snap);
-	if (st)
+	if (st) {
+		sg_pin_clear(w->s, w->pin); /* a failed agreement may have set it */
 		return st;
+	}
 	t1 = sg_now_ns();
 	w->root = root;
 	rs = run_tiles(w, CMD_FRAME);
