@@ -10,7 +10,7 @@
 
 #include "repl.h"
 
-struct log { unsigned char **buf; size_t *len; size_t n, cap; long turns; };
+struct log { unsigned char **buf; size_t *len; size_t n, cap; long turns, busy; };
 
 static sg_status acquire(void *arg)
 {
@@ -55,8 +55,10 @@ static void pair_sync(struct pair *p)
 		uint64_t seq;
 		sg_status st;
 		int tries = 0;
-		while ((st = sg_repl_apply(p->b, p->log.buf[i], p->log.len[i], &seq)) == SG_EBUSY && tries++ < 100)
+		while ((st = sg_repl_apply(p->b, p->log.buf[i], p->log.len[i], &seq)) == SG_EBUSY && tries++ < 100) {
+			p->log.busy++;
 			OK(sg_scene_quiesce(p->b));
+		}
 		OK(st);
 		free(p->log.buf[i]);
 	}
@@ -231,6 +233,43 @@ static void test_random_churn(void **state)
 	}
 	pair_sync(&p);
 	assert_true(p.log.turns > 3000 / 2);
+	printf("random churn: %ld applies waited for the replica's reclaimer\n", p.log.busy);
+	pair_close(&p);
+}
+
+/* The origin reuses a slot its reclaimer gave back while the replica's
+ * reclaimer still holds it for an old frame (a pin): the replica answers
+ * SG_EBUSY, changes nothing, and applies once the pin is gone. */
+static void test_reuse_waits_for_replica_reclaimer(void **state)
+{
+	struct pair p;
+	sg_node n, m;
+	int pin;
+	uint64_t seq, before;
+	(void)state;
+	pair_open(&p);
+	OK(sg_node_create(p.a, &n));
+	pair_sync(&p);
+	OK(sg_pin_acquire(p.b, &pin)); /* an old frame on the replica */
+	sg_pin_set(p.b, pin, sg_core_read_begin(p.b));
+	sg_core_read_end(p.b);
+	OK(sg_node_destroy(p.a, n));
+	OK(sg_repl_apply(p.b, p.log.buf[0], p.log.len[0], &seq)); /* the destroy */
+	OK(sg_scene_quiesce(p.a));                                 /* origin: slot back */
+	OK(sg_node_create(p.a, &m));
+	assert_int_equal((uint32_t)m.id, (uint32_t)n.id); /* same slot, new generation */
+	before = sg_repl_digest(p.b);
+	EXPECT(SG_EBUSY, sg_repl_apply(p.b, p.log.buf[1], p.log.len[1], &seq));
+	assert_true(sg_repl_digest(p.b) == before);
+	sg_pin_release(p.b, pin);
+	OK(sg_scene_quiesce(p.b));
+	OK(sg_repl_apply(p.b, p.log.buf[1], p.log.len[1], &seq));
+	free(p.log.buf[0]);
+	free(p.log.buf[1]);
+	p.log.n = 0;
+	assert_true(sg_repl_digest(p.a) == sg_repl_digest(p.b));
+	EXPECT(SG_ESTALE, sg_node_set_mask(p.b, n, 1));
+	OK(sg_node_set_mask(p.b, m, 1));
 	pair_close(&p);
 }
 
@@ -292,6 +331,7 @@ int main(void)
 		cmocka_unit_test(test_attach_rules),
 		cmocka_unit_test(test_calls_replicate),
 		cmocka_unit_test(test_random_churn),
+		cmocka_unit_test(test_reuse_waits_for_replica_reclaimer),
 		cmocka_unit_test(test_malformed_refused),
 		cmocka_unit_test(test_divergence_detected),
 	};
