@@ -62,6 +62,7 @@ struct cl {
 
 	pthread_mutex_t mtx; /* everything below up to the sequencer */
 	pthread_cond_t cond;
+	pthread_cond_t wake; /* a post for the replication thread */
 	struct msg *in_head, *in_tail;
 	int want, granted;   /* a local writer asked / holds the turn */
 	int hold_granted;    /* rank 0: the frame holds the turn */
@@ -161,6 +162,7 @@ static int post(struct cl *c, int type, unsigned char *buf, size_t len)
 	else
 		c->in_head = m;
 	c->in_tail = m;
+	pthread_cond_signal(&c->wake);
 	pthread_mutex_unlock(&c->mtx);
 	return 0;
 }
@@ -404,6 +406,22 @@ static int handle_mpi(struct cl *c)
 	}
 }
 
+/* Idle: wait for MPI traffic (polled) or a local post (signalled). */
+static void nap(struct cl *c, int us)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_REALTIME, &ts);
+	ts.tv_nsec += (long)us * 1000;
+	if (ts.tv_nsec >= 1000000000) {
+		ts.tv_sec++;
+		ts.tv_nsec -= 1000000000;
+	}
+	pthread_mutex_lock(&c->mtx);
+	if (!c->in_head)
+		pthread_cond_timedwait(&c->wake, &c->mtx, &ts);
+	pthread_mutex_unlock(&c->mtx);
+}
+
 static void *repl_main(void *arg)
 {
 	struct cl *c = arg;
@@ -419,7 +437,7 @@ static void *repl_main(void *arg)
 		else if (idle < c->cfg.poll_us)
 			idle = idle ? 2 * idle : 1;
 		if (idle)
-			sleep_us(idle > c->cfg.poll_us ? c->cfg.poll_us : idle);
+			nap(c, idle > c->cfg.poll_us ? c->cfg.poll_us : idle);
 	}
 	reap_sends(c, 1);
 	return NULL;
@@ -532,6 +550,7 @@ sg_status sg_cluster_create(int *argc, char ***argv, const sg_cluster_config *cf
 	c->q = calloc((size_t)c->qcap, sizeof *c->q);
 	pthread_mutex_init(&c->mtx, NULL);
 	pthread_cond_init(&c->cond, NULL);
+	pthread_cond_init(&c->wake, NULL);
 	pthread_mutex_init(&c->turn, NULL);
 	if (!c->q || pthread_create(&c->th, NULL, repl_main, c) != 0) {
 		free(c->q);
@@ -873,6 +892,7 @@ sg_status sg_cluster_destroy(sg_cluster *cl)
 		MPI_Finalize();
 	pthread_mutex_destroy(&c->mtx);
 	pthread_cond_destroy(&c->cond);
+	pthread_cond_destroy(&c->wake);
 	pthread_mutex_destroy(&c->turn);
 	free(c->q);
 	free(c);
