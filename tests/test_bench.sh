@@ -59,8 +59,11 @@ EOF2
 
 # The detectors: a writer that skips its transactions must be caught.
 caught=0
+# Each try runs longer: under TSan on a busy machine the first frame (shader
+# compilation) can take more than a second, and a run without frames checks
+# nothing.
 for try in 1 2 3 4 5; do
-	"$sgb" --scenario broken --leaves 200 --seconds 1 --warmup 0.1 --writers 2 --ops xform --broken \
+	"$sgb" --scenario broken --leaves 200 --seconds "$try" --warmup 0.1 --writers 2 --ops xform --broken \
 		>"$tmp/broken.json" 2>/dev/null
 	if check_json broken "$tmp/broken.json" 'd["torn_frames"] > 0 and d["lost_updates"] > 0' 2>/dev/null; then
 		caught=1
