@@ -1,13 +1,16 @@
 /*
  * writer_mutex.c — the per-scene state of the backends whose writers
  * serialize on one mutex and nothing else (rcu, epoch): their readers
- * never take it, so it orders writers among themselves only.  Compiled in
- * by each such backend's backend.cmake.
+ * never take it, so it orders writers among themselves only.  Also what
+ * follows from that for every such backend: frames are not exclusive, and
+ * thread registration and keys are the shared helpers' (thread_reg.h).
+ * Compiled in by each such backend's backend.cmake.
  */
 #include <pthread.h>
 #include <stdlib.h>
 
 #include "sync.h"
+#include "thread_reg.h"
 
 struct sg_sync {
 	pthread_mutex_t wlock;
@@ -36,3 +39,19 @@ void sg_sync_destroy(struct sg_sync *y)
 
 void sg_sync_write_lock(struct sg_sync *y) { pthread_mutex_lock(&y->wlock); }
 void sg_sync_write_unlock(struct sg_sync *y) { pthread_mutex_unlock(&y->wlock); }
+
+/* Frames are not reader sections: writers commit while pipes render, and
+ * each frame reads the snapshot it took (pins keep it alive). */
+int sg_sync_frame_exclusive(void) { return 0; }
+
+void sg_sync_thread_offline(struct sg_sync *y)
+{
+	(void)y;
+	sg_thread_reg_offline();
+}
+
+uint64_t sg_sync_key_next(struct sg_sync *y)
+{
+	(void)y;
+	return sg_key_counter_next();
+}

@@ -86,19 +86,3 @@ void sg_sync_grace_period(struct sg_sync *y)
 	synchronize_rcu();
 	sg_tsan_acquire(&gp_token);
 }
-
-/* Frames are not reader sections: writers commit while pipes render, and
- * each frame reads the snapshot it took (pins keep it alive). */
-int sg_sync_frame_exclusive(void) { return 0; }
-
-void sg_sync_thread_offline(struct sg_sync *y)
-{
-	(void)y;
-	sg_thread_reg_offline();
-}
-
-uint64_t sg_sync_key_next(struct sg_sync *y)
-{
-	(void)y;
-	return sg_key_counter_next();
-}
