@@ -189,6 +189,17 @@ sg_status sg_pool_alloc(struct sg_pool *p, uint32_t *out)
 	return SG_OK;
 }
 
+/* The free-list link that points at idx, or NULL: slot idx is not free
+ * (yet); idx below used. */
+static uint32_t *free_link(struct sg_pool *p, uint32_t idx)
+{
+	uint32_t *link = &p->free_head;
+	drain_returns(p);
+	while (*link != SG_NIL && *link != idx)
+		link = &sg_pool_slot(p, *link)->next;
+	return *link == idx ? link : NULL;
+}
+
 /*
  * A replica takes the slot its origin chose (repl.c).  The slot is free in
  * the replicated state, but here it may still wait for the reclaimer: then
@@ -197,21 +208,20 @@ sg_status sg_pool_alloc(struct sg_pool *p, uint32_t *out)
  */
 sg_status sg_pool_alloc_at(struct sg_pool *p, uint32_t idx, uint32_t gen)
 {
-	sg_status st = sg_pool_free_at(p, idx);
-	if (st)
-		return st;
+	sg_status st = SG_OK;
+	uint32_t *link;
 	if (idx >= p->used) {
+		if (idx >= p->cap && (st = grow(p, idx + 1)) != SG_OK)
+			return st;
 		while (p->used < idx) { /* the skipped slots are free, in order */
 			sg_pool_slot(p, p->used)->next = p->free_head;
 			p->free_head = p->used++;
 		}
 		p->used++;
-	} else {
-		uint32_t *link = &p->free_head;
-		while (*link != idx)
-			link = &sg_pool_slot(p, *link)->next;
+	} else if ((link = free_link(p, idx)) != NULL)
 		*link = sg_pool_slot(p, idx)->next;
-	}
+	else
+		return SG_EBUSY;
 	atomic_store_explicit(&sg_pool_slot(p, idx)->gen, gen, memory_order_relaxed);
 	take(p, idx);
 	return SG_OK;
@@ -219,15 +229,10 @@ sg_status sg_pool_alloc_at(struct sg_pool *p, uint32_t idx, uint32_t gen)
 
 sg_status sg_pool_free_at(struct sg_pool *p, uint32_t idx)
 {
-	uint32_t i;
 	sg_status st;
 	if (idx >= p->used)
 		return idx >= p->cap && (st = grow(p, idx + 1)) != SG_OK ? st : SG_OK;
-	drain_returns(p);
-	for (i = p->free_head; i != SG_NIL; i = sg_pool_slot(p, i)->next)
-		if (i == idx)
-			return SG_OK;
-	return SG_EBUSY;
+	return free_link(p, idx) ? SG_OK : SG_EBUSY;
 }
 
 void sg_pool_unalloc(struct sg_pool *p, uint32_t idx)

@@ -75,6 +75,12 @@ struct cl {
 	int holder, hold_wanted;
 	int *q, qh, qn, qcap;
 	struct pend *pend;   /* replication thread only */
+
+	/* The gather's requests and (rank 0) receive buffers, kept from frame
+	 * to frame; the frame thread only. */
+	MPI_Request *greq;
+	unsigned char *gbuf;
+	size_t gcap_req, gcap_buf;
 };
 
 static const struct sg_cluster_hooks hooks;
@@ -759,54 +765,61 @@ static sg_status h_frame_sync(sg_cluster *cl, sg_scene *s, int pin, uint64_t *sn
 
 static sg_status h_swap(sg_cluster *cl) { return h_barrier(cl, "sg_wall_frame (swap barrier)"); }
 
+/* Grows a kept buffer to at least `need` bytes; 0 on success. */
+static int reserve(void **p, size_t *cap, size_t need)
+{
+	void *np;
+	if (need <= *cap)
+		return 0;
+	if (!(np = realloc(*p, need)))
+		return -1;
+	*p = np;
+	*cap = need;
+	return 0;
+}
+
 static sg_status h_gather(sg_cluster *cl, const struct sg_wall_geom *g, const sg_image *imgs, const int *ids, int n,
                           sg_image *out)
 {
 	struct cl *c = (struct cl *)cl;
 	size_t bytes = (size_t)g->tile_width * g->tile_height * 4;
-	int ntiles = g->cols * g->rows, i, k = 0;
-	MPI_Request *r;
-	unsigned char *bufs = NULL;
+	int ntiles = g->cols * g->rows, i, j, k = 0;
 	sg_status st;
 	if ((st = check(c, "sg_wall_frame (gather)")))
 		return st;
-	if (c->rank != 0) {
-		if (!(r = calloc((size_t)n + 1, sizeof *r)))
-			return sg_err(SG_ENOMEM, "sg_wall_frame: gather");
-		for (i = 0; i < n; i++) /* a tile with no image yet sends black */
-			if (imgs[i].rgba)
-				MPI_Isend(imgs[i].rgba, (int)bytes, MPI_BYTE, 0, T_TILE + ids[i], c->frame, &r[k++]);
-			else
-				MPI_Isend(NULL, 0, MPI_BYTE, 0, T_TILE + ids[i], c->frame, &r[k++]);
-		st = wait_reqs(c, r, k, "sg_wall_frame (gather)");
-		free(r);
-		return st;
-	}
-	r = calloc((size_t)ntiles, sizeof *r);
-	bufs = calloc((size_t)ntiles, bytes);
-	if (!r || !bufs) {
-		free(r);
-		free(bufs);
+	if (reserve((void **)&c->greq, &c->gcap_req, (size_t)ntiles * sizeof *c->greq) ||
+	    (c->rank == 0 && reserve((void **)&c->gbuf, &c->gcap_buf, (size_t)ntiles * bytes)))
 		return sg_err(SG_ENOMEM, "sg_wall_frame: gather");
+	if (c->rank != 0) {
+		for (i = 0; i < n; i++) {
+			const unsigned char *px = imgs[i].rgba;
+			if (!px) { /* no image yet (a latency mode's first frame): black */
+				if (reserve((void **)&c->gbuf, &c->gcap_buf, bytes))
+					return sg_err(SG_ENOMEM, "sg_wall_frame: gather");
+				memset(c->gbuf, 0, bytes);
+				px = c->gbuf;
+			}
+			MPI_Isend(px, (int)bytes, MPI_BYTE, 0, T_TILE + ids[i], c->frame, &c->greq[k++]);
+		}
+		return wait_reqs(c, c->greq, k, "sg_wall_frame (gather)");
 	}
 	for (i = 0; i < ntiles; i++)
 		if (i % c->size != 0)
-			MPI_Irecv(bufs + (size_t)i * bytes, (int)bytes, MPI_BYTE, i % c->size, T_TILE + i, c->frame, &r[k++]);
-	st = wait_reqs(c, r, k, "sg_wall_frame (gather)");
-	for (i = 0; !st && i < ntiles; i++) {
-		sg_image t = {g->tile_width, g->tile_height, bufs + (size_t)i * bytes};
+			MPI_Irecv(c->gbuf + (size_t)i * bytes, (int)bytes, MPI_BYTE, i % c->size, T_TILE + i, c->frame,
+			          &c->greq[k++]);
+	if ((st = wait_reqs(c, c->greq, k, "sg_wall_frame (gather)")))
+		return st;
+	for (i = 0; i < ntiles; i++) {
+		sg_image t = {g->tile_width, g->tile_height, c->gbuf + (size_t)i * bytes};
 		const sg_image *src = &t;
-		int j;
-		if (i % c->size == 0)
+		if (i % c->size == 0) /* this rank's own */
 			for (src = NULL, j = 0; j < n; j++)
 				if (ids[j] == i && imgs[j].rgba)
 					src = &imgs[j];
 		if (src)
 			sg_image_blit(out, (i % g->cols) * g->tile_width, (i / g->cols) * g->tile_height, src);
 	}
-	free(r);
-	free(bufs);
-	return st;
+	return SG_OK;
 }
 
 static const struct sg_cluster_hooks hooks = {h_rank, h_size, h_frame_sync, h_swap, h_gather, h_barrier};
@@ -895,6 +908,8 @@ sg_status sg_cluster_destroy(sg_cluster *cl)
 	pthread_cond_destroy(&c->wake);
 	pthread_mutex_destroy(&c->turn);
 	free(c->q);
+	free(c->greq);
+	free(c->gbuf);
 	free(c);
 	return SG_OK;
 }

@@ -185,5 +185,8 @@ void sg_publish_image(struct sg_pipe *p, int eye);
 void sg_make_current(struct sg_pipe *p);
 /* Frames a snapshot the caller keeps pinned until this returns (wall.c). */
 sg_status sg_pipe_frame_at(struct sg_pipe *p, sg_node root, uint64_t snap);
+/* sg_pipe_read_image of eye 0 into dst's buffer, kept from frame to frame
+ * (allocated when dst has none of the pipe's size). */
+sg_status sg_pipe_copy_image(struct sg_pipe *p, sg_image *dst);
 
 #endif

@@ -25,7 +25,7 @@ struct tile {
 	pthread_t th;
 	sg_pipe *pipe;
 	sg_status st;
-	sg_image img;
+	sg_image *img;     /* its last image: w->imgs[its index] */
 	uint64_t seen;     /* last command number done */
 };
 
@@ -36,6 +36,8 @@ struct sg_wall {
 	int rank, ranks;
 	int n;             /* this process's tiles */
 	struct tile *t;
+	sg_image *imgs;    /* n: each tile's last image, reused frame to frame */
+	int *ids;          /* n: each tile's place on the wall */
 	int pin;
 	pthread_mutex_t mtx;
 	pthread_cond_t go, done;
@@ -102,8 +104,7 @@ static void *tile_main(void *arg)
 			break;
 		st = sg_pipe_frame_at(t->pipe, w->root, w->snap);
 		if (st == SG_OK) {
-			sg_image_free(&t->img);
-			st = sg_pipe_read_image(t->pipe, 0, &t->img);
+			st = sg_pipe_copy_image(t->pipe, t->img);
 			if (st == SG_ENOENT) /* a latency mode's first frame: nothing yet */
 				st = SG_OK;
 		}
@@ -170,8 +171,12 @@ sg_status sg_wall_create(sg_scene *s, const sg_wall_config *cfg, sg_wall **out)
 	for (id = w->rank; id < cfg->cols * cfg->rows; id += w->ranks)
 		w->n++;
 	w->t = sg_calloc(w->n ? (size_t)w->n : 1, sizeof *w->t);
-	if (!w->t || sg_pin_acquire(s, &w->pin) != SG_OK) {
+	w->imgs = sg_calloc(w->n ? (size_t)w->n : 1, sizeof *w->imgs);
+	w->ids = sg_calloc(w->n ? (size_t)w->n : 1, sizeof *w->ids);
+	if (!w->t || !w->imgs || !w->ids || sg_pin_acquire(s, &w->pin) != SG_OK) {
 		sg_free(w->t);
+		sg_free(w->imgs);
+		sg_free(w->ids);
 		sg_free(w);
 		return sg_err(SG_ENOMEM, "sg_wall_create: no memory or no pin for the wall");
 	}
@@ -180,7 +185,8 @@ sg_status sg_wall_create(sg_scene *s, const sg_wall_config *cfg, sg_wall **out)
 	pthread_cond_init(&w->done, NULL);
 	for (i = 0; i < w->n; i++) {
 		w->t[i].w = w;
-		w->t[i].id = w->rank + i * w->ranks;
+		w->t[i].id = w->ids[i] = w->rank + i * w->ranks;
+		w->t[i].img = &w->imgs[i];
 	}
 	/* Pipes are created one at a time: each waits for the last, so that a
 	 * failure leaves no half-made tile behind. */
@@ -210,7 +216,11 @@ sg_status sg_wall_create(sg_scene *s, const sg_wall_config *cfg, sg_wall **out)
 		pthread_mutex_destroy(&w->mtx);
 		pthread_cond_destroy(&w->go);
 		pthread_cond_destroy(&w->done);
+		for (i = 0; i < w->n; i++)
+			sg_image_free(&w->imgs[i]);
 		sg_free(w->t);
+		sg_free(w->imgs);
+		sg_free(w->ids);
 		sg_free(w);
 		return st;
 	}
@@ -229,13 +239,15 @@ sg_status sg_wall_destroy(sg_wall *w)
 		return sg_err(SG_ETHREAD, "sg_wall_destroy: wall used from a thread other than its creator");
 	stop_tiles(w, w->n);
 	for (i = 0; i < w->n; i++)
-		sg_image_free(&w->t[i].img);
+		sg_image_free(&w->imgs[i]);
 	sg_pin_release(w->s, w->pin);
 	sg_image_free(&w->img);
 	pthread_mutex_destroy(&w->mtx);
 	pthread_cond_destroy(&w->go);
 	pthread_cond_destroy(&w->done);
 	sg_free(w->t);
+	sg_free(w->imgs);
+	sg_free(w->ids);
 	sg_free(w);
 	return SG_OK;
 }
@@ -257,27 +269,13 @@ static sg_status assemble(struct sg_wall *w)
 	if (w->rank == 0 && !w->img.rgba && (st = sg_image_alloc(&w->img, W, H)) != SG_OK)
 		return st;
 	if (w->cfg.cluster) {
-		sg_image *imgs = sg_calloc(w->n ? (size_t)w->n : 1, sizeof *imgs);
-		int *ids = sg_calloc(w->n ? (size_t)w->n : 1, sizeof *ids);
-		if (!imgs || !ids) {
-			sg_free(imgs);
-			sg_free(ids);
-			return sg_err(SG_ENOMEM, "sg_wall_frame: no memory to gather");
-		}
-		for (i = 0; i < w->n; i++) {
-			imgs[i] = w->t[i].img;
-			ids[i] = w->t[i].id;
-		}
-		st = hooks(w)->gather(w->cfg.cluster, &g, imgs, ids, w->n, w->rank == 0 ? &w->img : NULL);
-		sg_free(imgs);
-		sg_free(ids);
-		if (st)
+		if ((st = hooks(w)->gather(w->cfg.cluster, &g, w->imgs, w->ids, w->n, w->rank == 0 ? &w->img : NULL)))
 			return st;
 	} else {
 		for (i = 0; i < w->n; i++)
-			if (w->t[i].img.rgba)
-				sg_image_blit(&w->img, (w->t[i].id % g.cols) * g.tile_width,
-				              (w->t[i].id / g.cols) * g.tile_height, &w->t[i].img);
+			if (w->imgs[i].rgba)
+				sg_image_blit(&w->img, (w->ids[i] % g.cols) * g.tile_width, (w->ids[i] / g.cols) * g.tile_height,
+				              &w->imgs[i]);
 	}
 	w->have_img = w->rank == 0;
 	return SG_OK;
