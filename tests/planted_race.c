@@ -44,7 +44,7 @@ int main(void)
 	for (i = 0; i < 200000; i++) {
 		/* The planted bug: an in-place write to a published version. */
 		struct sg_node_ver *v = (struct sg_node_ver *)atomic_load(
-			&sg_pool_slot(&s->pools[SG_K_NODE], sg_handle_idx(n.id))->head);
+			sg_pool_head(&s->pools[SG_K_NODE], sg_handle_idx(n.id)));
 		v->name[0] = (char)('a' + i % 26);
 	}
 	atomic_store(&stop, 1);

@@ -30,6 +30,8 @@
  * test build can fail the N-th one. */
 void *sg_malloc(size_t n);
 void *sg_calloc(size_t m, size_t n);
+/* n bytes starting on a cache line (freed with sg_free). */
+void *sg_malloc_lines(size_t n);
 void *sg_realloc(void *p, size_t n);
 void sg_free(void *p);
 
@@ -107,8 +109,11 @@ enum { SG_HAS_CAM3D = 1, SG_HAS_CAM2D = 2, SG_HAS_LIGHTS = 4, SG_HAS_BG = 8, SG_
        SG_HAS_CLIP = 32 };
 
 /*
- * Hot fields first: the view stage reads the first three cache lines of
- * every visited node (identity, mask, lists, bounds, matrix); names,
+ * Hot fields first: versions start on a cache line (sg_malloc_lines) and
+ * all the view stage reads of an ordinary node — a leaf with its own
+ * material, say — lies in the first four lines: header, mask and flags,
+ * lists, bounding sphere, matrix, properties.  The sealed fields summarise
+ * colder ones, so that the common case never touches those; names,
  * transform components and the user value are writers' and getters'.
  */
 struct sg_node_ver {
@@ -120,14 +125,20 @@ struct sg_node_ver {
 	uint8_t identity;        /* local is the identity (skip it when drawing) */
 	struct sg_blob *children, *prims; /* ids */
 	struct sg_params *params; /* NULL when none */
+	/* Sealed by the commit that publishes the version (sg_node_seal). */
+	uint8_t empty;           /* box.empty */
+	uint8_t has_cb;          /* some callback is set */
+	uint8_t nprim;           /* prims' count if <= 1, else SG_NODE_PRIMS_OUT */
+	uint32_t prim0;          /* prims' first id when nprim == 1 */
 	float center[3], radius; /* bounding sphere, node frame */
 	float local[16];         /* T*R*S*M, kept current */
+	sg_props props;
+	/* colder: switch and LOD nodes, callbacks, bounds */
 	struct sg_box box;       /* bounds, node frame */
 	sg_view_cb_t view_pre, view_post;
 	sg_render_cb_t render_pre, render_post;
 	sg_switch_cb_t switch_cb;
 	int32_t switch_index;
-	sg_props props;
 	float lod[SG_LOD_MAX];
 	void *view_user, *render_user, *switch_user;
 	/* cold */
@@ -139,15 +150,17 @@ struct sg_node_ver {
 };
 
 
+/* What the view and render stages read (type, texture, key, positions)
+ * is in the first cache line. */
 struct sg_prim_ver {
 	struct sg_ver v;
 	uint8_t type;
-	struct sg_blob *a[SG_ATTR_COUNT]; /* arrays, NULL when absent */
 	uint32_t tex;                     /* texture slot + 1, 0 for none */
 	uint32_t tex_gen;
+	uint64_t key;                     /* context cache key */
+	struct sg_blob *a[SG_ATTR_COUNT]; /* arrays, NULL when absent */
 	struct sg_blob *owners;           /* ids of nodes holding it */
 	struct sg_box box;
-	uint64_t key;                     /* context cache key */
 };
 
 struct sg_tex_ver {
@@ -160,6 +173,30 @@ struct sg_tex_ver {
 };
 
 /* Downcasts from a version to its kind's struct. */
+#define SG_NODE_PRIMS_OUT 0xff
+
+/* Fills the sealed fields from the rest: every version a reader can see
+ * went through here (txn.c's commit, before the publishing store). */
+static inline void sg_node_seal(struct sg_node_ver *n)
+{
+	uint32_t c = sg_ids_count(n->prims);
+	n->empty = (uint8_t)(n->box.empty != 0);
+	n->has_cb = n->view_pre || n->view_post || n->render_pre || n->render_post || n->switch_cb;
+	n->nprim = c <= 1 ? (uint8_t)c : SG_NODE_PRIMS_OUT;
+	n->prim0 = c ? sg_ids_data(n->prims)[0] : UINT32_MAX;
+}
+/* The node's prim ids: the sealed copy when there is one (a leaf's single
+ * primitive costs no extra cache line), else the list. */
+static inline const uint32_t *sg_node_prims(const struct sg_node_ver *n, uint32_t *count)
+{
+	if (n->nprim != SG_NODE_PRIMS_OUT) {
+		*count = n->nprim;
+		return &n->prim0;
+	}
+	*count = sg_ids_count(n->prims);
+	return sg_ids_data(n->prims);
+}
+
 #define NODE(v) ((struct sg_node_ver *)(v))
 #define PRIM(v) ((struct sg_prim_ver *)(v))
 #define TEX(v) ((struct sg_tex_ver *)(v))
@@ -173,7 +210,6 @@ struct sg_tex_ver {
 #define SG_POOL_MAX_BLOCKS 4096u
 
 struct sg_slot {
-	_Atomic(struct sg_ver *) head; /* newest published version, or NULL */
 	struct sg_ver *pending;        /* W: this transaction's new version */
 	_Atomic uint32_t gen;          /* W writes; anyone reads for handle checks */
 	uint8_t live;                  /* W: allocated, not destroyed (writer view) */
@@ -191,11 +227,20 @@ struct sg_slot {
 };
 enum { SG_CH_DATA = 1, SG_CH_BOUNDS = 2, SG_CH_XFORM = 4, SG_CH_TEXID = 8 };
 
+/* Readers load nothing of a slot but its head: heads live apart from the
+ * writer's bookkeeping, so that a traversal reads 8 to a cache line (the
+ * children of a node are mostly neighbours) instead of one 80-byte slot
+ * each. */
+struct sg_block {
+	_Atomic(struct sg_ver *) head[SG_SLOT_BLOCK];
+	struct sg_slot slot[SG_SLOT_BLOCK];
+};
+
 struct sg_pool {
 	uint8_t kind;
 	uint8_t tag;             /* the scene's, in every generation (pool.c) */
 	sg_pool_config cfg;
-	_Atomic(struct sg_slot *) blocks[SG_POOL_MAX_BLOCKS];
+	_Atomic(struct sg_block *) blocks[SG_POOL_MAX_BLOCKS];
 	_Atomic uint32_t nslots; /* slots with storage; readers bound-check here */
 	uint32_t cap;            /* W: logical capacity (<= nslots) */
 	uint32_t used;           /* W: high-water mark of slots handed out */
@@ -213,8 +258,16 @@ struct sg_pool {
 static inline struct sg_slot *sg_pool_slot(struct sg_pool *p, uint32_t idx)
 {
 	/* Acquire: pairs with the release that published a new block. */
-	struct sg_slot *b = atomic_load_explicit(&p->blocks[idx / SG_SLOT_BLOCK], memory_order_acquire);
-	return &b[idx % SG_SLOT_BLOCK];
+	struct sg_block *b = atomic_load_explicit(&p->blocks[idx / SG_SLOT_BLOCK], memory_order_acquire);
+	return &b->slot[idx % SG_SLOT_BLOCK];
+}
+
+/* The slot's newest published version, or NULL. */
+static inline _Atomic(struct sg_ver *) *sg_pool_head(struct sg_pool *p, uint32_t idx)
+{
+	/* Acquire: as above. */
+	struct sg_block *b = atomic_load_explicit(&p->blocks[idx / SG_SLOT_BLOCK], memory_order_acquire);
+	return &b->head[idx % SG_SLOT_BLOCK];
 }
 
 /* Handle encoding: low 32 bits slot+1, high 32 bits generation. */
@@ -321,7 +374,7 @@ static inline const struct sg_ver *sg_read_ver(sg_scene *s, int kind, uint32_t i
 		return NULL;
 	/* Acquire: pairs with the writer's store-release of the head, so the
 	 * version's contents are visible; older links were set before that. */
-	v = atomic_load_explicit(&sg_pool_slot(p, idx)->head, memory_order_acquire);
+	v = atomic_load_explicit(sg_pool_head(p, idx), memory_order_acquire);
 	while (v && v->seq > snap)
 		v = v->older;
 	return v;

@@ -21,18 +21,19 @@ static int add_block(struct sg_pool *p)
 {
 	uint32_t n = atomic_load_explicit(&p->nslots, memory_order_relaxed);
 	uint32_t bi = n / SG_SLOT_BLOCK, i;
-	struct sg_slot *b;
+	struct sg_block *b;
 	if (bi >= SG_POOL_MAX_BLOCKS)
 		return -1;
-	b = sg_calloc(SG_SLOT_BLOCK, sizeof *b);
+	b = sg_calloc(1, sizeof *b);
 	if (!b)
 		return -1;
 	for (i = 0; i < SG_SLOT_BLOCK; i++) {
-		b[i].next = b[i].prev = SG_NIL;
-		atomic_init(&b[i].head, NULL);
-		atomic_init(&b[i].gen, 0);
-		atomic_init(&b[i].lock_owner, 0);
-		atomic_init(&b[i].sub_owner, 0);
+		struct sg_slot *sl = &b->slot[i];
+		sl->next = sl->prev = SG_NIL;
+		atomic_init(&b->head[i], NULL);
+		atomic_init(&sl->gen, 0);
+		atomic_init(&sl->lock_owner, 0);
+		atomic_init(&sl->sub_owner, 0);
 	}
 	/* Release: a reader that sees the new nslots sees the block. */
 	atomic_store_explicit(&p->blocks[bi], b, memory_order_release);
@@ -64,7 +65,7 @@ void sg_pool_fini(struct sg_pool *p)
 {
 	uint32_t i;
 	for (i = 0; i < SG_POOL_MAX_BLOCKS; i++) {
-		struct sg_slot *b = atomic_load_explicit(&p->blocks[i], memory_order_relaxed);
+		struct sg_block *b = atomic_load_explicit(&p->blocks[i], memory_order_relaxed);
 		if (!b)
 			break;
 		sg_free(b);

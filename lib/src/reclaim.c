@@ -83,11 +83,10 @@ static uint64_t process(sg_scene *s, struct sg_retired **wait, struct sg_retired
 			done++;
 			break;
 		case SG_RT_UNLINK: {
-			struct sg_slot *sl = sg_pool_slot(&s->pools[e->kind], e->idx);
 			/* Relaxed is enough: readers that load NULL touch nothing, and
 			 * those that still load the tombstone are covered by the next
 			 * grace period. */
-			atomic_store_explicit(&sl->head, NULL, memory_order_relaxed);
+			atomic_store_explicit(sg_pool_head(&s->pools[e->kind], e->idx), NULL, memory_order_relaxed);
 			e->op = SG_RT_SLOT;
 			e->next = *regp;
 			*regp = e;

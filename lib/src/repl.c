@@ -142,7 +142,10 @@ int sg_cs_encode_commit(struct sg_txn *tx, struct sg_cs *cs)
 	for (i = 0; i < tx->n; i++) {
 		struct sg_slot *sl = sg_pool_slot(&tx->s->pools[tx->t[i].kind], tx->t[i].idx);
 		const struct sg_ver *v = sl->pending;
-		const struct sg_ver *cur = sl->created ? NULL : atomic_load_explicit(&sl->head, memory_order_relaxed);
+		const struct sg_ver *cur =
+			sl->created ? NULL
+			            : atomic_load_explicit(sg_pool_head(&tx->s->pools[tx->t[i].kind], tx->t[i].idx),
+			                                   memory_order_relaxed);
 		if (!v)
 			continue;
 		put_u8(cs, tx->t[i].kind);
@@ -280,7 +283,7 @@ static int get_body(struct rd *r, int kind, const struct sg_ver *cur, struct sg_
 	/* Bytes in a message are not aligned: read the kind as a byte. */
 	if (!raw || raw[offsetof(struct sg_ver, kind)] != kind)
 		return -1;
-	if (!(v = sg_malloc(ver_bytes[kind])))
+	if (!(v = sg_malloc_lines(ver_bytes[kind])))
 		return -2;
 	memcpy(v, raw, ver_bytes[kind]);
 	v->older = NULL;
@@ -443,7 +446,7 @@ sg_status sg_repl_apply(sg_scene *s, const void *buf, size_t len, uint64_t *seq)
 				st = malformed("it edits an object this replica does not have");
 				goto fail;
 			}
-			cur = atomic_load_explicit(&sl->head, memory_order_relaxed);
+			cur = atomic_load_explicit(sg_pool_head(&s->pools[x.kind], x.idx), memory_order_relaxed);
 		}
 		if (!x.dead && (e = get_body(&r, x.kind, cur, &v)) != 0) {
 			st = e == -2 ? sg_err(SG_ENOMEM, "sg_repl_apply: no memory") : malformed("bad reference");

@@ -93,8 +93,7 @@ sg_status sg_scene_destroy(sg_scene *s)
 		/* Every superseded version was retired and is freed; only heads
 		 * remain, and their older links dangle: free heads alone. */
 		for (i = 0; i < p->used; i++) {
-			struct sg_slot *sl = sg_pool_slot(p, i);
-			sg_ver_free(atomic_load_explicit(&sl->head, memory_order_relaxed));
+			sg_ver_free(atomic_load_explicit(sg_pool_head(p, i), memory_order_relaxed));
 		}
 		sg_pool_fini(p);
 	}

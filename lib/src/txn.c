@@ -154,6 +154,13 @@ static struct sg_slot *slot(struct sg_txn *tx, int kind, uint32_t idx)
 	return sg_pool_slot(&tx->s->pools[kind], idx);
 }
 
+/* Relaxed loads of heads below: only writers store heads, and we hold the
+ * write lock. */
+static struct sg_ver *head(struct sg_txn *tx, int kind, uint32_t idx)
+{
+	return atomic_load_explicit(sg_pool_head(&tx->s->pools[kind], idx), memory_order_relaxed);
+}
+
 sg_status sg_w_check(struct sg_txn *tx, int kind, uint64_t h, const char *fn, uint32_t *idx)
 {
 	struct sg_pool *p = &tx->s->pools[kind];
@@ -178,8 +185,7 @@ uint64_t sg_w_handle(struct sg_txn *tx, int kind, uint32_t idx)
 const struct sg_ver *sg_w_peek(struct sg_txn *tx, int kind, uint32_t idx)
 {
 	struct sg_slot *sl = slot(tx, kind, idx);
-	/* Relaxed: only writers store heads, and we hold the write lock. */
-	return sl->pending ? sl->pending : atomic_load_explicit(&sl->head, memory_order_relaxed);
+	return sl->pending ? sl->pending : head(tx, kind, idx);
 }
 
 static int touch(struct sg_txn *tx, int kind, uint32_t idx)
@@ -211,7 +217,7 @@ struct sg_ver *sg_w_edit(struct sg_txn *tx, int kind, uint32_t idx)
 		return sl->pending;
 	if (touch(tx, kind, idx) != 0)
 		return NULL;
-	v = sg_ver_clone(atomic_load_explicit(&sl->head, memory_order_relaxed));
+	v = sg_ver_clone(head(tx, kind, idx));
 	if (!v)
 		return NULL; /* stays in the touch list with no pending: harmless */
 	sl->pending = v;
@@ -483,7 +489,7 @@ static sg_status commit(struct sg_txn *tx)
 		struct sg_slot *sl = slot(tx, tx->t[i].kind, tx->t[i].idx);
 		if (!sl->pending || (sl->created && sl->pending->dead))
 			continue;
-		need += atomic_load_explicit(&sl->head, memory_order_relaxed) != NULL;
+		need += head(tx, tx->t[i].kind, tx->t[i].idx) != NULL;
 		need += sl->pending->dead;
 	}
 	for (; need; need--) {
@@ -516,10 +522,12 @@ static sg_status commit(struct sg_txn *tx)
 			continue;
 		}
 		sl->created = 0;
-		old = atomic_load_explicit(&sl->head, memory_order_relaxed);
+		old = head(tx, kind, idx);
 		v->seq = seq;
 		v->gen = gen;
 		v->older = old;
+		if (kind == SG_K_NODE && !v->dead)
+			sg_node_seal(NODE(v));
 		if (kind == SG_K_PRIM && (flags & SG_CH_DATA) && !v->dead)
 			PRIM(v)->key = sg_sync_key_next(s->sync);
 		if (kind == SG_K_TEX && !v->dead) {
@@ -530,7 +538,7 @@ static sg_status commit(struct sg_txn *tx)
 		}
 		/* Release: a reader that loads this head sees the version's
 		 * contents and its older link (sync.h). */
-		atomic_store_explicit(&sl->head, v, memory_order_release);
+		atomic_store_explicit(sg_pool_head(p, idx), v, memory_order_release);
 		atomic_fetch_add_explicit(&s->versions_live, 1, memory_order_relaxed);
 		if (old) {
 			e = spare;

@@ -41,6 +41,11 @@ static int should_fail(void)
 
 void *sg_malloc(size_t n) { return should_fail() ? NULL : malloc(n); }
 void *sg_calloc(size_t m, size_t n) { return should_fail() ? NULL : calloc(m, n); }
+void *sg_malloc_lines(size_t n)
+{
+	/* aligned_alloc wants a size that is a multiple of the alignment. */
+	return should_fail() ? NULL : aligned_alloc(64, (n + 63) & ~(size_t)63);
+}
 void *sg_realloc(void *p, size_t n) { return should_fail() ? NULL : realloc(p, n); }
 void sg_free(void *p) { free(p); }
 

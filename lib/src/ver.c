@@ -43,9 +43,10 @@ static void node_defaults(struct sg_node_ver *n)
 
 struct sg_ver *sg_ver_new(int kind)
 {
-	struct sg_ver *v = sg_calloc(1, ver_size[kind]);
+	struct sg_ver *v = sg_malloc_lines(ver_size[kind]);
 	if (!v)
 		return NULL;
+	memset(v, 0, ver_size[kind]);
 	v->kind = (uint8_t)kind;
 	if (kind == SG_K_NODE)
 		node_defaults((struct sg_node_ver *)v);
@@ -56,7 +57,7 @@ struct sg_ver *sg_ver_new(int kind)
 
 struct sg_ver *sg_ver_clone(const struct sg_ver *src)
 {
-	struct sg_ver *v = sg_malloc(ver_size[src->kind]);
+	struct sg_ver *v = sg_malloc_lines(ver_size[src->kind]);
 	int i;
 	if (!v)
 		return NULL;

@@ -356,6 +356,46 @@ static float max_scale(mat4 m, int *rigid)
 
 static void visit(struct vctx *v, uint32_t idx, const struct level *parent, int depth);
 
+/* The traversal is bound by memory, not arithmetic: after a render stage
+ * llvmpipe's buffers have evicted the scene, and a leaf is a chain of
+ * dependent loads (node head -> node version -> its prim's head -> prim
+ * version).  Walking that chain for one child at a time queues its misses;
+ * walking it one link at a time for all the siblings together overlaps
+ * them, so that a group of siblings pays about one chain's latency.  Only
+ * heads are followed (the snapshot's version is nearly always the head);
+ * everything read here is published and kept alive by the reader section,
+ * and a wrong guess costs only a useless prefetch. */
+#define SG_VIEW_PREFETCH 16
+static void prefetch_children(struct vctx *v, const uint32_t *ids, uint32_t c)
+{
+	const struct sg_node_ver *h[SG_VIEW_PREFETCH];
+	struct sg_pool *np = &v->s->pools[SG_K_NODE], *pp = &v->s->pools[SG_K_PRIM];
+	uint32_t i, n = c < SG_VIEW_PREFETCH ? c : SG_VIEW_PREFETCH;
+	uint32_t nn = atomic_load_explicit(&np->nslots, memory_order_acquire);
+	uint32_t pn = atomic_load_explicit(&pp->nslots, memory_order_acquire);
+	for (i = 0; i < n; i++) {
+		const char *x = ids[i] < nn ? (const char *)atomic_load_explicit(sg_pool_head(np, ids[i]),
+		                                                                 memory_order_acquire)
+		                            : NULL;
+		h[i] = (const struct sg_node_ver *)x;
+		if (x) {
+			/* The four lines visit() reads (sg_node_ver). */
+			__builtin_prefetch(x);
+			__builtin_prefetch(x + 64);
+			__builtin_prefetch(x + 128);
+			__builtin_prefetch(x + 192);
+		}
+	}
+	for (i = 0; i < n; i++) {
+		const struct sg_ver *x;
+		if (!h[i] || h[i]->nprim != 1 || h[i]->prim0 >= pn)
+			continue;
+		x = atomic_load_explicit(sg_pool_head(pp, h[i]->prim0), memory_order_acquire);
+		if (x)
+			__builtin_prefetch(x);
+	}
+}
+
 static void visit_children(struct vctx *v, const struct sg_node_ver *n, uint32_t idx, struct level *lv,
                            int depth)
 {
@@ -369,18 +409,7 @@ static void visit_children(struct vctx *v, const struct sg_node_ver *n, uint32_t
 			visit(v, ids[pick], lv, depth + 1);
 		return;
 	}
-	/* The traversal is bound by memory, not arithmetic: start every
-	 * child's first lines on their way before visiting the first, so that
-	 * the misses of siblings overlap instead of queueing. */
-	for (i = 0; i < c; i++) {
-		const char *h = (const char *)atomic_load_explicit(
-			&sg_pool_slot(&v->s->pools[SG_K_NODE], ids[i])->head, memory_order_acquire);
-		if (h) {
-			__builtin_prefetch(h);
-			__builtin_prefetch(h + 64);
-			__builtin_prefetch(h + 128);
-		}
-	}
+	prefetch_children(v, ids, c);
 	for (i = 0; i < c; i++)
 		visit(v, ids[i], lv, depth + 1);
 }
@@ -392,6 +421,7 @@ static void visit(struct vctx *v, uint32_t idx, const struct level *parent, int 
 	struct level lv;
 	struct camera cam;
 	uint32_t passes, i, c;
+	const uint32_t *prims;
 	int overlay, lit = 0, fog = 0, clip = 0;
 	const struct sg_params *saved_lights = v->lights;
 	uint32_t saved_lights_mat = v->lights_mat;
@@ -441,7 +471,7 @@ static void visit(struct vctx *v, uint32_t idx, const struct level *parent, int 
 	}
 
 	/* Hierarchical culling on the bounding sphere, in the camera frame. */
-	if (lv.cam && !lv.inside && !overlay && !n->box.empty) {
+	if (lv.cam && !lv.inside && !overlay && !n->empty) {
 		vec4 c4 = {n->center[0], n->center[1], n->center[2], 1}, w;
 		float r = n->radius * lv.scale;
 		int k, in = 1;
@@ -462,7 +492,7 @@ static void visit(struct vctx *v, uint32_t idx, const struct level *parent, int 
 	info.projection = lv.cam ? (const float *)lv.cam->proj : NULL;
 	info.channel = v->chan;
 	info.frame = v->d->frame;
-	if (n->view_pre && n->view_pre((sg_node){sg_handle_make(idx, n->v.gen)}, &info, n->view_user) == SG_CB_PRUNE)
+	if (n->has_cb && n->view_pre && n->view_pre((sg_node){sg_handle_make(idx, n->v.gen)}, &info, n->view_user) == SG_CB_PRUNE)
 		return;
 
 	if (n->props.set) {
@@ -489,12 +519,12 @@ static void visit(struct vctx *v, uint32_t idx, const struct level *parent, int 
 			clip = 1;
 		}
 	}
-	if (n->render_pre && !v->pick)
+	if (n->has_cb && n->render_pre && !v->pick)
 		emit(v, overlay ? &v->ch->overlay : &v->ch->opaque, OP_CALLBACK, idx, n, NULL);
 
-	c = sg_ids_count(n->prims);
+	prims = sg_node_prims(n, &c);
 	for (i = 0; i < c; i++) {
-		uint32_t pi = sg_ids_data(n->prims)[i];
+		uint32_t pi = prims[i];
 		const struct sg_ver *pv = sg_read_ver(v->s, SG_K_PRIM, pi, v->snap);
 		if (!pv || pv->dead)
 			continue;
@@ -506,7 +536,7 @@ static void visit(struct vctx *v, uint32_t idx, const struct level *parent, int 
 	}
 	visit_children(v, n, idx, &lv, depth);
 
-	if (n->render_post && !v->pick)
+	if (n->has_cb && n->render_post && !v->pick)
 		emit(v, overlay ? &v->ch->overlay : &v->ch->opaque, OP_CALLBACK, idx, n, (const void *)1);
 	/* Lights, fog and clip planes end with the subtree. */
 	if (lit) {
@@ -521,7 +551,7 @@ static void visit(struct vctx *v, uint32_t idx, const struct level *parent, int 
 		emit(v, &v->ch->opaque, OP_FOG, 0, NULL, NULL);
 	if (clip)
 		emit(v, &v->ch->opaque, OP_CLIP, 0, NULL, NULL);
-	if (n->view_post)
+	if (n->has_cb && n->view_post)
 		n->view_post((sg_node){sg_handle_make(idx, n->v.gen)}, &info, n->view_user);
 	(void)parent;
 }
