@@ -129,6 +129,7 @@ struct sg_node_ver {
 	uint8_t empty;           /* box.empty */
 	uint8_t has_cb;          /* some callback is set */
 	uint8_t nprim;           /* prims' count if <= 1, else SG_NODE_PRIMS_OUT */
+	uint8_t xlate;           /* local only translates (by local[12..14]) */
 	uint32_t prim0;          /* prims' first id when nprim == 1 */
 	float center[3], radius; /* bounding sphere, node frame */
 	float local[16];         /* T*R*S*M, kept current */
@@ -184,6 +185,10 @@ static inline void sg_node_seal(struct sg_node_ver *n)
 	n->has_cb = n->view_pre || n->view_post || n->render_pre || n->render_post || n->switch_cb;
 	n->nprim = c <= 1 ? (uint8_t)c : SG_NODE_PRIMS_OUT;
 	n->prim0 = c ? sg_ids_data(n->prims)[0] : UINT32_MAX;
+	n->xlate = 1;
+	for (int i = 0; i < 16; i++)
+		if (i < 12 || i == 15)
+			n->xlate &= n->local[i] == (i % 5 == 0 ? 1.0f : 0.0f);
 }
 /* The node's prim ids: the sealed copy when there is one (a leaf's single
  * primitive costs no extra cache line), else the list. */

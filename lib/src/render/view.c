@@ -96,7 +96,7 @@ static int grow(void **ptr, uint32_t *cap, uint32_t need, size_t elem)
 static uint32_t add_matrix(struct vctx *v, const float *m)
 {
 	struct sg_dlist *d = v->d;
-	if (grow((void **)&d->mat, &d->capmat, d->nmat + 1, sizeof *d->mat)) {
+	if (d->nmat == d->capmat && grow((void **)&d->mat, &d->capmat, d->nmat + 1, sizeof *d->mat)) {
 		v->oom = 1;
 		return UINT32_MAX;
 	}
@@ -115,8 +115,8 @@ static uint32_t add_props(struct vctx *v, const sg_props *pr)
 	return d->nprops++;
 }
 
-static void emit(struct vctx *v, struct sg_dl_vec *l, uint32_t op, uint32_t value, const void *data,
-                 const void *aux)
+static inline void emit(struct vctx *v, struct sg_dl_vec *l, uint32_t op, uint32_t value, const void *data,
+                        const void *aux)
 {
 	struct sg_dl_entry *e;
 	if (v->immediate && l == &v->ch->opaque) {
@@ -124,7 +124,7 @@ static void emit(struct vctx *v, struct sg_dl_vec *l, uint32_t op, uint32_t valu
 		sg_exec_entry(v->p, v->d, &tmp);
 		return;
 	}
-	if (grow((void **)&l->e, &l->cap, l->n + 1, sizeof *l->e)) {
+	if (l->n == l->cap && grow((void **)&l->e, &l->cap, l->n + 1, sizeof *l->e)) {
 		v->oom = 1;
 		return;
 	}
@@ -388,6 +388,12 @@ static void prefetch_children(struct vctx *v, const uint32_t *ids, uint32_t c)
 	}
 	for (i = 0; i < n; i++) {
 		const struct sg_ver *x;
+		const struct sg_blob *k = h[i] ? h[i]->children : NULL;
+		if (k && k->count) {
+			/* A group's own child list, header to last id. */
+			__builtin_prefetch(k);
+			__builtin_prefetch(sg_ids_data(k) + k->count - 1);
+		}
 		if (!h[i] || h[i]->nprim != 1 || h[i]->prim0 >= pn)
 			continue;
 		x = atomic_load_explicit(sg_pool_head(pp, h[i]->prim0), memory_order_acquire);
@@ -460,13 +466,26 @@ static void visit(struct vctx *v, uint32_t idx, const struct level *parent, int 
 		lv.scale = parent->scale;
 		lv.rigid = parent->rigid;
 		lv.mat = parent->overlay == overlay ? parent->mat : UINT32_MAX;
+	} else if (n->xlate) {
+		/* A translation (most leaves): only the last column changes, and
+		 * lengths are the parent's. */
+		vec4 t = {n->local[12], n->local[13], n->local[14], 1};
+		memcpy(lv.model, parent->model, sizeof lv.model);
+		memcpy(lv.mv, parent->mv, sizeof lv.mv);
+		glm_mat4_mulv((vec4 *)parent->model, t, lv.model[3]);
+		glm_mat4_mulv((vec4 *)parent->mv, t, lv.mv[3]);
+		lv.scale = parent->scale;
+		lv.rigid = parent->rigid;
 	} else {
+		/* mv = view * model = parent's mv * local. */
 		mat4 local;
 		memcpy(local, n->local, sizeof local);
 		glm_mat4_mul((vec4 *)parent->model, local, lv.model);
+		glm_mat4_mul((vec4 *)parent->mv, local, lv.mv);
+		lv.scale = max_scale(lv.model, &lv.rigid);
 	}
-	if (lv.has_cam || !n->identity) {
-		glm_mat4_mul(lv.cam ? (vec4 *)lv.cam->view : (vec4 *)GLM_MAT4_IDENTITY, lv.model, lv.mv);
+	if (lv.has_cam) {
+		glm_mat4_mul((vec4 *)lv.cam->view, lv.model, lv.mv);
 		lv.scale = max_scale(lv.model, &lv.rigid);
 	}
 
@@ -496,11 +515,15 @@ static void visit(struct vctx *v, uint32_t idx, const struct level *parent, int 
 		return;
 
 	if (n->props.set) {
-		sg_props eff;
-		merge_props(&eff, &v->d->props[parent->props], &n->props);
-		lv.props = add_props(v, &eff);
-		if (lv.props == UINT32_MAX)
+		struct sg_dlist *d = v->d;
+		if (d->nprops == d->capprops &&
+		    grow((void **)&d->props, &d->capprops, d->nprops + 1, sizeof *d->props)) {
+			v->oom = 1;
 			return;
+		}
+		/* Merged in place: the list's copy is the only one. */
+		merge_props(&d->props[d->nprops], &d->props[parent->props], &n->props);
+		lv.props = d->nprops++;
 	}
 	if (n->params && !overlay) {
 		const struct sg_params *pa = n->params;
