@@ -139,6 +139,9 @@ static sg_status gl_create(struct sg_pipe *p)
 		return sg_err(SG_EGL, "sg_pipe_create: OSMesaMakeCurrent failed");
 	}
 	p->ctx = ctx;
+	/* Rows top-down, as sg_image has them: a finished buffer is published
+	 * as it is (sg_publish_image). */
+	OSMesaPixelStore(OSMESA_Y_UP, 0);
 	return sg_gl_init(p);
 }
 
@@ -197,21 +200,31 @@ static void on_slot_free(void *arg, int kind, uint32_t idx, uint32_t gen)
 }
 
 /* -------------------------------------------------------------- frames */
+/*
+ * The finished buffer becomes the published image and the image's old
+ * buffer the next target: no copy per frame (llvmpipe writes the whole
+ * buffer at every finish, and never reads it: shared notes on OSMesa).
+ * Readers copy the image out under img_mtx.
+ */
 void sg_publish_image(struct sg_pipe *p, int eye)
 {
 	sg_image *im = &p->img[eye];
-	int w = p->cfg.width, h = p->cfg.height, y;
+	unsigned char *next;
 	glFinish(); /* llvmpipe fills our buffer here */
 	pthread_mutex_lock(&p->img_mtx);
-	if (!im->rgba && sg_image_alloc(im, w, h) != SG_OK) {
+	next = im->rgba;
+	if (!next && !(next = sg_malloc((size_t)p->cfg.width * p->cfg.height * 4))) {
 		pthread_mutex_unlock(&p->img_mtx);
 		p->rstats.errors++;
 		return;
 	}
-	for (y = 0; y < h; y++) /* GL rows are bottom-up */
-		memcpy(im->rgba + (size_t)y * w * 4, p->buf + (size_t)(h - 1 - y) * w * 4, (size_t)w * 4);
+	im->rgba = p->buf;
+	im->width = p->cfg.width;
+	im->height = p->cfg.height;
+	p->buf = next;
 	p->have_img |= 1 << eye;
 	pthread_mutex_unlock(&p->img_mtx);
+	OSMesaMakeCurrent(p->ctx, p->buf, GL_UNSIGNED_BYTE, p->cfg.width, p->cfg.height);
 }
 
 static void frame_done(struct sg_pipe *p, struct sg_dlist *d, uint64_t render_ns)
