@@ -307,6 +307,8 @@ struct sg_reclaim {
 	struct sg_retired *queue;  /* under mtx: handed over by writers */
 	struct sg_retired *queue_tail;
 	uint64_t retired, processed; /* under mtx */
+	int sleeping;              /* under mtx: waiting for work, wants a signal */
+	int hurry;                 /* under mtx: quiesce waiters (no batching) */
 	_Atomic uint64_t pins[SG_MAX_PINS]; /* UINT64_MAX: idle */
 	uint8_t pin_used[SG_MAX_PINS];      /* under mtx */
 	struct sg_listener *listeners;      /* under mtx */

@@ -31,6 +31,14 @@
  * Everything here runs on one reclaimer thread per scene, so writers never
  * wait for a grace period: a writer's commit only links its entries onto
  * the queue (a short mutex).
+ *
+ * Batching.  A grace period is dear for everyone, not only for us: liburcu's
+ * memb flavour interrupts every CPU running the process (membarrier), and
+ * waking this thread costs the writer a system call.  So a writer signals
+ * only a reclaimer that sleeps, and the reclaimer, once woken, lets
+ * commits gather for SG_RECLAIM_BATCH_MS (or until SG_RECLAIM_BATCH_MAX
+ * entries wait, or someone quiesces) before one grace period covers them
+ * all.  Versions then live at most that much longer than they must.
  */
 #include <errno.h>
 #include <sched.h>
@@ -112,6 +120,19 @@ static void append(struct sg_retired **dst, struct sg_retired *list)
 	*dst = list;
 }
 
+#define SG_RECLAIM_BATCH_MS 1
+#define SG_RECLAIM_BATCH_MAX 4096u
+
+static void deadline_ms(struct timespec *ts, long ms)
+{
+	clock_gettime(CLOCK_REALTIME, ts);
+	ts->tv_nsec += ms * 1000000;
+	if (ts->tv_nsec >= 1000000000) {
+		ts->tv_sec++;
+		ts->tv_nsec -= 1000000000;
+	}
+}
+
 static void *reclaimer(void *arg)
 {
 	sg_scene *s = arg;
@@ -121,10 +142,22 @@ static void *reclaimer(void *arg)
 	for (;;) {
 		struct sg_retired *fresh;
 		uint64_t done;
-		while (rc->running && !rc->queue && !wait && !regp)
+		while (rc->running && !rc->queue && !wait && !regp) {
+			rc->sleeping = 1;
 			pthread_cond_wait(&rc->cond, &rc->mtx);
+			rc->sleeping = 0;
+		}
 		if (!rc->running && !rc->queue && !wait && !regp)
 			break;
+		if (rc->queue && rc->running && !rc->hurry && rc->retired - rc->processed < SG_RECLAIM_BATCH_MAX) {
+			/* Let this batch grow (see the header).  Writers do not
+			 * signal now unless the batch is full or someone quiesces. */
+			struct timespec ts;
+			deadline_ms(&ts, SG_RECLAIM_BATCH_MS);
+			while (rc->running && !rc->hurry && rc->retired - rc->processed < SG_RECLAIM_BATCH_MAX &&
+			       pthread_cond_timedwait(&rc->cond, &rc->mtx, &ts) == 0)
+				;
+		}
 		fresh = rc->queue;
 		rc->queue = rc->queue_tail = NULL;
 		pthread_mutex_unlock(&rc->mtx);
@@ -145,12 +178,7 @@ static void *reclaimer(void *arg)
 			/* Waiting on pins only: frames end within milliseconds, so
 			 * poll rather than make every frame signal us. */
 			struct timespec ts;
-			clock_gettime(CLOCK_REALTIME, &ts);
-			ts.tv_nsec += 1000000;
-			if (ts.tv_nsec >= 1000000000) {
-				ts.tv_sec++;
-				ts.tv_nsec -= 1000000000;
-			}
+			deadline_ms(&ts, 1);
 			pthread_cond_timedwait(&rc->cond, &rc->mtx, &ts);
 		}
 	}
@@ -223,7 +251,10 @@ void sg_reclaim_hand(sg_scene *s, struct sg_retired *list, uint64_t n)
 	rc->queue_tail = tail;
 	rc->retired += n;
 	backlog = rc->retired - rc->processed;
-	pthread_cond_signal(&rc->cond);
+	/* Signal a sleeping reclaimer, or a batching one whose batch is full;
+	 * otherwise it is awake and will find the entries (see the header). */
+	if (rc->sleeping || backlog >= SG_RECLAIM_BATCH_MAX)
+		pthread_cond_signal(&rc->cond);
 	pthread_mutex_unlock(&rc->mtx);
 	/* Backpressure without waiting: on a small machine a full-rate writer
 	 * can starve the reclaimer of CPU, and memory then grows with every
@@ -241,8 +272,11 @@ sg_status sg_scene_quiesce(sg_scene *s)
 	if (t->txn || t->rdepth)
 		return sg_err(SG_ESTATE, "sg_scene_quiesce: inside a transaction or reader section");
 	pthread_mutex_lock(&s->rc.mtx);
+	s->rc.hurry++;
+	pthread_cond_signal(&s->rc.cond); /* end a batching wait */
 	while (s->rc.processed != s->rc.retired)
 		pthread_cond_wait(&s->rc.idle_cond, &s->rc.mtx);
+	s->rc.hurry--;
 	pthread_mutex_unlock(&s->rc.mtx);
 	return SG_OK;
 }
