@@ -12,6 +12,8 @@
  *   fps_aggregate     tiles * frames / seconds (every tile is a pipe);
  *   frame_ms_p50      one wall frame, sync to gather;
  *   swap_ms_mean      waiting at the swap barrier (ranks);
+ *   render_ms_mean    rank 0's tiles, snapshot agreed to every tile done;
+ *   gather_ms_mean    assembling the wall image on rank 0;
  *   sync_ms_mean      agreeing on the frame's snapshot (ranks);
  *   repl_latency_ms   origin's commit to a replica's apply, mean and max
  *                     over every apply on every rank (one host's clock);
@@ -144,7 +146,7 @@ int main(int argc, char **argv)
 	sg_wall_stats ws;
 	struct writer *wr = NULL;
 	pthread_t *th = NULL;
-	double *ms, t0, secs;
+	double *ms, t0, secs, render_ns = 0, gather_ns = 0;
 	int rank = 0, size = 1, f, i, mine = 0;
 	long commits = 0;
 	uint64_t root = 0;
@@ -215,8 +217,12 @@ int main(int argc, char **argv)
 		TRY(sg_wall_stats_get(w, &w0));
 		for (f = 0; f < o.frames; f++) {
 			double a = now_s();
+			sg_wall_stats fs;
 			TRY(sg_wall_frame(w, b.root));
 			ms[f] = (now_s() - a) * 1e3;
+			TRY(sg_wall_stats_get(w, &fs));
+			render_ns += (double)fs.render_ns;
+			gather_ns += (double)fs.gather_ns;
 		}
 		secs = now_s() - t0;
 		TRY(sg_wall_stats_get(w, &ws));
@@ -261,11 +267,13 @@ int main(int argc, char **argv)
 			printf("{\"program\":\"mpibench\",\"backend\":\"%s\",\"how\":\"%s\",\"pipes\":%d,\"ranks\":%d,"
 			       "\"leaves\":%ld,\"width\":%d,\"height\":%d,\"frames\":%d,\"seconds\":%.3f,"
 			       "\"fps_aggregate\":%.2f,\"frame_ms_p50\":%.3f,\"swap_ms_mean\":%.4f,\"sync_ms_mean\":%.4f,"
+			       "\"render_ms_mean\":%.4f,\"gather_ms_mean\":%.4f,"
 			       "\"writers\":%d,\"writes_per_s\":%.1f,\"repl_latency_ms_mean\":%.4f,"
 			       "\"repl_latency_ms_max\":%.4f,\"cs_bytes_per_frame\":%.1f}\n",
 			       sg_backend_name(), o.ranks_mode ? "ranks" : "threads", o.cols * o.rows, size, o.leaves, o.w,
 			       o.h, o.frames, secs, o.cols * o.rows * o.frames / secs, ms[o.frames / 2],
-			       ws.swap_ns_total / 1e6 / o.frames, ws.sync_ns_total / 1e6 / o.frames, o.writers,
+			       ws.swap_ns_total / 1e6 / o.frames, ws.sync_ns_total / 1e6 / o.frames,
+			       render_ns / 1e6 / o.frames, gather_ns / 1e6 / o.frames, o.writers,
 			       all_commits / secs, applied ? lat_sum / applied / 1e6 : 0, lat_max / 1e6,
 			       bytes / o.frames);
 			fflush(stdout);

@@ -389,7 +389,11 @@ static int case_diverge(int argc, char **argv)
 	MPI_Barrier(MPI_COMM_WORLD);
 	if (rank_ == 0)
 		OK(sg_node_set_mask(s, victim, 2)); /* does not apply on rank 1 */
-	st = sg_wall_frame(w, root);
+	/* Frames do not wait for replication (they draw the newest version
+	 * every rank has), so the failure surfaces at the first frame after
+	 * rank 1 tried to apply: within its poll interval, bounded here. */
+	for (int i = 0; i < 500 && (st = sg_wall_frame(w, root)) == SG_OK; i++)
+		usleep(1000);
 	CHECK(st == SG_EREMOTE || st == SG_ETIMEDOUT, "frame answered %s", sg_strerror(st));
 	printf("rank %d: frame refused as expected: %s\n", rank_, sg_errmsg());
 	fflush(stdout);

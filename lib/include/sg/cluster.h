@@ -46,7 +46,11 @@ extern "C" {
 
 typedef struct sg_cluster_config {
 	int timeout_ms; /* every bounded wait; default 10000 */
-	int poll_us;    /* the replication thread's idle poll; default 50 */
+	int poll_us;    /* the replication thread's poll while a transaction of
+	                   this rank is under way (rank 0: anyone's); default 50 */
+	int idle_us;    /* its poll otherwise; default 2000.  Polling is the
+	                   only way to wait for MPI without spinning, and every
+	                   wake-up is CPU taken from the rank's own rendering. */
 } sg_cluster_config;
 
 void sg_cluster_config_default(sg_cluster_config *cfg);

@@ -15,13 +15,24 @@
  *     change set ordered before its own (repl.h, step 1).
  * So after k change sets every replica is equal and its seq is seq0 + k.
  *
- * Frames.  Once every rank has arrived at sg_wall_frame's sync step (a
- * barrier: before it, a rank may still need the turn to finish its
- * writers), rank 0 takes the turn itself (a "hold"): no change set can be
- * ordered while it is held.  Rank 0 reads its
- * seq S and broadcasts it; every rank waits until it has applied up to S,
- * pins S, and joins an allreduce that reports failures and the smallest
- * pin anywhere; then rank 0 drops the hold.  Writers wait only for that.
+ * Sync (sg_cluster_sync, _verify, and a wall's first frame).  Once every
+ * rank has arrived (a barrier: before it, a rank may still need the turn to
+ * finish its writers), rank 0 takes the turn itself (a "hold"): no change
+ * set can be ordered while it is held.  Rank 0 reads its seq S and
+ * broadcasts it; every rank waits until it has applied up to S, pins S,
+ * and joins an allreduce that reports failures and the smallest pin
+ * anywhere; then rank 0 drops the hold.  Writers wait only for that.
+ *
+ * Frames after the first take one collective and stop no writer.  Seqs
+ * count the same change sets on every rank, so S = the smallest seq any
+ * rank has applied is a version every replica has, and every frame of the
+ * wall draws it.  A replica past S still has S's versions: its keep pin
+ * holds the previous frame's S' <= S (seqs only grow), so nothing S needs
+ * — superseded after S > S' — has been reclaimed.  One allreduce carries
+ * failures, the smallest seq and the smallest pin (the slot-reuse gate);
+ * then the frame pins S and the keep pin moves up to S.  When no frame
+ * comes for KEEP_IDLE_MS, the replication thread drops the keep pin, so
+ * that writers without frames do not hold memory, and the next frame syncs.
  *
  * Slot reuse.  A replica's slot comes back from its reclaimer only after
  * its own pins pass the destroying commit.  An origin therefore reuses a
@@ -70,6 +81,10 @@ struct cl {
 	char why[256];
 	sg_cluster_stats st;
 	pthread_mutex_t turn; /* one local writer at a time asks for the turn */
+	int keep_pin;        /* the last frame's S (see the header), or -1 */
+	int keep_set;        /* the keep pin holds a frame's S */
+	int in_frame;        /* the frame thread is agreeing: keep it */
+	uint64_t last_frame_ns;
 
 	/* Sequencer (rank 0), replication thread only. */
 	int holder, hold_wanted;
@@ -91,6 +106,7 @@ void sg_cluster_config_default(sg_cluster_config *cfg)
 		return;
 	cfg->timeout_ms = 10000;
 	cfg->poll_us = 50;
+	cfg->idle_us = 2000;
 }
 
 static uint64_t now_ns(void)
@@ -274,6 +290,7 @@ static void try_grant(struct cl *c)
 		if (!c->want) { /* the writer gave up waiting: give the turn back */
 			pthread_mutex_unlock(&c->mtx);
 			c->holder = HOLDER_NONE;
+	c->keep_pin = -1;
 			try_grant(c);
 			return;
 		}
@@ -428,22 +445,51 @@ static void nap(struct cl *c, int us)
 	pthread_mutex_unlock(&c->mtx);
 }
 
+#define KEEP_IDLE_MS 200
+
+/* Drops the keep pin of a wall that stopped framing (see the header). */
+static void keep_expire(struct cl *c)
+{
+	pthread_mutex_lock(&c->mtx);
+	if (c->keep_set && !c->in_frame && now_ns() - c->last_frame_ns > KEEP_IDLE_MS * 1000000ull) {
+		sg_pin_clear(c->s, c->keep_pin);
+		c->keep_set = 0;
+	}
+	pthread_mutex_unlock(&c->mtx);
+}
+
+/* Is a transaction under way that this thread's replies hold up?  A local
+ * writer wants or holds the turn, or (rank 0) someone does.  Then the
+ * thread polls fast; otherwise it backs off further (cfg.idle_us). */
+static int busy(struct cl *c)
+{
+	int b;
+	if (c->rank == 0 && (c->holder != HOLDER_NONE || c->qn > 0))
+		return 1;
+	pthread_mutex_lock(&c->mtx);
+	b = c->want || c->granted;
+	pthread_mutex_unlock(&c->mtx);
+	return b || c->pend;
+}
+
 static void *repl_main(void *arg)
 {
 	struct cl *c = arg;
 	int idle = 0;
 	for (;;) {
-		int a = handle_inbox(c), b;
+		int a = handle_inbox(c), b, cap;
 		if (a < 0)
 			break;
+		keep_expire(c);
 		b = handle_mpi(c);
 		reap_sends(c, 0);
+		cap = busy(c) ? c->cfg.poll_us : c->cfg.idle_us;
 		if (a || b)
 			idle = 0;
-		else if (idle < c->cfg.poll_us)
+		else if (idle < cap)
 			idle = idle ? 2 * idle : 1;
 		if (idle)
-			nap(c, idle > c->cfg.poll_us ? c->cfg.poll_us : idle);
+			nap(c, idle > cap ? cap : idle);
 	}
 	reap_sends(c, 1);
 	return NULL;
@@ -544,6 +590,8 @@ sg_status sg_cluster_create(int *argc, char ***argv, const sg_cluster_config *cf
 			c->cfg.timeout_ms = cfg->timeout_ms;
 		if (cfg->poll_us > 0)
 			c->cfg.poll_us = cfg->poll_us;
+		if (cfg->idle_us > 0)
+			c->cfg.idle_us = cfg->idle_us;
 	}
 	c->owns_mpi = !inited;
 	c->owner = pthread_self();
@@ -655,6 +703,9 @@ sg_status sg_cluster_attach(sg_cluster *cl, sg_scene *s)
 		for (k = 0; k < SG_K_COUNT; k++) /* no reuse until a frame says where pins are */
 			atomic_store_explicit(&s->pools[k].gate, 0, memory_order_relaxed);
 	}
+	/* Without a keep pin every frame syncs: slower, still correct. */
+	if (sg_pin_acquire(s, &c->keep_pin) != SG_OK)
+		c->keep_pin = -1;
 	return SG_OK;
 }
 
@@ -755,12 +806,90 @@ static sg_status agree(struct cl *c, int pin, uint64_t *snap, const char *fn)
 	return SG_OK;
 }
 
+/* Pins S in `pin` (when >= 0) and the keep pin, inside a reader section
+ * as reclaim.c requires of a new pin. */
+static void pin_frame(struct cl *c, int pin, uint64_t S)
+{
+	sg_core_read_begin(c->s);
+	if (pin >= 0)
+		sg_pin_set(c->s, pin, S);
+	if (c->keep_pin >= 0)
+		sg_pin_set(c->s, c->keep_pin, S);
+	sg_core_read_end(c->s);
+}
+
+/* A frame after the first: one allreduce (see the header).  Every rank must
+ * take the same path, so a rank without a keep pin (`fast` 0: the first
+ * frame, or its pin expired) says so in the same allreduce, and then all
+ * of them answer *sync to run the full agreement instead. */
+static sg_status agree_frame(struct cl *c, int pin, int fast, uint64_t *snap, int *sync, const char *fn)
+{
+	uint64_t red[4], out[4], S, lo;
+	MPI_Request r;
+	sg_status st;
+	int i;
+	if ((st = check(c, fn)))
+		return st;
+	{
+		/* Inside a section: the pins read are those the reclaimer
+		 * honours (reclaim.c), ours included. */
+		uint64_t cur = sg_core_read_begin(c->s);
+		lo = cur;
+		for (i = 0; i < SG_MAX_PINS; i++) {
+			uint64_t v = atomic_load_explicit(&c->s->rc.pins[i], memory_order_acquire);
+			if (v < lo)
+				lo = v;
+		}
+		sg_core_read_end(c->s);
+		pthread_mutex_lock(&c->mtx);
+		red[0] = (uint64_t)(c->failed != 0); /* since check(): the replication thread's */
+		pthread_mutex_unlock(&c->mtx);
+		red[1] = UINT64_MAX - cur;
+		red[2] = UINT64_MAX - lo;
+		red[3] = !fast;
+	}
+	MPI_Iallreduce(red, out, 4, MPI_UINT64_T, MPI_MAX, c->frame, &r);
+	if ((st = wait_reqs(c, &r, 1, fn)))
+		return st;
+	if (out[0]) {
+		pthread_mutex_lock(&c->mtx);
+		st = c->failed ? failed_status(c, fn)
+		               : fail_locked(c, SG_EREMOTE, "%s: another rank failed (see its message)", fn);
+		pthread_mutex_unlock(&c->mtx);
+		return st;
+	}
+	if ((*sync = out[3] != 0))
+		return SG_OK;
+	S = UINT64_MAX - out[1];
+	pin_frame(c, pin, S);
+	for (i = 0; i < SG_K_COUNT; i++)
+		atomic_store_explicit(&c->s->pools[i].gate, UINT64_MAX - out[2], memory_order_relaxed);
+	*snap = S;
+	return SG_OK;
+}
+
 static sg_status h_frame_sync(sg_cluster *cl, sg_scene *s, int pin, uint64_t *snap)
 {
 	struct cl *c = (struct cl *)cl;
+	sg_status st;
+	int fast, sync = 0;
 	if (s != c->s)
 		return sg_err(SG_EINVAL, "sg_wall_frame: the wall's scene is not the cluster's");
-	return agree(c, pin, snap, "sg_wall_frame");
+	pthread_mutex_lock(&c->mtx);
+	c->in_frame = 1;
+	fast = c->keep_set;
+	pthread_mutex_unlock(&c->mtx);
+	st = agree_frame(c, pin, fast, snap, &sync, "sg_wall_frame");
+	if (!st && sync && !(st = agree(c, pin, snap, "sg_wall_frame")))
+		pin_frame(c, -1, *snap);
+	pthread_mutex_lock(&c->mtx);
+	if (!st && c->keep_pin >= 0) {
+		c->keep_set = 1;
+		c->last_frame_ns = now_ns();
+	}
+	c->in_frame = 0;
+	pthread_mutex_unlock(&c->mtx);
+	return st;
 }
 
 static sg_status h_swap(sg_cluster *cl) { return h_barrier(cl, "sg_wall_frame (swap barrier)"); }
@@ -897,6 +1026,8 @@ sg_status sg_cluster_destroy(sg_cluster *cl)
 	}
 	post(c, M_STOP, NULL, 0);
 	pthread_join(c->th, NULL);
+	if (c->s && c->keep_pin >= 0)
+		sg_pin_release(c->s, c->keep_pin);
 	if (c->s)
 		sg_repl_attach(c->s, NULL, NULL, 0);
 	MPI_Comm_free(&c->repl);

@@ -9,7 +9,10 @@
  *
  * A tile's pipe is created, used and destroyed in the tile's thread (a GL
  * context stays in one thread); the wall hands it frames through `go` and
- * collects them through `done`, both under w->mtx.
+ * collects them through `done`, both under w->mtx.  A process with one
+ * tile (a rank of a cluster, usually) runs it in the wall's own thread:
+ * handing each frame to another thread and back cost two wake-ups a frame,
+ * each a scheduling delay on a machine shared by several ranks.
  */
 #include <stdlib.h>
 
@@ -27,6 +30,7 @@ struct tile {
 	sg_status st;
 	sg_image *img;     /* its last image: w->imgs[its index] */
 	uint64_t seen;     /* last command number done */
+	int inline_;       /* runs in the wall's thread (the only tile) */
 };
 
 struct sg_wall {
@@ -75,20 +79,37 @@ static void tile_report(struct tile *t, sg_status st, uint64_t no)
 	pthread_mutex_unlock(&w->mtx);
 }
 
-static void *tile_main(void *arg)
+static sg_status tile_open(struct tile *t)
 {
-	struct tile *t = arg;
 	struct sg_wall *w = t->w;
 	sg_pipe_config pc = w->cfg.pipe;
-	uint64_t no = 0;
-	sg_status st;
 	pc.width = w->cfg.tile_width;
 	pc.height = w->cfg.tile_height;
 	pc.display_width = w->cfg.cols * w->cfg.tile_width;
 	pc.display_height = w->cfg.rows * w->cfg.tile_height;
 	pc.tile_x = (t->id % w->cfg.cols) * w->cfg.tile_width;
 	pc.tile_y = (t->id / w->cfg.cols) * w->cfg.tile_height;
-	st = sg_pipe_create(w->s, &pc, &t->pipe);
+	return sg_pipe_create(w->s, &pc, &t->pipe);
+}
+
+static sg_status tile_frame(struct tile *t)
+{
+	struct sg_wall *w = t->w;
+	sg_status st = sg_pipe_frame_at(t->pipe, w->root, w->snap);
+	if (st == SG_OK) {
+		st = sg_pipe_copy_image(t->pipe, t->img);
+		if (st == SG_ENOENT) /* a latency mode's first frame: nothing yet */
+			st = SG_OK;
+	}
+	return st;
+}
+
+static void *tile_main(void *arg)
+{
+	struct tile *t = arg;
+	struct sg_wall *w = t->w;
+	uint64_t no = 0;
+	sg_status st = tile_open(t);
 	tile_report(t, st, 0);
 	if (st)
 		return NULL;
@@ -102,13 +123,7 @@ static void *tile_main(void *arg)
 		pthread_mutex_unlock(&w->mtx);
 		if (cmd == CMD_QUIT)
 			break;
-		st = sg_pipe_frame_at(t->pipe, w->root, w->snap);
-		if (st == SG_OK) {
-			st = sg_pipe_copy_image(t->pipe, t->img);
-			if (st == SG_ENOENT) /* a latency mode's first frame: nothing yet */
-				st = SG_OK;
-		}
-		tile_report(t, st, no);
+		tile_report(t, tile_frame(t), no);
 	}
 	sg_pipe_destroy(t->pipe);
 	t->pipe = NULL;
@@ -120,6 +135,14 @@ static sg_status run_tiles(struct sg_wall *w, int cmd)
 {
 	sg_status st = SG_OK;
 	int i;
+	if (w->n == 1 && w->t[0].inline_) {
+		if (cmd == CMD_QUIT) {
+			sg_pipe_destroy(w->t[0].pipe);
+			w->t[0].pipe = NULL;
+			return SG_OK;
+		}
+		return w->t[0].st = tile_frame(&w->t[0]);
+	}
 	pthread_mutex_lock(&w->mtx);
 	w->cmd = cmd;
 	w->cmd_no++;
@@ -140,7 +163,8 @@ static void stop_tiles(struct sg_wall *w, int started)
 	int i;
 	run_tiles(w, CMD_QUIT);
 	for (i = 0; i < started; i++)
-		pthread_join(w->t[i].th, NULL);
+		if (!w->t[i].inline_)
+			pthread_join(w->t[i].th, NULL);
 }
 
 static const struct sg_cluster_hooks *hooks(struct sg_wall *w) { return w->cfg.cluster ? w->cfg.cluster->hooks : NULL; }
@@ -190,7 +214,12 @@ sg_status sg_wall_create(sg_scene *s, const sg_wall_config *cfg, sg_wall **out)
 	}
 	/* Pipes are created one at a time: each waits for the last, so that a
 	 * failure leaves no half-made tile behind. */
-	for (i = 0; i < w->n && !st; i++) {
+	if (w->n == 1) {
+		w->t[0].inline_ = 1;
+		if ((st = tile_open(&w->t[0])) == SG_OK)
+			started = 1;
+	}
+	for (i = 0; i < w->n && !st && !w->t[0].inline_; i++) {
 		pthread_mutex_lock(&w->mtx);
 		w->ndone = 0;
 		pthread_mutex_unlock(&w->mtx);
