@@ -100,6 +100,12 @@
  *   T * F divided by the time from the earliest thread's start to the
  *   latest thread's end of the timed frames.
  *
+ *   --start-at T --seconds S time the window [T, T+S] of the wall clock
+ *   (CLOCK_REALTIME), frames at most F: several processes started together
+ *   then share one window, so none is timed while another is still
+ *   starting or already done (which would lend it the other's CPU).
+ *   fps_aggregate is then the frames done divided by S.
+ *
  *   --png PATH writes thread 0's last frame (rows flipped to top-down).
  *
  *   Build, standalone:
@@ -147,6 +153,8 @@ struct options {
 	int verbose;
 	int colormaterial; /* --colour colormaterial: glColor + GL_COLOR_MATERIAL */
 	int tile_cols, tile_rows, tile; /* --tile C R I: tile I of a C x R wall */
+	double start_at; /* --start-at: CLOCK_REALTIME second to start timing */
+	double seconds;  /* --seconds: time this long (frames: at most) */
 };
 
 /* The visible half of the scene, shared read-only by all threads. */
@@ -166,6 +174,7 @@ struct worker {
 	const GLfloat *box; /* 36 x (normal xyz, position xyz) */
 	pthread_barrier_t *barrier;
 	double *frame_ms;   /* opt->frames entries */
+	int nframes;        /* timed frames done */
 	double t_start, t_end;
 	sg_image image;     /* the OSMesa buffer; thread 0's is kept */
 	long *draw, ndraw;  /* --tile: the leaves a perfect culler keeps */
@@ -452,12 +461,23 @@ static void *worker_main(void *arg)
 wait:
 	/* Everyone reaches the barrier, failed or not, or the others hang. */
 	pthread_barrier_wait(w->barrier);
+	if (ready && o->start_at > 0) {
+		struct timespec at = {(time_t)o->start_at,
+				      (long)((o->start_at - (double)(time_t)o->start_at) * 1e9)};
+		while (clock_nanosleep(CLOCK_REALTIME, TIMER_ABSTIME, &at, NULL) == EINTR)
+			;
+	}
 	if (ready) {
 		w->t_start = now_ms();
 		for (int f = 0; f < o->frames; f++) {
-			double t0 = now_ms();
+			double t0 = now_ms(), t1;
 			render_frame(w, list);
-			w->frame_ms[f] = now_ms() - t0;
+			t1 = now_ms();
+			/* Only frames that end inside the window count. */
+			if (o->seconds > 0 && t1 - w->t_start > o->seconds * 1e3)
+				break;
+			w->frame_ms[f] = t1 - t0;
+			w->nframes = f + 1;
 		}
 		w->t_end = now_ms();
 		e = glGetError();
@@ -491,6 +511,7 @@ static void usage(FILE *f)
 		"usage: floor --leaves N --threads T --frames F --mode dl|vbo\n"
 		"             [--width 800] [--height 600] [--png PATH] "
 		"[--verbose]\n"
+		"             [--tile C R I] [--start-at EPOCH_S --seconds S]\n"
 		"Renders the benchmark scene's visible half (ceil(N/2) unit "
 		"boxes)\nwith plain OSMesa in T threads, one context each, and "
 		"prints one JSON line.\n");
@@ -575,6 +596,17 @@ static int parse_args(int argc, char **argv, struct options *o)
 			}
 		} else if (strcmp(a, "--png") == 0) {
 			o->png = v;
+		} else if (strcmp(a, "--start-at") == 0 || strcmp(a, "--seconds") == 0) {
+			char *end;
+			double x = strtod(v, &end);
+			if (*end || !(x > 0)) {
+				fprintf(stderr, "floor: %s wants a positive number of seconds\n", a);
+				return -1;
+			}
+			if (a[2] == 's' && a[3] == 't')
+				o->start_at = x;
+			else
+				o->seconds = x;
 		} else if (strcmp(a, "--tile") == 0) {
 			if (i + 2 >= argc || sscanf(v, "%d", &o->tile_cols) != 1 ||
 			    sscanf(argv[i + 1], "%d", &o->tile_rows) != 1 || sscanf(argv[i + 2], "%d", &o->tile) != 1 ||
@@ -703,11 +735,20 @@ int main(int argc, char **argv)
 		if (w[t].t_end > t_last)
 			t_last = w[t].t_end;
 	}
-	size_t n = nt * nf;
+	/* Each thread's frames, packed (a timed window may end early). */
+	size_t n = 0;
+	for (size_t t = 0; t < nt; t++)
+		for (int f = 0; f < w[t].nframes; f++)
+			times[n++] = w[t].frame_ms[f];
+	if (n == 0) {
+		fprintf(stderr, "floor: no frame timed\n");
+		goto out;
+	}
 	qsort(times, n, sizeof *times, cmp_double);
 	double p50 = n % 2 ? times[n / 2]
 			   : 0.5 * (times[n / 2 - 1] + times[n / 2]);
-	double fps = (double)n / ((t_last - t_first) * 1e-3);
+	double fps = opt.seconds > 0 ? (double)n / opt.seconds
+				     : (double)n / ((t_last - t_first) * 1e-3);
 
 	if (opt.png != NULL) {
 		sg_image_flip_rows(&w[0].image); /* GL's rows are bottom-up */
@@ -728,7 +769,7 @@ int main(int argc, char **argv)
 	       "\"mode\":\"%s\",\"width\":%d,\"height\":%d,\"frames\":%d,"
 	       "\"frame_ms_p50\":%.3f,\"fps_aggregate\":%.2f}\n",
 	       opt.leaves, opt.threads, opt.mode == MODE_DL ? "dl" : "vbo",
-	       opt.width, opt.height, opt.frames, p50, fps);
+	       opt.width, opt.height, (int)(n / nt), p50, fps);
 	if (fflush(stdout) != 0) {
 		fprintf(stderr, "floor: writing stdout: %s\n", strerror(errno));
 		goto out;
