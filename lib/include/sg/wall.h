@@ -64,8 +64,10 @@ typedef struct sg_wall_stats {
 	int tiles, local_tiles;
 	uint64_t sync_ns;      /* last frame: agreeing on the snapshot (cluster) */
 	uint64_t render_ns;    /* last frame: this process's tiles */
-	uint64_t swap_ns;      /* last frame: waiting at the swap barrier */
-	uint64_t gather_ns;    /* last frame: assembling the wall image */
+	uint64_t swap_ns;      /* last frame: waiting at the swap barrier (when
+	                          gathering: the barrier and the tiles' transfer
+	                          to rank 0, which overlap) */
+	uint64_t gather_ns;    /* last frame: assembling the wall image, the rest */
 	uint64_t swap_ns_total, sync_ns_total;
 } sg_wall_stats;
 

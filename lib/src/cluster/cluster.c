@@ -908,17 +908,22 @@ static int reserve(void **p, size_t *cap, size_t need)
 }
 
 static sg_status h_gather(sg_cluster *cl, const struct sg_wall_geom *g, const sg_image *imgs, const int *ids, int n,
-                          sg_image *out)
+                          sg_image *out, int swap, uint64_t *wait_ns)
 {
 	struct cl *c = (struct cl *)cl;
 	size_t bytes = (size_t)g->tile_width * g->tile_height * 4;
 	int ntiles = g->cols * g->rows, i, j, k = 0;
+	uint64_t t0 = now_ns();
 	sg_status st;
 	if ((st = check(c, "sg_wall_frame (gather)")))
 		return st;
-	if (reserve((void **)&c->greq, &c->gcap_req, (size_t)ntiles * sizeof *c->greq) ||
+	/* One more request: the swap barrier, which then overlaps the tiles'
+	 * transfer instead of preceding it. */
+	if (reserve((void **)&c->greq, &c->gcap_req, ((size_t)ntiles + 1) * sizeof *c->greq) ||
 	    (c->rank == 0 && reserve((void **)&c->gbuf, &c->gcap_buf, (size_t)ntiles * bytes)))
 		return sg_err(SG_ENOMEM, "sg_wall_frame: gather");
+	if (swap)
+		MPI_Ibarrier(c->frame, &c->greq[k++]);
 	if (c->rank != 0) {
 		for (i = 0; i < n; i++) {
 			const unsigned char *px = imgs[i].rgba;
@@ -930,13 +935,17 @@ static sg_status h_gather(sg_cluster *cl, const struct sg_wall_geom *g, const sg
 			}
 			MPI_Isend(px, (int)bytes, MPI_BYTE, 0, T_TILE + ids[i], c->frame, &c->greq[k++]);
 		}
-		return wait_reqs(c, c->greq, k, "sg_wall_frame (gather)");
+		st = wait_reqs(c, c->greq, k, "sg_wall_frame (swap barrier and gather)");
+		*wait_ns = now_ns() - t0;
+		return st;
 	}
 	for (i = 0; i < ntiles; i++)
 		if (i % c->size != 0)
 			MPI_Irecv(c->gbuf + (size_t)i * bytes, (int)bytes, MPI_BYTE, i % c->size, T_TILE + i, c->frame,
 			          &c->greq[k++]);
-	if ((st = wait_reqs(c, c->greq, k, "sg_wall_frame (gather)")))
+	st = wait_reqs(c, c->greq, k, "sg_wall_frame (swap barrier and gather)");
+	*wait_ns = now_ns() - t0;
+	if (st)
 		return st;
 	for (i = 0; i < ntiles; i++) {
 		sg_image t = {g->tile_width, g->tile_height, c->gbuf + (size_t)i * bytes};

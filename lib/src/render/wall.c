@@ -290,7 +290,9 @@ static sg_status local_snapshot(struct sg_wall *w, uint64_t *snap)
 	return SG_OK;
 }
 
-static sg_status assemble(struct sg_wall *w)
+/* The wall image; with a cluster, the swap barrier comes with the tiles
+ * and *swap_ns is its wait. */
+static sg_status assemble(struct sg_wall *w, uint64_t *swap_ns)
 {
 	struct sg_wall_geom g = {w->cfg.cols, w->cfg.rows, w->cfg.tile_width, w->cfg.tile_height};
 	int W = g.cols * g.tile_width, H = g.rows * g.tile_height, i;
@@ -298,7 +300,8 @@ static sg_status assemble(struct sg_wall *w)
 	if (w->rank == 0 && !w->img.rgba && (st = sg_image_alloc(&w->img, W, H)) != SG_OK)
 		return st;
 	if (w->cfg.cluster) {
-		if ((st = hooks(w)->gather(w->cfg.cluster, &g, w->imgs, w->ids, w->n, w->rank == 0 ? &w->img : NULL)))
+		if ((st = hooks(w)->gather(w->cfg.cluster, &g, w->imgs, w->ids, w->n, w->rank == 0 ? &w->img : NULL, 1,
+		                           swap_ns)))
 			return st;
 	} else {
 		for (i = 0; i < w->n; i++)
@@ -312,8 +315,8 @@ static sg_status assemble(struct sg_wall *w)
 
 sg_status sg_wall_frame(sg_wall *w, sg_node root)
 {
-	uint64_t t0, t1, t2, t3;
-	sg_status st, rs;
+	uint64_t t0, t1, t2, t3, swap_ns = 0;
+	sg_status st = SG_OK, rs;
 	if (!w)
 		return sg_err(SG_EINVAL, "sg_wall_frame: wall is NULL");
 	if (!pthread_equal(pthread_self(), w->owner))
@@ -333,17 +336,21 @@ sg_status sg_wall_frame(sg_wall *w, sg_node root)
 	sg_pin_clear(w->s, w->pin); /* every tile pinned S itself by now */
 	t2 = sg_now_ns();
 	/* The swap barrier and the gather run even after a tile failed, so no
-	 * other rank waits for this one in vain. */
-	st = w->cfg.cluster ? hooks(w)->swap(w->cfg.cluster) : SG_OK;
+	 * other rank waits for this one in vain.  Gathering, the barrier
+	 * travels with the tiles (cluster_hooks.h). */
+	if (w->cfg.gather)
+		st = assemble(w, &swap_ns);
+	else if (w->cfg.cluster) {
+		st = hooks(w)->swap(w->cfg.cluster);
+		swap_ns = sg_now_ns() - t2;
+	}
 	t3 = sg_now_ns();
-	if (!st && w->cfg.gather)
-		st = assemble(w);
 	w->st.frames++;
 	w->st.seq = w->snap;
 	w->st.sync_ns = t1 - t0;
 	w->st.render_ns = t2 - t1;
-	w->st.swap_ns = t3 - t2;
-	w->st.gather_ns = sg_now_ns() - t3;
+	w->st.swap_ns = swap_ns;
+	w->st.gather_ns = t3 - t2 - swap_ns;
 	w->st.sync_ns_total += w->st.sync_ns;
 	w->st.swap_ns_total += w->st.swap_ns;
 	return rs ? rs : st;
