@@ -17,6 +17,7 @@
 #include <pthread.h>
 #include <stdatomic.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "render_util.h"
 
@@ -246,7 +247,7 @@ static void test_broken_writer_is_caught(void **st)
 }
 
 /* ------------------------------------------------------------- churn */
-struct churn_pipe { sg_scene *s; sg_node root; sg_mode mode; long frames; sg_pipe_stats st; };
+struct churn_pipe { sg_scene *s; sg_node root; sg_mode mode; atomic_long frames; sg_pipe_stats st; };
 
 static void *churn_pipe(void *a)
 {
@@ -260,7 +261,7 @@ static void *churn_pipe(void *a)
 	while (!atomic_load(&stop)) {
 		if (sg_pipe_frame(p, cp->root) != SG_OK)
 			break;
-		cp->frames++;
+		atomic_fetch_add(&cp->frames, 1);
 	}
 	/* Everything is destroyed now: frames drain the deletion queue, at most
 	 * delete_budget (256) a frame, once the reclaimer has let the slots go. */
@@ -306,7 +307,7 @@ static void test_churn(void **st)
 		cp[i].s = s;
 		cp[i].root = r;
 		cp[i].mode = i ? SG_MODE_MULTISTAGE_PARALLEL : SG_MODE_MULTISTAGE;
-		cp[i].frames = 0;
+		atomic_init(&cp[i].frames, 0);
 		assert_int_equal(pthread_create(&th[i], NULL, churn_pipe, &cp[i]), 0);
 	}
 	/* Batches of 100 leaves, each its own node and primitive, created and,
@@ -336,6 +337,17 @@ static void test_churn(void **st)
 			have_prev = 1;
 			made += 200;
 		}
+		/* Every pipe draws the last batch (two frames: one of latency)
+		 * before it goes, so that each has GL objects to delete: under a
+		 * sanitizer on a loaded machine the churn can outrun a pipe's
+		 * start.  Bounded: 20 s. */
+		for (i = 0; i < 2; i++) {
+			long f0 = atomic_load(&cp[i].frames);
+			int waited;
+			for (waited = 0; waited < 20000 && atomic_load(&cp[i].frames) < f0 + 2; waited++)
+				usleep(1000);
+			assert_true(atomic_load(&cp[i].frames) >= f0 + 2);
+		}
 		for (i = 0; i < 100; i++) {
 			ROK(sg_node_destroy(s, prev[i]));
 			ROK(sg_prim_destroy(s, pprev[i]));
@@ -344,7 +356,7 @@ static void test_churn(void **st)
 	atomic_store(&stop, 1);
 	for (i = 0; i < 2; i++) {
 		pthread_join(th[i], NULL);
-		assert_true(cp[i].frames > 0);
+		assert_true(atomic_load(&cp[i].frames) > 0);
 		assert_int_equal(cp[i].st.gl_alive, 0); /* every GL object deleted by its own pipe */
 		assert_true(cp[i].st.deletions > 0);
 	}
@@ -356,7 +368,7 @@ static void test_churn(void **st)
 	       (unsigned long)ss.prims, (unsigned long)ss.versions_live, (unsigned long)ss.retired_pending);
 	assert_int_equal(ss.nodes + ss.prims, 0);
 	assert_int_equal(ss.versions_live, 0);
-	printf("churn: %ld objects, frames %ld / %ld\n", made, cp[0].frames, cp[1].frames);
+	printf("churn: %ld objects, frames %ld / %ld\n", made, atomic_load(&cp[0].frames), atomic_load(&cp[1].frames));
 	ROK(sg_scene_destroy(s));
 }
 

@@ -377,8 +377,9 @@ static void prefetch_children(struct vctx *v, const uint32_t *ids, uint32_t c)
 		const char *x = ids[i] < nn ? (const char *)atomic_load_explicit(sg_pool_head(np, ids[i]),
 		                                                                 memory_order_acquire)
 		                            : NULL;
-		h[i] = (const struct sg_node_ver *)x;
-		if (x) {
+		/* A tombstone's fields are not the object's: skip it. */
+		h[i] = x && !((const struct sg_ver *)x)->dead ? (const struct sg_node_ver *)x : NULL;
+		if (h[i]) {
 			/* The four lines visit() reads (sg_node_ver). */
 			__builtin_prefetch(x);
 			__builtin_prefetch(x + 64);
