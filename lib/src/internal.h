@@ -392,6 +392,8 @@ int sg_reclaim_start(sg_scene *s);
 void sg_reclaim_stop(sg_scene *s);
 void sg_reclaim_hand(sg_scene *s, struct sg_retired *list, uint64_t n); /* writer */
 sg_status sg_pin_acquire(sg_scene *s, int *pin);
+/* The smallest pin (UINT64_MAX when none is set). */
+uint64_t sg_pins_min(sg_scene *s);
 void sg_pin_release(sg_scene *s, int pin);
 static inline void sg_pin_set(sg_scene *s, int pin, uint64_t snap)
 {

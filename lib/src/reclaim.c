@@ -49,13 +49,13 @@
 
 void sg_params_unref(struct sg_params *p);
 
-static uint64_t min_pin(struct sg_reclaim *rc)
+uint64_t sg_pins_min(sg_scene *s)
 {
 	uint64_t m = UINT64_MAX;
 	int i;
 	for (i = 0; i < SG_MAX_PINS; i++) {
 		/* Acquire: see the header comment, (b). */
-		uint64_t p = atomic_load_explicit(&rc->pins[i], memory_order_acquire);
+		uint64_t p = atomic_load_explicit(&s->rc.pins[i], memory_order_acquire);
 		if (p < m)
 			m = p;
 	}
@@ -75,7 +75,7 @@ static void notify(sg_scene *s, struct sg_retired *e)
  * slots onto *regp for one more grace period. */
 static uint64_t process(sg_scene *s, struct sg_retired **wait, struct sg_retired **regp)
 {
-	uint64_t m = min_pin(&s->rc), done = 0;
+	uint64_t m = sg_pins_min(s), done = 0;
 	struct sg_retired **pp = wait, *e;
 	while ((e = *pp)) {
 		if (e->seq > m) {
@@ -133,6 +133,12 @@ static void deadline_ms(struct timespec *ts, long ms)
 	}
 }
 
+/* Under rc->mtx: may the batch keep growing (see the header)? */
+static int batching(const struct sg_reclaim *rc)
+{
+	return rc->running && !rc->hurry && rc->retired - rc->processed < SG_RECLAIM_BATCH_MAX;
+}
+
 static void *reclaimer(void *arg)
 {
 	sg_scene *s = arg;
@@ -149,13 +155,12 @@ static void *reclaimer(void *arg)
 		}
 		if (!rc->running && !rc->queue && !wait && !regp)
 			break;
-		if (rc->queue && rc->running && !rc->hurry && rc->retired - rc->processed < SG_RECLAIM_BATCH_MAX) {
-			/* Let this batch grow (see the header).  Writers do not
-			 * signal now unless the batch is full or someone quiesces. */
+		if (rc->queue && batching(rc)) {
+			/* Writers do not signal now unless the batch is full or
+			 * someone quiesces. */
 			struct timespec ts;
 			deadline_ms(&ts, SG_RECLAIM_BATCH_MS);
-			while (rc->running && !rc->hurry && rc->retired - rc->processed < SG_RECLAIM_BATCH_MAX &&
-			       pthread_cond_timedwait(&rc->cond, &rc->mtx, &ts) == 0)
+			while (batching(rc) && pthread_cond_timedwait(&rc->cond, &rc->mtx, &ts) == 0)
 				;
 		}
 		fresh = rc->queue;

@@ -664,6 +664,26 @@ static sg_status h_barrier(sg_cluster *cl, const char *what)
 	return wait_reqs(c, &r, 1, what);
 }
 
+/* Slots freed by commits up to `gate` may be reused (see the header).
+ * Relaxed: a stale, smaller gate only delays reuse. */
+static void set_gate(sg_scene *s, uint64_t gate)
+{
+	int k;
+	for (k = 0; k < SG_K_COUNT; k++)
+		atomic_store_explicit(&s->pools[k].gate, gate, memory_order_relaxed);
+}
+
+/* A collective reported a failure: ours, or another rank's. */
+static sg_status remote_failure(struct cl *c, const char *fn)
+{
+	sg_status st;
+	pthread_mutex_lock(&c->mtx);
+	st = c->failed ? failed_status(c, fn)
+	               : fail_locked(c, SG_EREMOTE, "%s: another rank failed (see its message)", fn);
+	pthread_mutex_unlock(&c->mtx);
+	return st;
+}
+
 sg_status sg_cluster_attach(sg_cluster *cl, sg_scene *s)
 {
 	struct cl *c = (struct cl *)cl;
@@ -698,11 +718,7 @@ sg_status sg_cluster_attach(sg_cluster *cl, sg_scene *s)
 		pthread_mutex_unlock(&c->mtx);
 		return sg_err(SG_EREMOTE, "sg_cluster_attach: another rank's scene could not be attached");
 	}
-	{
-		int k;
-		for (k = 0; k < SG_K_COUNT; k++) /* no reuse until a frame says where pins are */
-			atomic_store_explicit(&s->pools[k].gate, 0, memory_order_relaxed);
-	}
+	set_gate(s, 0); /* no reuse until a frame says where pins are */
 	/* Without a keep pin every frame syncs: slower, still correct. */
 	if (sg_pin_acquire(s, &c->keep_pin) != SG_OK)
 		c->keep_pin = -1;
@@ -760,17 +776,14 @@ static sg_status agree(struct cl *c, int pin, uint64_t *snap, const char *fn)
 	{
 		/* Pin S inside a reader section (reclaim.c), and find the
 		 * smallest pin here for the slot-reuse gate. */
-		uint64_t lo;
-		int i;
+		uint64_t lo, m;
 		uint64_t cur = sg_core_read_begin(c->s);
 		if (pin >= 0 && !local_fail)
 			sg_pin_set(c->s, pin, S);
 		lo = cur < S ? cur : S;
-		for (i = 0; i < SG_MAX_PINS; i++) {
-			uint64_t v = atomic_load_explicit(&c->s->rc.pins[i], memory_order_acquire);
-			if (v < lo)
-				lo = v;
-		}
+		m = sg_pins_min(c->s);
+		if (m < lo)
+			lo = m;
 		sg_core_read_end(c->s);
 		red[0] = (uint64_t)local_fail;
 		red[1] = UINT64_MAX - lo;
@@ -788,19 +801,11 @@ static sg_status agree(struct cl *c, int pin, uint64_t *snap, const char *fn)
 	if (st)
 		return st;
 	if (out[0]) {
-		pthread_mutex_lock(&c->mtx);
-		st = c->failed ? failed_status(c, fn)
-		               : fail_locked(c, SG_EREMOTE, "%s: another rank failed (see its message)", fn);
-		pthread_mutex_unlock(&c->mtx);
 		if (pin >= 0)
 			sg_pin_clear(c->s, pin);
-		return st;
+		return remote_failure(c, fn);
 	}
-	{
-		int k;
-		for (k = 0; k < SG_K_COUNT; k++)
-			atomic_store_explicit(&c->s->pools[k].gate, UINT64_MAX - out[1], memory_order_relaxed);
-	}
+	set_gate(c->s, UINT64_MAX - out[1]);
 	if (snap)
 		*snap = S;
 	return SG_OK;
@@ -827,19 +832,15 @@ static sg_status agree_frame(struct cl *c, int pin, int fast, uint64_t *snap, in
 	uint64_t red[4], out[4], S, lo;
 	MPI_Request r;
 	sg_status st;
-	int i;
 	if ((st = check(c, fn)))
 		return st;
 	{
 		/* Inside a section: the pins read are those the reclaimer
 		 * honours (reclaim.c), ours included. */
 		uint64_t cur = sg_core_read_begin(c->s);
-		lo = cur;
-		for (i = 0; i < SG_MAX_PINS; i++) {
-			uint64_t v = atomic_load_explicit(&c->s->rc.pins[i], memory_order_acquire);
-			if (v < lo)
-				lo = v;
-		}
+		lo = sg_pins_min(c->s);
+		if (cur < lo)
+			lo = cur;
 		sg_core_read_end(c->s);
 		pthread_mutex_lock(&c->mtx);
 		red[0] = (uint64_t)(c->failed != 0); /* since check(): the replication thread's */
@@ -851,19 +852,13 @@ static sg_status agree_frame(struct cl *c, int pin, int fast, uint64_t *snap, in
 	MPI_Iallreduce(red, out, 4, MPI_UINT64_T, MPI_MAX, c->frame, &r);
 	if ((st = wait_reqs(c, &r, 1, fn)))
 		return st;
-	if (out[0]) {
-		pthread_mutex_lock(&c->mtx);
-		st = c->failed ? failed_status(c, fn)
-		               : fail_locked(c, SG_EREMOTE, "%s: another rank failed (see its message)", fn);
-		pthread_mutex_unlock(&c->mtx);
-		return st;
-	}
+	if (out[0])
+		return remote_failure(c, fn);
 	if ((*sync = out[3] != 0))
 		return SG_OK;
 	S = UINT64_MAX - out[1];
 	pin_frame(c, pin, S);
-	for (i = 0; i < SG_K_COUNT; i++)
-		atomic_store_explicit(&c->s->pools[i].gate, UINT64_MAX - out[2], memory_order_relaxed);
+	set_gate(c->s, UINT64_MAX - out[2]);
 	*snap = S;
 	return SG_OK;
 }
