@@ -37,6 +37,16 @@ def fmt(x, d=2):
 def ratio(x, y):
     return None if x is None or y in (None, 0) else x / y
 
+def paired(sc, b, k):
+    """b's value over the floor's, pair by pair: (median, low, high, pairs).
+    scripts/compare times each backend and the floor back to back in every
+    repetition; a ratio of medians would mix minutes the machine ran at
+    different speeds."""
+    fl = {r["rep"]: r[k] for r in by.get((sc, "floor"), []) if k in r and "rep" in r}
+    q = [r[k] / fl[r["rep"]] for r in by.get((sc, b), [])
+         if k in r and fl.get(r.get("rep"))]
+    return (statistics.median(q), min(q), max(q), len(q)) if q else None
+
 def machine():
     cpu = "?"
     try:
@@ -58,7 +68,8 @@ w("# Backend comparison\n")
 w(f"Produced by `scripts/compare --{a.mode}` in {a.seconds} s on {machine()}. "
   "Backends ran alternately, point by point; figures are medians over repetitions, "
   "ratios are to the baseline (`mutex`) from the same run. The machine is shared and noisy: "
-  "read ratios, not absolute times. Nothing here is asserted; see docs/bench/README.md for how to read it.\n")
+  "read ratios, not absolute times. A target against the hand-written floor is the median of "
+  "ratios taken pair by pair: each repetition times every backend and the floor back to back. Nothing here is asserted; see docs/bench/README.md for how to read it.\n")
 
 cols = [("fps", "frames/s"), ("frame_ms_p50", "frame ms p50"), ("frame_ms_p99", "frame ms p99"),
         ("view_ms_p50", "view ms"), ("render_ms_p50", "render ms"), ("write_us_p50", "write us p50"),
@@ -89,13 +100,18 @@ w("| target | measured | met |")
 w("|---|---|---|")
 def target(name, val, ok):
     w(f"| {name} | {fmt(val, 3)} | {'-' if val is None else ('yes' if ok(val) else 'no')} |")
+def target_paired(name, pr, ok):
+    if pr is None:
+        return target(name, None, ok)
+    m, lo, hi, n = pr
+    w(f"| {name} | {m:.3f} (pairs {lo:.3f}-{hi:.3f}, {n}) | {'yes' if ok(m) else 'no'} |")
 for b in backends:
     for n in (1000, 10000, 100000):
         sc = f"scale-{n}"
-        target(f"{b}: frame time / floor, {n} leaves (<= 1.10)", ratio(med(sc, b, "frame_ms_p50"), med(sc, "floor", "frame_ms_p50")), lambda v: v <= 1.10)
+        target_paired(f"{b}: frame time / floor, {n} leaves (<= 1.10)", paired(sc, b, "frame_ms_p50"), lambda v: v <= 1.10)
     for p in (2, 4):
         sc = f"threads-{p}"
-        target(f"{b}: aggregate frames/s of {p} pipes / floor's {p} threads (>= 0.95)", ratio(med(sc, b, "fps_aggregate"), med(sc, "floor", "fps_aggregate")), lambda v: v >= 0.95)
+        target_paired(f"{b}: aggregate frames/s of {p} pipes / floor's {p} threads (>= 0.95)", paired(sc, b, "fps_aggregate"), lambda v: v >= 0.95)
     target(f"{b}: view stage ns per visible leaf, 10k leaves (<= 70)", med("scale-10000", b, "view_ns_per_leaf_p50"), lambda v: v <= 70)
 for b in backends[1:]:
     target(f"{b}: writer p99 / mutex's, read-mostly (<= 0.01)", ratio(med("read-mostly", b, "write_us_p99"), med("read-mostly", "mutex", "write_us_p99")), lambda v: v <= 0.01)
