@@ -12,7 +12,9 @@
  *
  * prints one JSON line on stdout:
  *   {"program":"floor","leaves":N,"threads":T,"mode":"dl","width":800,
- *    "height":600,"frames":F,"frame_ms_p50":..,"fps_aggregate":..}
+ *    "height":600,"frames":F,"frame_ms_p50":..,"fps_aggregate":..,
+ *    "cpu_cores":..}  (the process's CPU time over thread 0's timed
+ *    frames, divided by their wall time: the cores it kept busy)
  *
  * THE SCENE (the scene graph's benchmark builds exactly the same one)
  *
@@ -176,11 +178,19 @@ struct worker {
 	double *frame_ms;   /* opt->frames entries */
 	int nframes;        /* timed frames done */
 	double t_start, t_end;
+	double cpu_start, cpu_end; /* the process's CPU seconds, all threads */
 	sg_image image;     /* the OSMesa buffer; thread 0's is kept */
 	long *draw, ndraw;  /* --tile: the leaves a perfect culler keeps */
 	char err[256];
 	char renderer[128];
 };
+
+static double cpu_s(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+	return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
 
 static double now_ms(void)
 {
@@ -469,6 +479,7 @@ wait:
 	}
 	if (ready) {
 		w->t_start = now_ms();
+		w->cpu_start = cpu_s();
 		for (int f = 0; f < o->frames; f++) {
 			double t0 = now_ms(), t1;
 			render_frame(w, list);
@@ -480,6 +491,7 @@ wait:
 			w->nframes = f + 1;
 		}
 		w->t_end = now_ms();
+		w->cpu_end = cpu_s();
 		e = glGetError();
 		if (e != GL_NO_ERROR)
 			snprintf(w->err, sizeof w->err,
@@ -767,9 +779,10 @@ int main(int argc, char **argv)
 			scene.side, scene.side, scene.cx, scene.cy, scene.d);
 	printf("{\"program\":\"floor\",\"leaves\":%ld,\"threads\":%d,"
 	       "\"mode\":\"%s\",\"width\":%d,\"height\":%d,\"frames\":%d,"
-	       "\"frame_ms_p50\":%.3f,\"fps_aggregate\":%.2f}\n",
+	       "\"frame_ms_p50\":%.3f,\"fps_aggregate\":%.2f,\"cpu_cores\":%.3f}\n",
 	       opt.leaves, opt.threads, opt.mode == MODE_DL ? "dl" : "vbo",
-	       opt.width, opt.height, (int)(n / nt), p50, fps);
+	       opt.width, opt.height, (int)(n / nt), p50, fps,
+	       (w[0].cpu_end - w[0].cpu_start) / ((w[0].t_end - w[0].t_start) * 1e-3));
 	if (fflush(stdout) != 0) {
 		fprintf(stderr, "floor: writing stdout: %s\n", strerror(errno));
 		goto out;

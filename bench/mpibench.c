@@ -19,6 +19,8 @@
  *                     over every apply on every rank (one host's clock);
  *   cs_bytes_per_frame  change-set bytes sent by all ranks per frame;
  *   writes_per_s      transactions committed by all writers.
+ *   cpu_cores         CPU time of every process (all threads) over the
+ *                     timed window, divided by it: cores kept busy.
  * It measures; it asserts nothing about speed.
  */
 #include <malloc.h>
@@ -41,6 +43,14 @@ static double now_s(void)
 {
 	struct timespec ts;
 	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+/* This process's CPU time, every thread's (llvmpipe's included). */
+static double cpu_s(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
 	return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
@@ -146,7 +156,7 @@ int main(int argc, char **argv)
 	sg_wall_stats ws;
 	struct writer *wr = NULL;
 	pthread_t *th = NULL;
-	double *ms, t0, secs, render_ns = 0, gather_ns = 0;
+	double *ms, t0, secs, render_ns = 0, gather_ns = 0, cpu0, cpu = 0;
 	int rank = 0, size = 1, f, i, mine = 0;
 	long commits = 0;
 	uint64_t root = 0;
@@ -212,6 +222,7 @@ int main(int argc, char **argv)
 		MPI_Barrier(MPI_COMM_WORLD);
 	}
 	t0 = now_s();
+	cpu0 = cpu_s();
 	{
 		sg_wall_stats w0;
 		TRY(sg_wall_stats_get(w, &w0));
@@ -225,6 +236,7 @@ int main(int argc, char **argv)
 			gather_ns += (double)fs.gather_ns;
 		}
 		secs = now_s() - t0;
+		cpu = cpu_s() - cpu0;
 		TRY(sg_wall_stats_get(w, &ws));
 		ws.swap_ns_total -= w0.swap_ns_total;
 		ws.sync_ns_total -= w0.sync_ns_total;
@@ -247,20 +259,22 @@ int main(int argc, char **argv)
 		double lat_sum = 0, lat_max = 0, bytes = 0, applied = 0, all_commits = (double)commits;
 		if (cl) {
 			sg_cluster_stats cs;
-			double mine_v[4], sum_v[4], mx;
+			double mine_v[5], sum_v[5], mx;
 			TRY(sg_cluster_sync(cl));
 			TRY(sg_cluster_stats_get(cl, &cs));
 			mine_v[0] = (double)cs.latency_ns_sum;
 			mine_v[1] = (double)cs.applied;
 			mine_v[2] = (double)cs.bytes_sent;
 			mine_v[3] = (double)commits;
+			mine_v[4] = cpu;
 			mx = (double)cs.latency_ns_max;
-			MPI_Reduce(mine_v, sum_v, 4, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
+			MPI_Reduce(mine_v, sum_v, 5, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
 			MPI_Reduce(&mx, &lat_max, 1, MPI_DOUBLE, MPI_MAX, 0, MPI_COMM_WORLD);
 			lat_sum = sum_v[0];
 			applied = sum_v[1];
 			bytes = sum_v[2];
 			all_commits = sum_v[3];
+			cpu = sum_v[4];
 		}
 		if (rank == 0) {
 			qsort(ms, (size_t)o.frames, sizeof *ms, cmp_d);
@@ -269,13 +283,13 @@ int main(int argc, char **argv)
 			       "\"fps_aggregate\":%.2f,\"frame_ms_p50\":%.3f,\"swap_ms_mean\":%.4f,\"sync_ms_mean\":%.4f,"
 			       "\"render_ms_mean\":%.4f,\"gather_ms_mean\":%.4f,"
 			       "\"writers\":%d,\"writes_per_s\":%.1f,\"repl_latency_ms_mean\":%.4f,"
-			       "\"repl_latency_ms_max\":%.4f,\"cs_bytes_per_frame\":%.1f}\n",
+			       "\"repl_latency_ms_max\":%.4f,\"cs_bytes_per_frame\":%.1f,\"cpu_cores\":%.3f}\n",
 			       sg_backend_name(), o.ranks_mode ? "ranks" : "threads", o.cols * o.rows, size, o.leaves, o.w,
 			       o.h, o.frames, secs, o.cols * o.rows * o.frames / secs, ms[o.frames / 2],
 			       ws.swap_ns_total / 1e6 / o.frames, ws.sync_ns_total / 1e6 / o.frames,
 			       render_ns / 1e6 / o.frames, gather_ns / 1e6 / o.frames, o.writers,
 			       all_commits / secs, applied ? lat_sum / applied / 1e6 : 0, lat_max / 1e6,
-			       bytes / o.frames);
+			       bytes / o.frames, cpu / secs);
 			fflush(stdout);
 		}
 	}

@@ -46,6 +46,7 @@
  * replication thread's inbox (mtx) and wait on cond.
  */
 #include <mpi.h>
+#include <sched.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
@@ -622,16 +623,31 @@ int sg_cluster_size(const sg_cluster *cl) { return cl ? ((const struct cl *)cl)-
 static int h_rank(sg_cluster *cl) { return sg_cluster_rank(cl); }
 static int h_size(sg_cluster *cl) { return sg_cluster_size(cl); }
 
-/* Waits for MPI requests on the frame communicator, bounded. */
+/* Waits for MPI requests on the frame communicator, bounded.
+ *
+ * A frame's collectives wait for the slowest rank, and then the others
+ * must notice at once: a sleeping poll (nanosleep of 20 us takes ~70 with
+ * Linux's timer slack) makes each round of an allreduce that much later
+ * while every core may idle, which measured 0.6 ms of a 13 ms frame on 4
+ * ranks.  So for the first SPIN_NS it polls and yields (sched_yield hands
+ * the core to any rank or llvmpipe thread that can run, and costs nothing
+ * when none can), then sleeps between polls, so a rank left waiting long
+ * (a peer paused, or dead: the timeout) does not burn a core. */
+#define SPIN_NS 2000000u
 static sg_status wait_reqs(struct cl *c, MPI_Request *r, int n, const char *what)
 {
-	uint64_t t0 = now_ns();
+	uint64_t t0 = now_ns(), t;
 	int done = 0;
 	for (;;) {
 		MPI_Testall(n, r, &done, MPI_STATUSES_IGNORE);
 		if (done)
 			return SG_OK;
-		if (now_ns() - t0 > (uint64_t)c->cfg.timeout_ms * 1000000u) {
+		t = now_ns() - t0;
+		if (t < SPIN_NS) {
+			sched_yield();
+			continue;
+		}
+		if (t > (uint64_t)c->cfg.timeout_ms * 1000000u) {
 			pthread_mutex_lock(&c->mtx);
 			fail_locked(c, SG_ETIMEDOUT, "%s: not every rank arrived within %d ms", what, c->cfg.timeout_ms);
 			pthread_mutex_unlock(&c->mtx);
