@@ -5,6 +5,7 @@
  *
  *   mpibench --how threads|ranks --tiles C R [--size WxH] [--leaves N]
  *            [--frames F] [--writers K] [--rate OPS] [--png PATH]
+ *            [--spin-us US]   (sg_cluster_config.spin_us; -1: no spinning)
  *
  * With --how ranks it runs under mpirun, one rank per tile (C*R ranks), and
  * writer thread i runs on rank i % ranks.  Rank 0 (or the process) prints
@@ -20,7 +21,8 @@
  *   cs_bytes_per_frame  change-set bytes sent by all ranks per frame;
  *   writes_per_s      transactions committed by all writers.
  *   cpu_cores         CPU time of every process (all threads) over the
- *                     timed window, divided by it: cores kept busy.
+ *                     timed window, divided by it: cores kept busy;
+ *   poll_cores        the part of it the frames' waits spent polling.
  * It measures; it asserts nothing about speed.
  */
 #include <malloc.h>
@@ -59,6 +61,7 @@ struct opts {
 	long leaves;
 	double rate;
 	const char *png;
+	int spin_us; /* sg_cluster_config.spin_us (0: the default) */
 };
 
 struct writer {
@@ -104,7 +107,7 @@ static int cmp_d(const void *a, const void *b)
 static int parse(int argc, char **argv, struct opts *o)
 {
 	int i;
-	*o = (struct opts){0, 2, 1, 400, 300, 60, 0, 10000, 200, NULL};
+	*o = (struct opts){0, 2, 1, 400, 300, 60, 0, 10000, 200, NULL, 0};
 	for (i = 1; i < argc; i++) {
 		const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
 		if (!strcmp(a, "--how") && v) {
@@ -128,6 +131,8 @@ static int parse(int argc, char **argv, struct opts *o)
 			o->rate = atof(argv[++i]);
 		else if (!strcmp(a, "--png") && v)
 			o->png = argv[++i];
+		else if (!strcmp(a, "--spin-us") && v)
+			o->spin_us = atoi(argv[++i]);
 		else
 			return -1;
 	}
@@ -156,14 +161,14 @@ int main(int argc, char **argv)
 	sg_wall_stats ws;
 	struct writer *wr = NULL;
 	pthread_t *th = NULL;
-	double *ms, t0, secs, render_ns = 0, gather_ns = 0, cpu0, cpu = 0;
+	double *ms, t0, secs, render_ns = 0, gather_ns = 0, cpu0, cpu = 0, poll = 0;
 	int rank = 0, size = 1, f, i, mine = 0;
 	long commits = 0;
 	uint64_t root = 0;
 
 	if (parse(argc, argv, &o)) {
 		fprintf(stderr, "usage: mpibench --how threads|ranks --tiles C R [--size WxH] [--leaves N] "
-		                "[--frames F] [--writers K] [--rate OPS] [--png PATH]\n");
+		                "[--frames F] [--writers K] [--rate OPS] [--png PATH] [--spin-us US]\n");
 		return 2;
 	}
 	/* The same malloc thresholds as sgbench and floor (llvmpipe's per-frame
@@ -172,7 +177,11 @@ int main(int argc, char **argv)
 	mallopt(M_TRIM_THRESHOLD, 128 << 20);
 	setenv("MESA_SHADER_CACHE_DISABLE", "true", 0);
 	if (o.ranks_mode) {
-		TRY(sg_cluster_create(&argc, &argv, NULL, &cl));
+		sg_cluster_config cc;
+		sg_cluster_config_default(&cc);
+		if (o.spin_us)
+			cc.spin_us = o.spin_us;
+		TRY(sg_cluster_create(&argc, &argv, &cc, &cl));
 		rank = sg_cluster_rank(cl);
 		size = sg_cluster_size(cl);
 	}
@@ -259,7 +268,7 @@ int main(int argc, char **argv)
 		double lat_sum = 0, lat_max = 0, bytes = 0, applied = 0, all_commits = (double)commits;
 		if (cl) {
 			sg_cluster_stats cs;
-			double mine_v[5], sum_v[5], mx;
+			double mine_v[6], sum_v[6], mx;
 			TRY(sg_cluster_sync(cl));
 			TRY(sg_cluster_stats_get(cl, &cs));
 			mine_v[0] = (double)cs.latency_ns_sum;
@@ -267,14 +276,16 @@ int main(int argc, char **argv)
 			mine_v[2] = (double)cs.bytes_sent;
 			mine_v[3] = (double)commits;
 			mine_v[4] = cpu;
+			mine_v[5] = (double)cs.frame_wait_cpu_ns * 1e-9;
 			mx = (double)cs.latency_ns_max;
-			MPI_Reduce(mine_v, sum_v, 5, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
+			MPI_Reduce(mine_v, sum_v, 6, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
 			MPI_Reduce(&mx, &lat_max, 1, MPI_DOUBLE, MPI_MAX, 0, MPI_COMM_WORLD);
 			lat_sum = sum_v[0];
 			applied = sum_v[1];
 			bytes = sum_v[2];
 			all_commits = sum_v[3];
 			cpu = sum_v[4];
+			poll = sum_v[5];
 		}
 		if (rank == 0) {
 			qsort(ms, (size_t)o.frames, sizeof *ms, cmp_d);
@@ -283,13 +294,13 @@ int main(int argc, char **argv)
 			       "\"fps_aggregate\":%.2f,\"frame_ms_p50\":%.3f,\"swap_ms_mean\":%.4f,\"sync_ms_mean\":%.4f,"
 			       "\"render_ms_mean\":%.4f,\"gather_ms_mean\":%.4f,"
 			       "\"writers\":%d,\"writes_per_s\":%.1f,\"repl_latency_ms_mean\":%.4f,"
-			       "\"repl_latency_ms_max\":%.4f,\"cs_bytes_per_frame\":%.1f,\"cpu_cores\":%.3f}\n",
+			       "\"repl_latency_ms_max\":%.4f,\"cs_bytes_per_frame\":%.1f,\"cpu_cores\":%.3f,\"poll_cores\":%.3f}\n",
 			       sg_backend_name(), o.ranks_mode ? "ranks" : "threads", o.cols * o.rows, size, o.leaves, o.w,
 			       o.h, o.frames, secs, o.cols * o.rows * o.frames / secs, ms[o.frames / 2],
 			       ws.swap_ns_total / 1e6 / o.frames, ws.sync_ns_total / 1e6 / o.frames,
 			       render_ns / 1e6 / o.frames, gather_ns / 1e6 / o.frames, o.writers,
 			       all_commits / secs, applied ? lat_sum / applied / 1e6 : 0, lat_max / 1e6,
-			       bytes / o.frames, cpu / secs);
+			       bytes / o.frames, cpu / secs, poll / secs);
 			fflush(stdout);
 		}
 	}

@@ -134,6 +134,13 @@ static int case_wall(int argc, char **argv)
 	OK(sg_wall_frame(w, root)); /* the second from warm caches */
 	OK(sg_wall_stats_get(w, &ws));
 	CHECK(ws.local_tiles == (4 + size_ - 1 - rank_) / size_, "local tiles %d", ws.local_tiles);
+	{ /* the frames' waits are counted, and polling took at most their time */
+		sg_cluster_stats st;
+		OK(sg_cluster_stats_get(cl, &st));
+		CHECK(st.frame_wait_ns > 0, "no frame wait counted");
+		CHECK(st.frame_wait_cpu_ns <= st.frame_wait_ns + 1000000u, "wait CPU %llu ns > wait %llu ns",
+		      (unsigned long long)st.frame_wait_cpu_ns, (unsigned long long)st.frame_wait_ns);
+	}
 	if (rank_ == 0) {
 		long nd = -1;
 		int md = -1;
@@ -357,6 +364,13 @@ static int case_timeout(int argc, char **argv)
 	CHECK(st == SG_ETIMEDOUT, "frame answered %s", sg_strerror(st));
 	CHECK(MPI_Wtime() - t0 < 10, "took %.1f s", MPI_Wtime() - t0);
 	printf("rank 0: frame refused as expected: %s\n", sg_errmsg());
+	{ /* a long wait spins only spin_us, then sleeps: no core burnt */
+		sg_cluster_stats cs;
+		OK(sg_cluster_stats_get(cl, &cs));
+		CHECK(cs.frame_wait_ns >= 1400000000u, "waited %llu ns", (unsigned long long)cs.frame_wait_ns);
+		CHECK(cs.frame_wait_cpu_ns < cs.frame_wait_ns / 2, "waiting took %llu ns of CPU in %llu ns",
+		      (unsigned long long)cs.frame_wait_cpu_ns, (unsigned long long)cs.frame_wait_ns);
+	}
 	CHECK(sg_wall_frame(w, root) == SG_EREMOTE, "a failed cluster stays failed");
 	fflush(stdout);
 	sg_cluster_destroy(cl); /* ends the job: MPI_Abort(3) */

@@ -51,6 +51,11 @@ typedef struct sg_cluster_config {
 	int idle_us;    /* its poll otherwise; default 2000.  Polling is the
 	                   only way to wait for MPI without spinning, and every
 	                   wake-up is CPU taken from the rank's own rendering. */
+	int spin_us;    /* a frame's collectives poll and yield this long before
+	                   they poll with sleeps (which notice the last rank
+	                   ~70 us late, every core idle meanwhile); default 2000,
+	                   negative: sleep at once.  The time and CPU they take
+	                   are in sg_cluster_stats. */
 } sg_cluster_config;
 
 void sg_cluster_config_default(sg_cluster_config *cfg);
@@ -85,6 +90,8 @@ typedef struct sg_cluster_stats {
 	uint64_t latency_ns_sum;  /* origin's commit to this rank's apply (one host's clock) */
 	uint64_t latency_ns_max;
 	uint64_t busy_retries;    /* applies that waited for this rank's reclaimer */
+	uint64_t frame_wait_ns;   /* the wall's collectives: time waiting for other ranks */
+	uint64_t frame_wait_cpu_ns; /* ... and the CPU that waiting took (it polls, then sleeps) */
 } sg_cluster_stats;
 
 sg_status sg_cluster_stats_get(sg_cluster *c, sg_cluster_stats *out);

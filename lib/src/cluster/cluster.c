@@ -108,6 +108,7 @@ void sg_cluster_config_default(sg_cluster_config *cfg)
 	cfg->timeout_ms = 10000;
 	cfg->poll_us = 50;
 	cfg->idle_us = 2000;
+	cfg->spin_us = 2000;
 }
 
 static uint64_t now_ns(void)
@@ -593,6 +594,8 @@ sg_status sg_cluster_create(int *argc, char ***argv, const sg_cluster_config *cf
 			c->cfg.poll_us = cfg->poll_us;
 		if (cfg->idle_us > 0)
 			c->cfg.idle_us = cfg->idle_us;
+		if (cfg->spin_us != 0)
+			c->cfg.spin_us = cfg->spin_us < 0 ? 0 : cfg->spin_us;
 	}
 	c->owns_mpi = !inited;
 	c->owner = pthread_self();
@@ -629,25 +632,43 @@ static int h_size(sg_cluster *cl) { return sg_cluster_size(cl); }
  * must notice at once: a sleeping poll (nanosleep of 20 us takes ~70 with
  * Linux's timer slack) makes each round of an allreduce that much later
  * while every core may idle, which measured 0.6 ms of a 13 ms frame on 4
- * ranks.  So for the first SPIN_NS it polls and yields (sched_yield hands
+ * ranks.  So for the first cfg.spin_us it polls and yields (sched_yield hands
  * the core to any rank or llvmpipe thread that can run, and costs nothing
  * when none can), then sleeps between polls, so a rank left waiting long
  * (a peer paused, or dead: the timeout) does not burn a core. */
-#define SPIN_NS 2000000u
+static uint64_t thread_cpu_ns(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+	return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
+}
+
+static void count_wait(struct cl *c, uint64_t t0, uint64_t cpu0)
+{
+	uint64_t t = now_ns() - t0, cpu = thread_cpu_ns() - cpu0;
+	pthread_mutex_lock(&c->mtx);
+	c->st.frame_wait_ns += t;
+	c->st.frame_wait_cpu_ns += cpu;
+	pthread_mutex_unlock(&c->mtx);
+}
+
 static sg_status wait_reqs(struct cl *c, MPI_Request *r, int n, const char *what)
 {
-	uint64_t t0 = now_ns(), t;
+	uint64_t t0 = now_ns(), cpu0 = thread_cpu_ns(), t;
 	int done = 0;
 	for (;;) {
 		MPI_Testall(n, r, &done, MPI_STATUSES_IGNORE);
-		if (done)
+		if (done) {
+			count_wait(c, t0, cpu0);
 			return SG_OK;
+		}
 		t = now_ns() - t0;
-		if (t < SPIN_NS) {
+		if (t < (uint64_t)c->cfg.spin_us * 1000u) {
 			sched_yield();
 			continue;
 		}
 		if (t > (uint64_t)c->cfg.timeout_ms * 1000000u) {
+			count_wait(c, t0, cpu0);
 			pthread_mutex_lock(&c->mtx);
 			fail_locked(c, SG_ETIMEDOUT, "%s: not every rank arrived within %d ms", what, c->cfg.timeout_ms);
 			pthread_mutex_unlock(&c->mtx);
