@@ -6,6 +6,7 @@
  *   mpibench --how threads|ranks --tiles C R [--size WxH] [--leaves N]
  *            [--frames F] [--writers K] [--rate OPS] [--png PATH]
  *            [--spin-us US]   (sg_cluster_config.spin_us; -1: no spinning)
+ *            [--latency 0|1]  (sg_wall_config.latency: collectives a frame behind)
  *
  * With --how ranks it runs under mpirun, one rank per tile (C*R ranks), and
  * writer thread i runs on rank i % ranks.  Rank 0 (or the process) prints
@@ -62,6 +63,7 @@ struct opts {
 	double rate;
 	const char *png;
 	int spin_us; /* sg_cluster_config.spin_us (0: the default) */
+	int latency; /* sg_wall_config.latency */
 };
 
 struct writer {
@@ -107,7 +109,7 @@ static int cmp_d(const void *a, const void *b)
 static int parse(int argc, char **argv, struct opts *o)
 {
 	int i;
-	*o = (struct opts){0, 2, 1, 400, 300, 60, 0, 10000, 200, NULL, 0};
+	*o = (struct opts){0, 2, 1, 400, 300, 60, 0, 10000, 200, NULL, 0, 0};
 	for (i = 1; i < argc; i++) {
 		const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
 		if (!strcmp(a, "--how") && v) {
@@ -133,6 +135,8 @@ static int parse(int argc, char **argv, struct opts *o)
 			o->png = argv[++i];
 		else if (!strcmp(a, "--spin-us") && v)
 			o->spin_us = atoi(argv[++i]);
+		else if (!strcmp(a, "--latency") && v)
+			o->latency = atoi(argv[++i]);
 		else
 			return -1;
 	}
@@ -168,7 +172,7 @@ int main(int argc, char **argv)
 
 	if (parse(argc, argv, &o)) {
 		fprintf(stderr, "usage: mpibench --how threads|ranks --tiles C R [--size WxH] [--leaves N] "
-		                "[--frames F] [--writers K] [--rate OPS] [--png PATH] [--spin-us US]\n");
+		                "[--frames F] [--writers K] [--rate OPS] [--png PATH] [--spin-us US] [--latency 0|1]\n");
 		return 2;
 	}
 	/* The same malloc thresholds as sgbench and floor (llvmpipe's per-frame
@@ -211,6 +215,7 @@ int main(int argc, char **argv)
 	sg_wall_config_default(&wc, o.cols, o.rows, o.w, o.h);
 	wc.pipe.mode = SG_MODE_MULTISTAGE;
 	wc.cluster = cl;
+	wc.latency = o.latency;
 	TRY(sg_wall_create(s, &wc, &w));
 	for (f = 0; f < 3; f++) /* warm-up: shaders, caches */
 		TRY(sg_wall_frame(w, b.root));
@@ -244,6 +249,7 @@ int main(int argc, char **argv)
 			render_ns += (double)fs.render_ns;
 			gather_ns += (double)fs.gather_ns;
 		}
+		TRY(sg_wall_flush(w)); /* latency 1: the last frame's swap, inside the window */
 		secs = now_s() - t0;
 		cpu = cpu_s() - cpu0;
 		TRY(sg_wall_stats_get(w, &ws));

@@ -18,16 +18,21 @@ struct sg_cluster_hooks {
 	int (*rank)(sg_cluster *c);
 	int (*size)(sg_cluster *c);
 	/* Agrees on one snapshot for the frame, one that every replica has
-	 * applied, and pins it in `pin`; every rank answers the same *snap. */
-	sg_status (*frame_sync)(sg_cluster *c, sg_scene *s, int pin, uint64_t *snap);
-	/* The swap barrier: every rank's tiles are done. */
-	sg_status (*swap)(sg_cluster *c);
-	/* Tiles to rank 0: imgs[i] is tile ids[i] of this rank; rank 0 blits
-	 * every rank's into out (allocated by the caller).  With `swap` the
-	 * swap barrier travels with the tiles (both posted, then both waited
-	 * for), and *wait_ns tells how long that took. */
-	sg_status (*gather)(sg_cluster *c, const struct sg_wall_geom *g, const sg_image *imgs, const int *ids, int n,
-	                    sg_image *out, int swap, uint64_t *wait_ns);
+	 * applied, and pins it in `pin`; every rank answers the same *snap.
+	 * With `ahead`, the next frame's agreement is posted before it returns
+	 * and the next call answers from it (a wall with latency 1). */
+	sg_status (*frame_sync)(sg_cluster *c, sg_scene *s, int pin, int ahead, uint64_t *snap);
+	/* Completes an agreement posted ahead (wall destruction). */
+	sg_status (*frame_end)(sg_cluster *c);
+	/* The swap barrier: every rank's tiles are done, posted and waited for
+	 * apart.  With `collect` the tiles go to rank 0 with it (imgs[i] is
+	 * tile ids[i] of this rank; they must stay untouched until the wait),
+	 * and the wait blits every rank's into out on rank 0 (allocated by the
+	 * caller); *wait_ns tells how long the wait took. */
+	sg_status (*gather_post)(sg_cluster *c, const struct sg_wall_geom *g, const sg_image *imgs, const int *ids,
+	                         int n, int collect);
+	sg_status (*gather_wait)(sg_cluster *c, const struct sg_wall_geom *g, const sg_image *imgs, const int *ids,
+	                         int n, sg_image *out, uint64_t *wait_ns);
 	/* A plain barrier (wall creation and destruction). */
 	sg_status (*barrier)(sg_cluster *c, const char *what);
 };

@@ -116,7 +116,8 @@ static void teardown(sg_cluster *cl, sg_scene *s)
 }
 
 /* ---------------------------------------------------------------- wall */
-static int case_wall(int argc, char **argv)
+/* latency 1: the wall image trails a frame; a flush brings the last one. */
+static int case_wall(int argc, char **argv, int latency)
 {
 	sg_cluster *cl;
 	sg_scene *s;
@@ -129,9 +130,16 @@ static int case_wall(int argc, char **argv)
 	root = shared_root(cl, s);
 	sg_wall_config_default(&wc, 2, 2, 120, 90);
 	wc.cluster = cl;
+	wc.latency = latency;
 	OK(sg_wall_create(s, &wc, &w));
 	OK(sg_wall_frame(w, root));
+	if (latency)
+		CHECK(sg_wall_read_image(w, &a) == SG_ENOENT, "latency 1: an image before the first frame's swap");
 	OK(sg_wall_frame(w, root)); /* the second from warm caches */
+	if (latency) {
+		OK(sg_wall_flush(w));
+		OK(sg_wall_flush(w)); /* nothing left: a no-op */
+	}
 	OK(sg_wall_stats_get(w, &ws));
 	CHECK(ws.local_tiles == (4 + size_ - 1 - rank_) / size_, "local tiles %d", ws.local_tiles);
 	{ /* the frames' waits are counted, and polling took at most their time */
@@ -165,6 +173,29 @@ static int case_wall(int argc, char **argv)
 		sg_image_free(&b);
 	} else
 		CHECK(sg_wall_read_image(w, &a) == SG_ENOENT, "only rank 0 has the wall image");
+	if (latency) { /* a commit shows one frame later than with latency 0 */
+		float bg[4] = {0.8f, 0.2f, 0.6f, 1};
+		long seen[2];
+		int k;
+		if (rank_ == 0)
+			OK(sg_node_set_background(s, root, bg));
+		OK(sg_cluster_sync(cl)); /* every replica has it */
+		for (k = 0; k < 2; k++) {
+			OK(sg_wall_frame(w, root));
+			OK(sg_wall_flush(w));
+			seen[k] = 0;
+			if (rank_ == 0) {
+				size_t i;
+				OK(sg_wall_read_image(w, &a));
+				for (i = 0; i < (size_t)a.width * a.height; i++)
+					seen[k] += abs(a.rgba[4 * i] - 204) <= 1 && abs(a.rgba[4 * i + 1] - 51) <= 1 &&
+					           abs(a.rgba[4 * i + 2] - 153) <= 1;
+				sg_image_free(&a);
+			}
+		}
+		CHECK(rank_ != 0 || seen[0] == 0, "the frame agreed before the commit shows it (%ld pixels)", seen[0]);
+		CHECK(rank_ != 0 || seen[1] > 0, "the next frame does not show the commit");
+	}
 	OK(sg_wall_destroy(w));
 	OK(sg_cluster_verify(cl));
 	teardown(cl, s);
@@ -286,7 +317,7 @@ static void *painter(void *arg)
 	return NULL;
 }
 
-static int case_torn(int argc, char **argv)
+static int case_torn(int argc, char **argv, int latency)
 {
 	sg_cluster *cl;
 	sg_scene *s;
@@ -301,6 +332,7 @@ static int case_torn(int argc, char **argv)
 	root = shared_root(cl, s);
 	sg_wall_config_default(&wc, 2, 2, 64, 48);
 	wc.cluster = cl;
+	wc.latency = latency;
 	OK(sg_wall_create(s, &wc, &w));
 	p.s = s;
 	p.root = root;
@@ -316,7 +348,9 @@ static int case_torn(int argc, char **argv)
 		MPI_Bcast(&seq0, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
 		CHECK(seq0 == ws.seq, "frame %d: rank 0 drew %llu, this rank %llu", f, (unsigned long long)seq0,
 		      (unsigned long long)ws.seq);
-		if (rank_ == 0) {
+		if (rank_ == 0 && latency && f == 0)
+			CHECK(sg_wall_read_image(w, &(sg_image){0}) == SG_ENOENT, "latency 1: an image too early");
+		else if (rank_ == 0) {
 			sg_image im = {0};
 			OK(sg_wall_read_image(w, &im));
 			for (t = 1; t < 4; t++) {
@@ -436,17 +470,21 @@ int main(int argc, char **argv)
 	const char *c = argc > 1 ? argv[1] : "";
 	setenv("MESA_SHADER_CACHE_DISABLE", "true", 0);
 	if (!strcmp(c, "wall"))
-		return case_wall(argc, argv);
+		return case_wall(argc, argv, 0);
+	if (!strcmp(c, "wall-latency"))
+		return case_wall(argc, argv, 1);
+	if (!strcmp(c, "torn-latency"))
+		return case_torn(argc, argv, 1);
 	if (!strcmp(c, "writers"))
 		return case_writers(argc, argv);
 	if (!strcmp(c, "torn"))
-		return case_torn(argc, argv);
+		return case_torn(argc, argv, 0);
 	if (!strcmp(c, "timeout"))
 		return case_timeout(argc, argv);
 	if (!strcmp(c, "diverge"))
 		return case_diverge(argc, argv);
 	if (!strcmp(c, "die"))
 		return case_die(argc, argv);
-	fprintf(stderr, "usage: test_cluster wall|writers|torn|timeout|diverge|die\n");
+	fprintf(stderr, "usage: test_cluster wall|wall-latency|writers|torn|torn-latency|timeout|diverge|die\n");
 	return 2;
 }

@@ -39,6 +39,7 @@ typedef struct sg_wall_config {
 	                                   (its size and tile fields are the wall's) */
 	sg_cluster *cluster;            /* NULL: all tiles in this process */
 	int gather;                     /* 1 (default): assemble the wall image on rank 0 */
+	int latency;                    /* 0 (default) or 1, with a cluster: see below */
 } sg_wall_config;
 
 void sg_wall_config_default(sg_wall_config *cfg, int cols, int rows, int tile_width, int tile_height);
@@ -48,8 +49,22 @@ sg_status sg_wall_create(sg_scene *s, const sg_wall_config *cfg, sg_wall **out);
 sg_status sg_wall_destroy(sg_wall *w);
 
 /* Renders one frame on every tile from one snapshot and waits for all of
- * them (and, with a cluster, for every rank's tiles and the gather). */
+ * them (and, with a cluster, for every rank's tiles and the gather).
+ *
+ * Latency 1 (a cluster's wall): the collectives run a frame behind, so
+ * that ranks are not held in lockstep — a rank a little ahead draws its
+ * next frame instead of waiting for the slowest.  Frame N's call returns
+ * once this rank's tiles of N are drawn and every rank's tiles of N-1 are
+ * done; the wall image is then frame N-1's; frame N draws the snapshot the
+ * ranks agreed on while frame N-1 drew (every tile still draws one and the
+ * same version).  A writer's commit shows a frame later than with latency
+ * 0.  Without a cluster, latency has no effect. */
 sg_status sg_wall_frame(sg_wall *w, sg_node root);
+
+/* Latency 1: completes the frame whose swap barrier and gather are still
+ * in flight, so that sg_wall_read_image gives the last frame drawn.
+ * Collective (every rank calls it).  Otherwise it does nothing. */
+sg_status sg_wall_flush(sg_wall *w);
 
 /*
  * The last frame's whole wall (cols*tile_width x rows*tile_height, rows

@@ -34,6 +34,15 @@
  * comes for KEEP_IDLE_MS, the replication thread drops the keep pin, so
  * that writers without frames do not hold memory, and the next frame syncs.
  *
+ * A wall with latency 1 posts that allreduce a frame ahead (values said
+ * once the frame pinned its S and moved the keep pin to it) and waits for
+ * it at the next frame: S' = the smallest seq applied anywhere then >= S
+ * (each replica had applied S), so the keep pin still holds what S' needs;
+ * it does not expire while an agreement is posted.  Collectives on `frame`
+ * are posted in the same order on every rank (a sync between frames comes
+ * after the posted allreduce everywhere), which is all MPI asks of
+ * non-blocking collectives.
+ *
  * Slot reuse.  A replica's slot comes back from its reclaimer only after
  * its own pins pass the destroying commit.  An origin therefore reuses a
  * slot only once the destroying commit is below every rank's smallest pin
@@ -93,10 +102,18 @@ struct cl {
 	struct pend *pend;   /* replication thread only */
 
 	/* The gather's requests and (rank 0) receive buffers, kept from frame
-	 * to frame; the frame thread only. */
+	 * to frame; the frame thread only.  gk requests are posted and not yet
+	 * waited for (a wall with latency 1 waits a frame later). */
 	MPI_Request *greq;
 	unsigned char *gbuf;
 	size_t gcap_req, gcap_buf;
+	int gk;
+
+	/* The next frame's agreement, posted a frame ahead (latency 1); the
+	 * frame thread only, but `ahead` is read under mtx by keep_expire. */
+	MPI_Request ahead_req;
+	uint64_t ahead_red[4], ahead_out[4];
+	int ahead;
 };
 
 static const struct sg_cluster_hooks hooks;
@@ -453,7 +470,8 @@ static void nap(struct cl *c, int us)
 static void keep_expire(struct cl *c)
 {
 	pthread_mutex_lock(&c->mtx);
-	if (c->keep_set && !c->in_frame && now_ns() - c->last_frame_ns > KEEP_IDLE_MS * 1000000ull) {
+	/* An agreement posted ahead names a version only the keep pin holds. */
+	if (c->keep_set && !c->in_frame && !c->ahead && now_ns() - c->last_frame_ns > KEEP_IDLE_MS * 1000000ull) {
 		sg_pin_clear(c->s, c->keep_pin);
 		c->keep_set = 0;
 	}
@@ -860,35 +878,31 @@ static void pin_frame(struct cl *c, int pin, uint64_t S)
 	sg_core_read_end(c->s);
 }
 
-/* A frame after the first: one allreduce (see the header).  Every rank must
- * take the same path, so a rank without a keep pin (`fast` 0: the first
- * frame, or its pin expired) says so in the same allreduce, and then all
- * of them answer *sync to run the full agreement instead. */
-static sg_status agree_frame(struct cl *c, int pin, int fast, uint64_t *snap, int *sync, const char *fn)
+/* What a rank says in a frame's allreduce: failed, its seq, its smallest
+ * pin, and whether it lacks a keep pin (`fast` 0: the first frame, or its
+ * pin expired).  Inside a section: the pins read are those the reclaimer
+ * honours (reclaim.c), ours included. */
+static void frame_say(struct cl *c, int fast, uint64_t red[4])
 {
-	uint64_t red[4], out[4], S, lo;
-	MPI_Request r;
-	sg_status st;
-	if ((st = check(c, fn)))
-		return st;
-	{
-		/* Inside a section: the pins read are those the reclaimer
-		 * honours (reclaim.c), ours included. */
-		uint64_t cur = sg_core_read_begin(c->s);
-		lo = sg_pins_min(c->s);
-		if (cur < lo)
-			lo = cur;
-		sg_core_read_end(c->s);
-		pthread_mutex_lock(&c->mtx);
-		red[0] = (uint64_t)(c->failed != 0); /* since check(): the replication thread's */
-		pthread_mutex_unlock(&c->mtx);
-		red[1] = UINT64_MAX - cur;
-		red[2] = UINT64_MAX - lo;
-		red[3] = !fast;
-	}
-	MPI_Iallreduce(red, out, 4, MPI_UINT64_T, MPI_MAX, c->frame, &r);
-	if ((st = wait_reqs(c, &r, 1, fn)))
-		return st;
+	uint64_t cur = sg_core_read_begin(c->s), lo = sg_pins_min(c->s);
+	if (cur < lo)
+		lo = cur;
+	sg_core_read_end(c->s);
+	pthread_mutex_lock(&c->mtx);
+	red[0] = (uint64_t)(c->failed != 0); /* since check(): the replication thread's */
+	pthread_mutex_unlock(&c->mtx);
+	red[1] = UINT64_MAX - cur;
+	red[2] = UINT64_MAX - lo;
+	red[3] = !fast;
+}
+
+/* Acts on a frame's allreduce.  Every rank must take the same path, so a
+ * rank without a keep pin says so in the same allreduce, and then all of
+ * them answer *sync to run the full agreement instead. */
+static sg_status frame_hear(struct cl *c, int pin, const uint64_t out[4], uint64_t *snap, int *sync,
+                            const char *fn)
+{
+	uint64_t S;
 	if (out[0])
 		return remote_failure(c, fn);
 	if ((*sync = out[3] != 0))
@@ -900,7 +914,38 @@ static sg_status agree_frame(struct cl *c, int pin, int fast, uint64_t *snap, in
 	return SG_OK;
 }
 
-static sg_status h_frame_sync(sg_cluster *cl, sg_scene *s, int pin, uint64_t *snap)
+/* A frame after the first: one allreduce (see the header). */
+static sg_status agree_frame(struct cl *c, int pin, int fast, uint64_t *snap, int *sync, const char *fn)
+{
+	uint64_t red[4], out[4];
+	MPI_Request r;
+	sg_status st;
+	if ((st = check(c, fn)))
+		return st;
+	frame_say(c, fast, red);
+	MPI_Iallreduce(red, out, 4, MPI_UINT64_T, MPI_MAX, c->frame, &r);
+	if ((st = wait_reqs(c, &r, 1, fn)))
+		return st;
+	return frame_hear(c, pin, out, snap, sync, fn);
+}
+
+/* The agreement posted a frame ahead (latency 1), waited for. */
+static sg_status ahead_wait(struct cl *c, const char *fn)
+{
+	sg_status st = wait_reqs(c, &c->ahead_req, 1, fn);
+	pthread_mutex_lock(&c->mtx);
+	c->ahead = 0;
+	pthread_mutex_unlock(&c->mtx);
+	return st;
+}
+
+/* With `ahead`, this frame's agreement is the one the previous frame posted
+ * (values said while that frame drew), and this frame posts the next one's
+ * before it draws: no rank waits for another here unless one is a whole
+ * frame behind.  S is then the smallest seq applied anywhere a frame ago:
+ * every replica has it, and the keep pin (the previous frame's S, which
+ * does not expire while an agreement is posted) holds what it needs. */
+static sg_status h_frame_sync(sg_cluster *cl, sg_scene *s, int pin, int ahead, uint64_t *snap)
 {
 	struct cl *c = (struct cl *)cl;
 	sg_status st;
@@ -911,7 +956,11 @@ static sg_status h_frame_sync(sg_cluster *cl, sg_scene *s, int pin, uint64_t *sn
 	c->in_frame = 1;
 	fast = c->keep_set;
 	pthread_mutex_unlock(&c->mtx);
-	st = agree_frame(c, pin, fast, snap, &sync, "sg_wall_frame");
+	if (c->ahead) {
+		if (!(st = check(c, "sg_wall_frame")) && !(st = ahead_wait(c, "sg_wall_frame")))
+			st = frame_hear(c, pin, c->ahead_out, snap, &sync, "sg_wall_frame");
+	} else
+		st = agree_frame(c, pin, fast, snap, &sync, "sg_wall_frame");
 	if (!st && sync && !(st = agree(c, pin, snap, "sg_wall_frame")))
 		pin_frame(c, -1, *snap);
 	pthread_mutex_lock(&c->mtx);
@@ -919,12 +968,27 @@ static sg_status h_frame_sync(sg_cluster *cl, sg_scene *s, int pin, uint64_t *sn
 		c->keep_set = 1;
 		c->last_frame_ns = now_ns();
 	}
+	fast = c->keep_set;
+	pthread_mutex_unlock(&c->mtx);
+	if (!st && ahead) {
+		frame_say(c, fast, c->ahead_red);
+		MPI_Iallreduce(c->ahead_red, c->ahead_out, 4, MPI_UINT64_T, MPI_MAX, c->frame, &c->ahead_req);
+		pthread_mutex_lock(&c->mtx);
+		c->ahead = 1;
+		pthread_mutex_unlock(&c->mtx);
+	}
+	pthread_mutex_lock(&c->mtx);
 	c->in_frame = 0;
 	pthread_mutex_unlock(&c->mtx);
 	return st;
 }
 
-static sg_status h_swap(sg_cluster *cl) { return h_barrier(cl, "sg_wall_frame (swap barrier)"); }
+/* Completes what the wall left posted: the agreement ahead.  Collective. */
+static sg_status h_frame_end(sg_cluster *cl)
+{
+	struct cl *c = (struct cl *)cl;
+	return c->ahead ? ahead_wait(c, "sg_wall_destroy") : SG_OK;
+}
 
 /* Grows a kept buffer to at least `need` bytes; 0 on success. */
 static int reserve(void **p, size_t *cap, size_t need)
@@ -939,45 +1003,60 @@ static int reserve(void **p, size_t *cap, size_t need)
 	return 0;
 }
 
-static sg_status h_gather(sg_cluster *cl, const struct sg_wall_geom *g, const sg_image *imgs, const int *ids, int n,
-                          sg_image *out, int swap, uint64_t *wait_ns)
+/* Posts the swap barrier and, with `collect`, the tiles' transfer to rank
+ * 0, which then overlaps it instead of following it. */
+static sg_status h_gather_post(sg_cluster *cl, const struct sg_wall_geom *g, const sg_image *imgs, const int *ids,
+                               int n, int collect)
 {
 	struct cl *c = (struct cl *)cl;
 	size_t bytes = (size_t)g->tile_width * g->tile_height * 4;
-	int ntiles = g->cols * g->rows, i, j, k = 0;
-	uint64_t t0 = now_ns();
+	int ntiles = g->cols * g->rows, i, k = 0;
 	sg_status st;
-	if ((st = check(c, "sg_wall_frame (gather)")))
+	if (c->gk)
+		return sg_err(SG_ESTATE, "sg_wall_frame: the last frame's swap is still posted");
+	if ((st = check(c, "sg_wall_frame (swap barrier)")))
 		return st;
-	/* One more request: the swap barrier, which then overlaps the tiles'
-	 * transfer instead of preceding it. */
 	if (reserve((void **)&c->greq, &c->gcap_req, ((size_t)ntiles + 1) * sizeof *c->greq) ||
-	    (c->rank == 0 && reserve((void **)&c->gbuf, &c->gcap_buf, (size_t)ntiles * bytes)))
+	    (collect && c->rank == 0 && reserve((void **)&c->gbuf, &c->gcap_buf, (size_t)ntiles * bytes)))
 		return sg_err(SG_ENOMEM, "sg_wall_frame: gather");
-	if (swap)
-		MPI_Ibarrier(c->frame, &c->greq[k++]);
-	if (c->rank != 0) {
+	MPI_Ibarrier(c->frame, &c->greq[k++]);
+	if (collect && c->rank != 0) {
 		for (i = 0; i < n; i++) {
 			const unsigned char *px = imgs[i].rgba;
 			if (!px) { /* no image yet (a latency mode's first frame): black */
-				if (reserve((void **)&c->gbuf, &c->gcap_buf, bytes))
+				if (reserve((void **)&c->gbuf, &c->gcap_buf, bytes)) {
+					/* The barrier is posted: others wait for it. */
+					wait_reqs(c, c->greq, k, "sg_wall_frame (swap barrier)");
 					return sg_err(SG_ENOMEM, "sg_wall_frame: gather");
+				}
 				memset(c->gbuf, 0, bytes);
 				px = c->gbuf;
 			}
 			MPI_Isend(px, (int)bytes, MPI_BYTE, 0, T_TILE + ids[i], c->frame, &c->greq[k++]);
 		}
-		st = wait_reqs(c, c->greq, k, "sg_wall_frame (swap barrier and gather)");
-		*wait_ns = now_ns() - t0;
-		return st;
-	}
-	for (i = 0; i < ntiles; i++)
-		if (i % c->size != 0)
-			MPI_Irecv(c->gbuf + (size_t)i * bytes, (int)bytes, MPI_BYTE, i % c->size, T_TILE + i, c->frame,
-			          &c->greq[k++]);
-	st = wait_reqs(c, c->greq, k, "sg_wall_frame (swap barrier and gather)");
+	} else if (collect)
+		for (i = 0; i < ntiles; i++)
+			if (i % c->size != 0)
+				MPI_Irecv(c->gbuf + (size_t)i * bytes, (int)bytes, MPI_BYTE, i % c->size, T_TILE + i,
+				          c->frame, &c->greq[k++]);
+	c->gk = k;
+	return SG_OK;
+}
+
+/* Waits for what h_gather_post posted; rank 0 blits every tile into out
+ * (imgs: its own tiles of that frame). */
+static sg_status h_gather_wait(sg_cluster *cl, const struct sg_wall_geom *g, const sg_image *imgs, const int *ids,
+                               int n, sg_image *out, uint64_t *wait_ns)
+{
+	struct cl *c = (struct cl *)cl;
+	size_t bytes = (size_t)g->tile_width * g->tile_height * 4;
+	int ntiles = g->cols * g->rows, i, j, k = c->gk;
+	uint64_t t0 = now_ns();
+	sg_status st;
+	c->gk = 0;
+	st = k ? wait_reqs(c, c->greq, k, "sg_wall_frame (swap barrier and gather)") : SG_OK;
 	*wait_ns = now_ns() - t0;
-	if (st)
+	if (st || c->rank != 0 || !out)
 		return st;
 	for (i = 0; i < ntiles; i++) {
 		sg_image t = {g->tile_width, g->tile_height, c->gbuf + (size_t)i * bytes};
@@ -992,7 +1071,8 @@ static sg_status h_gather(sg_cluster *cl, const struct sg_wall_geom *g, const sg
 	return SG_OK;
 }
 
-static const struct sg_cluster_hooks hooks = {h_rank, h_size, h_frame_sync, h_swap, h_gather, h_barrier};
+static const struct sg_cluster_hooks hooks = {h_rank,        h_size,        h_frame_sync, h_frame_end,
+                                              h_gather_post, h_gather_wait, h_barrier};
 
 sg_status sg_cluster_sync(sg_cluster *cl)
 {

@@ -40,7 +40,10 @@ struct sg_wall {
 	int rank, ranks;
 	int n;             /* this process's tiles */
 	struct tile *t;
-	sg_image *imgs;    /* n: each tile's last image, reused frame to frame */
+	sg_image *imgs;    /* n (2n with latency 1: two sets, alternating): each
+	                      tile's image, reused frame to frame */
+	int sets, cur;     /* image sets (1 or 2), the one this frame fills */
+	int posted;        /* latency 1: the last frame's swap is in flight */
 	int *ids;          /* n: each tile's place on the wall */
 	int pin;
 	pthread_mutex_t mtx;
@@ -180,6 +183,8 @@ sg_status sg_wall_create(sg_scene *s, const sg_wall_config *cfg, sg_wall **out)
 	    cfg->tile_height < 1 || cfg->tile_width > 8192 || cfg->tile_height > 8192)
 		return sg_err(SG_EINVAL, "sg_wall_create: bad wall geometry %dx%d tiles of %dx%d", cfg->cols, cfg->rows,
 		              cfg->tile_width, cfg->tile_height);
+	if (cfg->latency != 0 && cfg->latency != 1)
+		return sg_err(SG_EINVAL, "sg_wall_create: latency %d (0 or 1)", cfg->latency);
 	if (cfg->pipe.stereo == SG_STEREO_PAIR)
 		return sg_err(SG_EINVAL, "sg_wall_create: stereo pairs are not supported on a wall (use anaglyph)");
 	if (!(w = sg_calloc(1, sizeof *w)))
@@ -195,7 +200,8 @@ sg_status sg_wall_create(sg_scene *s, const sg_wall_config *cfg, sg_wall **out)
 	for (id = w->rank; id < cfg->cols * cfg->rows; id += w->ranks)
 		w->n++;
 	w->t = sg_calloc(w->n ? (size_t)w->n : 1, sizeof *w->t);
-	w->imgs = sg_calloc(w->n ? (size_t)w->n : 1, sizeof *w->imgs);
+	w->sets = cfg->cluster && cfg->latency ? 2 : 1;
+	w->imgs = sg_calloc(w->n ? (size_t)(w->n * w->sets) : 1, sizeof *w->imgs);
 	w->ids = sg_calloc(w->n ? (size_t)w->n : 1, sizeof *w->ids);
 	if (!w->t || !w->imgs || !w->ids || sg_pin_acquire(s, &w->pin) != SG_OK) {
 		sg_free(w->t);
@@ -245,7 +251,7 @@ sg_status sg_wall_create(sg_scene *s, const sg_wall_config *cfg, sg_wall **out)
 		pthread_mutex_destroy(&w->mtx);
 		pthread_cond_destroy(&w->go);
 		pthread_cond_destroy(&w->done);
-		for (i = 0; i < w->n; i++)
+		for (i = 0; i < w->n * w->sets; i++)
 			sg_image_free(&w->imgs[i]);
 		sg_free(w->t);
 		sg_free(w->imgs);
@@ -259,15 +265,26 @@ sg_status sg_wall_create(sg_scene *s, const sg_wall_config *cfg, sg_wall **out)
 	return SG_OK;
 }
 
+static sg_status finish(struct sg_wall *w, uint64_t *swap_ns);
+
 sg_status sg_wall_destroy(sg_wall *w)
 {
+	sg_status st = SG_OK, rs;
 	int i;
 	if (!w)
 		return SG_OK;
 	if (!pthread_equal(pthread_self(), w->owner))
 		return sg_err(SG_ETHREAD, "sg_wall_destroy: wall used from a thread other than its creator");
+	if (w->cfg.cluster) {
+		/* Collective: every rank completes what its last frame posted. */
+		if (w->posted)
+			st = finish(w, NULL);
+		rs = hooks(w)->frame_end(w->cfg.cluster);
+		if (!st)
+			st = rs;
+	}
 	stop_tiles(w, w->n);
-	for (i = 0; i < w->n; i++)
+	for (i = 0; i < w->n * w->sets; i++)
 		sg_image_free(&w->imgs[i]);
 	sg_pin_release(w->s, w->pin);
 	sg_image_free(&w->img);
@@ -278,7 +295,7 @@ sg_status sg_wall_destroy(sg_wall *w)
 	sg_free(w->imgs);
 	sg_free(w->ids);
 	sg_free(w);
-	return SG_OK;
+	return st;
 }
 
 static sg_status local_snapshot(struct sg_wall *w, uint64_t *snap)
@@ -290,33 +307,76 @@ static sg_status local_snapshot(struct sg_wall *w, uint64_t *snap)
 	return SG_OK;
 }
 
-/* The wall image; with a cluster, the swap barrier comes with the tiles
- * and *swap_ns is its wait. */
-static sg_status assemble(struct sg_wall *w, uint64_t *swap_ns)
+static struct sg_wall_geom geom(const struct sg_wall *w)
 {
 	struct sg_wall_geom g = {w->cfg.cols, w->cfg.rows, w->cfg.tile_width, w->cfg.tile_height};
-	int W = g.cols * g.tile_width, H = g.rows * g.tile_height, i;
+	return g;
+}
+
+/* The wall image, in this process. */
+static sg_status assemble_local(struct sg_wall *w)
+{
+	struct sg_wall_geom g = geom(w);
 	sg_status st;
-	if (w->rank == 0 && !w->img.rgba && (st = sg_image_alloc(&w->img, W, H)) != SG_OK)
+	int i;
+	if (!w->img.rgba && (st = sg_image_alloc(&w->img, g.cols * g.tile_width, g.rows * g.tile_height)) != SG_OK)
 		return st;
-	if (w->cfg.cluster) {
-		if ((st = hooks(w)->gather(w->cfg.cluster, &g, w->imgs, w->ids, w->n, w->rank == 0 ? &w->img : NULL, 1,
-		                           swap_ns)))
-			return st;
-	} else {
-		for (i = 0; i < w->n; i++)
-			if (w->imgs[i].rgba)
-				sg_image_blit(&w->img, (w->ids[i] % g.cols) * g.tile_width, (w->ids[i] / g.cols) * g.tile_height,
-				              &w->imgs[i]);
-	}
-	w->have_img = w->rank == 0;
+	for (i = 0; i < w->n; i++)
+		if (w->imgs[i].rgba)
+			sg_image_blit(&w->img, (w->ids[i] % g.cols) * g.tile_width, (w->ids[i] / g.cols) * g.tile_height,
+			              &w->imgs[i]);
+	w->have_img = 1;
 	return SG_OK;
+}
+
+/* With a cluster: posts the swap barrier for the image set just drawn
+ * (with the tiles, when gathering). */
+static sg_status post(struct sg_wall *w)
+{
+	struct sg_wall_geom g = geom(w);
+	sg_status st = hooks(w)->gather_post(w->cfg.cluster, &g, &w->imgs[w->cur * w->n], w->ids, w->n,
+	                                     w->cfg.gather);
+	w->posted = st == SG_OK;
+	return st;
+}
+
+/* Waits for the posted swap (and gather) of image set `set`'s frame; rank
+ * 0 then has the wall image.  *swap_ns: the wait (may be NULL). */
+static sg_status finish_set(struct sg_wall *w, int set, uint64_t *swap_ns)
+{
+	struct sg_wall_geom g = geom(w);
+	uint64_t ns = 0;
+	sg_status st = SG_OK;
+	sg_image *out = NULL;
+	if (w->rank == 0 && w->cfg.gather) {
+		if (!w->img.rgba)
+			st = sg_image_alloc(&w->img, g.cols * g.tile_width, g.rows * g.tile_height);
+		out = st ? NULL : &w->img;
+	}
+	w->posted = 0;
+	{
+		sg_status ws = hooks(w)->gather_wait(w->cfg.cluster, &g, &w->imgs[set * w->n], w->ids, w->n, out, &ns);
+		if (!st)
+			st = ws;
+	}
+	if (swap_ns)
+		*swap_ns = ns;
+	if (!st && out)
+		w->have_img = 1;
+	return st;
+}
+
+/* The frame in flight is the one before the current set's. */
+static sg_status finish(struct sg_wall *w, uint64_t *swap_ns)
+{
+	return finish_set(w, w->sets == 2 ? 1 - w->cur : w->cur, swap_ns);
 }
 
 sg_status sg_wall_frame(sg_wall *w, sg_node root)
 {
 	uint64_t t0, t1, t2, t3, swap_ns = 0;
-	sg_status st = SG_OK, rs;
+	sg_status st = SG_OK, rs, rs2;
+	int i;
 	if (!w)
 		return sg_err(SG_EINVAL, "sg_wall_frame: wall is NULL");
 	if (!pthread_equal(pthread_self(), w->owner))
@@ -324,7 +384,7 @@ sg_status sg_wall_frame(sg_wall *w, sg_node root)
 	if (sg_self()->txn || sg_self()->rdepth)
 		return sg_err(SG_ESTATE, "sg_wall_frame: inside a transaction or reader section");
 	t0 = sg_now_ns();
-	st = w->cfg.cluster ? hooks(w)->frame_sync(w->cfg.cluster, w->s, w->pin, &w->snap)
+	st = w->cfg.cluster ? hooks(w)->frame_sync(w->cfg.cluster, w->s, w->pin, w->sets == 2, &w->snap)
 	                    : local_snapshot(w, &w->snap);
 	if (st) {
 		sg_pin_clear(w->s, w->pin); /* a failed agreement may have set it */
@@ -332,18 +392,27 @@ sg_status sg_wall_frame(sg_wall *w, sg_node root)
 	}
 	t1 = sg_now_ns();
 	w->root = root;
+	for (i = 0; i < w->n; i++)
+		w->t[i].img = &w->imgs[w->cur * w->n + i];
 	rs = run_tiles(w, CMD_FRAME);
 	sg_pin_clear(w->s, w->pin); /* every tile pinned S itself by now */
 	t2 = sg_now_ns();
 	/* The swap barrier and the gather run even after a tile failed, so no
 	 * other rank waits for this one in vain.  Gathering, the barrier
-	 * travels with the tiles (cluster_hooks.h). */
-	if (w->cfg.gather)
-		st = assemble(w, &swap_ns);
-	else if (w->cfg.cluster) {
-		st = hooks(w)->swap(w->cfg.cluster);
-		swap_ns = sg_now_ns() - t2;
-	}
+	 * travels with the tiles (cluster_hooks.h).  With latency 1 this
+	 * frame's is posted and the last frame's waited for, so that ranks
+	 * drew this frame before they wait for each other. */
+	if (!w->cfg.cluster)
+		st = w->cfg.gather ? assemble_local(w) : SG_OK;
+	else if (w->sets == 2) {
+		if (w->posted)
+			st = finish(w, &swap_ns);
+		rs2 = post(w);
+		if (!st)
+			st = rs2;
+		w->cur ^= 1;
+	} else if (!(st = post(w)))
+		st = finish(w, &swap_ns);
 	t3 = sg_now_ns();
 	w->st.frames++;
 	w->st.seq = w->snap;
@@ -354,6 +423,15 @@ sg_status sg_wall_frame(sg_wall *w, sg_node root)
 	w->st.sync_ns_total += w->st.sync_ns;
 	w->st.swap_ns_total += w->st.swap_ns;
 	return rs ? rs : st;
+}
+
+sg_status sg_wall_flush(sg_wall *w)
+{
+	if (!w)
+		return sg_err(SG_EINVAL, "sg_wall_flush: wall is NULL");
+	if (!pthread_equal(pthread_self(), w->owner))
+		return sg_err(SG_ETHREAD, "sg_wall_flush: wall used from a thread other than its creator");
+	return w->posted ? finish(w, NULL) : SG_OK;
 }
 
 sg_status sg_wall_read_image(sg_wall *w, sg_image *out)
