@@ -75,7 +75,8 @@ sg_status sg_wall_read_image(sg_wall *w, sg_image *out);
 
 typedef struct sg_wall_stats {
 	uint64_t frames;
-	uint64_t seq;          /* the snapshot every tile of the last frame drew */
+	uint64_t seq;          /* the snapshot every tile of the last frame drew
+	                          (latency 1: the frame drawn, one newer than the image) */
 	int tiles, local_tiles;
 	uint64_t sync_ns;      /* last frame: agreeing on the snapshot (cluster) */
 	uint64_t render_ns;    /* last frame: this process's tiles */
