@@ -644,6 +644,23 @@ int sg_cluster_size(const sg_cluster *cl) { return cl ? ((const struct cl *)cl)-
 static int h_rank(sg_cluster *cl) { return sg_cluster_rank(cl); }
 static int h_size(sg_cluster *cl) { return sg_cluster_size(cl); }
 
+static uint64_t thread_cpu_ns(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+	return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
+}
+
+/* The frame waits' time and CPU, for sg_cluster_stats. */
+static void count_wait(struct cl *c, uint64_t t0, uint64_t cpu0)
+{
+	uint64_t t = now_ns() - t0, cpu = thread_cpu_ns() - cpu0;
+	pthread_mutex_lock(&c->mtx);
+	c->st.frame_wait_ns += t;
+	c->st.frame_wait_cpu_ns += cpu;
+	pthread_mutex_unlock(&c->mtx);
+}
+
 /* Waits for MPI requests on the frame communicator, bounded.
  *
  * A frame's collectives wait for the slowest rank, and then the others
@@ -654,22 +671,6 @@ static int h_size(sg_cluster *cl) { return sg_cluster_size(cl); }
  * the core to any rank or llvmpipe thread that can run, and costs nothing
  * when none can), then sleeps between polls, so a rank left waiting long
  * (a peer paused, or dead: the timeout) does not burn a core. */
-static uint64_t thread_cpu_ns(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-	return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
-}
-
-static void count_wait(struct cl *c, uint64_t t0, uint64_t cpu0)
-{
-	uint64_t t = now_ns() - t0, cpu = thread_cpu_ns() - cpu0;
-	pthread_mutex_lock(&c->mtx);
-	c->st.frame_wait_ns += t;
-	c->st.frame_wait_cpu_ns += cpu;
-	pthread_mutex_unlock(&c->mtx);
-}
-
 static sg_status wait_reqs(struct cl *c, MPI_Request *r, int n, const char *what)
 {
 	uint64_t t0 = now_ns(), cpu0 = thread_cpu_ns(), t;
@@ -970,14 +971,13 @@ static sg_status h_frame_sync(sg_cluster *cl, sg_scene *s, int pin, int ahead, u
 	}
 	fast = c->keep_set;
 	pthread_mutex_unlock(&c->mtx);
-	if (!st && ahead) {
+	if ((ahead = !st && ahead)) { /* in_frame still keeps the keep pin */
 		frame_say(c, fast, c->ahead_red);
 		MPI_Iallreduce(c->ahead_red, c->ahead_out, 4, MPI_UINT64_T, MPI_MAX, c->frame, &c->ahead_req);
-		pthread_mutex_lock(&c->mtx);
-		c->ahead = 1;
-		pthread_mutex_unlock(&c->mtx);
 	}
 	pthread_mutex_lock(&c->mtx);
+	if (ahead)
+		c->ahead = 1;
 	c->in_frame = 0;
 	pthread_mutex_unlock(&c->mtx);
 	return st;

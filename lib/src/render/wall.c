@@ -340,11 +340,13 @@ static sg_status post(struct sg_wall *w)
 	return st;
 }
 
-/* Waits for the posted swap (and gather) of image set `set`'s frame; rank
- * 0 then has the wall image.  *swap_ns: the wait (may be NULL). */
-static sg_status finish_set(struct sg_wall *w, int set, uint64_t *swap_ns)
+/* Waits for the posted swap (and gather) of the frame in flight: with two
+ * image sets, the one before the current set's.  Rank 0 then has the wall
+ * image.  *swap_ns: the wait (may be NULL). */
+static sg_status finish(struct sg_wall *w, uint64_t *swap_ns)
 {
 	struct sg_wall_geom g = geom(w);
+	int set = w->sets == 2 ? 1 - w->cur : w->cur;
 	uint64_t ns = 0;
 	sg_status st = SG_OK;
 	sg_image *out = NULL;
@@ -364,12 +366,6 @@ static sg_status finish_set(struct sg_wall *w, int set, uint64_t *swap_ns)
 	if (!st && out)
 		w->have_img = 1;
 	return st;
-}
-
-/* The frame in flight is the one before the current set's. */
-static sg_status finish(struct sg_wall *w, uint64_t *swap_ns)
-{
-	return finish_set(w, w->sets == 2 ? 1 - w->cur : w->cur, swap_ns);
 }
 
 sg_status sg_wall_frame(sg_wall *w, sg_node root)
