@@ -6,7 +6,9 @@
  *   mpibench --how threads|ranks --tiles C R [--size WxH] [--leaves N]
  *            [--frames F] [--writers K] [--rate OPS] [--png PATH]
  *            [--spin-us US]   (sg_cluster_config.spin_us; -1: no spinning)
- *            [--latency 0|1]  (sg_wall_config.latency: collectives a frame behind)
+ *            [--idle-us US]   (sg_cluster_config.idle_us: the idle replication thread's poll)
+ *            [--latency L]    (sg_wall_config.latency: collectives L frames behind)
+ *            [--gather 0|1]   (sg_wall_config.gather: the wall image on rank 0; default 1)
  *
  * With --how ranks it runs under mpirun, one rank per tile (C*R ranks), and
  * writer thread i runs on rank i % ranks.  Rank 0 (or the process) prints
@@ -63,7 +65,9 @@ struct opts {
 	double rate;
 	const char *png;
 	int spin_us; /* sg_cluster_config.spin_us (0: the default) */
+	int idle_us; /* sg_cluster_config.idle_us (0: the default) */
 	int latency; /* sg_wall_config.latency */
+	int gather;  /* sg_wall_config.gather */
 };
 
 struct writer {
@@ -109,7 +113,7 @@ static int cmp_d(const void *a, const void *b)
 static int parse(int argc, char **argv, struct opts *o)
 {
 	int i;
-	*o = (struct opts){0, 2, 1, 400, 300, 60, 0, 10000, 200, NULL, 0, 0};
+	*o = (struct opts){0, 2, 1, 400, 300, 60, 0, 10000, 200, NULL, 0, 0, 0, 1};
 	for (i = 1; i < argc; i++) {
 		const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
 		if (!strcmp(a, "--how") && v) {
@@ -135,6 +139,10 @@ static int parse(int argc, char **argv, struct opts *o)
 			o->png = argv[++i];
 		else if (!strcmp(a, "--spin-us") && v)
 			o->spin_us = atoi(argv[++i]);
+		else if (!strcmp(a, "--idle-us") && v)
+			o->idle_us = atoi(argv[++i]);
+		else if (!strcmp(a, "--gather") && v)
+			o->gather = atoi(argv[++i]);
 		else if (!strcmp(a, "--latency") && v)
 			o->latency = atoi(argv[++i]);
 		else
@@ -172,7 +180,7 @@ int main(int argc, char **argv)
 
 	if (parse(argc, argv, &o)) {
 		fprintf(stderr, "usage: mpibench --how threads|ranks --tiles C R [--size WxH] [--leaves N] "
-		                "[--frames F] [--writers K] [--rate OPS] [--png PATH] [--spin-us US] [--latency 0|1]\n");
+		                "[--frames F] [--writers K] [--rate OPS] [--png PATH] [--spin-us US] [--idle-us US] [--latency L] [--gather 0|1]\n");
 		return 2;
 	}
 	/* The same malloc thresholds as sgbench and floor (llvmpipe's per-frame
@@ -185,6 +193,8 @@ int main(int argc, char **argv)
 		sg_cluster_config_default(&cc);
 		if (o.spin_us)
 			cc.spin_us = o.spin_us;
+		if (o.idle_us)
+			cc.idle_us = o.idle_us;
 		TRY(sg_cluster_create(&argc, &argv, &cc, &cl));
 		rank = sg_cluster_rank(cl);
 		size = sg_cluster_size(cl);
@@ -216,6 +226,7 @@ int main(int argc, char **argv)
 	wc.pipe.mode = SG_MODE_MULTISTAGE;
 	wc.cluster = cl;
 	wc.latency = o.latency;
+	wc.gather = o.gather;
 	TRY(sg_wall_create(s, &wc, &w));
 	for (f = 0; f < 3; f++) /* warm-up: shaders, caches */
 		TRY(sg_wall_frame(w, b.root));
@@ -249,7 +260,7 @@ int main(int argc, char **argv)
 			render_ns += (double)fs.render_ns;
 			gather_ns += (double)fs.gather_ns;
 		}
-		TRY(sg_wall_flush(w)); /* latency 1: the last frame's swap, inside the window */
+		TRY(sg_wall_flush(w)); /* latency L: the last frames' swaps, inside the window */
 		secs = now_s() - t0;
 		cpu = cpu_s() - cpu0;
 		TRY(sg_wall_stats_get(w, &ws));

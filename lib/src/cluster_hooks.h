@@ -19,13 +19,15 @@ struct sg_cluster_hooks {
 	int (*size)(sg_cluster *c);
 	/* Agrees on one snapshot for the frame, one that every replica has
 	 * applied, and pins it in `pin`; every rank answers the same *snap.
-	 * With `ahead`, the next frame's agreement is posted before it returns
-	 * and the next call answers from it (a wall with latency 1). */
-	sg_status (*frame_sync)(sg_cluster *c, sg_scene *s, int pin, int ahead, uint64_t *snap);
-	/* Completes an agreement posted ahead (wall destruction). */
+	 * With depth L > 0 (a wall with latency L, at most SG_WALL_LATENCY_MAX),
+	 * the agreements of the next L frames are in flight when it returns,
+	 * and each call answers from the oldest. */
+	sg_status (*frame_sync)(sg_cluster *c, sg_scene *s, int pin, int depth, uint64_t *snap);
+	/* Completes the agreements posted ahead (wall destruction). */
 	sg_status (*frame_end)(sg_cluster *c);
 	/* The swap barrier: every rank's tiles are done, posted and waited for
-	 * apart.  With `collect` the tiles go to rank 0 with it (imgs[i] is
+	 * apart, up to SG_WALL_LATENCY_MAX frames' posted at once and waited
+	 * for oldest first.  With `collect` the tiles go to rank 0 with it (imgs[i] is
 	 * tile ids[i] of this rank; they must stay untouched until the wait),
 	 * and the wait blits every rank's into out on rank 0 (allocated by the
 	 * caller); *wait_ns tells how long the wait took. */

@@ -116,7 +116,7 @@ static void teardown(sg_cluster *cl, sg_scene *s)
 }
 
 /* ---------------------------------------------------------------- wall */
-/* latency 1: the wall image trails a frame; a flush brings the last one. */
+/* latency L: the wall image trails L frames; a flush brings the last one. */
 static int case_wall(int argc, char **argv, int latency)
 {
 	sg_cluster *cl;
@@ -126,16 +126,18 @@ static int case_wall(int argc, char **argv, int latency)
 	sg_wall *w, *local;
 	sg_image a = {0}, b = {0};
 	sg_wall_stats ws;
+	int k;
 	setup(&argc, &argv, 0, &cl, &s);
 	root = shared_root(cl, s);
 	sg_wall_config_default(&wc, 2, 2, 120, 90);
 	wc.cluster = cl;
 	wc.latency = latency;
 	OK(sg_wall_create(s, &wc, &w));
-	OK(sg_wall_frame(w, root));
-	if (latency)
-		CHECK(sg_wall_read_image(w, &a) == SG_ENOENT, "latency 1: an image before the first frame's swap");
-	OK(sg_wall_frame(w, root)); /* the second from warm caches */
+	for (k = 0; k < latency; k++) {
+		OK(sg_wall_frame(w, root));
+		CHECK(sg_wall_read_image(w, &a) == SG_ENOENT, "latency %d: an image after %d frames", latency, k + 1);
+	}
+	OK(sg_wall_frame(w, root)); /* the last from warm caches */
 	if (latency) {
 		OK(sg_wall_flush(w));
 		OK(sg_wall_flush(w)); /* nothing left: a no-op */
@@ -173,14 +175,13 @@ static int case_wall(int argc, char **argv, int latency)
 		sg_image_free(&b);
 	} else
 		CHECK(sg_wall_read_image(w, &a) == SG_ENOENT, "only rank 0 has the wall image");
-	if (latency) { /* a commit shows one frame later than with latency 0 */
+	if (latency) { /* a commit shows L frames later than with latency 0 */
 		float bg[4] = {0.8f, 0.2f, 0.6f, 1};
-		long seen[2];
-		int k;
+		long seen[SG_WALL_LATENCY_MAX + 1];
 		if (rank_ == 0)
 			OK(sg_node_set_background(s, root, bg));
 		OK(sg_cluster_sync(cl)); /* every replica has it */
-		for (k = 0; k < 2; k++) {
+		for (k = 0; k <= latency; k++) {
 			OK(sg_wall_frame(w, root));
 			OK(sg_wall_flush(w));
 			seen[k] = 0;
@@ -193,8 +194,10 @@ static int case_wall(int argc, char **argv, int latency)
 				sg_image_free(&a);
 			}
 		}
-		CHECK(rank_ != 0 || seen[0] == 0, "the frame agreed before the commit shows it (%ld pixels)", seen[0]);
-		CHECK(rank_ != 0 || seen[1] > 0, "the next frame does not show the commit");
+		for (k = 0; k < latency; k++)
+			CHECK(rank_ != 0 || seen[k] == 0, "frame %d, agreed before the commit, shows it (%ld pixels)", k,
+			      seen[k]);
+		CHECK(rank_ != 0 || seen[latency] > 0, "frame %d after the commit does not show it", latency);
 	}
 	OK(sg_wall_destroy(w));
 	OK(sg_cluster_verify(cl));
@@ -348,8 +351,8 @@ static int case_torn(int argc, char **argv, int latency)
 		MPI_Bcast(&seq0, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
 		CHECK(seq0 == ws.seq, "frame %d: rank 0 drew %llu, this rank %llu", f, (unsigned long long)seq0,
 		      (unsigned long long)ws.seq);
-		if (rank_ == 0 && latency && f == 0)
-			CHECK(sg_wall_read_image(w, &(sg_image){0}) == SG_ENOENT, "latency 1: an image too early");
+		if (rank_ == 0 && f < latency)
+			CHECK(sg_wall_read_image(w, &(sg_image){0}) == SG_ENOENT, "latency %d: an image too early", latency);
 		else if (rank_ == 0) {
 			sg_image im = {0};
 			OK(sg_wall_read_image(w, &im));
@@ -473,8 +476,12 @@ int main(int argc, char **argv)
 		return case_wall(argc, argv, 0);
 	if (!strcmp(c, "wall-latency"))
 		return case_wall(argc, argv, 1);
+	if (!strcmp(c, "wall-latency3"))
+		return case_wall(argc, argv, 3);
 	if (!strcmp(c, "torn-latency"))
 		return case_torn(argc, argv, 1);
+	if (!strcmp(c, "torn-latency3"))
+		return case_torn(argc, argv, 3);
 	if (!strcmp(c, "writers"))
 		return case_writers(argc, argv);
 	if (!strcmp(c, "torn"))
@@ -485,6 +492,6 @@ int main(int argc, char **argv)
 		return case_diverge(argc, argv);
 	if (!strcmp(c, "die"))
 		return case_die(argc, argv);
-	fprintf(stderr, "usage: test_cluster wall|wall-latency|writers|torn|torn-latency|timeout|diverge|die\n");
+	fprintf(stderr, "usage: test_cluster wall|wall-latency[3]|writers|torn|torn-latency[3]|timeout|diverge|die\n");
 	return 2;
 }

@@ -32,6 +32,9 @@ extern "C" {
 typedef struct sg_wall sg_wall;
 typedef struct sg_cluster sg_cluster;
 
+/* The deepest pipeline a cluster's wall may run (sg_wall_config.latency). */
+#define SG_WALL_LATENCY_MAX 4
+
 typedef struct sg_wall_config {
 	int cols, rows;                 /* tiles across and down */
 	int tile_width, tile_height;    /* pixels of one tile */
@@ -39,7 +42,8 @@ typedef struct sg_wall_config {
 	                                   (its size and tile fields are the wall's) */
 	sg_cluster *cluster;            /* NULL: all tiles in this process */
 	int gather;                     /* 1 (default): assemble the wall image on rank 0 */
-	int latency;                    /* 0 (default) or 1, with a cluster: see below */
+	int latency;                    /* 0 (default) to SG_WALL_LATENCY_MAX, with a
+	                                   cluster: see below */
 } sg_wall_config;
 
 void sg_wall_config_default(sg_wall_config *cfg, int cols, int rows, int tile_width, int tile_height);
@@ -51,18 +55,19 @@ sg_status sg_wall_destroy(sg_wall *w);
 /* Renders one frame on every tile from one snapshot and waits for all of
  * them (and, with a cluster, for every rank's tiles and the gather).
  *
- * Latency 1 (a cluster's wall): the collectives run a frame behind, so
- * that ranks are not held in lockstep — a rank a little ahead draws its
- * next frame instead of waiting for the slowest.  Frame N's call returns
- * once this rank's tiles of N are drawn and every rank's tiles of N-1 are
- * done; the wall image is then frame N-1's; frame N draws the snapshot the
- * ranks agreed on while frame N-1 drew (every tile still draws one and the
- * same version).  A writer's commit shows a frame later than with latency
- * 0.  Without a cluster, latency has no effect. */
+ * Latency L > 0 (a cluster's wall): the collectives run L frames behind,
+ * so that ranks are not held in lockstep — a rank a little ahead draws its
+ * next frames instead of waiting for the slowest, and ranks may drift up
+ * to L frames apart.  Frame N's call returns once this rank's tiles of N
+ * are drawn and every rank's tiles of N-L are done; the wall image is then
+ * frame N-L's; frame N draws the snapshot the ranks agreed on while frame
+ * N-L drew (every tile still draws one and the same version).  A writer's
+ * commit shows L frames later than with latency 0.  Without a cluster,
+ * latency has no effect. */
 sg_status sg_wall_frame(sg_wall *w, sg_node root);
 
-/* Latency 1: completes the frame whose swap barrier and gather are still
- * in flight, so that sg_wall_read_image gives the last frame drawn.
+/* Latency L: completes the frames whose swap barriers and gathers are
+ * still in flight, so that sg_wall_read_image gives the last frame drawn.
  * Collective (every rank calls it).  Otherwise it does nothing. */
 sg_status sg_wall_flush(sg_wall *w);
 
@@ -76,7 +81,7 @@ sg_status sg_wall_read_image(sg_wall *w, sg_image *out);
 typedef struct sg_wall_stats {
 	uint64_t frames;
 	uint64_t seq;          /* the snapshot every tile of the last frame drew
-	                          (latency 1: the frame drawn, one newer than the image) */
+	                          (latency L: the frame drawn, L newer than the image) */
 	int tiles, local_tiles;
 	uint64_t sync_ns;      /* last frame: agreeing on the snapshot (cluster) */
 	uint64_t render_ns;    /* last frame: this process's tiles */

@@ -34,14 +34,20 @@
  * comes for KEEP_IDLE_MS, the replication thread drops the keep pin, so
  * that writers without frames do not hold memory, and the next frame syncs.
  *
- * A wall with latency 1 posts that allreduce a frame ahead (values said
- * once the frame pinned its S and moved the keep pin to it) and waits for
- * it at the next frame: S' = the smallest seq applied anywhere then >= S
- * (each replica had applied S), so the keep pin still holds what S' needs;
- * it does not expire while an agreement is posted.  Collectives on `frame`
- * are posted in the same order on every rank (a sync between frames comes
- * after the posted allreduce everywhere), which is all MPI asks of
- * non-blocking collectives.
+ * A wall with latency L keeps L of those allreduces in flight: frame N
+ * waits for the one frame N-L posted (values said once that frame pinned
+ * its S and moved the keep pin to it) and posts frame N+L's.  Each rank
+ * says its seqs in frame order and they only grow, so the agreed S never
+ * decreases from frame to frame: S_N >= S_{N-1}, the keep pin, which
+ * therefore still holds what S_N needs; it does not expire while an
+ * agreement is posted.  The exception is a frame that must sync (a rank
+ * without a keep pin): its S is rank 0's newest seq, above what the
+ * agreements still in flight say, so every rank completes and drops those
+ * first (all ranks hear the same answer and take the same path) and posts
+ * new ones after the sync.  Collectives on `frame` are posted in the same
+ * order on every rank (a sync between frames comes after the posted
+ * allreduces everywhere), which is all MPI asks of non-blocking
+ * collectives.
  *
  * Slot reuse.  A replica's slot comes back from its reclaimer only after
  * its own pins pass the destroying commit.  An origin therefore reuses a
@@ -63,6 +69,7 @@
 #include "../cluster_hooks.h"
 #include "../repl.h"
 #include "sg/cluster.h"
+#include "sg/wall.h"
 
 enum { T_REQ = 1, T_GRANT, T_CS, T_FWD, T_TILE = 1000 };
 enum { M_REQ = 1, M_CS, M_HOLD, M_UNHOLD, M_STOP };
@@ -101,19 +108,25 @@ struct cl {
 	int *q, qh, qn, qcap;
 	struct pend *pend;   /* replication thread only */
 
-	/* The gather's requests and (rank 0) receive buffers, kept from frame
-	 * to frame; the frame thread only.  gk requests are posted and not yet
-	 * waited for (a wall with latency 1 waits a frame later). */
-	MPI_Request *greq;
-	unsigned char *gbuf;
-	size_t gcap_req, gcap_buf;
-	int gk;
+	/* The frames' swaps in flight, a ring of gn from g0 (a wall with
+	 * latency L waits for each L frames later): their requests and (rank
+	 * 0) receive buffers, kept from frame to frame; the frame thread only. */
+	struct gset {
+		MPI_Request *req;
+		unsigned char *buf;
+		size_t cap_req, cap_buf;
+		int k;               /* requests posted */
+	} g[SG_WALL_LATENCY_MAX];
+	int g0, gn;
 
-	/* The next frame's agreement, posted a frame ahead (latency 1); the
-	 * frame thread only, but `ahead` is read under mtx by keep_expire. */
-	MPI_Request ahead_req;
-	uint64_t ahead_red[4], ahead_out[4];
-	int ahead;
+	/* The next frames' agreements, posted ahead (latency L), a ring of
+	 * `ahead` from a0; the frame thread only, but `ahead` is read under mtx
+	 * by keep_expire. */
+	struct ahead {
+		MPI_Request req;
+		uint64_t red[4], out[4];
+	} ah[SG_WALL_LATENCY_MAX];
+	int a0, ahead;
 };
 
 static const struct sg_cluster_hooks hooks;
@@ -930,36 +943,56 @@ static sg_status agree_frame(struct cl *c, int pin, int fast, uint64_t *snap, in
 	return frame_hear(c, pin, out, snap, sync, fn);
 }
 
-/* The agreement posted a frame ahead (latency 1), waited for. */
-static sg_status ahead_wait(struct cl *c, const char *fn)
+/* The oldest agreement posted ahead, waited for and taken off the ring. */
+static sg_status ahead_wait(struct cl *c, uint64_t out[4], const char *fn)
 {
-	sg_status st = wait_reqs(c, &c->ahead_req, 1, fn);
+	struct ahead *a = &c->ah[c->a0];
+	sg_status st = wait_reqs(c, &a->req, 1, fn);
+	memcpy(out, a->out, sizeof a->out);
 	pthread_mutex_lock(&c->mtx);
-	c->ahead = 0;
+	c->a0 = (c->a0 + 1) % SG_WALL_LATENCY_MAX;
+	c->ahead--;
 	pthread_mutex_unlock(&c->mtx);
 	return st;
 }
 
-/* With `ahead`, this frame's agreement is the one the previous frame posted
- * (values said while that frame drew), and this frame posts the next one's
- * before it draws: no rank waits for another here unless one is a whole
- * frame behind.  S is then the smallest seq applied anywhere a frame ago:
- * every replica has it, and the keep pin (the previous frame's S, which
- * does not expire while an agreement is posted) holds what it needs. */
-static sg_status h_frame_sync(sg_cluster *cl, sg_scene *s, int pin, int ahead, uint64_t *snap)
+/* Completes every agreement in flight; the first error wins. */
+static sg_status ahead_drain(struct cl *c, const char *fn)
+{
+	uint64_t out[4];
+	sg_status st = SG_OK, ws;
+	while (c->ahead)
+		if ((ws = ahead_wait(c, out, fn)) && !st)
+			st = ws;
+	return st;
+}
+
+/* With depth L, this frame's agreement is the oldest in flight (values
+ * said while frame N-L drew), and this frame tops the ring up to L before
+ * it draws: no rank waits for another here unless one is L frames behind.
+ * S is then the smallest seq applied anywhere L frames ago: every replica
+ * has it, and the keep pin (an earlier frame's S, no larger, which does not
+ * expire while an agreement is posted) holds what it needs. */
+static sg_status h_frame_sync(sg_cluster *cl, sg_scene *s, int pin, int depth, uint64_t *snap)
 {
 	struct cl *c = (struct cl *)cl;
+	uint64_t out[4];
 	sg_status st;
 	int fast, sync = 0;
 	if (s != c->s)
 		return sg_err(SG_EINVAL, "sg_wall_frame: the wall's scene is not the cluster's");
+	if (depth < 0 || depth > SG_WALL_LATENCY_MAX)
+		return sg_err(SG_EINVAL, "sg_wall_frame: latency %d", depth);
 	pthread_mutex_lock(&c->mtx);
 	c->in_frame = 1;
 	fast = c->keep_set;
 	pthread_mutex_unlock(&c->mtx);
 	if (c->ahead) {
-		if (!(st = check(c, "sg_wall_frame")) && !(st = ahead_wait(c, "sg_wall_frame")))
-			st = frame_hear(c, pin, c->ahead_out, snap, &sync, "sg_wall_frame");
+		if (!(st = check(c, "sg_wall_frame")) && !(st = ahead_wait(c, out, "sg_wall_frame")))
+			st = frame_hear(c, pin, out, snap, &sync, "sg_wall_frame");
+		/* Every rank heard the same: all drop the stale agreements. */
+		if (!st && sync)
+			st = ahead_drain(c, "sg_wall_frame");
 	} else
 		st = agree_frame(c, pin, fast, snap, &sync, "sg_wall_frame");
 	if (!st && sync && !(st = agree(c, pin, snap, "sg_wall_frame")))
@@ -971,24 +1004,23 @@ static sg_status h_frame_sync(sg_cluster *cl, sg_scene *s, int pin, int ahead, u
 	}
 	fast = c->keep_set;
 	pthread_mutex_unlock(&c->mtx);
-	if ((ahead = !st && ahead)) { /* in_frame still keeps the keep pin */
-		frame_say(c, fast, c->ahead_red);
-		MPI_Iallreduce(c->ahead_red, c->ahead_out, 4, MPI_UINT64_T, MPI_MAX, c->frame, &c->ahead_req);
+	/* in_frame still keeps the keep pin while the ring is topped up. */
+	while (!st && c->ahead < depth) {
+		struct ahead *a = &c->ah[(c->a0 + c->ahead) % SG_WALL_LATENCY_MAX];
+		frame_say(c, fast, a->red);
+		MPI_Iallreduce(a->red, a->out, 4, MPI_UINT64_T, MPI_MAX, c->frame, &a->req);
+		pthread_mutex_lock(&c->mtx);
+		c->ahead++;
+		pthread_mutex_unlock(&c->mtx);
 	}
 	pthread_mutex_lock(&c->mtx);
-	if (ahead)
-		c->ahead = 1;
 	c->in_frame = 0;
 	pthread_mutex_unlock(&c->mtx);
 	return st;
 }
 
-/* Completes what the wall left posted: the agreement ahead.  Collective. */
-static sg_status h_frame_end(sg_cluster *cl)
-{
-	struct cl *c = (struct cl *)cl;
-	return c->ahead ? ahead_wait(c, "sg_wall_destroy") : SG_OK;
-}
+/* Completes what the wall left posted: the agreements ahead.  Collective. */
+static sg_status h_frame_end(sg_cluster *cl) { return ahead_drain((struct cl *)cl, "sg_wall_destroy"); }
 
 /* Grows a kept buffer to at least `need` bytes; 0 on success. */
 static int reserve(void **p, size_t *cap, size_t need)
@@ -1004,62 +1036,76 @@ static int reserve(void **p, size_t *cap, size_t need)
 }
 
 /* Posts the swap barrier and, with `collect`, the tiles' transfer to rank
- * 0, which then overlaps it instead of following it. */
+ * 0, which then overlaps it instead of following it; into the ring's next
+ * set. */
 static sg_status h_gather_post(sg_cluster *cl, const struct sg_wall_geom *g, const sg_image *imgs, const int *ids,
                                int n, int collect)
 {
 	struct cl *c = (struct cl *)cl;
 	size_t bytes = (size_t)g->tile_width * g->tile_height * 4;
 	int ntiles = g->cols * g->rows, i, k = 0;
+	struct gset *gs;
 	sg_status st;
-	if (c->gk)
-		return sg_err(SG_ESTATE, "sg_wall_frame: the last frame's swap is still posted");
+	if (c->gn == SG_WALL_LATENCY_MAX)
+		return sg_err(SG_ESTATE, "sg_wall_frame: %d frames' swaps are posted already", c->gn);
 	if ((st = check(c, "sg_wall_frame (swap barrier)")))
 		return st;
-	if (reserve((void **)&c->greq, &c->gcap_req, ((size_t)ntiles + 1) * sizeof *c->greq) ||
-	    (collect && c->rank == 0 && reserve((void **)&c->gbuf, &c->gcap_buf, (size_t)ntiles * bytes)))
+	gs = &c->g[(c->g0 + c->gn) % SG_WALL_LATENCY_MAX];
+	if (reserve((void **)&gs->req, &gs->cap_req, ((size_t)ntiles + 1) * sizeof *gs->req) ||
+	    (collect && c->rank == 0 && reserve((void **)&gs->buf, &gs->cap_buf, (size_t)ntiles * bytes)))
 		return sg_err(SG_ENOMEM, "sg_wall_frame: gather");
-	MPI_Ibarrier(c->frame, &c->greq[k++]);
+	MPI_Ibarrier(c->frame, &gs->req[k++]);
 	if (collect && c->rank != 0) {
 		for (i = 0; i < n; i++) {
 			const unsigned char *px = imgs[i].rgba;
 			if (!px) { /* no image yet (a latency mode's first frame): black */
-				if (reserve((void **)&c->gbuf, &c->gcap_buf, bytes)) {
+				if (reserve((void **)&gs->buf, &gs->cap_buf, bytes)) {
 					/* The barrier is posted: others wait for it. */
-					wait_reqs(c, c->greq, k, "sg_wall_frame (swap barrier)");
+					wait_reqs(c, gs->req, k, "sg_wall_frame (swap barrier)");
 					return sg_err(SG_ENOMEM, "sg_wall_frame: gather");
 				}
-				memset(c->gbuf, 0, bytes);
-				px = c->gbuf;
+				memset(gs->buf, 0, bytes);
+				px = gs->buf;
 			}
-			MPI_Isend(px, (int)bytes, MPI_BYTE, 0, T_TILE + ids[i], c->frame, &c->greq[k++]);
+			MPI_Isend(px, (int)bytes, MPI_BYTE, 0, T_TILE + ids[i], c->frame, &gs->req[k++]);
 		}
 	} else if (collect)
 		for (i = 0; i < ntiles; i++)
 			if (i % c->size != 0)
-				MPI_Irecv(c->gbuf + (size_t)i * bytes, (int)bytes, MPI_BYTE, i % c->size, T_TILE + i,
-				          c->frame, &c->greq[k++]);
-	c->gk = k;
+				MPI_Irecv(gs->buf + (size_t)i * bytes, (int)bytes, MPI_BYTE, i % c->size, T_TILE + i, c->frame,
+				          &gs->req[k++]);
+	gs->k = k;
+	c->gn++;
 	return SG_OK;
 }
 
-/* Waits for what h_gather_post posted; rank 0 blits every tile into out
- * (imgs: its own tiles of that frame). */
+/* Waits for the oldest set h_gather_post posted; rank 0 blits every tile
+ * into out (imgs: its own tiles of that frame).  Each tile's messages carry
+ * its tag, and MPI does not let messages of one tag overtake each other,
+ * so the ring's sets receive their own frame's tiles in order. */
 static sg_status h_gather_wait(sg_cluster *cl, const struct sg_wall_geom *g, const sg_image *imgs, const int *ids,
                                int n, sg_image *out, uint64_t *wait_ns)
 {
 	struct cl *c = (struct cl *)cl;
 	size_t bytes = (size_t)g->tile_width * g->tile_height * 4;
-	int ntiles = g->cols * g->rows, i, j, k = c->gk;
+	int ntiles = g->cols * g->rows, i, j, k;
+	struct gset *gs = &c->g[c->g0];
 	uint64_t t0 = now_ns();
 	sg_status st;
-	c->gk = 0;
-	st = k ? wait_reqs(c, c->greq, k, "sg_wall_frame (swap barrier and gather)") : SG_OK;
+	if (!c->gn) {
+		*wait_ns = 0;
+		return SG_OK;
+	}
+	k = gs->k;
+	gs->k = 0;
+	c->g0 = (c->g0 + 1) % SG_WALL_LATENCY_MAX;
+	c->gn--;
+	st = k ? wait_reqs(c, gs->req, k, "sg_wall_frame (swap barrier and gather)") : SG_OK;
 	*wait_ns = now_ns() - t0;
 	if (st || c->rank != 0 || !out)
 		return st;
 	for (i = 0; i < ntiles; i++) {
-		sg_image t = {g->tile_width, g->tile_height, c->gbuf + (size_t)i * bytes};
+		sg_image t = {g->tile_width, g->tile_height, gs->buf + (size_t)i * bytes};
 		const sg_image *src = &t;
 		if (i % c->size == 0) /* this rank's own */
 			for (src = NULL, j = 0; j < n; j++)
@@ -1131,6 +1177,7 @@ sg_status sg_cluster_destroy(sg_cluster *cl)
 {
 	struct cl *c = (struct cl *)cl;
 	sg_status st = SG_OK;
+	int i;
 	if (!c)
 		return SG_OK;
 	if (!pthread_equal(pthread_self(), c->owner))
@@ -1160,8 +1207,10 @@ sg_status sg_cluster_destroy(sg_cluster *cl)
 	pthread_cond_destroy(&c->wake);
 	pthread_mutex_destroy(&c->turn);
 	free(c->q);
-	free(c->greq);
-	free(c->gbuf);
+	for (i = 0; i < SG_WALL_LATENCY_MAX; i++) {
+		free(c->g[i].req);
+		free(c->g[i].buf);
+	}
 	free(c);
 	return SG_OK;
 }

@@ -40,10 +40,10 @@ struct sg_wall {
 	int rank, ranks;
 	int n;             /* this process's tiles */
 	struct tile *t;
-	sg_image *imgs;    /* n (2n with latency 1: two sets, alternating): each
-	                      tile's image, reused frame to frame */
-	int sets, cur;     /* image sets (1 or 2), the one this frame fills */
-	int posted;        /* latency 1: the last frame's swap is in flight */
+	sg_image *imgs;    /* n per set: each tile's image, reused frame to frame */
+	int sets, cur;     /* image sets (latency + 1, a ring), the one this
+	                      frame fills */
+	int posted;        /* swaps in flight: the sets before cur's */
 	int *ids;          /* n: each tile's place on the wall */
 	int pin;
 	pthread_mutex_t mtx;
@@ -183,8 +183,8 @@ sg_status sg_wall_create(sg_scene *s, const sg_wall_config *cfg, sg_wall **out)
 	    cfg->tile_height < 1 || cfg->tile_width > 8192 || cfg->tile_height > 8192)
 		return sg_err(SG_EINVAL, "sg_wall_create: bad wall geometry %dx%d tiles of %dx%d", cfg->cols, cfg->rows,
 		              cfg->tile_width, cfg->tile_height);
-	if (cfg->latency != 0 && cfg->latency != 1)
-		return sg_err(SG_EINVAL, "sg_wall_create: latency %d (0 or 1)", cfg->latency);
+	if (cfg->latency < 0 || cfg->latency > SG_WALL_LATENCY_MAX)
+		return sg_err(SG_EINVAL, "sg_wall_create: latency %d (0 to %d)", cfg->latency, SG_WALL_LATENCY_MAX);
 	if (cfg->pipe.stereo == SG_STEREO_PAIR)
 		return sg_err(SG_EINVAL, "sg_wall_create: stereo pairs are not supported on a wall (use anaglyph)");
 	if (!(w = sg_calloc(1, sizeof *w)))
@@ -200,7 +200,7 @@ sg_status sg_wall_create(sg_scene *s, const sg_wall_config *cfg, sg_wall **out)
 	for (id = w->rank; id < cfg->cols * cfg->rows; id += w->ranks)
 		w->n++;
 	w->t = sg_calloc(w->n ? (size_t)w->n : 1, sizeof *w->t);
-	w->sets = cfg->cluster && cfg->latency ? 2 : 1;
+	w->sets = cfg->cluster ? cfg->latency + 1 : 1;
 	w->imgs = sg_calloc(w->n ? (size_t)(w->n * w->sets) : 1, sizeof *w->imgs);
 	w->ids = sg_calloc(w->n ? (size_t)w->n : 1, sizeof *w->ids);
 	if (!w->t || !w->imgs || !w->ids || sg_pin_acquire(s, &w->pin) != SG_OK) {
@@ -276,8 +276,8 @@ sg_status sg_wall_destroy(sg_wall *w)
 	if (!pthread_equal(pthread_self(), w->owner))
 		return sg_err(SG_ETHREAD, "sg_wall_destroy: wall used from a thread other than its creator");
 	if (w->cfg.cluster) {
-		/* Collective: every rank completes what its last frame posted. */
-		if (w->posted)
+		/* Collective: every rank completes what its last frames posted. */
+		while (w->posted && !st)
 			st = finish(w, NULL);
 		rs = hooks(w)->frame_end(w->cfg.cluster);
 		if (!st)
@@ -336,17 +336,17 @@ static sg_status post(struct sg_wall *w)
 	struct sg_wall_geom g = geom(w);
 	sg_status st = hooks(w)->gather_post(w->cfg.cluster, &g, &w->imgs[w->cur * w->n], w->ids, w->n,
 	                                     w->cfg.gather);
-	w->posted = st == SG_OK;
+	w->posted += st == SG_OK;
 	return st;
 }
 
-/* Waits for the posted swap (and gather) of the frame in flight: with two
- * image sets, the one before the current set's.  Rank 0 then has the wall
+/* Waits for the oldest posted swap (and gather): its set is `posted` sets
+ * before the current one in the ring.  Rank 0 then has that frame's wall
  * image.  *swap_ns: the wait (may be NULL). */
 static sg_status finish(struct sg_wall *w, uint64_t *swap_ns)
 {
 	struct sg_wall_geom g = geom(w);
-	int set = w->sets == 2 ? 1 - w->cur : w->cur;
+	int set = (w->cur - w->posted + w->sets) % w->sets;
 	uint64_t ns = 0;
 	sg_status st = SG_OK;
 	sg_image *out = NULL;
@@ -355,7 +355,7 @@ static sg_status finish(struct sg_wall *w, uint64_t *swap_ns)
 			st = sg_image_alloc(&w->img, g.cols * g.tile_width, g.rows * g.tile_height);
 		out = st ? NULL : &w->img;
 	}
-	w->posted = 0;
+	w->posted--;
 	{
 		sg_status ws = hooks(w)->gather_wait(w->cfg.cluster, &g, &w->imgs[set * w->n], w->ids, w->n, out, &ns);
 		if (!st)
@@ -380,7 +380,7 @@ sg_status sg_wall_frame(sg_wall *w, sg_node root)
 	if (sg_self()->txn || sg_self()->rdepth)
 		return sg_err(SG_ESTATE, "sg_wall_frame: inside a transaction or reader section");
 	t0 = sg_now_ns();
-	st = w->cfg.cluster ? hooks(w)->frame_sync(w->cfg.cluster, w->s, w->pin, w->sets == 2, &w->snap)
+	st = w->cfg.cluster ? hooks(w)->frame_sync(w->cfg.cluster, w->s, w->pin, w->sets - 1, &w->snap)
 	                    : local_snapshot(w, &w->snap);
 	if (st) {
 		sg_pin_clear(w->s, w->pin); /* a failed agreement may have set it */
@@ -395,18 +395,18 @@ sg_status sg_wall_frame(sg_wall *w, sg_node root)
 	t2 = sg_now_ns();
 	/* The swap barrier and the gather run even after a tile failed, so no
 	 * other rank waits for this one in vain.  Gathering, the barrier
-	 * travels with the tiles (cluster_hooks.h).  With latency 1 this
-	 * frame's is posted and the last frame's waited for, so that ranks
-	 * drew this frame before they wait for each other. */
+	 * travels with the tiles (cluster_hooks.h).  With latency L this
+	 * frame's is posted and frame N-L's waited for, so that ranks drew
+	 * this frame before they wait for each other. */
 	if (!w->cfg.cluster)
 		st = w->cfg.gather ? assemble_local(w) : SG_OK;
-	else if (w->sets == 2) {
-		if (w->posted)
+	else if (w->sets > 1) {
+		if (w->posted == w->sets - 1)
 			st = finish(w, &swap_ns);
 		rs2 = post(w);
 		if (!st)
 			st = rs2;
-		w->cur ^= 1;
+		w->cur = (w->cur + 1) % w->sets;
 	} else if (!(st = post(w)))
 		st = finish(w, &swap_ns);
 	t3 = sg_now_ns();
@@ -423,11 +423,14 @@ sg_status sg_wall_frame(sg_wall *w, sg_node root)
 
 sg_status sg_wall_flush(sg_wall *w)
 {
+	sg_status st = SG_OK;
 	if (!w)
 		return sg_err(SG_EINVAL, "sg_wall_flush: wall is NULL");
 	if (!pthread_equal(pthread_self(), w->owner))
 		return sg_err(SG_ETHREAD, "sg_wall_flush: wall used from a thread other than its creator");
-	return w->posted ? finish(w, NULL) : SG_OK;
+	while (w->posted && !st)
+		st = finish(w, NULL);
+	return st;
 }
 
 sg_status sg_wall_read_image(sg_wall *w, sg_image *out)
