@@ -469,8 +469,13 @@ static void visit(struct vctx *v, uint32_t idx, const struct level *parent, int 
 		lv.mat = parent->overlay == overlay ? parent->mat : UINT32_MAX;
 	} else if (n->xlate) {
 		/* A translation (most leaves): only the last column changes, and
-		 * lengths are the parent's. */
-		vec4 t = {n->local[12], n->local[13], n->local[14], 1};
+		 * lengths are the parent's.  The column is local[12..15] (xlate
+		 * means local[15] is 1), copied whole: built from three floats and
+		 * a 1, t was two 8-byte stores read back as one 16-byte load, which
+		 * store forwarding cannot serve (a stall perf put at 11% of visit;
+		 * the misses on the children's versions hide most of it). */
+		vec4 t;
+		memcpy(t, &n->local[12], sizeof t);
 		memcpy(lv.model, parent->model, sizeof lv.model);
 		memcpy(lv.mv, parent->mv, sizeof lv.mv);
 		glm_mat4_mulv((vec4 *)parent->model, t, lv.model[3]);
