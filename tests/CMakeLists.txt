@@ -81,8 +81,9 @@ if(TARGET sg_cluster)
       add_test(NAME test_mpi_${c}_np${np} COMMAND ${run} ${np} ${c} ok)
     endforeach()
   endforeach()
-  # A deeper pipeline: three frames' collectives in flight.
-  foreach(c wall-latency3 torn-latency3)
+  # A deeper pipeline: three frames' collectives in flight (nokeep: with
+  # every frame syncing, so that they are dropped each frame).
+  foreach(c wall-latency3 torn-latency3 torn-nokeep)
     add_test(NAME test_mpi_${c}_np4 COMMAND ${run} 4 ${c} ok)
   endforeach()
   add_test(NAME test_mpi_timeout_np2 COMMAND ${run} 2 timeout abort "refused as expected: .*within 1500 ms")

@@ -96,9 +96,15 @@ static sg_node shared_root(sg_cluster *cl, sg_scene *s)
 	return root;
 }
 
-static void setup(int *argc, char ***argv, int timeout_ms, sg_cluster **cl, sg_scene **s)
+/* nokeep: rank 1 attaches with every pin taken, so that it has no keep
+ * pin and every frame must sync: a pipelined wall then drops the
+ * agreements it has in flight, every frame, on every rank (the path must
+ * keep the ranks' collectives matched and every tile on one version); the
+ * pins come back after. */
+static void setup_ex(int *argc, char ***argv, int timeout_ms, int nokeep, sg_cluster **cl, sg_scene **s)
 {
 	sg_cluster_config cc;
+	int pins[SG_MAX_PINS], n = 0;
 	sg_cluster_config_default(&cc);
 	if (timeout_ms)
 		cc.timeout_ms = timeout_ms;
@@ -106,7 +112,17 @@ static void setup(int *argc, char ***argv, int timeout_ms, sg_cluster **cl, sg_s
 	rank_ = sg_cluster_rank(*cl);
 	size_ = sg_cluster_size(*cl);
 	OK(sg_scene_create(NULL, s));
+	if (nokeep && rank_ == 1)
+		while (n < SG_MAX_PINS && sg_pin_acquire(*s, &pins[n]) == SG_OK)
+			n++;
 	OK(sg_cluster_attach(*cl, *s));
+	while (n > 0)
+		sg_pin_release(*s, pins[--n]);
+}
+
+static void setup(int *argc, char ***argv, int timeout_ms, sg_cluster **cl, sg_scene **s)
+{
+	setup_ex(argc, argv, timeout_ms, 0, cl, s);
 }
 
 static void teardown(sg_cluster *cl, sg_scene *s)
@@ -320,7 +336,7 @@ static void *painter(void *arg)
 	return NULL;
 }
 
-static int case_torn(int argc, char **argv, int latency)
+static int case_torn(int argc, char **argv, int latency, int nokeep)
 {
 	sg_cluster *cl;
 	sg_scene *s;
@@ -331,7 +347,7 @@ static int case_torn(int argc, char **argv, int latency)
 	pthread_t th;
 	int f, t, writers = rank_ < 2, distinct = 0;
 	unsigned char last[3] = {0};
-	setup(&argc, &argv, 0, &cl, &s);
+	setup_ex(&argc, &argv, 0, nokeep, &cl, &s);
 	root = shared_root(cl, s);
 	sg_wall_config_default(&wc, 2, 2, 64, 48);
 	wc.cluster = cl;
@@ -479,19 +495,21 @@ int main(int argc, char **argv)
 	if (!strcmp(c, "wall-latency3"))
 		return case_wall(argc, argv, 3);
 	if (!strcmp(c, "torn-latency"))
-		return case_torn(argc, argv, 1);
+		return case_torn(argc, argv, 1, 0);
 	if (!strcmp(c, "torn-latency3"))
-		return case_torn(argc, argv, 3);
+		return case_torn(argc, argv, 3, 0);
+	if (!strcmp(c, "torn-nokeep"))
+		return case_torn(argc, argv, 3, 1);
 	if (!strcmp(c, "writers"))
 		return case_writers(argc, argv);
 	if (!strcmp(c, "torn"))
-		return case_torn(argc, argv, 0);
+		return case_torn(argc, argv, 0, 0);
 	if (!strcmp(c, "timeout"))
 		return case_timeout(argc, argv);
 	if (!strcmp(c, "diverge"))
 		return case_diverge(argc, argv);
 	if (!strcmp(c, "die"))
 		return case_die(argc, argv);
-	fprintf(stderr, "usage: test_cluster wall|wall-latency[3]|writers|torn|torn-latency[3]|timeout|diverge|die\n");
+	fprintf(stderr, "usage: test_cluster wall|wall-latency[3]|writers|torn|torn-latency[3]|torn-nokeep|timeout|diverge|die\n");
 	return 2;
 }

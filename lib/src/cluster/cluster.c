@@ -40,11 +40,13 @@
  * says its seqs in frame order and they only grow, so the agreed S never
  * decreases from frame to frame: S_N >= S_{N-1}, the keep pin, which
  * therefore still holds what S_N needs; it does not expire while an
- * agreement is posted.  The exception is a frame that must sync (a rank
- * without a keep pin): its S is rank 0's newest seq, above what the
- * agreements still in flight say, so every rank completes and drops those
- * first (all ranks hear the same answer and take the same path) and posts
- * new ones after the sync.  Collectives on `frame` are posted in the same
+ * agreement is posted.  A frame that must sync (a rank without a keep
+ * pin) draws rank 0's newest seq instead, above what the agreements still
+ * in flight say; those were said by the same rank without its keep pin, so
+ * they would answer "sync" too and never be drawn, but every rank
+ * completes and drops them anyway (all hear the same answer and take the
+ * same path), so that none older than the keep pin outlives a sync, and
+ * posts new ones after it.  Collectives on `frame` are posted in the same
  * order on every rank (a sync between frames comes after the posted
  * allreduces everywhere), which is all MPI asks of non-blocking
  * collectives.
