@@ -39,7 +39,15 @@ struct sg_cluster_hooks {
 	sg_status (*barrier)(sg_cluster *c, const char *what);
 };
 
-/* Every cluster object starts with this. */
-struct sg_cluster { const struct sg_cluster_hooks *hooks; };
+/* Every cluster object starts with this (zeroed by the cluster).  The
+ * counts belong to wall.c, in the cluster's owner thread: the agreements
+ * and swaps a pipelined wall leaves in flight sit in one ring per
+ * cluster, which a second wall framing in between would take for its own,
+ * so a wall with latency > 0 must be the cluster's only wall. */
+struct sg_cluster {
+	const struct sg_cluster_hooks *hooks;
+	int walls;      /* walls created on it and not destroyed */
+	int pipelined;  /* of which with latency > 0 */
+};
 
 #endif

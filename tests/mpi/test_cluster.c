@@ -149,6 +149,19 @@ static int case_wall(int argc, char **argv, int latency)
 	wc.cluster = cl;
 	wc.latency = latency;
 	OK(sg_wall_create(s, &wc, &w));
+	{ /* a pipelined wall is its cluster's only one */
+		sg_wall_config w2 = wc;
+		sg_wall *x = NULL;
+		w2.latency = latency ? 0 : 1;
+		CHECK(sg_wall_create(s, &w2, &x) == SG_EBUSY && !x, "a second wall (latency %d) beside one with latency %d",
+		      w2.latency, latency);
+		if (!latency) { /* two lockstep walls may share a cluster */
+			w2.latency = 0;
+			OK(sg_wall_create(s, &w2, &x));
+			OK(sg_wall_frame(x, root));
+			OK(sg_wall_destroy(x));
+		}
+	}
 	for (k = 0; k < latency; k++) {
 		OK(sg_wall_frame(w, root));
 		CHECK(sg_wall_read_image(w, &a) == SG_ENOENT, "latency %d: an image after %d frames", latency, k + 1);
@@ -216,6 +229,13 @@ static int case_wall(int argc, char **argv, int latency)
 		CHECK(rank_ != 0 || seen[latency] > 0, "frame %d after the commit does not show it", latency);
 	}
 	OK(sg_wall_destroy(w));
+	{ /* destroyed, it frees the cluster for a pipelined wall */
+		sg_wall *x = NULL;
+		wc.cluster = cl; /* rank 0 cleared it for its local wall */
+		wc.latency = 1;
+		OK(sg_wall_create(s, &wc, &x));
+		OK(sg_wall_destroy(x));
+	}
 	OK(sg_cluster_verify(cl));
 	teardown(cl, s);
 	return 0;

@@ -63,7 +63,10 @@ sg_status sg_wall_destroy(sg_wall *w);
  * frame N-L's; frame N draws the snapshot the ranks agreed on while frame
  * N-L drew (every tile still draws one and the same version).  A writer's
  * commit shows L frames later than with latency 0.  Without a cluster,
- * latency has no effect. */
+ * latency has no effect.  A wall with latency > 0 must be its cluster's
+ * only wall: its collectives in flight are the cluster's, so creating it
+ * beside another wall of the cluster, or another wall beside it, answers
+ * SG_EBUSY. */
 sg_status sg_wall_frame(sg_wall *w, sg_node root);
 
 /* Latency L: completes the frames whose swap barriers and gathers are

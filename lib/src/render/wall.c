@@ -187,6 +187,10 @@ sg_status sg_wall_create(sg_scene *s, const sg_wall_config *cfg, sg_wall **out)
 		return sg_err(SG_EINVAL, "sg_wall_create: latency %d (0 to %d)", cfg->latency, SG_WALL_LATENCY_MAX);
 	if (cfg->pipe.stereo == SG_STEREO_PAIR)
 		return sg_err(SG_EINVAL, "sg_wall_create: stereo pairs are not supported on a wall (use anaglyph)");
+	/* Every rank has the same walls, so every rank answers the same here. */
+	if (cfg->cluster && (cfg->cluster->pipelined || (cfg->latency > 0 && cfg->cluster->walls > 0)))
+		return sg_err(SG_EBUSY, "sg_wall_create: a wall with latency > 0 must be its cluster's only wall "
+		                        "(its collectives in flight are the cluster's)");
 	if (!(w = sg_calloc(1, sizeof *w)))
 		return sg_err(SG_ENOMEM, "sg_wall_create");
 	w->s = s;
@@ -261,6 +265,10 @@ sg_status sg_wall_create(sg_scene *s, const sg_wall_config *cfg, sg_wall **out)
 	}
 	w->st.tiles = cfg->cols * cfg->rows;
 	w->st.local_tiles = w->n;
+	if (cfg->cluster) {
+		cfg->cluster->walls++;
+		cfg->cluster->pipelined += cfg->latency > 0;
+	}
 	*out = w;
 	return SG_OK;
 }
@@ -282,6 +290,8 @@ sg_status sg_wall_destroy(sg_wall *w)
 		rs = hooks(w)->frame_end(w->cfg.cluster);
 		if (!st)
 			st = rs;
+		w->cfg.cluster->walls--;
+		w->cfg.cluster->pipelined -= w->cfg.latency > 0;
 	}
 	stop_tiles(w, w->n);
 	for (i = 0; i < w->n * w->sets; i++)
