@@ -107,6 +107,7 @@ struct cl {
 
 	/* Sequencer (rank 0), replication thread only. */
 	int holder, hold_wanted;
+	int last_hold;       /* the last grant was a frame's hold */
 	int *q, qh, qn, qcap;
 	struct pend *pend;   /* replication thread only */
 
@@ -304,8 +305,11 @@ static void try_grant(struct cl *c)
 	int r;
 	if (c->holder != HOLDER_NONE)
 		return;
-	if (c->hold_wanted) {
+	/* A frame's hold and queued writers take turns: frames that sync back
+	 * to back (a rank without a keep pin) would otherwise starve them. */
+	if (c->hold_wanted && !(c->qn && c->last_hold)) {
 		c->hold_wanted = 0;
+		c->last_hold = 1;
 		c->holder = HOLDER_FRAME;
 		pthread_mutex_lock(&c->mtx);
 		c->hold_granted = 1;
@@ -318,13 +322,13 @@ static void try_grant(struct cl *c)
 	r = c->q[c->qh];
 	c->qh = (c->qh + 1) % c->qcap;
 	c->qn--;
+	c->last_hold = 0;
 	c->holder = r;
 	if (r == 0) {
 		pthread_mutex_lock(&c->mtx);
 		if (!c->want) { /* the writer gave up waiting: give the turn back */
 			pthread_mutex_unlock(&c->mtx);
 			c->holder = HOLDER_NONE;
-	c->keep_pin = -1;
 			try_grant(c);
 			return;
 		}
