@@ -2,7 +2,8 @@
  * test_render.c — what a pipe draws: golden images and checks computed
  * from the scene (lit shapes, texture, transparency order, LOD, 2D overlay,
  * red-blue stereo, a 2x2 wall against one pipe, every processing mode and
- * both retained paths drawing the same image).
+ * both retained paths drawing the same image, properties carried packed or
+ * merged drawing the same image).
  */
 #include "render_util.h"
 
@@ -92,6 +93,106 @@ static void test_modes_and_retained_agree(void **st)
 			sg_image_free(&im);
 		}
 	}
+	sg_image_free(&ref);
+}
+
+/* out = base with over's set fields over it: the merge the view stage
+ * does, written out field by field as the API documents it. */
+static void props_over(sg_props *out, const sg_props *base, const sg_props *over)
+{
+	*out = *base;
+	out->set |= over->set;
+	if (over->set & SG_PROP_AMBIENT)
+		memcpy(out->ambient, over->ambient, sizeof out->ambient);
+	if (over->set & SG_PROP_DIFFUSE)
+		memcpy(out->diffuse, over->diffuse, sizeof out->diffuse);
+	if (over->set & SG_PROP_SPECULAR)
+		memcpy(out->specular, over->specular, sizeof out->specular);
+	if (over->set & SG_PROP_EMISSION)
+		memcpy(out->emission, over->emission, sizeof out->emission);
+	if (over->set & SG_PROP_SHININESS)
+		out->shininess = over->shininess;
+	if (over->set & SG_PROP_OPACITY)
+		out->opacity = over->opacity;
+	if (over->set & SG_PROP_LINE_WIDTH)
+		out->line_width = over->line_width;
+	if (over->set & SG_PROP_POINT_SIZE)
+		out->point_size = over->point_size;
+	if (over->set & SG_PROP_SHADING)
+		out->shading = over->shading;
+	if (over->set & SG_PROP_LIGHTING)
+		out->lighting = over->lighting;
+}
+
+/*
+ * A group's properties over its leaves' own, however the view stage
+ * carries them (a node's fields packed into the list, or merged there
+ * first when a child or a transparent draw needs the whole), draw what
+ * each leaf's fully merged properties, set on the leaf alone, draw: in
+ * every mode.  A third scene without properties shows that they matter.
+ */
+static sg_node props_scene(int merged, int none)
+{
+	static const sg_props dflt = {SG_PROP_ALL, {0.2f, 0.2f, 0.2f, 1}, {0.8f, 0.8f, 0.8f, 1}, {0, 0, 0, 1},
+	                              {0, 0, 0, 1}, 0, 1, 1, 1, SG_SHADE_SMOOTH, 1};
+	sg_props g = {SG_PROP_ALL, {0.3f, 0.1f, 0.1f, 1}, {0.9f, 0.2f, 0.1f, 1}, {0.5f, 0.5f, 0.5f, 1},
+	              {0.05f, 0.0f, 0.1f, 1}, 20, 1, 2, 3, SG_SHADE_FLAT, 1};
+	sg_props own[3] = {{0}, {SG_PROP_DIFFUSE | SG_PROP_SPECULAR, .diffuse = {0.1f, 0.9f, 0.2f, 1},
+	                         .specular = {0.9f, 0.9f, 0.2f, 1}},
+	                   {SG_PROP_EMISSION | SG_PROP_OPACITY, .emission = {0.1f, 0.1f, 0.6f, 1}, .opacity = 0.6f}};
+	float axis[3] = {0, 1, 1};
+	sg_node root, grp, leaf;
+	sg_prim box = ru_box(scene, NULL);
+	int i;
+	ROK(sg_node_create(scene, &root));
+	ru_camera(scene, root, 0, 0, 6);
+	grp = ru_node(scene, root, 0, 0, 0);
+	if (!merged && !none)
+		ROK(sg_node_set_props(scene, grp, &g));
+	/* The first leaf sets nothing (it draws the group's packed props), the
+	 * second sets its own over the group's, the third is turned (visit()
+	 * rather than the leaf path) and transparent. */
+	for (i = 0; i < 3; i++) {
+		sg_props m, gm;
+		leaf = ru_node(scene, grp, (float)(i - 1) * 1.6f, 0.2f * (float)i, 0);
+		if (i == 2)
+			ROK(sg_node_set_rotate(scene, leaf, 0.5f, axis));
+		props_over(&gm, &dflt, &g);
+		props_over(&m, &gm, &own[i]);
+		if (none)
+			;
+		else if (merged)
+			ROK(sg_node_set_props(scene, leaf, &m));
+		else if (own[i].set)
+			ROK(sg_node_set_props(scene, leaf, &own[i]));
+		ROK(sg_node_add_prim(scene, leaf, box));
+	}
+	return root;
+}
+
+static void test_props_carried_as_merged(void **st)
+{
+	sg_pipe_config c;
+	sg_image ref, im, bare;
+	sg_node packed = props_scene(0, 0), merged = props_scene(1, 0), none = props_scene(0, 1);
+	long nd;
+	int md, m;
+	(void)st;
+	cfg_init(&c, SG_MODE_MULTISTAGE);
+	ref = ru_render(scene, merged, &c);
+	bare = ru_render(scene, none, &c);
+	ROK(sg_image_compare(&ref, &bare, 0, &nd, &md));
+	if (nd < 1000)
+		fail_msg("properties changed only %ld pixels", nd);
+	for (m = 0; m < SG_MODE_COUNT; m++) {
+		cfg_init(&c, (sg_mode)m);
+		im = ru_render(scene, packed, &c);
+		ROK(sg_image_compare(&ref, &im, 0, &nd, &md));
+		if (nd)
+			fail_msg("mode %d: %ld pixels differ (by up to %d) from the merged properties", m, nd, md);
+		sg_image_free(&im);
+	}
+	sg_image_free(&bare);
 	sg_image_free(&ref);
 }
 
@@ -336,6 +437,7 @@ int main(void)
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_lit_golden),
 		cmocka_unit_test(test_modes_and_retained_agree),
+		cmocka_unit_test(test_props_carried_as_merged),
 		cmocka_unit_test(test_texture),
 		cmocka_unit_test(test_transparency_back_to_front),
 		cmocka_unit_test(test_lod_by_distance),

@@ -108,11 +108,27 @@ struct sg_params { /* scene parameters, shared between versions */
 enum { SG_HAS_CAM3D = 1, SG_HAS_CAM2D = 2, SG_HAS_LIGHTS = 4, SG_HAS_BG = 8, SG_HAS_FOG = 16,
        SG_HAS_CLIP = 32 };
 
+/* A node's render properties packed as the view stage copies them into a
+ * draw list: the set mask, then the values of the fields set, in sg_props
+ * order (four colours of 16 bytes, then six 4-byte scalars).  The room past
+ * the largest packing (92 bytes) lets the copy move whole draw-list entries
+ * (render/view.c). */
+#define SG_PROPS_PACKED_BYTES 112
+struct sg_props_packed {
+	uint32_t set;
+	unsigned char v[SG_PROPS_PACKED_BYTES - 4];
+};
+/* Packs pr; returns the bytes used, the mask's 4 included. */
+uint32_t sg_props_pack(struct sg_props_packed *dst, const sg_props *pr);
+/* out = base with the fields packed at src over it (src: a packing's
+ * bytes, wherever they were copied to); returns the bytes read. */
+uint32_t sg_props_unpack(sg_props *out, const sg_props *base, const unsigned char *src);
+
 /*
  * Hot fields first: versions start on a cache line (sg_malloc_lines) and
  * all the view stage reads of an ordinary node — a leaf with its own
- * material, say — lies in the first four lines: header, mask and flags,
- * lists, bounding sphere, matrix, properties.  The sealed fields summarise
+ * colour, say — lies in the first three lines: header, mask and flags,
+ * lists, bounding sphere, matrix, packed properties.  The sealed fields summarise
  * colder ones, so that the common case never touches those; names,
  * transform components and the user value are writers' and getters'.
  */
@@ -133,7 +149,9 @@ struct sg_node_ver {
 	uint32_t prim0;          /* prims' first id when nprim == 1 */
 	float center[3], radius; /* bounding sphere, node frame */
 	float local[16];         /* T*R*S*M, kept current */
-	sg_props props;
+	float opacity;           /* props.opacity, if props set it */
+	uint32_t props_len;      /* bytes of pprops used */
+	struct sg_props_packed pprops; /* props, packed */
 	/* colder: switch and LOD nodes, callbacks, bounds */
 	struct sg_box box;       /* bounds, node frame */
 	sg_view_cb_t view_pre, view_post;
@@ -143,6 +161,7 @@ struct sg_node_ver {
 	float lod[SG_LOD_MAX];
 	void *view_user, *render_user, *switch_user;
 	/* cold */
+	sg_props props;          /* as set (sg_node_set_props) */
 	struct sg_blob *parents;
 	float t[3], r[4], sc[3]; /* translate, rotate (quaternion xyzw), scale */
 	float m[16];             /* explicit matrix */
@@ -185,6 +204,8 @@ static inline void sg_node_seal(struct sg_node_ver *n)
 	n->has_cb = n->view_pre || n->view_post || n->render_pre || n->render_post || n->switch_cb;
 	n->nprim = c <= 1 ? (uint8_t)c : SG_NODE_PRIMS_OUT;
 	n->prim0 = c ? sg_ids_data(n->prims)[0] : UINT32_MAX;
+	n->opacity = n->props.opacity;
+	n->props_len = sg_props_pack(&n->pprops, &n->props);
 	n->xlate = 1;
 	for (int i = 0; i < 16; i++)
 		if (i < 12 || i == 15)

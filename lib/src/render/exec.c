@@ -433,7 +433,19 @@ static void draw(struct sg_pipe *p, uint32_t slot, const struct sg_prim_ver *pv,
 }
 
 /* -------------------------------------------------------------- lists */
-void sg_exec_entry(struct sg_pipe *p, struct sg_dlist *d, const struct sg_dl_entry *e)
+/* Normals need renormalizing only under a scaling modelview. */
+static void set_normalize(struct sg_pipe *p, int on)
+{
+	if (on == p->gl.normalize)
+		return;
+	p->gl.normalize = on;
+	if (on)
+		glEnable(GL_NORMALIZE);
+	else
+		glDisable(GL_NORMALIZE);
+}
+
+uint32_t sg_exec_entry(struct sg_pipe *p, struct sg_dlist *d, const struct sg_dl_entry *e)
 {
 	switch (e->op) {
 	case OP_PROJECTION:
@@ -443,18 +455,29 @@ void sg_exec_entry(struct sg_pipe *p, struct sg_dlist *d, const struct sg_dl_ent
 		break;
 	case OP_MATRIX:
 		glLoadMatrixf(d->mat[e->value]);
-		/* Normals need renormalizing only under a scaling modelview. */
-		if ((e->aux != NULL) != p->gl.normalize) {
-			p->gl.normalize = e->aux != NULL;
-			if (p->gl.normalize)
-				glEnable(GL_NORMALIZE);
-			else
-				glDisable(GL_NORMALIZE);
-		}
+		set_normalize(p, e->aux != NULL);
 		break;
+	case OP_XLATE: {
+		float m[16];
+		memcpy(m, d->mat[e->value & ~SG_DL_SCALES], 12 * sizeof *m);
+		memcpy(m + 12, e->col, sizeof e->col);
+		glLoadMatrixf(m);
+		set_normalize(p, (e->value & SG_DL_SCALES) != 0);
+		break;
+	}
 	case OP_PROPS:
 		apply_props(p, &d->props[e->value]);
 		break;
+	case OP_PROPS_SET: {
+		/* A local copy: not a list address for apply_props to remember. */
+		sg_props pr;
+		uint32_t len = sg_props_unpack(&pr, &d->props[e->value],
+		                               (const unsigned char *)e + offsetof(struct sg_dl_entry, pack));
+		p->gl.props = NULL;
+		apply_props(p, &pr);
+		p->gl.props = NULL;
+		return (uint32_t)SG_DL_PROPS_ENTRIES(len);
+	}
 	case OP_DRAW:
 		draw(p, e->value, e->data, e->aux);
 		break;
@@ -480,6 +503,7 @@ void sg_exec_entry(struct sg_pipe *p, struct sg_dlist *d, const struct sg_dl_ent
 		break;
 	}
 	}
+	return 1;
 }
 
 void sg_exec_drain(struct sg_pipe *p)
@@ -559,13 +583,7 @@ void sg_render_rest(struct sg_pipe *p, struct sg_dlist *d, int c)
 			}
 			apply_props(p, &d->props[t->props]);
 			glLoadMatrixf(d->mat[t->matrix]);
-			if (t->normalize != p->gl.normalize) {
-				p->gl.normalize = t->normalize;
-				if (t->normalize)
-					glEnable(GL_NORMALIZE);
-				else
-					glDisable(GL_NORMALIZE);
-			}
+			set_normalize(p, t->normalize);
 			draw(p, t->slot, t->prim, t->tex);
 		}
 		glDepthMask(GL_TRUE);
@@ -578,8 +596,8 @@ void sg_render_rest(struct sg_pipe *p, struct sg_dlist *d, int c)
 		glMatrixMode(GL_PROJECTION);
 		glLoadMatrixf(d->mat[ch->proj2d]);
 		glMatrixMode(GL_MODELVIEW);
-		for (i = 0; i < ch->overlay.n; i++)
-			sg_exec_entry(p, d, &ch->overlay.e[i]);
+		for (i = 0; i < ch->overlay.n;)
+			i += sg_exec_entry(p, d, &ch->overlay.e[i]);
 		glDisable(GL_BLEND);
 		glEnable(GL_DEPTH_TEST);
 	}
@@ -590,8 +608,8 @@ void sg_render_channel(struct sg_pipe *p, struct sg_dlist *d, int c)
 	struct sg_dl_chan *ch = &d->ch[c];
 	uint32_t i;
 	sg_exec_begin_channel(p, d, c);
-	for (i = 0; i < ch->opaque.n; i++)
-		sg_exec_entry(p, d, &ch->opaque.e[i]);
+	for (i = 0; i < ch->opaque.n;)
+		i += sg_exec_entry(p, d, &ch->opaque.e[i]);
 	sg_render_rest(p, d, c);
 }
 

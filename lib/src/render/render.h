@@ -4,10 +4,12 @@
  *
  * Draw lists (paper 5) are what the view stage hands the render stage:
  * opcode/value/data entries.  Transforms and small state are copied into
- * the list's arenas (frame accurate by construction); heavy payload is a
- * pointer to an immutable primitive version, kept alive by the list's pin
- * until the render stage is done with it.  A list's size is bounded by the
- * scene's: at most a few entries per node and primitive visited.
+ * the list, its arenas or the entries themselves (a translated leaf's
+ * column, a node's packed properties): frame accurate by construction.
+ * Heavy payload is a pointer to an immutable primitive version, kept alive
+ * by the list's pin until the render stage is done with it.  A list's size
+ * is bounded by the scene's: at most a few entries per node and primitive
+ * visited.
  */
 #ifndef SG_RENDER_H
 #define SG_RENDER_H
@@ -27,14 +29,30 @@ enum sg_op {
 	OP_CLIP,        /* value: matrix index; data: params (NULL: all off) */
 	OP_CALLBACK,    /* data: node version; value: node slot; aux: NULL pre, else post */
 	OP_PROJECTION,  /* value: matrix index (projection) */
+	OP_XLATE,       /* value: matrix index, | SG_DL_SCALES if it scales; col: the
+	                   modelview is that matrix with this last column (a
+	                   translated leaf: a quarter of a matrix in the list) */
+	OP_PROPS_SET,   /* value: props index; pack on: a node's props over it, as
+	                   sg_props_pack packed them, running on into as many
+	                   entries as they need (SG_DL_PROPS_ENTRIES) */
 };
+#define SG_DL_SCALES 0x80000000u /* matrix indices stay below it (add_matrix) */
 
 struct sg_dl_entry {
 	uint32_t op;
 	uint32_t value;
-	const void *data;
-	const void *aux;
+	union {
+		struct { const void *data, *aux; };
+		float col[4]; /* OP_XLATE */
+		unsigned char pack[16]; /* OP_PROPS_SET */
+	};
 };
+/* OP_PROPS_SET: the entries, the first included, that len packed bytes take. */
+#define SG_DL_PROPS_ENTRIES(len) \
+	(((len) + sizeof(struct sg_dl_entry) - sizeof(((struct sg_dl_entry *)0)->pack) - 1) / sizeof(struct sg_dl_entry) + 1)
+#define SG_DL_PROPS_MAX 5
+_Static_assert(16 + (SG_DL_PROPS_MAX - 1) * 24 == SG_PROPS_PACKED_BYTES && sizeof(struct sg_dl_entry) == 24,
+               "a packing's whole-entry copy stays inside it");
 
 /* A transparent draw, sorted back to front by its eye-space depth. */
 struct sg_dl_sorted {
@@ -170,7 +188,9 @@ void sg_view_pick(struct sg_pipe *p, sg_node root, struct sg_pick *pk, sg_status
 sg_status sg_gl_init(struct sg_pipe *p);
 void sg_gl_fini(struct sg_pipe *p);
 void sg_render_channel(struct sg_pipe *p, struct sg_dlist *d, int ch);
-void sg_exec_entry(struct sg_pipe *p, struct sg_dlist *d, const struct sg_dl_entry *e);
+/* Executes the entry at e; returns how many entries it took (OP_PROPS_SET
+ * may take several). */
+uint32_t sg_exec_entry(struct sg_pipe *p, struct sg_dlist *d, const struct sg_dl_entry *e);
 void sg_exec_begin_channel(struct sg_pipe *p, struct sg_dlist *d, int ch);
 /* Draws channel ch's transparent and 2D lists (the serial mode's tail). */
 void sg_render_rest(struct sg_pipe *p, struct sg_dlist *d, int ch);

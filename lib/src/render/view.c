@@ -12,6 +12,7 @@
  * versions alive after the section ends.
  */
 #include <cglm/cglm.h>
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 
@@ -19,10 +20,18 @@
 
 #define SG_VIEW_MAX_DEPTH 1024
 
+/* Four floats, for the frustum test's plane-parallel arithmetic (GCC and
+ * Clang vectors: SSE here, whatever the target has elsewhere). */
+typedef float sg_v4f __attribute__((vector_size(16)));
+typedef int32_t sg_v4i __attribute__((vector_size(16)));
+
 struct camera {
 	mat4 view;      /* camera frame -> eye */
 	mat4 proj;
 	vec4 planes[6]; /* camera frame, inward normals */
+	/* The same planes by component, two groups of four: planes 0-3, then
+	 * 4-5 and two that everything is inside. */
+	sg_v4f px[2], py[2], pz[2], pw[2];
 	float eye[3];   /* camera frame */
 	float tan_half, ortho_h; /* for LOD by pixels */
 	int ortho;
@@ -40,6 +49,7 @@ struct vctx {
 	int chan;                 /* 0 mono/left, 1 right */
 	uint32_t chan_bit;
 	uint32_t last_props[2];   /* last props emitted to opaque / overlay */
+	const struct sg_node_ver *last_pend[2]; /* and whose were set over them */
 	uint32_t last_mat[2];
 	int immediate;            /* serial mode: execute opaque entries at once */
 	const struct sg_params *lights; /* lights in effect (NULL: default) */
@@ -54,8 +64,11 @@ struct level {
 	float scale;           /* max axis scale of model */
 	int rigid;             /* model keeps lengths: no renormalizing */
 	uint32_t mask;
-	uint32_t props;        /* index of effective props */
+	uint32_t props;        /* index of effective props, or their base if pend */
+	const struct sg_node_ver *pend; /* a node whose props go over props, not merged yet */
 	uint32_t mat;          /* modelview index, UINT32_MAX until emitted */
+	int xlate;             /* model and mv are up's but for their last column */
+	struct level *up;      /* the level that holds xlate's other columns */
 	int inside;            /* wholly inside the frustum */
 	int overlay;           /* drawn in the 2D pass */
 	int has_cam;
@@ -96,7 +109,8 @@ static int grow(void **ptr, uint32_t *cap, uint32_t need, size_t elem)
 static uint32_t add_matrix(struct vctx *v, const float *m)
 {
 	struct sg_dlist *d = v->d;
-	if (d->nmat == d->capmat && grow((void **)&d->mat, &d->capmat, d->nmat + 1, sizeof *d->mat)) {
+	if (d->nmat == d->capmat && (d->nmat >= SG_DL_SCALES - 1 ||
+	                             grow((void **)&d->mat, &d->capmat, d->nmat + 1, sizeof *d->mat))) {
 		v->oom = 1;
 		return UINT32_MAX;
 	}
@@ -115,24 +129,36 @@ static uint32_t add_props(struct vctx *v, const sg_props *pr)
 	return d->nprops++;
 }
 
+/* Where the next entry of l goes: the list, or *tmp in serial mode's opaque
+ * pass (done() executes it there); NULL without memory. */
+static inline struct sg_dl_entry *entry_slot(struct vctx *v, struct sg_dl_vec *l, struct sg_dl_entry *tmp)
+{
+	if (v->immediate && l == &v->ch->opaque)
+		return tmp;
+	if (l->n == l->cap && grow((void **)&l->e, &l->cap, l->n + 1, sizeof *l->e)) {
+		v->oom = 1;
+		return NULL;
+	}
+	return &l->e[l->n++];
+}
+
+static inline void done(struct vctx *v, struct sg_dl_entry *e, struct sg_dl_entry *tmp)
+{
+	if (e == tmp)
+		sg_exec_entry(v->p, v->d, tmp);
+}
+
 static inline void emit(struct vctx *v, struct sg_dl_vec *l, uint32_t op, uint32_t value, const void *data,
                         const void *aux)
 {
-	struct sg_dl_entry *e;
-	if (v->immediate && l == &v->ch->opaque) {
-		struct sg_dl_entry tmp = {op, value, data, aux};
-		sg_exec_entry(v->p, v->d, &tmp);
+	struct sg_dl_entry tmp, *e = entry_slot(v, l, &tmp);
+	if (!e)
 		return;
-	}
-	if (l->n == l->cap && grow((void **)&l->e, &l->cap, l->n + 1, sizeof *l->e)) {
-		v->oom = 1;
-		return;
-	}
-	e = &l->e[l->n++];
 	e->op = op;
 	e->value = value;
 	e->data = data;
 	e->aux = aux;
+	done(v, e, &tmp);
 }
 
 /* ------------------------------------------------------------- camera */
@@ -188,6 +214,13 @@ static void setup_camera(struct vctx *v, const sg_camera3d *c, struct camera *ca
 	}
 	glm_mat4_mul(cam->proj, cam->view, pv);
 	glm_frustum_planes(pv, cam->planes);
+	for (int k = 0; k < 8; k++) {
+		int inb = k < 6;
+		cam->px[k / 4][k % 4] = inb ? cam->planes[k][0] : 0;
+		cam->py[k / 4][k % 4] = inb ? cam->planes[k][1] : 0;
+		cam->pz[k / 4][k % 4] = inb ? cam->planes[k][2] : 0;
+		cam->pw[k / 4][k % 4] = inb ? cam->planes[k][3] : FLT_MAX;
+	}
 	glm_mat4_copy(pv, cam->pv);
 	if (v->pick) {
 		/* The pixel's centre, unprojected at the near and far planes. */
@@ -220,29 +253,23 @@ static void setup_camera(struct vctx *v, const sg_camera3d *c, struct camera *ca
 }
 
 /* --------------------------------------------------------------- props */
-static void merge_props(sg_props *out, const sg_props *base, const sg_props *n)
+/* A level's effective props as a list index: a node's pending props are
+ * merged into the list the first time something needs the index (its
+ * children's own props, a transparent draw); drawing needs only the
+ * packed entry.  UINT32_MAX without memory. */
+static uint32_t level_props(struct vctx *v, struct level *lv)
 {
-	*out = *base;
-	if (n->set & SG_PROP_AMBIENT)
-		memcpy(out->ambient, n->ambient, sizeof out->ambient);
-	if (n->set & SG_PROP_DIFFUSE)
-		memcpy(out->diffuse, n->diffuse, sizeof out->diffuse);
-	if (n->set & SG_PROP_SPECULAR)
-		memcpy(out->specular, n->specular, sizeof out->specular);
-	if (n->set & SG_PROP_EMISSION)
-		memcpy(out->emission, n->emission, sizeof out->emission);
-	if (n->set & SG_PROP_SHININESS)
-		out->shininess = n->shininess;
-	if (n->set & SG_PROP_OPACITY)
-		out->opacity = n->opacity;
-	if (n->set & SG_PROP_LINE_WIDTH)
-		out->line_width = n->line_width;
-	if (n->set & SG_PROP_POINT_SIZE)
-		out->point_size = n->point_size;
-	if (n->set & SG_PROP_SHADING)
-		out->shading = n->shading;
-	if (n->set & SG_PROP_LIGHTING)
-		out->lighting = n->lighting;
+	struct sg_dlist *d = v->d;
+	if (!lv->pend)
+		return lv->props;
+	if (d->nprops == d->capprops && grow((void **)&d->props, &d->capprops, d->nprops + 1, sizeof *d->props)) {
+		v->oom = 1;
+		return UINT32_MAX;
+	}
+	sg_props_unpack(&d->props[d->nprops], &d->props[lv->props], (const unsigned char *)&lv->pend->pprops);
+	lv->props = d->nprops++;
+	lv->pend = NULL;
+	return lv->props;
 }
 
 /* ------------------------------------------------------------ emitting */
@@ -256,23 +283,79 @@ static uint32_t level_matrix(struct vctx *v, struct level *lv, int overlay)
 /* Does the modelview change lengths (so that GL must renormalize normals)? */
 static int scales(const struct level *lv) { return !lv->rigid; }
 
+/* A primitive's texture, if it has a live one. */
+static const struct sg_tex_ver *prim_tex(struct vctx *v, const struct sg_prim_ver *pv)
+{
+	const struct sg_ver *tv;
+	if (!pv->tex)
+		return NULL;
+	tv = sg_read_ver(v->s, SG_K_TEX, pv->tex - 1, v->snap);
+	return tv && !tv->dead && tv->gen == pv->tex_gen ? CTEX(tv) : NULL;
+}
+
+/* One draw of the opaque (k 0) or 2D (k 1) pass: the props (index props,
+ * with pend's over them if pend) and the modelview (matrix mat, or, with
+ * col, mat with col for its last column) where they change, then the draw. */
+static void emit_draw(struct vctx *v, int k, uint32_t props, const struct sg_node_ver *pend, uint32_t mat,
+                      const float *col, int scaled, uint32_t slot, const struct sg_prim_ver *pv,
+                      const struct sg_tex_ver *tex)
+{
+	struct sg_dl_vec *l = k ? &v->ch->overlay : &v->ch->opaque;
+	if (v->last_props[k] != props || v->last_pend[k] != pend) {
+		if (pend) {
+			/* Only the fields the node sets, copied into the list as
+			 * the version packed them, in whole entries. */
+			struct sg_dl_entry tmp[SG_DL_PROPS_MAX], *e = tmp;
+			const unsigned char *src = (const unsigned char *)&pend->pprops;
+			uint32_t j, ne = SG_DL_PROPS_ENTRIES(pend->props_len);
+			if (!(v->immediate && l == &v->ch->opaque)) {
+				if (l->n + ne > l->cap && grow((void **)&l->e, &l->cap, l->n + ne, sizeof *l->e)) {
+					v->oom = 1;
+					return;
+				}
+				e = &l->e[l->n];
+				l->n += ne;
+			}
+			e->op = OP_PROPS_SET;
+			e->value = props;
+			memcpy(e->pack, src, sizeof e->pack);
+			for (j = 1; j < ne; j++)
+				memcpy(&e[j], src + sizeof e->pack + (j - 1) * sizeof *e, sizeof *e);
+			if (e == tmp)
+				sg_exec_entry(v->p, v->d, tmp);
+		} else {
+			emit(v, l, OP_PROPS, props, NULL, NULL);
+		}
+		v->last_props[k] = props;
+		v->last_pend[k] = pend;
+	}
+	if (col) {
+		struct sg_dl_entry tmp, *e = entry_slot(v, l, &tmp);
+		if (!e)
+			return;
+		e->op = OP_XLATE;
+		e->value = mat | (scaled ? SG_DL_SCALES : 0);
+		memcpy(e->col, col, sizeof e->col);
+		done(v, e, &tmp);
+		v->last_mat[k] = UINT32_MAX;
+	} else if (v->last_mat[k] != mat) {
+		emit(v, l, OP_MATRIX, mat, NULL, scaled ? (const void *)1 : NULL);
+		v->last_mat[k] = mat;
+	}
+	v->d->draws++;
+	emit(v, l, OP_DRAW, slot, pv, tex);
+}
+
 static void emit_prim(struct vctx *v, struct level *lv, uint32_t slot, const struct sg_prim_ver *pv, int overlay)
 {
-	const struct sg_tex_ver *tex = NULL;
-	const sg_props *pr = &v->d->props[lv->props];
+	const struct sg_tex_ver *tex;
+	float opacity = lv->pend && (lv->pend->pprops.set & SG_PROP_OPACITY) ? lv->pend->opacity
+	                                                                    : v->d->props[lv->props].opacity;
 	uint32_t m;
 	if (!pv->a[SG_ATTR_POSITION])
 		return; /* nothing to draw yet */
-	if (pv->tex) {
-		const struct sg_ver *tv = sg_read_ver(v->s, SG_K_TEX, pv->tex - 1, v->snap);
-		if (tv && !tv->dead && tv->gen == pv->tex_gen)
-			tex = CTEX(tv);
-	}
-	m = level_matrix(v, lv, overlay);
-	if (m == UINT32_MAX)
-		return;
-	v->d->draws++;
-	if (!overlay && pr->opacity < 1.0f) {
+	tex = prim_tex(v, pv);
+	if (!overlay && opacity < 1.0f) {
 		struct sg_dl_chan *ch = v->ch;
 		struct sg_dl_sorted *t;
 		vec4 c = {0, 0, 0, 1}, e;
@@ -285,6 +368,9 @@ static void emit_prim(struct vctx *v, struct level *lv, uint32_t slot, const str
 			for (i = 0; i < 3; i++)
 				c[i] = 0.5f * (pv->box.min[i] + pv->box.max[i]);
 		}
+		if ((m = level_matrix(v, lv, 0)) == UINT32_MAX || level_props(v, lv) == UINT32_MAX)
+			return;
+		v->d->draws++;
 		glm_mat4_mulv(lv->mv, c, e);
 		t = &ch->trans[ch->ntrans++];
 		t->depth = e[2]; /* eye looks down -z: more negative is farther */
@@ -298,18 +384,17 @@ static void emit_prim(struct vctx *v, struct level *lv, uint32_t slot, const str
 		t->lights_mat = v->lights_mat;
 		return;
 	}
-	{
-		struct sg_dl_vec *l = overlay ? &v->ch->overlay : &v->ch->opaque;
-		int k = overlay;
-		if (v->last_props[k] != lv->props) {
-			emit(v, l, OP_PROPS, lv->props, NULL, NULL);
-			v->last_props[k] = lv->props;
-		}
-		if (v->last_mat[k] != m) {
-			emit(v, l, OP_MATRIX, m, NULL, scales(lv) ? (const void *)1 : NULL);
-			v->last_mat[k] = m;
-		}
-		emit(v, l, OP_DRAW, slot, pv, tex);
+	if (lv->xlate && lv->mat == UINT32_MAX) {
+		/* The parent's matrix once for all its translated children, and
+		 * each child's own column. */
+		if ((m = level_matrix(v, lv->up, overlay)) == UINT32_MAX)
+			return;
+		emit_draw(v, overlay, lv->props, lv->pend, m, overlay ? lv->model[3] : lv->mv[3], scales(lv), slot, pv,
+		          tex);
+	} else {
+		if ((m = level_matrix(v, lv, overlay)) == UINT32_MAX)
+			return;
+		emit_draw(v, overlay, lv->props, lv->pend, m, NULL, scales(lv), slot, pv, tex);
 	}
 }
 
@@ -347,6 +432,22 @@ static int choose(struct vctx *v, const struct sg_node_ver *n, uint32_t idx, str
 	return -2;
 }
 
+/* A sphere (centre w in the camera frame, radius r) against the frustum:
+ * -1 wholly outside some plane, 1 wholly inside all, 0 across.  All six
+ * distances at once and no branch per plane: which plane decides varies
+ * from leaf to leaf, and a mispredicted branch costs more than the sums. */
+static inline int sphere_test(const struct camera *cam, const float *w, float r)
+{
+	sg_v4f x = {w[0], w[0], w[0], w[0]}, y = {w[1], w[1], w[1], w[1]}, z = {w[2], w[2], w[2], w[2]};
+	sg_v4f d0 = cam->px[0] * x + cam->py[0] * y + cam->pz[0] * z + cam->pw[0];
+	sg_v4f d1 = cam->px[1] * x + cam->py[1] * y + cam->pz[1] * z + cam->pw[1];
+	sg_v4f lo = {-r, -r, -r, -r}, hi = {r, r, r, r};
+	sg_v4i out = (d0 < lo) | (d1 < lo), across = (d0 < hi) | (d1 < hi);
+	if (out[0] | out[1] | out[2] | out[3])
+		return -1;
+	return !(across[0] | across[1] | across[2] | across[3]);
+}
+
 static float max_scale(mat4 m, int *rigid)
 {
 	float a = glm_vec3_norm2(m[0]), b = glm_vec3_norm2(m[1]), c = glm_vec3_norm2(m[2]);
@@ -354,7 +455,7 @@ static float max_scale(mat4 m, int *rigid)
 	return sqrtf(a > b ? (a > c ? a : c) : (b > c ? b : c));
 }
 
-static void visit(struct vctx *v, uint32_t idx, const struct level *parent, int depth);
+static void visit(struct vctx *v, uint32_t idx, struct level *parent, int depth);
 
 /* The traversal is bound by memory, not arithmetic: after a render stage
  * llvmpipe's buffers have evicted the scene, and a leaf is a chain of
@@ -380,11 +481,10 @@ static void prefetch_children(struct vctx *v, const uint32_t *ids, uint32_t c)
 		/* A tombstone's fields are not the object's: skip it. */
 		h[i] = x && !((const struct sg_ver *)x)->dead ? (const struct sg_node_ver *)x : NULL;
 		if (h[i]) {
-			/* The four lines visit() reads (sg_node_ver). */
+			/* The three lines visit() reads (sg_node_ver). */
 			__builtin_prefetch(x);
 			__builtin_prefetch(x + 64);
 			__builtin_prefetch(x + 128);
-			__builtin_prefetch(x + 192);
 		}
 	}
 	for (i = 0; i < n; i++) {
@@ -403,6 +503,71 @@ static void prefetch_children(struct vctx *v, const uint32_t *ids, uint32_t c)
 	}
 }
 
+/*
+ * The leaf most scenes are made of — a translation over one primitive, no
+ * children, parameters or callbacks, drawn opaque in the 3D passes — drawn
+ * here without a level of its own: visit() would copy two matrices and set
+ * up a level, a callback record and a child loop for it, several times the
+ * work of the draw.  The same arithmetic as visit() (the same calls on the
+ * same operands), so the same culling and the same list.  Returns 0,
+ * having changed nothing that matters, for any other node; visit() takes
+ * those.
+ */
+static int visit_leaf(struct vctx *v, uint32_t idx, struct level *parent, int depth)
+{
+	const struct sg_ver *ver = sg_read_ver(v->s, SG_K_NODE, idx, v->snap), *pver;
+	const struct sg_node_ver *n, *pend;
+	const struct sg_prim_ver *pv;
+	uint32_t mask, passes, props, m;
+	float opacity;
+	vec4 t, col;
+	if (!ver || ver->dead || depth >= SG_VIEW_MAX_DEPTH || v->pick || parent->overlay)
+		return 0;
+	n = CNODE(ver);
+	if (!n->xlate || n->nprim != 1 || n->params || n->has_cb || sg_ids_count(n->children))
+		return 0;
+	mask = parent->mask & n->mask;
+	passes = mask & v->p->cfg.passes & SG_PASS_ALL;
+	if (!(mask & v->chan_bit) || !passes)
+		return 1; /* not drawn here, as visit() finds */
+	if (passes == SG_PASS_2D)
+		return 0;
+	memcpy(t, &n->local[12], sizeof t);
+	if (parent->cam && !parent->inside && !n->empty) {
+		mat4 model;
+		vec4 c4 = {n->center[0], n->center[1], n->center[2], 1}, w;
+		memcpy(model, parent->model, sizeof model);
+		glm_mat4_mulv((vec4 *)parent->model, t, model[3]);
+		glm_mat4_mulv(model, c4, w);
+		if (sphere_test(parent->cam, w, n->radius * parent->scale) < 0) {
+			v->d->culled++;
+			return 1;
+		}
+	}
+	if (n->pprops.set) {
+		if ((props = level_props(v, parent)) == UINT32_MAX)
+			return 1;
+		pend = n;
+	} else {
+		props = parent->props;
+		pend = parent->pend;
+	}
+	opacity = pend && (pend->pprops.set & SG_PROP_OPACITY) ? pend->opacity : v->d->props[props].opacity;
+	if (opacity < 1.0f)
+		return 0; /* the transparent pass wants the whole matrix */
+	pver = sg_read_ver(v->s, SG_K_PRIM, n->prim0, v->snap);
+	if (!pver || pver->dead)
+		return 1;
+	pv = CPRIM(pver);
+	if (!pv->a[SG_ATTR_POSITION])
+		return 1;
+	if ((m = level_matrix(v, parent, 0)) == UINT32_MAX)
+		return 1;
+	glm_mat4_mulv((vec4 *)parent->mv, t, col);
+	emit_draw(v, 0, props, pend, m, col, scales(parent), n->prim0, pv, prim_tex(v, pv));
+	return 1;
+}
+
 static void visit_children(struct vctx *v, const struct sg_node_ver *n, uint32_t idx, struct level *lv,
                            int depth)
 {
@@ -418,10 +583,11 @@ static void visit_children(struct vctx *v, const struct sg_node_ver *n, uint32_t
 	}
 	prefetch_children(v, ids, c);
 	for (i = 0; i < c; i++)
-		visit(v, ids[i], lv, depth + 1);
+		if (!visit_leaf(v, ids[i], lv, depth + 1))
+			visit(v, ids[i], lv, depth + 1);
 }
 
-static void visit(struct vctx *v, uint32_t idx, const struct level *parent, int depth)
+static void visit(struct vctx *v, uint32_t idx, struct level *parent, int depth)
 {
 	const struct sg_ver *ver = sg_read_ver(v->s, SG_K_NODE, idx, v->snap);
 	const struct sg_node_ver *n;
@@ -450,7 +616,10 @@ static void visit(struct vctx *v, uint32_t idx, const struct level *parent, int 
 	lv.inside = parent->inside;
 	lv.has_cam = 0;
 	lv.props = parent->props;
+	lv.pend = parent->pend;
 	lv.mat = UINT32_MAX;
+	lv.xlate = 0;
+	lv.up = NULL;
 
 	if (n->params && (n->params->has & SG_HAS_CAM3D) && !overlay) {
 		setup_camera(v, &n->params->cam3d, &cam);
@@ -467,6 +636,8 @@ static void visit(struct vctx *v, uint32_t idx, const struct level *parent, int 
 		lv.scale = parent->scale;
 		lv.rigid = parent->rigid;
 		lv.mat = parent->overlay == overlay ? parent->mat : UINT32_MAX;
+		lv.xlate = parent->xlate && parent->overlay == overlay;
+		lv.up = parent->up;
 	} else if (n->xlate) {
 		/* A translation (most leaves): only the last column changes, and
 		 * lengths are the parent's.  The column is local[12..15] (xlate
@@ -482,6 +653,8 @@ static void visit(struct vctx *v, uint32_t idx, const struct level *parent, int 
 		glm_mat4_mulv((vec4 *)parent->mv, t, lv.mv[3]);
 		lv.scale = parent->scale;
 		lv.rigid = parent->rigid;
+		lv.xlate = parent->overlay == overlay;
+		lv.up = parent;
 	} else {
 		/* mv = view * model = parent's mv * local. */
 		mat4 local;
@@ -499,16 +672,11 @@ static void visit(struct vctx *v, uint32_t idx, const struct level *parent, int 
 	if (lv.cam && !lv.inside && !overlay && !n->empty) {
 		vec4 c4 = {n->center[0], n->center[1], n->center[2], 1}, w;
 		float r = n->radius * lv.scale;
-		int k, in = 1;
+		int in;
 		glm_mat4_mulv(lv.model, c4, w);
-		for (k = 0; k < 6; k++) {
-			float dist = glm_vec3_dot((float *)lv.cam->planes[k], w) + lv.cam->planes[k][3];
-			if (dist < -r) {
-				v->d->culled++;
-				return;
-			}
-			if (dist < r)
-				in = 0;
+		if ((in = sphere_test(lv.cam, w, r)) < 0) {
+			v->d->culled++;
+			return;
 		}
 		lv.inside = in;
 	}
@@ -520,16 +688,12 @@ static void visit(struct vctx *v, uint32_t idx, const struct level *parent, int 
 	if (n->has_cb && n->view_pre && n->view_pre((sg_node){sg_handle_make(idx, n->v.gen)}, &info, n->view_user) == SG_CB_PRUNE)
 		return;
 
-	if (n->props.set) {
-		struct sg_dlist *d = v->d;
-		if (d->nprops == d->capprops &&
-		    grow((void **)&d->props, &d->capprops, d->nprops + 1, sizeof *d->props)) {
-			v->oom = 1;
+	if (n->pprops.set) {
+		/* Over the parent's effective props, merged once for all its
+		 * children that set their own. */
+		if ((lv.props = level_props(v, parent)) == UINT32_MAX)
 			return;
-		}
-		/* Merged in place: the list's copy is the only one. */
-		merge_props(&d->props[d->nprops], &d->props[parent->props], &n->props);
-		lv.props = d->nprops++;
+		lv.pend = n;
 	}
 	if (n->params && !overlay) {
 		const struct sg_params *pa = n->params;
@@ -664,6 +828,7 @@ void sg_view_stage_ex(struct sg_pipe *p, struct sg_dlist *d, sg_node root, int i
 		v.ch = ch;
 		v.chan_bit = d->nchan == 1 ? SG_CHANNEL_BOTH : c == 0 ? SG_CHANNEL_LEFT : SG_CHANNEL_RIGHT;
 		v.last_props[0] = v.last_props[1] = UINT32_MAX;
+		v.last_pend[0] = v.last_pend[1] = NULL;
 		v.last_mat[0] = v.last_mat[1] = UINT32_MAX;
 		v.lights = NULL;
 		v.lights_mat = 0;
@@ -673,7 +838,10 @@ void sg_view_stage_ex(struct sg_pipe *p, struct sg_dlist *d, sg_node root, int i
 		top.rigid = 1;
 		top.mask = SG_MASK_DEFAULT;
 		top.props = 0;
+		top.pend = NULL;
 		top.mat = UINT32_MAX;
+		top.xlate = 0;
+		top.up = NULL;
 		top.inside = 0;
 		top.overlay = 0;
 		top.cam = NULL;
