@@ -39,12 +39,24 @@ def ratio(x, y):
 
 def paired(sc, b, k):
     """b's value over the floor's, pair by pair: (median, low, high, pairs).
-    scripts/compare times each backend and the floor back to back in every
-    repetition; a ratio of medians would mix minutes the machine ran at
-    different speeds."""
-    fl = {r["rep"]: r[k] for r in by.get((sc, "floor"), []) if k in r and "rep" in r}
-    q = [r[k] / fl[r["rep"]] for r in by.get((sc, b), [])
-         if k in r and fl.get(r.get("rep"))]
+    scripts/compare runs each backend between two floor runs (slots i and
+    i + 1 of its repetition) and the ratio is to their mean; a ratio of
+    medians would mix minutes the machine ran at different speeds.  Records
+    without a slot (older runs) pair by repetition alone."""
+    fl = {}
+    for r in by.get((sc, "floor"), []):
+        if k in r and "rep" in r:
+            fl[(r["rep"], r.get("slot"))] = r[k]
+    q = []
+    for r in by.get((sc, b), []):
+        if k not in r or "rep" not in r:
+            continue
+        if "slot" in r:
+            f = [fl[x] for x in ((r["rep"], r["slot"]), (r["rep"], r["slot"] + 1)) if fl.get(x)]
+        else:
+            f = [fl[(r["rep"], None)]] if fl.get((r["rep"], None)) else []
+        if f:
+            q.append(r[k] / (sum(f) / len(f)))
     return (statistics.median(q), min(q), max(q), len(q)) if q else None
 
 def machine():
@@ -69,7 +81,7 @@ w(f"Produced by `scripts/compare --{a.mode}` in {a.seconds} s on {machine()}. "
   "Backends ran alternately, point by point; figures are medians over repetitions, "
   "ratios are to the baseline (`mutex`) from the same run. The machine is shared and noisy: "
   "read ratios, not absolute times. A target against the hand-written floor is the median of "
-  "ratios taken pair by pair: each repetition times every backend and the floor back to back. Nothing here is asserted; see docs/bench/README.md for how to read it.\n")
+  "ratios taken pair by pair: each repetition runs every backend between two floor runs, and each ratio is to their mean. Nothing here is asserted; see docs/bench/README.md for how to read it.\n")
 
 cols = [("fps", "frames/s"), ("frame_ms_p50", "frame ms p50"), ("frame_ms_p99", "frame ms p99"),
         ("view_ms_p50", "view ms"), ("render_ms_p50", "render ms"), ("write_us_p50", "write us p50"),
