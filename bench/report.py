@@ -59,6 +59,14 @@ def paired(sc, b, k):
             q.append(r[k] / (sum(f) / len(f)))
     return (statistics.median(q), min(q), max(q), len(q)) if q else None
 
+def within_rep(num, den, b, k):
+    """num's value over den's for backend b, repetition by repetition (the
+    compare script runs them back to back): (median, low, high, pairs).
+    None without pairs."""
+    d = {r["rep"]: r[k] for r in by.get((den, b), []) if k in r and "rep" in r}
+    q = [r[k] / d[r["rep"]] for r in by.get((num, b), []) if k in r and d.get(r.get("rep"))]
+    return (statistics.median(q), min(q), max(q), len(q)) if q else None
+
 def machine():
     cpu = "?"
     try:
@@ -127,7 +135,11 @@ for b in backends:
     target(f"{b}: view stage ns per visible leaf, 10k leaves (<= 70)", med("scale-10000", b, "view_ns_per_leaf_p50"), lambda v: v <= 70)
 for b in backends[1:]:
     target(f"{b}: writer p99 / mutex's, read-mostly (<= 0.01)", ratio(med("read-mostly", b, "write_us_p99"), med("read-mostly", "mutex", "write_us_p99")), lambda v: v <= 0.01)
-    target(f"{b}: frames/s with 2 writers / with none (>= 0.95)", ratio(med("writers-2", b, "fps"), med("writers-0", b, "fps")), lambda v: v >= 0.95)
+    name, pr = f"{b}: frames/s with 2 writers / with none (>= 0.95)", within_rep("writers-2", "writers-0", b, "fps")
+    if pr:
+        target_paired(name, pr, lambda v: v >= 0.95)
+    else: # records from before the pairing: the ratio of medians
+        target(name, ratio(med("writers-2", b, "fps"), med("writers-0", b, "fps")), lambda v: v >= 0.95)
     target(f"{b}: frames/s, no writers / mutex's (>= 0.98)", ratio(med("read-only", b, "fps"), med("read-only", "mutex", "fps")), lambda v: v >= 0.98)
 for b in backends:
     t = sum(r.get("torn_frames", 0) for r in rows if r["backend"] == b)
