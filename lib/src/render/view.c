@@ -507,11 +507,11 @@ static void prefetch_children(struct vctx *v, const uint32_t *ids, uint32_t c)
  * The leaf most scenes are made of — a translation over one primitive, no
  * children, parameters or callbacks, drawn opaque in the 3D passes — drawn
  * here without a level of its own: visit() would copy two matrices and set
- * up a level, a callback record and a child loop for it, several times the
- * work of the draw.  The same arithmetic as visit() (the same calls on the
- * same operands), so the same culling and the same list.  Returns 0,
- * having changed nothing that matters, for any other node; visit() takes
- * those.
+ * up a level, a callback record and a child loop for it, about twice what
+ * emitting the draw costs.  The same arithmetic as visit() (the same calls
+ * on the same operands), so the same culling and the same list.  Returns
+ * 0, having changed nothing that matters, for any other node; visit()
+ * takes those.
  */
 static int visit_leaf(struct vctx *v, uint32_t idx, struct level *parent, int depth)
 {
