@@ -70,29 +70,34 @@ static void test_lit_golden(void **st)
 	sg_image_free(&im);
 }
 
-static void test_modes_and_retained_agree(void **st)
+/* Every processing mode, with either retained path, draws root as ref. */
+static void expect_every_mode(const sg_image *ref, sg_node root)
 {
 	sg_pipe_config c;
-	sg_image ref, im;
-	sg_node root = lit_scene();
-	int m;
+	sg_image im;
 	long nd;
-	int md;
-	(void)st;
-	cfg_init(&c, SG_MODE_MULTISTAGE);
-	ref = ru_render(scene, root, &c);
-	for (m = 0; m < SG_MODE_COUNT; m++) {
-		int r;
+	int m, r, md;
+	for (m = 0; m < SG_MODE_COUNT; m++)
 		for (r = 0; r < 2; r++) {
 			cfg_init(&c, (sg_mode)m);
 			c.retained = r ? SG_RETAINED_BUFFERS : SG_RETAINED_DISPLAY_LISTS;
 			im = ru_render(scene, root, &c);
-			ROK(sg_image_compare(&ref, &im, 0, &nd, &md));
+			ROK(sg_image_compare(ref, &im, 0, &nd, &md));
 			if (nd)
-				fail_msg("mode %d retained %d: %ld pixels differ", m, r, nd);
+				fail_msg("mode %d retained %d: %ld pixels differ (by up to %d)", m, r, nd, md);
 			sg_image_free(&im);
 		}
-	}
+}
+
+static void test_modes_and_retained_agree(void **st)
+{
+	sg_pipe_config c;
+	sg_image ref;
+	sg_node root = lit_scene();
+	(void)st;
+	cfg_init(&c, SG_MODE_MULTISTAGE);
+	ref = ru_render(scene, root, &c);
+	expect_every_mode(&ref, root);
 	sg_image_free(&ref);
 }
 
@@ -173,10 +178,10 @@ static sg_node props_scene(int merged, int none)
 static void test_props_carried_as_merged(void **st)
 {
 	sg_pipe_config c;
-	sg_image ref, im, bare;
+	sg_image ref, bare;
 	sg_node packed = props_scene(0, 0), merged = props_scene(1, 0), none = props_scene(0, 1);
 	long nd;
-	int md, m;
+	int md;
 	(void)st;
 	cfg_init(&c, SG_MODE_MULTISTAGE);
 	ref = ru_render(scene, merged, &c);
@@ -184,14 +189,7 @@ static void test_props_carried_as_merged(void **st)
 	ROK(sg_image_compare(&ref, &bare, 0, &nd, &md));
 	if (nd < 1000)
 		fail_msg("properties changed only %ld pixels", nd);
-	for (m = 0; m < SG_MODE_COUNT; m++) {
-		cfg_init(&c, (sg_mode)m);
-		im = ru_render(scene, packed, &c);
-		ROK(sg_image_compare(&ref, &im, 0, &nd, &md));
-		if (nd)
-			fail_msg("mode %d: %ld pixels differ (by up to %d) from the merged properties", m, nd, md);
-		sg_image_free(&im);
-	}
+	expect_every_mode(&ref, packed);
 	sg_image_free(&bare);
 	sg_image_free(&ref);
 }

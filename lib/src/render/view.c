@@ -129,17 +129,22 @@ static uint32_t add_props(struct vctx *v, const sg_props *pr)
 	return d->nprops++;
 }
 
-/* Where the next entry of l goes: the list, or *tmp in serial mode's opaque
- * pass (done() executes it there); NULL without memory. */
-static inline struct sg_dl_entry *entry_slot(struct vctx *v, struct sg_dl_vec *l, struct sg_dl_entry *tmp)
+/* Where the next k entries of l go: the list, or tmp (room for k) in
+ * serial mode's opaque pass (done() executes them there); NULL without
+ * memory. */
+static inline struct sg_dl_entry *entry_slots(struct vctx *v, struct sg_dl_vec *l, uint32_t k,
+                                              struct sg_dl_entry *tmp)
 {
+	struct sg_dl_entry *e;
 	if (v->immediate && l == &v->ch->opaque)
 		return tmp;
-	if (l->n == l->cap && grow((void **)&l->e, &l->cap, l->n + 1, sizeof *l->e)) {
+	if (l->n + k > l->cap && grow((void **)&l->e, &l->cap, l->n + k, sizeof *l->e)) {
 		v->oom = 1;
 		return NULL;
 	}
-	return &l->e[l->n++];
+	e = &l->e[l->n];
+	l->n += k;
+	return e;
 }
 
 static inline void done(struct vctx *v, struct sg_dl_entry *e, struct sg_dl_entry *tmp)
@@ -151,7 +156,7 @@ static inline void done(struct vctx *v, struct sg_dl_entry *e, struct sg_dl_entr
 static inline void emit(struct vctx *v, struct sg_dl_vec *l, uint32_t op, uint32_t value, const void *data,
                         const void *aux)
 {
-	struct sg_dl_entry tmp, *e = entry_slot(v, l, &tmp);
+	struct sg_dl_entry tmp, *e = entry_slots(v, l, 1, &tmp);
 	if (!e)
 		return;
 	e->op = op;
@@ -293,6 +298,12 @@ static const struct sg_tex_ver *prim_tex(struct vctx *v, const struct sg_prim_ve
 	return tv && !tv->dead && tv->gen == pv->tex_gen ? CTEX(tv) : NULL;
 }
 
+/* The opacity of props (index), with pend's over them if pend. */
+static float draw_opacity(const struct vctx *v, uint32_t props, const struct sg_node_ver *pend)
+{
+	return pend && (pend->pprops.set & SG_PROP_OPACITY) ? pend->opacity : v->d->props[props].opacity;
+}
+
 /* One draw of the opaque (k 0) or 2D (k 1) pass: the props (index props,
  * with pend's over them if pend) and the modelview (matrix mat, or, with
  * col, mat with col for its last column) where they change, then the draw. */
@@ -305,24 +316,17 @@ static void emit_draw(struct vctx *v, int k, uint32_t props, const struct sg_nod
 		if (pend) {
 			/* Only the fields the node sets, copied into the list as
 			 * the version packed them, in whole entries. */
-			struct sg_dl_entry tmp[SG_DL_PROPS_MAX], *e = tmp;
+			struct sg_dl_entry tmp[SG_DL_PROPS_MAX], *e;
 			const unsigned char *src = (const unsigned char *)&pend->pprops;
 			uint32_t j, ne = SG_DL_PROPS_ENTRIES(pend->props_len);
-			if (!(v->immediate && l == &v->ch->opaque)) {
-				if (l->n + ne > l->cap && grow((void **)&l->e, &l->cap, l->n + ne, sizeof *l->e)) {
-					v->oom = 1;
-					return;
-				}
-				e = &l->e[l->n];
-				l->n += ne;
-			}
+			if (!(e = entry_slots(v, l, ne, tmp)))
+				return;
 			e->op = OP_PROPS_SET;
 			e->value = props;
 			memcpy(e->pack, src, sizeof e->pack);
 			for (j = 1; j < ne; j++)
 				memcpy(&e[j], src + sizeof e->pack + (j - 1) * sizeof *e, sizeof *e);
-			if (e == tmp)
-				sg_exec_entry(v->p, v->d, tmp);
+			done(v, e, tmp);
 		} else {
 			emit(v, l, OP_PROPS, props, NULL, NULL);
 		}
@@ -330,7 +334,7 @@ static void emit_draw(struct vctx *v, int k, uint32_t props, const struct sg_nod
 		v->last_pend[k] = pend;
 	}
 	if (col) {
-		struct sg_dl_entry tmp, *e = entry_slot(v, l, &tmp);
+		struct sg_dl_entry tmp, *e = entry_slots(v, l, 1, &tmp);
 		if (!e)
 			return;
 		e->op = OP_XLATE;
@@ -349,8 +353,7 @@ static void emit_draw(struct vctx *v, int k, uint32_t props, const struct sg_nod
 static void emit_prim(struct vctx *v, struct level *lv, uint32_t slot, const struct sg_prim_ver *pv, int overlay)
 {
 	const struct sg_tex_ver *tex;
-	float opacity = lv->pend && (lv->pend->pprops.set & SG_PROP_OPACITY) ? lv->pend->opacity
-	                                                                    : v->d->props[lv->props].opacity;
+	float opacity = draw_opacity(v, lv->props, lv->pend);
 	uint32_t m;
 	if (!pv->a[SG_ATTR_POSITION])
 		return; /* nothing to draw yet */
@@ -519,7 +522,6 @@ static int visit_leaf(struct vctx *v, uint32_t idx, struct level *parent, int de
 	const struct sg_node_ver *n, *pend;
 	const struct sg_prim_ver *pv;
 	uint32_t mask, passes, props, m;
-	float opacity;
 	vec4 t, col;
 	if (!ver || ver->dead || depth >= SG_VIEW_MAX_DEPTH || v->pick || parent->overlay)
 		return 0;
@@ -552,8 +554,7 @@ static int visit_leaf(struct vctx *v, uint32_t idx, struct level *parent, int de
 		props = parent->props;
 		pend = parent->pend;
 	}
-	opacity = pend && (pend->pprops.set & SG_PROP_OPACITY) ? pend->opacity : v->d->props[props].opacity;
-	if (opacity < 1.0f)
+	if (draw_opacity(v, props, pend) < 1.0f)
 		return 0; /* the transparent pass wants the whole matrix */
 	pver = sg_read_ver(v->s, SG_K_PRIM, n->prim0, v->snap);
 	if (!pver || pver->dead)
