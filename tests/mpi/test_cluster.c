@@ -365,7 +365,7 @@ static int case_torn(int argc, char **argv, int latency, int nokeep)
 	sg_wall *w;
 	struct wr p = {0};
 	pthread_t th;
-	int f, t, writers = rank_ < 2, distinct = 0;
+	int f, t, more, writers = rank_ < 2, distinct = 0;
 	unsigned char last[3] = {0};
 	setup_ex(&argc, &argv, 0, nokeep, &cl, &s);
 	root = shared_root(cl, s);
@@ -378,7 +378,12 @@ static int case_torn(int argc, char **argv, int latency, int nokeep)
 	p.rank = rank_;
 	if (writers)
 		pthread_create(&th, NULL, painter, &p);
-	for (f = 0; f < 40; f++) {
+	/* At least 40 frames; more, up to a bound, until the writers' changes
+	 * have shown in enough of them that the tile check meant something. How
+	 * many land in 40 frames depends on the machine's load, so the count is
+	 * rank 0's decision, and every rank follows it because a frame is
+	 * collective. */
+	for (f = 0, more = 1; more; f++) {
 		sg_wall_stats ws;
 		uint64_t seq0;
 		OK(sg_wall_frame(w, root));
@@ -401,12 +406,16 @@ static int case_torn(int argc, char **argv, int latency, int nokeep)
 			memcpy(last, im.rgba, 3);
 			sg_image_free(&im);
 		}
+		more = f + 1 < 40 || (distinct <= 5 && f + 1 < 1000);
+		MPI_Bcast(&more, 1, MPI_INT, 0, MPI_COMM_WORLD);
 	}
 	if (writers) {
 		atomic_store(&p.stop, 1);
 		pthread_join(th, NULL);
 	}
-	CHECK(rank_ != 0 || distinct > 5, "only %d distinct frames: writers did not overlap", distinct);
+	if (rank_ == 0)
+		printf("rank 0: %d distinct images in %d frames\n", distinct, f);
+	CHECK(rank_ != 0 || distinct > 5, "only %d distinct images in %d frames: writers did not overlap", distinct, f);
 	OK(sg_wall_destroy(w));
 	OK(sg_cluster_verify(cl));
 	teardown(cl, s);
