@@ -356,6 +356,14 @@ static void *painter(void *arg)
 	return NULL;
 }
 
+/* At least TORN_FRAMES frames; more, up to TORN_FRAMES_MAX, until the
+ * writers' changes have shown in TORN_CHANGES of them, so that the tile
+ * check meant something.  How many land per frame depends on the machine's
+ * load (and on the latency: fewer with agreements made frames ahead), so
+ * the count is rank 0's decision, and every rank follows it because a frame
+ * is collective. */
+enum { TORN_FRAMES = 40, TORN_FRAMES_MAX = 1000, TORN_CHANGES = 6 };
+
 static int case_torn(int argc, char **argv, int latency, int nokeep)
 {
 	sg_cluster *cl;
@@ -378,11 +386,6 @@ static int case_torn(int argc, char **argv, int latency, int nokeep)
 	p.rank = rank_;
 	if (writers)
 		pthread_create(&th, NULL, painter, &p);
-	/* At least 40 frames; more, up to a bound, until the writers' changes
-	 * have shown in enough of them that the tile check meant something. How
-	 * many land in 40 frames depends on the machine's load, so the count is
-	 * rank 0's decision, and every rank follows it because a frame is
-	 * collective. */
 	for (f = 0, more = 1; more; f++) {
 		sg_wall_stats ws;
 		uint64_t seq0;
@@ -406,7 +409,7 @@ static int case_torn(int argc, char **argv, int latency, int nokeep)
 			memcpy(last, im.rgba, 3);
 			sg_image_free(&im);
 		}
-		more = f + 1 < 40 || (distinct <= 5 && f + 1 < 1000);
+		more = f + 1 < TORN_FRAMES || (distinct < TORN_CHANGES && f + 1 < TORN_FRAMES_MAX);
 		MPI_Bcast(&more, 1, MPI_INT, 0, MPI_COMM_WORLD);
 	}
 	if (writers) {
@@ -415,7 +418,7 @@ static int case_torn(int argc, char **argv, int latency, int nokeep)
 	}
 	if (rank_ == 0)
 		printf("rank 0: %d distinct images in %d frames\n", distinct, f);
-	CHECK(rank_ != 0 || distinct > 5, "only %d distinct images in %d frames: writers did not overlap", distinct, f);
+	CHECK(rank_ != 0 || distinct >= TORN_CHANGES, "only %d distinct images in %d frames: writers did not overlap", distinct, f);
 	OK(sg_wall_destroy(w));
 	OK(sg_cluster_verify(cl));
 	teardown(cl, s);
