@@ -22,8 +22,12 @@
  *     and the writer-private fields of slots need no other lock.
  *
  *   - sg_sync_read_lock/unlock bracket a reader section.  What a backend
- *     promises about them is the one thing that differs: the baseline makes
- *     them exclude writers (the paper's policy), rcu lets writers go on.
+ *     promises about them is the one thing that differs: mutex (the
+ *     baseline) makes them exclude writers (the paper's policy: a
+ *     writer-preferring rwlock, so readers also wait for a writer); rcu
+ *     (liburcu read-side critical sections) and epoch (ck_epoch sections)
+ *     let writers go on, and their read_lock never waits for a writer or
+ *     a grace period (a thread's first section registers it, once).
  *
  *   - A superseded version is freed only after sg_sync_grace_period() has
  *     returned on the reclaimer thread (no reader section that could have
@@ -52,6 +56,8 @@ void sg_sync_destroy(struct sg_sync *y);
 /*
  * Writer serialization.  Held for a whole transaction.  Not recursive.  A
  * writer never holds a reader section at the same time (the core refuses).
+ * mutex: the rwlock held exclusively, so it also waits for open reader
+ * sections; rcu and epoch: one pthread mutex that readers never take.
  */
 void sg_sync_write_lock(struct sg_sync *y);
 void sg_sync_write_unlock(struct sg_sync *y);
@@ -67,7 +73,10 @@ void sg_sync_read_unlock(struct sg_sync *y);
 /*
  * Called on the reclaimer thread: returns once every reader section that
  * was open when it was called has ended.  Afterwards the caller may free
- * what those sections could have reached (subject to the pins).
+ * what those sections could have reached (subject to the pins).  mutex
+ * takes the rwlock exclusively and gives it back; rcu calls
+ * synchronize_rcu(); epoch calls ck_epoch_synchronize_wait(), yielding and
+ * then sleeping while a section holds it back (variants/epoch/).
  */
 void sg_sync_grace_period(struct sg_sync *y);
 
@@ -82,13 +91,16 @@ uint64_t sg_sync_key_next(struct sg_sync *y);
  * The reader/writer policy for frames.  1: a whole frame, from its begin to
  * its last stage, is one reader section (the paper's policy: updates and
  * rendering do not overlap; the pipe holds the section in the caller's
- * thread and its stage threads read under it).  0: only traversals are
- * reader sections, and writers commit while frames render.
+ * thread and its stage threads read under it): mutex.  0: only traversals
+ * are reader sections, and writers commit while frames render: rcu and
+ * epoch (variants/common/writer_mutex.c).
  */
 int sg_sync_frame_exclusive(void);
 
 /* Called by a thread that used reader sections, before it exits (optional:
- * the backend also cleans up at thread exit by itself). */
+ * the backend also cleans up at thread exit by itself).  rcu unregisters
+ * the thread from liburcu, epoch gives its ck_epoch record back for reuse;
+ * mutex has nothing to do. */
 void sg_sync_thread_offline(struct sg_sync *y);
 
 #endif
