@@ -1,4 +1,5 @@
-/*
+/**
+ * @file
  * sg/image.h — RGBA8 images in memory and as PNG files.
  *
  * The renderer reads its frames back as sg_image values; tests compare them
@@ -40,13 +41,14 @@
 extern "C" {
 #endif
 
+/** An RGBA8 image in memory (layout and ownership above). */
 typedef struct sg_image {
-	int width;           /* pixels per row, > 0 when rgba != NULL */
-	int height;          /* rows, > 0 when rgba != NULL */
-	unsigned char *rgba; /* width * height * 4 bytes, rows top-down */
+	int width;           /**< pixels per row, > 0 when rgba != NULL */
+	int height;          /**< rows, > 0 when rgba != NULL */
+	unsigned char *rgba; /**< width * height * 4 bytes, rows top-down */
 } sg_image;
 
-/*
+/**
  * Allocates a w x h image with every byte zero (transparent black).
  *
  * `img` must be empty (zeroed, or released by sg_image_free()): a buffer it
@@ -58,14 +60,14 @@ typedef struct sg_image {
  */
 sg_status sg_image_alloc(sg_image *img, int w, int h);
 
-/*
+/**
  * Releases the buffer `img` owns and resets it to empty (width = height = 0,
  * rgba = NULL), so a second call, or a call on an empty image, does nothing.
  * NULL is accepted.
  */
 void sg_image_free(sg_image *img);
 
-/*
+/**
  * Writes `img` to `path` as an 8-bit RGBA PNG (colour type 6, no interlace),
  * replacing any file there.  The whole file is encoded in memory first, so
  * an encoder failure touches nothing on disk; when writing or closing the
@@ -78,7 +80,7 @@ void sg_image_free(sg_image *img);
  */
 sg_status sg_image_write_png(const sg_image *img, const char *path);
 
-/*
+/**
  * Reads the PNG file at `path` into `out`, converting any PNG colour type and
  * bit depth to RGBA8 (tRNS transparency is applied; no gamma correction, so
  * a file written by sg_image_write_png() reads back byte for byte).
@@ -94,7 +96,7 @@ sg_status sg_image_write_png(const sg_image *img, const char *path);
  */
 sg_status sg_image_read_png(sg_image *out, const char *path);
 
-/*
+/**
  * Copies all of `src` into `dst` with src's top-left pixel at column x, row y
  * of dst (top-left origin, rows top-down, as everywhere here).  The bytes are
  * copied as they are, alpha included: no blending.  Used to compose the
@@ -111,7 +113,7 @@ sg_status sg_image_read_png(sg_image *out, const char *path);
  */
 sg_status sg_image_blit(sg_image *dst, int x, int y, const sg_image *src);
 
-/*
+/**
  * Compares two images of the same size pixel by pixel.  A pixel differs
  * when any of its four channels (alpha included) differs by more than
  * `tolerance` (so tolerance 0 asks for exact equality).
@@ -129,7 +131,7 @@ sg_status sg_image_blit(sg_image *dst, int x, int y, const sg_image *src);
 sg_status sg_image_compare(const sg_image *a, const sg_image *b, int tolerance,
 		     long *ndiff, int *maxdiff);
 
-/*
+/**
  * Reverses the order of the rows of `img` in place: converts the bottom-up
  * rows that glReadPixels and OSMesa (by default) produce to top-down, or
  * back.  Allocates nothing, so it cannot fail.  NULL and empty images are

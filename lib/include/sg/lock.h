@@ -1,4 +1,5 @@
-/*
+/**
+ * @file
  * sg/lock.h — subtree locks: one call locks a whole subtree against other
  * writers (the hierarchical locking the paper leaves open, 4.4).
  *
@@ -8,8 +9,8 @@
  * primitive held by such a node, or the subtree's topology — moving a node
  * into or out of it counts.  Those calls wait, or answer SG_EBUSY where
  * waiting could deadlock (see below); writers elsewhere in the graph go on.
- * Readers are never blocked on the rcu backend; on the baseline they follow
- * its frame policy as always.
+ * Readers are never blocked by a lock: on rcu and epoch they never wait;
+ * on mutex they follow its frame policy as always (sg/txn.h).
  *
  * Conflicts: subtree locks of different threads on an ancestor and a
  * descendant (or the same node) conflict; disjoint subtrees do not.  A
@@ -28,6 +29,12 @@
  * threads, that lock's ancestors — never R's subtree, whatever its size.
  * Writer calls pay one upward walk per touched node while any subtree lock
  * is held, and nothing when none is.
+ *
+ * Threads and waiting.  Any thread may lock and unlock; a lock belongs to
+ * the thread that took it.  The three calls are writer calls (sg/txn.h):
+ * they take the scene's writer serialization for a moment, so on mutex
+ * they also wait for open frames, and inside a reader section they answer
+ * SG_ESTATE.  Their errors beyond every writer call's are said below.
  */
 #ifndef SG_LOCK_H
 #define SG_LOCK_H
@@ -38,8 +45,19 @@
 extern "C" {
 #endif
 
+/**
+ * Locks the subtree below `root` (root included) for the calling thread,
+ * or adds a level if it holds it already.  Waits while a conflicting lock
+ * of another thread is held — unless the caller holds a lock itself or is
+ * inside a transaction: SG_EBUSY then.
+ */
 sg_status sg_subtree_lock(sg_scene *s, sg_node root);
+/** sg_subtree_lock without waiting for another thread's lock: SG_EBUSY
+ * instead.  It still waits for the writer serialization. */
 sg_status sg_subtree_trylock(sg_scene *s, sg_node root); /* SG_EBUSY instead of waiting */
+/** Releases one level of the caller's subtree lock on root; waiting
+ * threads go on when the last level goes.
+ * Errors: SG_ESTATE if the caller does not hold it. */
 sg_status sg_subtree_unlock(sg_scene *s, sg_node root);  /* SG_ESTATE if not the owner */
 
 #ifdef __cplusplus

@@ -1,4 +1,5 @@
-/*
+/**
+ * @file
  * sg/pipe.h — rendering pipes (paper 4.1, 5).
  *
  * A pipe is one OSMesa context with its colour and depth buffers, its
@@ -13,13 +14,13 @@
  * contexts are not to be shared between threads).  Depending on the mode
  * the pipe runs stages in threads of its own:
  *
- *   SG_MODE_SERIAL                one traversal that draws as it goes;
- *   SG_MODE_MULTISTAGE            view, then render, in the caller; no latency;
- *   SG_MODE_MULTISTAGE_PARALLEL   view and render in two pipe threads,
- *                                 concurrently, on multi-buffered draw
- *                                 lists; one frame of latency;
- *   SG_MODE_VIEW_PARALLEL         view in a pipe thread, render in the
- *                                 caller; one frame of latency.
+ *     SG_MODE_SERIAL                one traversal that draws as it goes;
+ *     SG_MODE_MULTISTAGE            view, then render, in the caller; no latency;
+ *     SG_MODE_MULTISTAGE_PARALLEL   view and render in two pipe threads,
+ *                                   concurrently, on multi-buffered draw
+ *                                   lists; one frame of latency;
+ *     SG_MODE_VIEW_PARALLEL         view in a pipe thread, render in the
+ *                                   caller; one frame of latency.
  *
  * With one frame of latency, the image completed by frame N's call is
  * frame N-1's; sg_pipe_flush completes the frame still in flight.
@@ -31,6 +32,19 @@
  *
  * Frames are frame accurate: each frame draws one snapshot of the scene,
  * and everything it draws stays alive until its render stage is done.
+ *
+ * Waiting, by backend.  mutex: a frame is one reader section from its
+ * begin to its wait (the paper's policy, enforced), so a frame's begin
+ * waits while another thread's transaction is open (or a writer waits),
+ * and writers wait until the frame is done.  rcu and epoch: frames never
+ * wait for writers and writers never wait for frames; each frame draws the
+ * snapshot it took at its view stage.  A frame's begin and sg_pipe_flush
+ * are refused inside the calling thread's transaction or reader section,
+ * picking inside its transaction (SG_ESTATE), where on mutex they would
+ * wait for themselves.
+ *
+ * Errors every pipe call may answer: SG_EINVAL (pipe NULL), SG_ETHREAD
+ * (not the pipe's thread).  Each call lists the others.
  */
 #ifndef SG_PIPE_H
 #define SG_PIPE_H
@@ -42,101 +56,152 @@
 extern "C" {
 #endif
 
+/** A rendering pipe: one OSMesa context and its renderer (opaque). */
 typedef struct sg_pipe sg_pipe;
 
+/** Processing mode: which threads run a frame's stages (above). */
 typedef enum sg_mode {
-	SG_MODE_SERIAL = 0,
-	SG_MODE_MULTISTAGE,
-	SG_MODE_MULTISTAGE_PARALLEL,
-	SG_MODE_VIEW_PARALLEL,
-	SG_MODE_COUNT
+	SG_MODE_SERIAL = 0,          /**< one traversal that draws as it goes */
+	SG_MODE_MULTISTAGE,          /**< view, then render, in the caller (the default) */
+	SG_MODE_MULTISTAGE_PARALLEL, /**< view and render in two pipe threads; latency 1 */
+	SG_MODE_VIEW_PARALLEL,       /**< view in a pipe thread, render in the caller; latency 1 */
+	SG_MODE_COUNT                /**< the number of modes; not a mode */
 } sg_mode;
 
+/** Stereo: how the camera's two eyes are drawn. */
 typedef enum sg_stereo {
-	SG_STEREO_MONO = 0,
-	SG_STEREO_ANAGLYPH, /* red (left eye) / blue-green (right) into one image */
-	SG_STEREO_PAIR,     /* left and right eyes into two images */
+	SG_STEREO_MONO = 0, /**< one eye, no stereo */
+	SG_STEREO_ANAGLYPH, /**< red (left eye) / blue-green (right) into one image */
+	SG_STEREO_PAIR,     /**< left and right eyes into two images */
 } sg_stereo;
 
+/** How the context cache retains primitives in GL. */
 typedef enum sg_retained {
-	SG_RETAINED_DISPLAY_LISTS = 0, /* the default, as in the paper */
-	SG_RETAINED_BUFFERS,           /* vertex/index buffer objects */
+	SG_RETAINED_DISPLAY_LISTS = 0, /**< the default, as in the paper */
+	SG_RETAINED_BUFFERS,           /**< vertex/index buffer objects */
 } sg_retained;
 
+/** A pipe's configuration (sg_pipe_config_default gives the defaults). */
 typedef struct sg_pipe_config {
-	int width, height;                 /* this pipe's image (the tile) */
-	int display_width, display_height; /* the virtual display; 0: the tile's */
-	int tile_x, tile_y;                /* tile's top-left pixel in the display */
-	sg_mode mode;
-	uint32_t passes;                   /* SG_PASS_* enabled (default all) */
-	sg_stereo stereo;
-	sg_retained retained;
-	float clear[4];                    /* background unless the scene sets one */
-	int delete_budget;                 /* GL deletions per frame (default 256) */
+	int width;                         /**< this pipe's image (the tile): pixels across, 1..8192 */
+	int height;                        /**< ... and down, 1..8192 */
+	int display_width;                 /**< the virtual display; 0: the tile's */
+	int display_height;                /**< the virtual display; 0: the tile's */
+	int tile_x;                        /**< tile's top-left pixel in the display: column */
+	int tile_y;                        /**< ... and row */
+	sg_mode mode;                      /**< processing mode (default SG_MODE_MULTISTAGE) */
+	uint32_t passes;                   /**< SG_PASS_* enabled (default all) */
+	sg_stereo stereo;                  /**< default SG_STEREO_MONO */
+	sg_retained retained;              /**< default SG_RETAINED_DISPLAY_LISTS */
+	float clear[4];                    /**< background unless the scene sets one (default opaque black) */
+	int delete_budget;                 /**< GL deletions per frame (default 256) */
 } sg_pipe_config;
 
+/** Fills `cfg` with the defaults above for a width x height image (NULL:
+ * does nothing). */
 void sg_pipe_config_default(sg_pipe_config *cfg, int width, int height);
 
+/**
+ * Creates a pipe on scene `s` into `*out`: its GL context, and the stage
+ * threads its mode needs.  Any thread; that thread owns the pipe.  Never
+ * waits for writers.
+ *
+ * Errors: SG_EINVAL (a NULL argument; a size outside 1..8192; a tile not
+ * inside the display; a bad mode, stereo, retained, passes or
+ * delete_budget), SG_EGL (OSMesa fails, or GALLIUM_DRIVER names a driver
+ * other than llvmpipe or softpipe), SG_ENOMEM (no memory or no thread).
+ */
 sg_status sg_pipe_create(sg_scene *s, const sg_pipe_config *cfg, sg_pipe **out);
-/* Completes frames in flight, deletes every GL object, the context and the
- * pipe's threads.  NULL is accepted. */
+/** Completes frames in flight, deletes every GL object, the context and the
+ * pipe's threads.  NULL is accepted.  The pipe's thread only. */
 sg_status sg_pipe_destroy(sg_pipe *p);
 
-/* Renders a frame of the graph below `root` (blocking, like rmFrame). */
+/**
+ * Renders a frame of the graph below `root` (blocking, like rmFrame):
+ * sg_pipe_frame_begin, then sg_pipe_wait.  In the latency modes the image
+ * it completes is the previous frame's.
+ *
+ * Errors: those of the two calls.
+ */
 sg_status sg_pipe_frame(sg_pipe *p, sg_node root);
-/* Non-blocking form: starts the frame and returns; sg_pipe_wait completes
- * it.  A second begin before the wait answers SG_ESTATE. */
+/** Non-blocking form: starts the frame and returns; sg_pipe_wait completes
+ * it.  In the modes without stage threads it does all the work itself.
+ * Errors: SG_ESTATE (a begun frame not waited for, or inside the caller's
+ * transaction or reader section). */
 sg_status sg_pipe_frame_begin(sg_pipe *p, sg_node root);
+/** Waits for the frame begun by sg_pipe_frame_begin and answers its
+ * status: SG_ESTALE (root is not a live node), SG_ENOMEM (draw list
+ * incomplete).  Errors: SG_ESTATE (no frame begun). */
 sg_status sg_pipe_wait(sg_pipe *p);
-/* Completes the frame still in flight in the latency modes (no-op otherwise). */
+/** Completes the frame still in flight in the latency modes (no-op
+ * otherwise), so that sg_pipe_read_image gives the last frame drawn.
+ * Errors: SG_ESTATE (a begun frame not waited for, or inside the caller's
+ * transaction or reader section). */
 sg_status sg_pipe_flush(sg_pipe *p);
 
-/*
+/**
  * Copies the last completed image (eye 0: mono, anaglyph or left; eye 1:
- * right, SG_STEREO_PAIR only) into `out`, allocated by the call (free with
- * sg_image_free).  Rows top-down.  SG_ENOENT before the first image.
+ * right, SG_STEREO_PAIR only) into `out`, which must be empty and is
+ * allocated by the call (free with sg_image_free).  Rows top-down.  Never
+ * waits for writers.
+ *
+ * Errors: SG_EINVAL (out NULL, or an eye not drawn), SG_ENOENT (before the
+ * first image), SG_ENOMEM.
  */
 sg_status sg_pipe_read_image(sg_pipe *p, int eye, sg_image *out);
 
-/*
+/**
  * Picking (as OpenRM's rmFramePick): the primitives under pixel (x, y) of
  * this pipe's image (row 0 at the top), for the graph below `root` as the
  * pipe's next frame would draw it — same camera, tile, masks, culling,
  * switch and LOD choices (mono, or the left eye).  It reads one snapshot,
  * inside a reader section, so it sees the same consistent version a frame
- * does and never blocks writers on the rcu backend.  Triangles, strips,
+ * does and never blocks writers on the rcu and epoch backends (on mutex it
+ * waits for an open transaction, as a getter does).  Triangles, strips,
  * indexed triangles and quads are hit; points and lines are not.
  * Call from the pipe's thread, not between a frame's begin and its wait.
  */
 typedef struct sg_pick_hit {
-	sg_node node;       /* the node holding the primitive */
-	sg_prim prim;
-	uint32_t triangle;  /* index of the triangle within the primitive */
-	float depth;        /* window depth, 0 near .. 1 far, as GL's depth buffer */
-	float distance;     /* from the ray's start on the near plane, camera units */
-	float point[3];     /* hit point in the camera node's frame ("world") */
+	sg_node node;       /**< the node holding the primitive */
+	sg_prim prim;       /**< the primitive hit */
+	uint32_t triangle;  /**< index of the triangle within the primitive */
+	float depth;        /**< window depth, 0 near .. 1 far, as GL's depth buffer */
+	float distance;     /**< from the ray's start on the near plane, camera units */
+	float point[3];     /**< hit point in the camera node's frame ("world") */
 } sg_pick_hit;
 
-/* The nearest hit; SG_ENOENT if the ray hits nothing. */
+/** The nearest hit under pixel (x, y) into `*hit`.
+ * Errors: SG_EINVAL (hit NULL, or the pixel outside the image), SG_ENOENT
+ * (the ray hits nothing), SG_ESTALE (root is not a live node), SG_ESTATE
+ * (a begun frame not waited for, or inside the caller's transaction),
+ * SG_ENOMEM. */
 sg_status sg_pipe_pick(sg_pipe *p, sg_node root, int x, int y, sg_pick_hit *hit);
-/* Every hit along the ray, nearest first: up to cap in out, all in *count. */
+/** Every hit along the ray, nearest first: up to cap in out, all in
+ * *count (0 when nothing is hit, which is not an error).
+ * Errors: as sg_pipe_pick's, but for SG_ENOENT; SG_EINVAL also for count
+ * NULL or out NULL with cap > 0. */
 sg_status sg_pipe_pick_all(sg_pipe *p, sg_node root, int x, int y, sg_pick_hit *out, size_t cap, size_t *count);
 
+/** A pipe's counters (sg_pipe_stats_get). */
 typedef struct sg_pipe_stats {
-	uint64_t frames;        /* frames whose render stage completed */
-	uint64_t cache_hits;    /* draws that found a current retained object */
-	uint64_t rebuilds;      /* retained objects (re)built from a new key */
-	uint64_t deletions;     /* retained objects deleted */
-	uint64_t gl_alive;      /* retained GL objects alive in this context */
-	uint64_t draws;         /* primitives drawn in the last frame */
-	uint64_t culled;        /* subtrees culled in the last frame */
-	uint64_t dl_entries;    /* draw-list entries of the last frame */
-	uint64_t view_ns;       /* last frame's view stage */
-	uint64_t render_ns;     /* last frame's render stage (glFinish included) */
-	uint64_t seq;           /* snapshot the last completed frame drew */
-	uint64_t errors;        /* primitives skipped as malformed or out of memory */
+	uint64_t frames;        /**< frames whose render stage completed */
+	uint64_t cache_hits;    /**< draws that found a current retained object */
+	uint64_t rebuilds;      /**< retained objects (re)built from a new key */
+	uint64_t deletions;     /**< retained objects deleted */
+	uint64_t gl_alive;      /**< retained GL objects alive in this context */
+	uint64_t draws;         /**< primitives drawn in the last frame */
+	uint64_t culled;        /**< subtrees culled in the last frame */
+	uint64_t dl_entries;    /**< draw-list entries of the last frame */
+	uint64_t view_ns;       /**< last frame's view stage */
+	uint64_t render_ns;     /**< last frame's render stage (glFinish included) */
+	uint64_t seq;           /**< snapshot the last completed frame drew */
+	uint64_t errors;        /**< primitives skipped as malformed or out of memory */
 } sg_pipe_stats;
 
+/** Copies the pipe's counters into `*out`.  Any thread (the one pipe call
+ * that is not the owner's), at any time; waits only for the pipe's own
+ * short stats lock, never for writers or frames.
+ * Errors: SG_EINVAL (a NULL argument). */
 sg_status sg_pipe_stats_get(sg_pipe *p, sg_pipe_stats *out);
 
 #ifdef __cplusplus

@@ -1,4 +1,8 @@
-/* sg/sg.h — the whole public API. */
+/**
+ * @file
+ * sg/sg.h — the whole public API but the MPI module: includes every other
+ * header (sg/cluster.h separately, with the library sg_cluster).
+ */
 #ifndef SG_SG_H
 #define SG_SG_H
 #include "sg/status.h"

@@ -1,11 +1,15 @@
-/*
+/**
+ * @file
  * sg/status.h — status codes returned by every call of the library.
  *
- * Every public call returns an sg_status.  A call that returns anything but
- * SG_OK has changed nothing (SQLite's rule): the graph, the pools and the
- * caller's out-parameters are as they were.  sg_strerror() gives the fixed
+ * Every public call that can fail returns an sg_status.  A call that
+ * returns anything but SG_OK has changed nothing (SQLite's rule): the
+ * graph, the pools and the caller's out-parameters are as they were.  sg_strerror() gives the fixed
  * meaning of a code; sg_errmsg() gives the calling thread's last detailed
  * message ("sg_node_add_child: child is an ancestor of parent").
+ *
+ * Threads: both calls may be made from any thread at any time, inside
+ * transactions and reader sections too, and never wait.
  */
 #ifndef SG_STATUS_H
 #define SG_STATUS_H
@@ -14,29 +18,32 @@
 extern "C" {
 #endif
 
+/** What a call answers.  SG_OK is 0, so `if (st)` tests for failure. */
 typedef enum sg_status {
-	SG_OK = 0,
-	SG_EINVAL,   /* bad argument: NULL pointer, out-of-range enum or size */
-	SG_ESTALE,   /* handle is null, made up, or its object was destroyed */
-	SG_ENOMEM,   /* an allocation failed */
-	SG_ECYCLE,   /* the change would make the graph cyclic */
-	SG_EFULL,    /* a pool is at its capacity and may not grow */
-	SG_EBUSY,    /* the object is locked by another thread, or in use */
-	SG_EEXIST,   /* the relation already exists (child already added) */
-	SG_ENOENT,   /* the relation does not exist (child not present) */
-	SG_ESTATE,   /* call not valid now: no transaction open, nested frame */
-	SG_ETHREAD,  /* call made from a thread that does not own the object */
-	SG_EIO,      /* reading or writing a file failed, or it is malformed */
-	SG_EGL,      /* the GL/OSMesa layer failed */
-	SG_ETIMEDOUT,/* a bounded wait ran out */
-	SG_EREMOTE,  /* another rank failed, or a change set did not apply (sg/cluster.h) */
-	SG_STATUS_COUNT
+	SG_OK = 0,   /**< success */
+	SG_EINVAL,   /**< bad argument: NULL pointer, out-of-range enum or size */
+	SG_ESTALE,   /**< handle is null, made up, or its object was destroyed */
+	SG_ENOMEM,   /**< an allocation failed */
+	SG_ECYCLE,   /**< the change would make the graph cyclic */
+	SG_EFULL,    /**< a pool is at its capacity and may not grow */
+	SG_EBUSY,    /**< the object is locked by another thread, or in use */
+	SG_EEXIST,   /**< the relation already exists (child already added) */
+	SG_ENOENT,   /**< the relation or the thing asked for does not exist (child not
+	                 present, no image yet, no camera on the node) */
+	SG_ESTATE,   /**< call not valid now: no transaction open, inside a reader
+	                 section, a frame begun and not waited for */
+	SG_ETHREAD,  /**< call made from a thread that does not own the object */
+	SG_EIO,      /**< reading or writing a file failed, or it is malformed */
+	SG_EGL,      /**< the GL/OSMesa layer failed */
+	SG_ETIMEDOUT,/**< a bounded wait ran out */
+	SG_EREMOTE,  /**< another rank failed, or a change set did not apply (sg/cluster.h) */
+	SG_STATUS_COUNT /**< the number of codes; not a code */
 } sg_status;
 
-/* Fixed English text for a code; never NULL, also for unknown codes. */
+/** Fixed English text for a code; never NULL, also for unknown codes. */
 const char *sg_strerror(int status);
 
-/*
+/**
  * The calling thread's last detailed error message, set by the last call
  * of this thread that failed.  Valid until this thread's next failing call.
  * Never NULL ("" when nothing has failed yet).
