@@ -74,3 +74,6 @@ add_subdirectory(examples)
 if(SG_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
+
+# The API reference (target sg_docs, test "docs"), when doxygen is found.
+add_subdirectory(docs/api)
