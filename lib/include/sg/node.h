@@ -110,9 +110,11 @@ sg_status sg_node_merge(sg_scene *s, sg_node parent, sg_node sub);
  * Errors: SG_EINVAL (count NULL, or out NULL with cap > 0).
  */
 sg_status sg_node_get_children(sg_scene *s, sg_node n, sg_node *out, size_t cap, size_t *count);
-/** n's parents, as sg_node_get_children gives children.  Getter. */
+/** n's parents, as sg_node_get_children gives children (same errors).
+ * Getter. */
 sg_status sg_node_get_parents(sg_scene *s, sg_node n, sg_node *out, size_t cap, size_t *count);
-/** The primitives n holds, as sg_node_get_children gives children.  Getter. */
+/** The primitives n holds, as sg_node_get_children gives children (same
+ * errors).  Getter. */
 sg_status sg_node_get_prims(sg_scene *s, sg_node n, sg_prim *out, size_t cap, size_t *count);
 
 /** Sets the node's name, copied: at most SG_NAME_MAX-1 bytes.  Writer
@@ -130,17 +132,21 @@ sg_status sg_node_get_name(sg_scene *s, sg_node n, char *buf, size_t cap);
  * setter replaces its own factor and keeps the others; all are writer
  * calls that answer SG_EINVAL for a NULL or non-finite argument.
  */
-/** Sets the explicit matrix M (16 floats, column-major).  Writer call. */
+/** Sets the explicit matrix M (16 floats, column-major).  Writer call.
+ * Errors: SG_EINVAL (m NULL or not finite). */
 sg_status sg_node_set_matrix(sg_scene *s, sg_node n, const float m[16]);
-/** Sets the translation T.  Writer call. */
+/** Sets the translation T.  Writer call.
+ * Errors: SG_EINVAL (t NULL or not finite). */
 sg_status sg_node_set_translate(sg_scene *s, sg_node n, const float t[3]);
 /** Sets the rotation R: `angle_rad` radians about `axis` (any non-zero
- * length).  Writer call.  Errors: SG_EINVAL also for a zero axis. */
+ * length).  Writer call.  Errors: SG_EINVAL (axis NULL or zero, axis or
+ * angle not finite). */
 sg_status sg_node_set_rotate(sg_scene *s, sg_node n, float angle_rad, const float axis[3]);
 /** Sets the rotation R from quaternion `q` (x y z w), normalized by the
- * call.  Writer call.  Errors: SG_EINVAL also for a zero quaternion. */
+ * call.  Writer call.  Errors: SG_EINVAL (q NULL, zero or not finite). */
 sg_status sg_node_set_rotate_quat(sg_scene *s, sg_node n, const float q[4]); /* x y z w */
-/** Sets the scale S (per axis).  Writer call. */
+/** Sets the scale S (per axis).  Writer call.
+ * Errors: SG_EINVAL (sc NULL or not finite). */
 sg_status sg_node_set_scale(sg_scene *s, sg_node n, const float sc[3]);
 /** The composed local matrix T*R*S*M, column-major.  Getter.
  * Errors: SG_EINVAL (out NULL). */
