@@ -11,17 +11,20 @@
 
 void sg_params_unref(struct sg_params *p);
 
-/* Writable node and a private copy of its parameter block. */
-static sg_status edit_params(struct sg_txn *tx, sg_node n, const char *fn, struct sg_params **out)
+/* The node's writable parameters (a private copy), or NULL with *st set.
+ * The pointer is the result, not an out-parameter: gcc -O3 cannot see that
+ * sg_err() never answers SG_OK, and took the out-parameter for unset. */
+static struct sg_params *edit_params(struct sg_txn *tx, sg_node n, const char *fn, sg_status *st)
 {
 	uint32_t idx;
 	struct sg_node_ver *e;
 	struct sg_params *np;
-	sg_status st;
-	if ((st = sg_w_check(tx, SG_K_NODE, n.id, fn, &idx)) || (st = sg_w_lockcheck(tx, idx, fn)))
-		return st;
-	if (!(e = NODE(sg_w_edit(tx, SG_K_NODE, idx))) || !(np = sg_malloc(sizeof *np)))
-		return sg_err(SG_ENOMEM, "%s", fn);
+	if ((*st = sg_w_check(tx, SG_K_NODE, n.id, fn, &idx)) || (*st = sg_w_lockcheck(tx, idx, fn)))
+		return NULL;
+	if (!(e = NODE(sg_w_edit(tx, SG_K_NODE, idx))) || !(np = sg_malloc(sizeof *np))) {
+		*st = sg_err(SG_ENOMEM, "%s", fn);
+		return NULL;
+	}
 	if (e->params)
 		memcpy(np, e->params, sizeof *np);
 	else
@@ -29,15 +32,14 @@ static sg_status edit_params(struct sg_txn *tx, sg_node n, const char *fn, struc
 	atomic_init(&np->refs, 1);
 	sg_params_unref(e->params);
 	e->params = np;
-	*out = np;
-	return SG_OK;
+	*st = SG_OK;
+	return np;
 }
 
 #define PARAM_SETTER(s, n, fn, ...)                                         \
 	SG_WRITER_BODY(s, {                                                 \
-		struct sg_params *p;                                        \
-		st_ = edit_params(tx, (n), (fn), &p);                       \
-		if (!st_) {                                                 \
+		struct sg_params *p = edit_params(tx, (n), (fn), &st_);     \
+		if (p) {                                                    \
 			__VA_ARGS__;                                        \
 		}                                                           \
 	})

@@ -109,22 +109,25 @@ sg_status sg_txn_begin(sg_scene *s)
 	return txn_open(s, 0, 0, &tx);
 }
 
-static sg_status own_txn(sg_scene *s, const char *fn, struct sg_txn **tx)
+/* The caller's explicit transaction on s, or NULL with *st set (a result,
+ * not an out-parameter: gcc -O3 cannot see that sg_err() never answers
+ * SG_OK, and would take the out-parameter for unset). */
+static struct sg_txn *own_txn(sg_scene *s, const char *fn, sg_status *st)
 {
 	struct sg_thread *t = sg_self();
+	*st = SG_OK;
 	if (!s)
-		return sg_err(SG_EINVAL, "%s: scene is NULL", fn);
-	if (!t->txn || t->txn->s != s || t->txn->implicit)
-		return sg_err(SG_ESTATE, "%s: no transaction open on this scene", fn);
-	*tx = t->txn;
-	return SG_OK;
+		*st = sg_err(SG_EINVAL, "%s: scene is NULL", fn);
+	else if (!t->txn || t->txn->s != s || t->txn->implicit)
+		*st = sg_err(SG_ESTATE, "%s: no transaction open on this scene", fn);
+	return *st ? NULL : t->txn;
 }
 
 sg_status sg_txn_commit(sg_scene *s)
 {
-	struct sg_txn *tx;
-	sg_status st = own_txn(s, "sg_txn_commit", &tx);
-	if (st)
+	sg_status st;
+	struct sg_txn *tx = own_txn(s, "sg_txn_commit", &st);
+	if (!tx)
 		return st;
 	st = commit(tx);
 	txn_close(tx);
@@ -133,9 +136,9 @@ sg_status sg_txn_commit(sg_scene *s)
 
 sg_status sg_txn_abort(sg_scene *s)
 {
-	struct sg_txn *tx;
-	sg_status st = own_txn(s, "sg_txn_abort", &tx);
-	if (st)
+	sg_status st;
+	struct sg_txn *tx = own_txn(s, "sg_txn_abort", &st);
+	if (!tx)
 		return st;
 	txn_abort(tx);
 	txn_close(tx);
