@@ -69,6 +69,31 @@ target_link_libraries(planted_race PRIVATE sg)
 add_test(NAME test_bench COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bench.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(test_bench PROPERTIES TIMEOUT 600 LABELS bench)
 
+# The shared libraries export the public headers' functions, no more, no
+# fewer (every build: the sanitizers must not change what is exported).
+set(shared_libs "")
+foreach(b ${SG_BACKENDS})
+  list(APPEND shared_libs $<TARGET_FILE:sg-${b}>)
+  if(TARGET sg-cluster-${b})
+    list(APPEND shared_libs $<TARGET_FILE:sg-cluster-${b}>)
+  endif()
+endforeach()
+add_test(NAME test_exports COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_exports.sh
+         ${PROJECT_SOURCE_DIR}/lib/include ${shared_libs})
+set_tests_properties(test_exports PROPERTIES TIMEOUT 60 LABELS unit)
+
+# A user's program against the installed library, per backend built
+# (tests/consumer/run.sh).  Plain builds only: an installed sanitizer build
+# would need the sanitizer's flags in the consumer too.
+if(SG_SANITIZE STREQUAL "" AND NOT SG_FUZZ)
+  foreach(b ${SG_BACKENDS})
+    add_test(NAME test_consumer_${b} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh
+             ${PROJECT_BINARY_DIR} ${CMAKE_C_COMPILER} ${b})
+    set_tests_properties(test_consumer_${b} PROPERTIES TIMEOUT 300 LABELS consumer
+      ENVIRONMENT "MESA_SHADER_CACHE_DISABLE=true")
+  endforeach()
+endif()
+
 # The MPI module (sg/cluster.h), under mpirun on loopback: only where MPI
 # was found (the install script installs Open MPI, so CI runs them).
 if(TARGET sg_cluster)

@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# run.sh BUILD_DIR CC BACKEND — the consumer test: installs BUILD_DIR into a
+# temporary prefix, then builds consumer.c out of tree against the install
+# and runs it (one frame; sg_backend_name() must be BACKEND):
+#   1. find_package(sg COMPONENTS BACKEND): sg::BACKEND and sg::BACKEND-static
+#   2. pkg-config sg-BACKEND: shared, and static (--static)
+#   3. find_package with a component not installed fails, naming it.
+# SG_PREFIX=DIR skips the install and uses DIR (an installed .deb: /usr).
+set -euo pipefail
+build=$1
+cc=$2
+b=$3
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+step() { echo "== consumer $b: $*"; }
+
+if [[ -n ${SG_PREFIX:-} ]]; then
+	prefix=$SG_PREFIX
+else
+	prefix=$tmp/prefix
+	step "install into $prefix"
+	cmake --install "$build" --prefix "$prefix" >"$tmp/install.log"
+fi
+pcdir=$(dirname "$(find "$prefix" -name "sg-$b.pc" -path '*/pkgconfig/*' | head -1)")
+[[ -f $pcdir/sg-$b.pc ]] || { echo "no sg-$b.pc under $prefix"; exit 1; }
+libdir=$(dirname "$pcdir")
+
+needed() { readelf -d "$1" | sed -n 's/.*(NEEDED).*\[\(.*\)\]/\1/p'; }
+expect_shared() {
+	needed "$1" | grep -qx "libsg-$b.so.0" || { echo "$1 does not need libsg-$b.so.0"; exit 1; }
+}
+expect_static() {
+	if needed "$1" | grep -q '^libsg-'; then echo "$1 needs a shared sg: $(needed "$1")"; exit 1; fi
+}
+
+step "find_package(sg COMPONENTS $b)"
+cmake -S "$here" -B "$tmp/cm" -DCMAKE_C_COMPILER="$cc" -DCMAKE_PREFIX_PATH="$prefix" \
+	-DSG_BACKEND="$b" >"$tmp/cm.log" || { cat "$tmp/cm.log"; exit 1; }
+cmake --build "$tmp/cm" >"$tmp/cm-build.log" || { cat "$tmp/cm-build.log"; exit 1; }
+expect_shared "$tmp/cm/consumer"
+expect_static "$tmp/cm/consumer_static"
+"$tmp/cm/consumer" "$b"
+"$tmp/cm/consumer_static" "$b"
+
+step "pkg-config sg-$b"
+export PKG_CONFIG_PATH=$pcdir
+static_libs=$(pkg-config --static --libs "sg-$b")
+want="-lOSMesa -lspng -lassimp -lmeshoptimizer -lm -pthread"
+case $b in
+rcu) want+=" -lurcu" ;;
+epoch) want+=" -lck" ;;
+esac
+for l in $want; do
+	[[ " $static_libs " == *" $l "* ]] || { echo "pkg-config --static --libs sg-$b lacks $l: $static_libs"; exit 1; }
+done
+# shellcheck disable=SC2046
+"$cc" -o "$tmp/pc" "$here/consumer.c" $(pkg-config --cflags --libs "sg-$b")
+expect_shared "$tmp/pc"
+LD_LIBRARY_PATH=$libdir "$tmp/pc" "$b"
+# Static: the archive, then what --static lists (as-needed drops the .so
+# that its -lsg-$b would name again).
+# shellcheck disable=SC2046
+"$cc" -o "$tmp/pc_static" "$here/consumer.c" $(pkg-config --cflags "sg-$b") \
+	-Wl,-Bstatic $(pkg-config --libs-only-l "sg-$b") -Wl,-Bdynamic -Wl,--as-needed $static_libs
+expect_static "$tmp/pc_static"
+"$tmp/pc_static" "$b"
+
+step "find_package(sg COMPONENTS no-such-backend) fails"
+if cmake -S "$here" -B "$tmp/bad" -DCMAKE_C_COMPILER="$cc" -DCMAKE_PREFIX_PATH="$prefix" \
+	-DSG_BACKEND=no-such-backend >"$tmp/bad.log" 2>&1; then
+	echo "find_package accepted a component that is not installed"
+	exit 1
+fi
+grep -q 'component no-such-backend not installed' "$tmp/bad.log" || { cat "$tmp/bad.log"; exit 1; }
+step ok
