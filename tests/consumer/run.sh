@@ -3,6 +3,7 @@
 # temporary prefix, then builds consumer.c out of tree against the install
 # and runs it (one frame; sg_backend_name() must be BACKEND):
 #   1. find_package(sg COMPONENTS BACKEND): sg::BACKEND and sg::BACKEND-static
+#      (and sg::cluster-BACKEND where the MPI module is installed)
 #   2. pkg-config sg-BACKEND: shared, and static (--static)
 #   3. find_package with a component not installed fails, naming it.
 # SG_PREFIX=DIR skips the install and uses DIR (an installed .deb: /usr).
@@ -26,9 +27,13 @@ pcdir=$(dirname "$(find "$prefix" -name "sg-$b.pc" -path '*/pkgconfig/*' | head 
 [[ -f $pcdir/sg-$b.pc ]] || { echo "no sg-$b.pc under $prefix"; exit 1; }
 libdir=$(dirname "$pcdir")
 
+cluster=OFF
+[[ -f $pcdir/sg-cluster-$b.pc ]] && cluster=ON
+
 needed() { readelf -d "$1" | sed -n 's/.*(NEEDED).*\[\(.*\)\]/\1/p'; }
 expect_shared() {
-	needed "$1" | grep -qx "libsg-$b.so.0" || { echo "$1 does not need libsg-$b.so.0"; exit 1; }
+	local so=${2:-libsg-$b.so.0}
+	needed "$1" | grep -qx "$so" || { echo "$1 does not need $so"; exit 1; }
 }
 expect_static() {
 	if needed "$1" | grep -q '^libsg-'; then echo "$1 needs a shared sg: $(needed "$1")"; exit 1; fi
@@ -36,12 +41,16 @@ expect_static() {
 
 step "find_package(sg COMPONENTS $b)"
 cmake -S "$here" -B "$tmp/cm" -DCMAKE_C_COMPILER="$cc" -DCMAKE_PREFIX_PATH="$prefix" \
-	-DSG_BACKEND="$b" >"$tmp/cm.log" || { cat "$tmp/cm.log"; exit 1; }
+	-DSG_BACKEND="$b" -DSG_CLUSTER=$cluster >"$tmp/cm.log" || { cat "$tmp/cm.log"; exit 1; }
 cmake --build "$tmp/cm" >"$tmp/cm-build.log" || { cat "$tmp/cm-build.log"; exit 1; }
 expect_shared "$tmp/cm/consumer"
 expect_static "$tmp/cm/consumer_static"
 "$tmp/cm/consumer" "$b"
 "$tmp/cm/consumer_static" "$b"
+if [[ $cluster == ON ]]; then
+	expect_shared "$tmp/cm/consumer_cluster" "libsg-cluster-$b.so.0"
+	"$tmp/cm/consumer_cluster" "$b"
+fi
 
 step "pkg-config sg-$b"
 export PKG_CONFIG_PATH=$pcdir
