@@ -79,7 +79,11 @@ endif()
 message(STATUS "sg: backends ${SG_BACKENDS}; tests, benchmarks and examples on ${SG_SYNC}")
 
 if(SG_BUILD_TESTS)
-  pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+  pkg_check_modules(CMOCKA IMPORTED_TARGET cmocka)
+  if(NOT CMOCKA_FOUND)
+    message(FATAL_ERROR "the tests need cmocka (Debian: libcmocka-dev); "
+            "-DSG_BUILD_TESTS=OFF builds the library without them")
+  endif()
   enable_testing()
   add_subdirectory(tests)
   if(SG_FUZZ)

@@ -96,7 +96,12 @@ add_custom_target(sg_exports DEPENDS ${SG_MAP} ${SG_CLUSTER_MAP})
 function(sg_shared target map)
   set_target_properties(${target} PROPERTIES VERSION ${PROJECT_VERSION}
     SOVERSION ${PROJECT_VERSION_MAJOR} LINK_DEPENDS ${map})
-  target_link_options(${target} PRIVATE "LINKER:--version-script=${map}" "LINKER:--no-undefined")
+  target_link_options(${target} PRIVATE "LINKER:--version-script=${map}")
+  # Every dependency on the link line; not under a sanitizer, whose runtime
+  # clang links into the program only.
+  if(SG_SANITIZE STREQUAL "" AND NOT SG_FUZZ)
+    target_link_options(${target} PRIVATE "LINKER:--no-undefined")
+  endif()
   add_dependencies(${target} sg_exports)
 endfunction()
 
