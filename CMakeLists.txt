@@ -40,18 +40,21 @@ find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
 pkg_check_modules(CGLM REQUIRED IMPORTED_TARGET cglm)
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
-pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 find_package(meshoptimizer REQUIRED)
 include(variants/${SG_SYNC}/backend.cmake)
 
+# --- GL platforms (issue 21): OSMesa and/or EGL, chosen per pipe at run time.
+include(cmake/platform.cmake)
 file(GLOB SG_CORE_SOURCES CONFIGURE_DEPENDS lib/src/*.c lib/src/render/*.c)
-add_library(sg STATIC ${SG_CORE_SOURCES} ${SG_BACKEND_SOURCES})
+list(FILTER SG_CORE_SOURCES EXCLUDE REGEX "/render/platform[^/]*\\.c$")
+# --- end GL platforms
+add_library(sg STATIC ${SG_CORE_SOURCES} ${SG_PLATFORM_SOURCES} ${SG_BACKEND_SOURCES})
 target_include_directories(sg PUBLIC lib/include PRIVATE lib/src)
-target_link_libraries(sg PUBLIC PkgConfig::CGLM PkgConfig::OSMESA PkgConfig::SPNG PkgConfig::ASSIMP
+target_link_libraries(sg PUBLIC PkgConfig::CGLM PkgConfig::SPNG PkgConfig::ASSIMP
                       meshoptimizer::meshoptimizer Threads::Threads m
-                      PRIVATE ${SG_BACKEND_LIBS})
+                      PRIVATE ${SG_BACKEND_LIBS} ${SG_PLATFORM_LIBS})
 
 # The MPI scale-out (sg/cluster.h) is optional: built when Open MPI is found.
 option(SG_CLUSTER "build the MPI cluster module if MPI is found" ON)

@@ -1,5 +1,5 @@
 /*
- * floor.c — the "floor": the fastest plain OSMesa program for the benchmark
+ * floor.c — the "floor": the fastest plain OSMesa or EGL program for the benchmark
  * scene, written by hand with no scene graph.  The scene graph's renderer is
  * measured against it; whatever the scene graph costs above this program is
  * its overhead.
@@ -108,20 +108,23 @@
  *   starting or already done (which would lend it the other's CPU).
  *   fps_aggregate is then the frames done divided by S.
  *
- *   --png PATH writes thread 0's last frame (rows flipped to top-down).
+ *   --png PATH writes thread 0's last frame.
  *
- *   Build, standalone:
- *     gcc -O2 -std=c11 -Ilib/include bench/floor.c lib/src/image.c \
- *         $(pkg-config --cflags --libs osmesa spng) -lm -lpthread
- *   Link -lOSMesa only, never -lGL (see shared/notes/osmesa.md).
+ *   --platform osmesa (the default) | egl | egl-device[:N] | auto: where the
+ *   contexts come from, through the library's platform layer
+ *   (lib/src/render/platform.h; SG_PLATFORM overrides it, as for pipes).
+ *   An EGL context draws into a framebuffer object and every frame ends
+ *   reading it back (glReadPixels), as an EGL pipe's does; on OSMesa the
+ *   frame ends at glFinish, which writes the thread's buffer.
+ *
+ *   Built with the library (bench/CMakeLists.txt): GL entry points come
+ *   from the platform's get-proc-address, never from linked gl* symbols.
  */
 #if !defined(_GNU_SOURCE) && !defined(_POSIX_C_SOURCE)
 #define _POSIX_C_SOURCE 200809L
 #endif
 
 #define GL_GLEXT_PROTOTYPES 1
-#include <GL/osmesa.h>
-#include <GL/gl.h>
 
 #include <errno.h>
 #include <limits.h>
@@ -134,7 +137,12 @@
 #include <string.h>
 #include <time.h>
 
+#include "render/platform.h"
 #include "sg/image.h"
+
+/* This thread's GL entry points, from its platform (render/gl_fns.h): the
+ * floor calls GL as the render stage does, through a table. */
+static _Thread_local const struct sg_gl *F;
 
 #define WARMUP_FRAMES 2
 #define FOVY_DEG 45.0
@@ -157,6 +165,8 @@ struct options {
 	int tile_cols, tile_rows, tile; /* --tile C R I: tile I of a C x R wall */
 	double start_at; /* --start-at: CLOCK_REALTIME second to start timing */
 	double seconds;  /* --seconds: time this long (frames: at most) */
+	sg_platform platform; /* --platform (SG_PLATFORM overrides it) */
+	int device;
 };
 
 /* The visible half of the scene, shared read-only by all threads. */
@@ -179,10 +189,12 @@ struct worker {
 	int nframes;        /* timed frames done */
 	double t_start, t_end;
 	double cpu_start, cpu_end; /* the process's CPU seconds, all threads */
-	sg_image image;     /* the OSMesa buffer; thread 0's is kept */
+	sg_image image;     /* the frame's pixels; thread 0's is kept */
+	struct sg_plat *plat;
 	long *draw, ndraw;  /* --tile: the leaves a perfect culler keeps */
 	char err[256];
 	char renderer[128];
+	sg_platform plat_kind; /* the platform it rendered on */
 };
 
 static double cpu_s(void)
@@ -315,69 +327,69 @@ static void gl_setup(struct worker *w, GLuint *list, GLuint *vbo)
 	const struct options *o = w->opt;
 	const GLsizei stride = 6 * sizeof(GLfloat);
 
-	glViewport(0, 0, o->width, o->height);
-	glMatrixMode(GL_PROJECTION);
-	glLoadIdentity();
+	F->Viewport(0, 0, o->width, o->height);
+	F->MatrixMode(GL_PROJECTION);
+	F->LoadIdentity();
 	double aspect = (double)o->width * o->tile_cols / ((double)o->height * o->tile_rows);
 	double top = Z_NEAR * tan(FOVY_DEG * 0.5 * PI / 180.0);
 	double right = top * aspect;
 	/* A tile is its part of the display's frustum (row 0 at the top). */
 	double tw = 2 * right / o->tile_cols, th = 2 * top / o->tile_rows;
 	double l = -right + tw * (o->tile % o->tile_cols), t = top - th * (o->tile / o->tile_cols);
-	glFrustum(l, l + tw, t - th, t, Z_NEAR, Z_FAR);
+	F->Frustum(l, l + tw, t - th, t, Z_NEAR, Z_FAR);
 	if (o->tile_cols * o->tile_rows > 1)
 		tile_cull(w, l, l + tw, t - th, t);
 
-	glMatrixMode(GL_MODELVIEW);
-	glLoadIdentity();
+	F->MatrixMode(GL_MODELVIEW);
+	F->LoadIdentity();
 	static const GLfloat light_dir[4] = {0.3f, 0.5f, 1.0f, 0.0f};
 	static const GLfloat white[4] = {1.0f, 1.0f, 1.0f, 1.0f};
 	static const GLfloat black[4] = {0.0f, 0.0f, 0.0f, 1.0f};
-	glLightfv(GL_LIGHT0, GL_POSITION, light_dir);
-	glLightfv(GL_LIGHT0, GL_DIFFUSE, white);
-	glLightfv(GL_LIGHT0, GL_SPECULAR, white);
-	glLightfv(GL_LIGHT0, GL_AMBIENT, black);
-	glEnable(GL_LIGHTING);
-	glEnable(GL_LIGHT0);
+	F->Lightfv(GL_LIGHT0, GL_POSITION, light_dir);
+	F->Lightfv(GL_LIGHT0, GL_DIFFUSE, white);
+	F->Lightfv(GL_LIGHT0, GL_SPECULAR, white);
+	F->Lightfv(GL_LIGHT0, GL_AMBIENT, black);
+	F->Enable(GL_LIGHTING);
+	F->Enable(GL_LIGHT0);
 	/* Per-leaf colour: by default as material (glMaterial ambient and
 	 * diffuse per leaf), the GL path the scene graph's render stage takes,
 	 * which on llvmpipe is also the faster one; --colour colormaterial uses
 	 * glColor with GL_COLOR_MATERIAL instead. */
 	if (o->colormaterial) {
-		glColorMaterial(GL_FRONT, GL_AMBIENT_AND_DIFFUSE);
-		glEnable(GL_COLOR_MATERIAL);
+		F->ColorMaterial(GL_FRONT, GL_AMBIENT_AND_DIFFUSE);
+		F->Enable(GL_COLOR_MATERIAL);
 	}
-	glShadeModel(GL_SMOOTH);
-	glEnable(GL_DEPTH_TEST);
-	glDepthFunc(GL_LESS);
-	glDisable(GL_CULL_FACE);
-	glClearColor(0.1f, 0.1f, 0.15f, 1.0f);
-	glClearDepth(1.0);
+	F->ShadeModel(GL_SMOOTH);
+	F->Enable(GL_DEPTH_TEST);
+	F->DepthFunc(GL_LESS);
+	F->Disable(GL_CULL_FACE);
+	F->ClearColor(0.1f, 0.1f, 0.15f, 1.0f);
+	F->ClearDepth(1.0);
 
 	*list = 0;
 	*vbo = 0;
 	if (o->mode == MODE_DL) {
 		/* Client arrays are read at compile time; the list keeps its
 		 * own copy of the 36 vertices. */
-		glEnableClientState(GL_NORMAL_ARRAY);
-		glEnableClientState(GL_VERTEX_ARRAY);
-		glNormalPointer(GL_FLOAT, stride, w->box);
-		glVertexPointer(3, GL_FLOAT, stride, w->box + 3);
-		*list = glGenLists(1);
-		glNewList(*list, GL_COMPILE);
-		glDrawArrays(GL_TRIANGLES, 0, 36);
-		glEndList();
-		glDisableClientState(GL_NORMAL_ARRAY);
-		glDisableClientState(GL_VERTEX_ARRAY);
+		F->EnableClientState(GL_NORMAL_ARRAY);
+		F->EnableClientState(GL_VERTEX_ARRAY);
+		F->NormalPointer(GL_FLOAT, stride, w->box);
+		F->VertexPointer(3, GL_FLOAT, stride, w->box + 3);
+		*list = F->GenLists(1);
+		F->NewList(*list, GL_COMPILE);
+		F->DrawArrays(GL_TRIANGLES, 0, 36);
+		F->EndList();
+		F->DisableClientState(GL_NORMAL_ARRAY);
+		F->DisableClientState(GL_VERTEX_ARRAY);
 	} else {
-		glGenBuffers(1, vbo);
-		glBindBuffer(GL_ARRAY_BUFFER, *vbo);
-		glBufferData(GL_ARRAY_BUFFER, 36 * 6 * sizeof(GLfloat), w->box,
+		F->GenBuffers(1, vbo);
+		F->BindBuffer(GL_ARRAY_BUFFER, *vbo);
+		F->BufferData(GL_ARRAY_BUFFER, 36 * 6 * sizeof(GLfloat), w->box,
 			     GL_STATIC_DRAW);
-		glEnableClientState(GL_NORMAL_ARRAY);
-		glEnableClientState(GL_VERTEX_ARRAY);
-		glNormalPointer(GL_FLOAT, stride, (const void *)0);
-		glVertexPointer(3, GL_FLOAT, stride,
+		F->EnableClientState(GL_NORMAL_ARRAY);
+		F->EnableClientState(GL_VERTEX_ARRAY);
+		F->NormalPointer(GL_FLOAT, stride, (const void *)0);
+		F->VertexPointer(3, GL_FLOAT, stride,
 				(const void *)(3 * sizeof(GLfloat)));
 	}
 }
@@ -390,44 +402,44 @@ static void render_frame(const struct worker *w, GLuint list)
 	const long n = w->draw ? w->ndraw : s->n_visible;
 #define LEAF(k) (w->draw ? w->draw[k] : (k))
 
-	glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-	glMatrixMode(GL_MODELVIEW);
-	glLoadIdentity();
-	glTranslated(-s->cx, -s->cy, -s->d);
+	F->Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+	F->MatrixMode(GL_MODELVIEW);
+	F->LoadIdentity();
+	F->Translated(-s->cx, -s->cy, -s->d);
 	if (!w->opt->colormaterial) {
 		for (long k = 0; k < n; k++) {
 			long i = LEAF(k);
 			GLfloat c[4] = {col[3 * i] / 255.0f, col[3 * i + 1] / 255.0f, col[3 * i + 2] / 255.0f, 1.0f};
-			glPushMatrix();
-			glTranslatef(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
-			glMaterialfv(GL_FRONT_AND_BACK, GL_AMBIENT, c);
-			glMaterialfv(GL_FRONT_AND_BACK, GL_DIFFUSE, c);
+			F->PushMatrix();
+			F->Translatef(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
+			F->Materialfv(GL_FRONT_AND_BACK, GL_AMBIENT, c);
+			F->Materialfv(GL_FRONT_AND_BACK, GL_DIFFUSE, c);
 			if (w->opt->mode == MODE_DL)
-				glCallList(list);
+				F->CallList(list);
 			else
-				glDrawArrays(GL_TRIANGLES, 0, 36);
-			glPopMatrix();
+				F->DrawArrays(GL_TRIANGLES, 0, 36);
+			F->PopMatrix();
 		}
 	} else if (w->opt->mode == MODE_DL) {
 		for (long k = 0; k < n; k++) {
 			long i = LEAF(k);
-			glPushMatrix();
-			glTranslatef(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
-			glColor3ubv(&col[3 * i]);
-			glCallList(list);
-			glPopMatrix();
+			F->PushMatrix();
+			F->Translatef(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
+			F->Color3ubv(&col[3 * i]);
+			F->CallList(list);
+			F->PopMatrix();
 		}
 	} else {
 		for (long k = 0; k < n; k++) {
 			long i = LEAF(k);
-			glPushMatrix();
-			glTranslatef(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
-			glColor3ubv(&col[3 * i]);
-			glDrawArrays(GL_TRIANGLES, 0, 36);
-			glPopMatrix();
+			F->PushMatrix();
+			F->Translatef(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
+			F->Color3ubv(&col[3 * i]);
+			F->DrawArrays(GL_TRIANGLES, 0, 36);
+			F->PopMatrix();
 		}
 	}
-	glFinish();
+	sg_plat_read_image(w->plat, w->image.rgba); /* OSMesa: glFinish; EGL: read back */
 #undef LEAF
 }
 
@@ -435,7 +447,6 @@ static void *worker_main(void *arg)
 {
 	struct worker *w = arg;
 	const struct options *o = w->opt;
-	OSMesaContext ctx = NULL;
 	GLuint list = 0, vbo = 0;
 	GLenum e;
 	int ready = 0;
@@ -445,22 +456,27 @@ static void *worker_main(void *arg)
 			 o->width, o->height);
 		goto wait;
 	}
-	ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, NULL);
-	if (ctx == NULL) {
-		snprintf(w->err, sizeof w->err, "OSMesaCreateContextExt failed");
-		goto wait;
+	{
+		sg_pipe_config pc;
+		sg_platform kind;
+		int device;
+		sg_pipe_config_default(&pc, o->width, o->height);
+		pc.platform = o->platform;
+		pc.device = o->device;
+		if (sg_plat_resolve(&pc, &kind, &device, "floor") != SG_OK ||
+		    sg_plat_create(&w->plat, kind, device, o->width, o->height, w->image.rgba) != SG_OK) {
+			snprintf(w->err, sizeof w->err, "%s", sg_errmsg());
+			goto wait;
+		}
+		F = &w->plat->gl;
+		w->plat_kind = w->plat->kind;
 	}
-	if (!OSMesaMakeCurrent(ctx, w->image.rgba, GL_UNSIGNED_BYTE, o->width,
-			       o->height)) {
-		snprintf(w->err, sizeof w->err, "OSMesaMakeCurrent failed");
-		goto wait;
-	}
-	const char *r = (const char *)glGetString(GL_RENDERER);
+	const char *r = (const char *)F->GetString(GL_RENDERER);
 	snprintf(w->renderer, sizeof w->renderer, "%s", r ? r : "(null)");
 	gl_setup(w, &list, &vbo);
 	for (int f = 0; f < WARMUP_FRAMES; f++)
 		render_frame(w, list);
-	e = glGetError();
+	e = F->GetError();
 	if (e != GL_NO_ERROR) {
 		snprintf(w->err, sizeof w->err, "GL error 0x%04x in warm-up",
 			 (unsigned)e);
@@ -492,21 +508,21 @@ wait:
 		}
 		w->t_end = now_ms();
 		w->cpu_end = cpu_s();
-		e = glGetError();
+		e = F->GetError();
 		if (e != GL_NO_ERROR)
 			snprintf(w->err, sizeof w->err,
 				 "GL error 0x%04x while timing", (unsigned)e);
 	}
-	if (ctx != NULL) {
+	if (w->plat != NULL) {
 		if (list != 0)
-			glDeleteLists(list, 1);
+			F->DeleteLists(list, 1);
 		if (vbo != 0) {
-			glBindBuffer(GL_ARRAY_BUFFER, 0);
-			glDeleteBuffers(1, &vbo);
+			F->BindBuffer(GL_ARRAY_BUFFER, 0);
+			F->DeleteBuffers(1, &vbo);
 		}
-		/* Release before destroying, in the thread that used it. */
-		OSMesaMakeCurrent(NULL, NULL, 0, 0, 0);
-		OSMesaDestroyContext(ctx);
+		/* Released and destroyed in the thread that used it. */
+		sg_plat_destroy(w->plat);
+		w->plat = NULL;
 	}
 	if (w->id != 0 || o->png == NULL)
 		sg_image_free(&w->image);
@@ -549,7 +565,8 @@ static int parse_args(int argc, char **argv, struct options *o)
 {
 	*o = (struct options){.leaves = 1000, .threads = 1, .frames = 50,
 			      .mode = MODE_DL, .width = 800, .height = 600,
-			      .tile_cols = 1, .tile_rows = 1};
+			      .tile_cols = 1, .tile_rows = 1,
+			      .platform = SG_PLATFORM_OSMESA, .device = -1};
 	for (int i = 1; i < argc; i++) {
 		const char *a = argv[i];
 		if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
@@ -604,6 +621,20 @@ static int parse_args(int argc, char **argv, struct options *o)
 				o->colormaterial = 1;
 			} else {
 				fprintf(stderr, "floor: --colour is material or colormaterial, not '%s'\n", v);
+				return -1;
+			}
+		} else if (strcmp(a, "--platform") == 0) {
+			if (strcmp(v, "osmesa") == 0)
+				o->platform = SG_PLATFORM_OSMESA;
+			else if (strcmp(v, "egl") == 0)
+				o->platform = SG_PLATFORM_EGL_SURFACELESS;
+			else if (strncmp(v, "egl-device", 10) == 0 && (!v[10] || v[10] == ':')) {
+				o->platform = SG_PLATFORM_EGL_DEVICE;
+				o->device = v[10] ? atoi(v + 11) : -1;
+			} else if (strcmp(v, "auto") == 0)
+				o->platform = SG_PLATFORM_AUTO;
+			else {
+				fprintf(stderr, "floor: --platform osmesa|egl|egl-device[:N]|auto, not '%s'\n", v);
 				return -1;
 			}
 		} else if (strcmp(a, "--png") == 0) {
@@ -763,7 +794,6 @@ int main(int argc, char **argv)
 				     : (double)n / ((t_last - t_first) * 1e-3);
 
 	if (opt.png != NULL) {
-		sg_image_flip_rows(&w[0].image); /* GL's rows are bottom-up */
 		errno = 0;
 		int e = sg_image_write_png(&w[0].image, opt.png);
 		if (e != SG_OK) {
@@ -777,10 +807,10 @@ int main(int argc, char **argv)
 				"drawn, grid %ldx%ld, eye (%.3f, %.3f, %.3f)\n",
 			w[0].renderer, scene.n_visible, scene.n_leaves,
 			scene.side, scene.side, scene.cx, scene.cy, scene.d);
-	printf("{\"program\":\"floor\",\"leaves\":%ld,\"threads\":%d,"
+	printf("{\"program\":\"floor\",\"platform\":\"%s\",\"leaves\":%ld,\"threads\":%d,"
 	       "\"mode\":\"%s\",\"width\":%d,\"height\":%d,\"frames\":%d,"
 	       "\"frame_ms_p50\":%.3f,\"fps_aggregate\":%.2f,\"cpu_cores\":%.3f}\n",
-	       opt.leaves, opt.threads, opt.mode == MODE_DL ? "dl" : "vbo",
+	       sg_platform_name(w[0].plat_kind), opt.leaves, opt.threads, opt.mode == MODE_DL ? "dl" : "vbo",
 	       opt.width, opt.height, (int)(n / nt), p50, fps,
 	       (w[0].cpu_end - w[0].cpu_start) / ((w[0].t_end - w[0].t_start) * 1e-3));
 	if (fflush(stdout) != 0) {

@@ -30,13 +30,32 @@ endfunction()
 sg_test(test_image LABELS unit)
 sg_test(test_handles LABELS unit)
 
-# Renderer tests (golden images live in tests/golden).
-foreach(t test_render test_render_cache test_render_stress test_frame_accuracy test_model test_pick test_subtree_lock test_wall)
+# Renderer tests (golden images live in tests/golden).  Each runs on
+# OSMesa (SG_PLATFORM=osmesa; EGL in a build without OSMesa) and, in the
+# plain and TSan builds, again as <name>_egl on EGL (surfaceless, llvmpipe):
+# the ASan and fuzz builds run EGL through test_platform alone, to keep CI
+# time (README).
+set(sg_render_tests test_render test_render_cache test_render_stress test_frame_accuracy test_model test_pick
+    test_subtree_lock test_wall)
+if(SG_HAVE_OSMESA)
+  set(sg_first_platform osmesa)
+else()
+  set(sg_first_platform egl)
+endif()
+foreach(t ${sg_render_tests})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.c)
     sg_test(${t} LABELS render)
     target_compile_definitions(${t} PRIVATE SG_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
+    set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT "SG_PLATFORM=${sg_first_platform}")
+    if(SG_HAVE_EGL AND SG_HAVE_OSMESA AND NOT SG_SANITIZE STREQUAL "address" AND NOT SG_FUZZ)
+      sg_test(${t}_egl LABELS render RUN ${t})
+      set_property(TEST ${t}_egl APPEND PROPERTY ENVIRONMENT "SG_PLATFORM=egl")
+    endif()
   endif()
 endforeach()
+# Every platform against every other, selection, threads, teardown.
+sg_test(test_platform LABELS render)
+target_compile_definitions(test_platform PRIVATE SG_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 
 # The core suite (one source for every backend).  unit: single calls, their
 # error paths, allocation-failure injection.  stress: threads, each test

@@ -1,7 +1,8 @@
 /*
  * sg/pipe.h — rendering pipes (paper 4.1, 5).
  *
- * A pipe is one OSMesa context with its colour and depth buffers, its
+ * A pipe is one GL context (OSMesa or EGL: sg_platform) with its colour
+ * and depth buffers, its
  * context cache (retained GL objects of the scene's primitives and
  * textures, keyed by context cache keys) and its multistage renderer: a
  * view stage that traverses the scene and emits compact draw lists, and a
@@ -63,6 +64,25 @@ typedef enum sg_retained {
 	SG_RETAINED_BUFFERS,           /* vertex/index buffer objects */
 } sg_retained;
 
+/**
+ * Where a pipe's GL context comes from.  Every platform draws the same
+ * images through the same render stage (a compatibility-profile context:
+ * display lists and buffer objects work on each); an EGL pipe draws into a
+ * framebuffer object of its tile's size and reads it back.
+ *
+ * The environment variable SG_PLATFORM, when set, overrides the
+ * configuration's choice for every pipe of the run: "osmesa", "egl"
+ * (surfaceless), "egl-device" (the first hardware device, else the
+ * software one), "egl-device:N" (device N) or "auto".
+ */
+typedef enum sg_platform {
+	SG_PLATFORM_AUTO = 0,        /* a hardware EGL device, else EGL on llvmpipe, else OSMesa */
+	SG_PLATFORM_OSMESA,          /* OSMesa (SG_EGL if the build has none: -DSG_OSMESA=OFF) */
+	SG_PLATFORM_EGL_SURFACELESS, /* EGL_MESA_platform_surfaceless, no display */
+	SG_PLATFORM_EGL_DEVICE,      /* EGL_EXT_platform_device: sg_pipe_config.device */
+	SG_PLATFORM_COUNT
+} sg_platform;
+
 typedef struct sg_pipe_config {
 	int width, height;                 /* this pipe's image (the tile) */
 	int display_width, display_height; /* the virtual display; 0: the tile's */
@@ -73,6 +93,11 @@ typedef struct sg_pipe_config {
 	sg_retained retained;
 	float clear[4];                    /* background unless the scene sets one */
 	int delete_budget;                 /* GL deletions per frame (default 256) */
+	sg_platform platform;              /* default SG_PLATFORM_AUTO */
+	int device;                        /* SG_PLATFORM_EGL_DEVICE: index in EGL's device
+	                                      list, or -1 (the default): the first hardware
+	                                      device, else the software one.  An index
+	                                      beyond the list: SG_EGL, nothing created */
 } sg_pipe_config;
 
 void sg_pipe_config_default(sg_pipe_config *cfg, int width, int height);
@@ -138,6 +163,11 @@ typedef struct sg_pipe_stats {
 } sg_pipe_stats;
 
 sg_status sg_pipe_stats_get(sg_pipe *p, sg_pipe_stats *out);
+
+/** The platform the pipe renders on, as chosen (never SG_PLATFORM_AUTO). */
+sg_platform sg_pipe_platform(const sg_pipe *p);
+/** "osmesa", "egl", "egl-device" or "auto"; "?" for a value out of range. */
+const char *sg_platform_name(sg_platform pl);
 
 #ifdef __cplusplus
 }

@@ -27,7 +27,7 @@ typedef enum sg_status {
 	SG_ESTATE,   /* call not valid now: no transaction open, nested frame */
 	SG_ETHREAD,  /* call made from a thread that does not own the object */
 	SG_EIO,      /* reading or writing a file failed, or it is malformed */
-	SG_EGL,      /* the GL/OSMesa layer failed */
+	SG_EGL,      /* the GL platform (OSMesa, EGL) failed, or lacks what was asked for */
 	SG_ETIMEDOUT,/* a bounded wait ran out */
 	SG_EREMOTE,  /* another rank failed, or a change set did not apply (sg/cluster.h) */
 	SG_STATUS_COUNT

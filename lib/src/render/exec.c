@@ -10,11 +10,9 @@
  * this context, from the deletion queue the reclaimer fills, a bounded
  * number per frame.  The cache never holds another context's names.
  */
-#define GL_GLEXT_PROTOTYPES 1
-#include <GL/gl.h>
-#include <GL/glext.h>
 #include <stdlib.h>
 
+#include "platform.h"
 #include "render.h"
 
 static const GLenum gl_mode[SG_PRIM_TYPE_COUNT] = {
@@ -31,41 +29,41 @@ static const GLenum gl_mode[SG_PRIM_TYPE_COUNT] = {
  * published under stats_mtx once per frame (pipe.c). */
 #define stat_add(p, field, n) ((p)->rstats.field += (uint64_t)(int64_t)(n))
 
-static void default_light(void)
+static void default_light(struct sg_pipe *p)
 {
 	static const float pos[4] = {0.3f, 0.5f, 1.0f, 0.0f}; /* eye space, towards the light */
 	static const float white[4] = {1, 1, 1, 1}, black[4] = {0, 0, 0, 1};
 	int i;
-	glPushMatrix();
-	glLoadIdentity();
-	glLightfv(GL_LIGHT0, GL_POSITION, pos);
-	glLightfv(GL_LIGHT0, GL_DIFFUSE, white);
-	glLightfv(GL_LIGHT0, GL_SPECULAR, white);
-	glLightfv(GL_LIGHT0, GL_AMBIENT, black);
-	glLightf(GL_LIGHT0, GL_SPOT_CUTOFF, 180);
-	glLightf(GL_LIGHT0, GL_CONSTANT_ATTENUATION, 1);
-	glLightf(GL_LIGHT0, GL_LINEAR_ATTENUATION, 0);
-	glLightf(GL_LIGHT0, GL_QUADRATIC_ATTENUATION, 0);
-	glEnable(GL_LIGHT0);
+	p->glf->PushMatrix();
+	p->glf->LoadIdentity();
+	p->glf->Lightfv(GL_LIGHT0, GL_POSITION, pos);
+	p->glf->Lightfv(GL_LIGHT0, GL_DIFFUSE, white);
+	p->glf->Lightfv(GL_LIGHT0, GL_SPECULAR, white);
+	p->glf->Lightfv(GL_LIGHT0, GL_AMBIENT, black);
+	p->glf->Lightf(GL_LIGHT0, GL_SPOT_CUTOFF, 180);
+	p->glf->Lightf(GL_LIGHT0, GL_CONSTANT_ATTENUATION, 1);
+	p->glf->Lightf(GL_LIGHT0, GL_LINEAR_ATTENUATION, 0);
+	p->glf->Lightf(GL_LIGHT0, GL_QUADRATIC_ATTENUATION, 0);
+	p->glf->Enable(GL_LIGHT0);
 	for (i = 1; i < SG_MAX_LIGHTS; i++)
-		glDisable(GL_LIGHT0 + i);
-	glPopMatrix();
+		p->glf->Disable(GL_LIGHT0 + i);
+	p->glf->PopMatrix();
 }
 
 sg_status sg_gl_init(struct sg_pipe *p)
 {
-	glEnable(GL_DEPTH_TEST);
-	glDepthFunc(GL_LESS);
-	glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_FALSE);
-	glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
-	glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+	p->glf->Enable(GL_DEPTH_TEST);
+	p->glf->DepthFunc(GL_LESS);
+	p->glf->LightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_FALSE);
+	p->glf->ColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+	p->glf->PixelStorei(GL_UNPACK_ALIGNMENT, 1);
 	/* Colour blends; destination alpha stays the clear alpha, so images
 	 * read back are opaque where the background is. */
-	glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
-	glMatrixMode(GL_MODELVIEW);
-	default_light();
+	p->glf->BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+	p->glf->MatrixMode(GL_MODELVIEW);
+	default_light(p);
 	memset(&p->gl, 0, sizeof p->gl);
-	return glGetError() == GL_NO_ERROR ? SG_OK : sg_err(SG_EGL, "sg_pipe_create: GL setup failed");
+	return p->glf->GetError() == GL_NO_ERROR ? SG_OK : sg_err(SG_EGL, "sg_pipe_create: GL setup failed");
 }
 
 /* ------------------------------------------------------------ state */
@@ -83,47 +81,47 @@ static void apply_props(struct sg_pipe *p, const sg_props *pr)
 	p->gl.props = pr;
 #define CHANGED(f) (all || memcmp(&cur->f, &pr->f, sizeof pr->f))
 	if (CHANGED(ambient))
-		glMaterialfv(GL_FRONT_AND_BACK, GL_AMBIENT, pr->ambient);
+		p->glf->Materialfv(GL_FRONT_AND_BACK, GL_AMBIENT, pr->ambient);
 	if (CHANGED(diffuse) || CHANGED(opacity) || p->gl.color_dirty) {
 		float d[4] = {pr->diffuse[0], pr->diffuse[1], pr->diffuse[2], pr->opacity};
-		glMaterialfv(GL_FRONT_AND_BACK, GL_DIFFUSE, d);
-		glColor4fv(d); /* unlit drawing uses the current colour */
+		p->glf->Materialfv(GL_FRONT_AND_BACK, GL_DIFFUSE, d);
+		p->glf->Color4fv(d); /* unlit drawing uses the current colour */
 		p->gl.color_dirty = 0;
 	}
 	if (CHANGED(specular))
-		glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, pr->specular);
+		p->glf->Materialfv(GL_FRONT_AND_BACK, GL_SPECULAR, pr->specular);
 	if (CHANGED(emission))
-		glMaterialfv(GL_FRONT_AND_BACK, GL_EMISSION, pr->emission);
+		p->glf->Materialfv(GL_FRONT_AND_BACK, GL_EMISSION, pr->emission);
 	if (CHANGED(shininess))
-		glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, pr->shininess);
+		p->glf->Materialf(GL_FRONT_AND_BACK, GL_SHININESS, pr->shininess);
 	if (CHANGED(lighting)) {
 		if (pr->lighting)
-			glEnable(GL_LIGHTING);
+			p->glf->Enable(GL_LIGHTING);
 		else
-			glDisable(GL_LIGHTING);
+			p->glf->Disable(GL_LIGHTING);
 	}
 	if (CHANGED(line_width))
-		glLineWidth(pr->line_width);
+		p->glf->LineWidth(pr->line_width);
 	if (CHANGED(point_size))
-		glPointSize(pr->point_size);
+		p->glf->PointSize(pr->point_size);
 	if (CHANGED(shading))
-		glShadeModel(pr->shading == SG_SHADE_FLAT ? GL_FLAT : GL_SMOOTH);
+		p->glf->ShadeModel(pr->shading == SG_SHADE_FLAT ? GL_FLAT : GL_SMOOTH);
 #undef CHANGED
 	*cur = *pr;
 	p->gl.valid = 1;
 }
 
-static void apply_lights(const struct sg_params *pa, const float *m)
+static void apply_lights(struct sg_pipe *p, const struct sg_params *pa, const float *m)
 {
 	int i;
-	glPushMatrix();
-	glLoadMatrixf(m);
+	p->glf->PushMatrix();
+	p->glf->LoadMatrixf(m);
 	for (i = 0; i < SG_MAX_LIGHTS; i++) {
 		const sg_light *l = &pa->lights[i];
 		GLenum g = GL_LIGHT0 + (GLenum)i;
 		float pos[4];
 		if (!pa->light_on[i]) {
-			glDisable(g);
+			p->glf->Disable(g);
 			continue;
 		}
 		if (l->type == SG_LIGHT_DIRECTIONAL) {
@@ -133,60 +131,76 @@ static void apply_lights(const struct sg_params *pa, const float *m)
 			memcpy(pos, l->position, 3 * sizeof(float));
 			pos[3] = 1;
 		}
-		glLightfv(g, GL_POSITION, pos);
-		glLightfv(g, GL_AMBIENT, l->ambient);
-		glLightfv(g, GL_DIFFUSE, l->diffuse);
-		glLightfv(g, GL_SPECULAR, l->specular);
-		glLightf(g, GL_SPOT_CUTOFF, l->type == SG_LIGHT_SPOT ? l->spot_cutoff_deg : 180.0f);
+		p->glf->Lightfv(g, GL_POSITION, pos);
+		p->glf->Lightfv(g, GL_AMBIENT, l->ambient);
+		p->glf->Lightfv(g, GL_DIFFUSE, l->diffuse);
+		p->glf->Lightfv(g, GL_SPECULAR, l->specular);
+		p->glf->Lightf(g, GL_SPOT_CUTOFF, l->type == SG_LIGHT_SPOT ? l->spot_cutoff_deg : 180.0f);
 		if (l->type == SG_LIGHT_SPOT) {
-			glLightfv(g, GL_SPOT_DIRECTION, l->direction);
-			glLightf(g, GL_SPOT_EXPONENT, l->spot_exponent);
+			p->glf->Lightfv(g, GL_SPOT_DIRECTION, l->direction);
+			p->glf->Lightf(g, GL_SPOT_EXPONENT, l->spot_exponent);
 		}
-		glLightf(g, GL_CONSTANT_ATTENUATION, l->attenuation[0] > 0 || l->attenuation[1] > 0 || l->attenuation[2] > 0 ? l->attenuation[0] : 1.0f);
-		glLightf(g, GL_LINEAR_ATTENUATION, l->attenuation[1]);
-		glLightf(g, GL_QUADRATIC_ATTENUATION, l->attenuation[2]);
-		glEnable(g);
+		p->glf->Lightf(g, GL_CONSTANT_ATTENUATION, l->attenuation[0] > 0 || l->attenuation[1] > 0 || l->attenuation[2] > 0 ? l->attenuation[0] : 1.0f);
+		p->glf->Lightf(g, GL_LINEAR_ATTENUATION, l->attenuation[1]);
+		p->glf->Lightf(g, GL_QUADRATIC_ATTENUATION, l->attenuation[2]);
+		p->glf->Enable(g);
 	}
-	glPopMatrix();
+	p->glf->PopMatrix();
 }
 
-static void apply_fog(const struct sg_params *pa)
+static void apply_fog(struct sg_pipe *p, const struct sg_params *pa)
 {
 	static const GLint mode[] = {GL_LINEAR, GL_EXP, GL_EXP2};
 	if (!pa) {
-		glDisable(GL_FOG);
+		p->glf->Disable(GL_FOG);
 		return;
 	}
-	glFogi(GL_FOG_MODE, mode[pa->fog.mode]);
-	glFogf(GL_FOG_START, pa->fog.start);
-	glFogf(GL_FOG_END, pa->fog.end);
-	glFogf(GL_FOG_DENSITY, pa->fog.density);
-	glFogfv(GL_FOG_COLOR, pa->fog.color);
-	glEnable(GL_FOG);
+	p->glf->Fogi(GL_FOG_MODE, mode[pa->fog.mode]);
+	p->glf->Fogf(GL_FOG_START, pa->fog.start);
+	p->glf->Fogf(GL_FOG_END, pa->fog.end);
+	p->glf->Fogf(GL_FOG_DENSITY, pa->fog.density);
+	p->glf->Fogfv(GL_FOG_COLOR, pa->fog.color);
+	p->glf->Enable(GL_FOG);
 }
 
-static void apply_clip(const struct sg_params *pa, const float *m)
+static void apply_clip(struct sg_pipe *p, const struct sg_params *pa, const float *m)
 {
 	int i;
 	if (!pa) {
 		for (i = 0; i < SG_MAX_CLIP_PLANES; i++)
-			glDisable(GL_CLIP_PLANE0 + (GLenum)i);
+			p->glf->Disable(GL_CLIP_PLANE0 + (GLenum)i);
 		return;
 	}
-	glPushMatrix();
-	glLoadMatrixf(m);
+	p->glf->PushMatrix();
+	p->glf->LoadMatrixf(m);
 	for (i = 0; i < SG_MAX_CLIP_PLANES; i++) {
 		if (pa->clip_on[i]) {
 			double eq[4] = {pa->clip[i][0], pa->clip[i][1], pa->clip[i][2], pa->clip[i][3]};
-			glClipPlane(GL_CLIP_PLANE0 + (GLenum)i, eq);
-			glEnable(GL_CLIP_PLANE0 + (GLenum)i);
+			p->glf->ClipPlane(GL_CLIP_PLANE0 + (GLenum)i, eq);
+			p->glf->Enable(GL_CLIP_PLANE0 + (GLenum)i);
 		} else
-			glDisable(GL_CLIP_PLANE0 + (GLenum)i);
+			p->glf->Disable(GL_CLIP_PLANE0 + (GLenum)i);
 	}
-	glPopMatrix();
+	p->glf->PopMatrix();
 }
 
 /* ------------------------------------------------------- context cache */
+/* The highest name generated, so that teardown can check that none is
+ * left (sg_gl_names_alive); GL hands names out from 1 upwards. */
+static void note_name(struct sg_pipe *p, uint32_t name)
+{
+	if (name > p->max_name)
+		p->max_name = name;
+}
+
+uint32_t sg_gl_names_alive(struct sg_pipe *p)
+{
+	uint32_t n = 0, i;
+	for (i = 1; i <= p->max_name; i++)
+		n += p->glf->IsList(i) + p->glf->IsBuffer(i) + p->glf->IsTexture(i);
+	return n;
+}
+
 static int grow_cache(void **tab, uint32_t *n, uint32_t need, size_t elem)
 {
 	uint32_t nn = *n ? *n : 256;
@@ -209,10 +223,10 @@ static void prim_delete(struct sg_pipe *p, struct sg_cache_prim *c)
 	if (!c->key)
 		return;
 	if (c->list)
-		glDeleteLists(c->list, 1);
+		p->glf->DeleteLists(c->list, 1);
 	for (i = 0; i < SG_ATTR_COUNT; i++)
 		if (c->buf[i])
-			glDeleteBuffers(1, &c->buf[i]);
+			p->glf->DeleteBuffers(1, &c->buf[i]);
 	memset(c, 0, sizeof *c);
 	stat_add(p, deletions, 1);
 	stat_add(p, gl_alive, -1);
@@ -222,7 +236,7 @@ static void tex_delete(struct sg_pipe *p, struct sg_cache_tex *c)
 {
 	if (!c->key_id)
 		return;
-	glDeleteTextures(1, &c->name);
+	p->glf->DeleteTextures(1, &c->name);
 	if (p->gl.tex_name == c->name)
 		p->gl.tex_name = 0;
 	memset(c, 0, sizeof *c);
@@ -250,7 +264,7 @@ static int prim_valid(const struct sg_prim_ver *pv, uint32_t *count)
 	return 1;
 }
 
-static void client_arrays(const struct sg_prim_ver *pv, const struct sg_cache_prim *c, int buffers)
+static void client_arrays(struct sg_pipe *p, const struct sg_prim_ver *pv, const struct sg_cache_prim *c, int buffers)
 {
 	static const GLint comps[SG_ATTR_COUNT] = {3, 3, 4, 2, 1};
 	int i;
@@ -258,50 +272,50 @@ static void client_arrays(const struct sg_prim_ver *pv, const struct sg_cache_pr
 		const void *ptr;
 		if (!pv->a[i]) {
 			switch (i) {
-			case SG_ATTR_NORMAL: glDisableClientState(GL_NORMAL_ARRAY); break;
-			case SG_ATTR_COLOR: glDisableClientState(GL_COLOR_ARRAY); break;
-			case SG_ATTR_TEXCOORD: glDisableClientState(GL_TEXTURE_COORD_ARRAY); break;
+			case SG_ATTR_NORMAL: p->glf->DisableClientState(GL_NORMAL_ARRAY); break;
+			case SG_ATTR_COLOR: p->glf->DisableClientState(GL_COLOR_ARRAY); break;
+			case SG_ATTR_TEXCOORD: p->glf->DisableClientState(GL_TEXTURE_COORD_ARRAY); break;
 			}
 			continue;
 		}
 		if (buffers)
-			glBindBuffer(GL_ARRAY_BUFFER, c->buf[i]);
+			p->glf->BindBuffer(GL_ARRAY_BUFFER, c->buf[i]);
 		ptr = buffers ? NULL : pv->a[i]->data;
 		switch (i) {
 		case SG_ATTR_POSITION:
-			glEnableClientState(GL_VERTEX_ARRAY);
-			glVertexPointer(comps[i], GL_FLOAT, 0, ptr);
+			p->glf->EnableClientState(GL_VERTEX_ARRAY);
+			p->glf->VertexPointer(comps[i], GL_FLOAT, 0, ptr);
 			break;
 		case SG_ATTR_NORMAL:
-			glEnableClientState(GL_NORMAL_ARRAY);
-			glNormalPointer(GL_FLOAT, 0, ptr);
+			p->glf->EnableClientState(GL_NORMAL_ARRAY);
+			p->glf->NormalPointer(GL_FLOAT, 0, ptr);
 			break;
 		case SG_ATTR_COLOR:
-			glEnableClientState(GL_COLOR_ARRAY);
-			glColorPointer(comps[i], GL_FLOAT, 0, ptr);
+			p->glf->EnableClientState(GL_COLOR_ARRAY);
+			p->glf->ColorPointer(comps[i], GL_FLOAT, 0, ptr);
 			break;
 		case SG_ATTR_TEXCOORD:
-			glEnableClientState(GL_TEXTURE_COORD_ARRAY);
-			glTexCoordPointer(comps[i], GL_FLOAT, 0, ptr);
+			p->glf->EnableClientState(GL_TEXTURE_COORD_ARRAY);
+			p->glf->TexCoordPointer(comps[i], GL_FLOAT, 0, ptr);
 			break;
 		}
 	}
 	if (buffers)
-		glBindBuffer(GL_ARRAY_BUFFER, 0);
+		p->glf->BindBuffer(GL_ARRAY_BUFFER, 0);
 }
 
-static void draw_arrays(const struct sg_prim_ver *pv, const struct sg_cache_prim *c, int buffers)
+static void draw_arrays(struct sg_pipe *p, const struct sg_prim_ver *pv, const struct sg_cache_prim *c, int buffers)
 {
 	GLenum mode = gl_mode[pv->type];
 	if (pv->type == SG_INDEXED_TRIANGLES) {
 		if (buffers) {
-			glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, c->buf[SG_ATTR_INDEX]);
-			glDrawElements(mode, (GLsizei)c->count, GL_UNSIGNED_INT, NULL);
-			glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+			p->glf->BindBuffer(GL_ELEMENT_ARRAY_BUFFER, c->buf[SG_ATTR_INDEX]);
+			p->glf->DrawElements(mode, (GLsizei)c->count, GL_UNSIGNED_INT, NULL);
+			p->glf->BindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
 		} else
-			glDrawElements(mode, (GLsizei)c->count, GL_UNSIGNED_INT, pv->a[SG_ATTR_INDEX]->data);
+			p->glf->DrawElements(mode, (GLsizei)c->count, GL_UNSIGNED_INT, pv->a[SG_ATTR_INDEX]->data);
 	} else
-		glDrawArrays(mode, 0, (GLsizei)c->count);
+		p->glf->DrawArrays(mode, 0, (GLsizei)c->count);
 }
 
 static int prim_build(struct sg_pipe *p, struct sg_cache_prim *c, const struct sg_prim_ver *pv)
@@ -321,23 +335,25 @@ static int prim_build(struct sg_pipe *p, struct sg_cache_prim *c, const struct s
 			GLenum target = i == SG_ATTR_INDEX ? GL_ELEMENT_ARRAY_BUFFER : GL_ARRAY_BUFFER;
 			if (!b || (i == SG_ATTR_INDEX && pv->type != SG_INDEXED_TRIANGLES))
 				continue;
-			glGenBuffers(1, &c->buf[i]);
-			glBindBuffer(target, c->buf[i]);
-			glBufferData(target, (GLsizeiptr)b->count * b->elem, b->data, GL_STATIC_DRAW);
-			glBindBuffer(target, 0);
+			p->glf->GenBuffers(1, &c->buf[i]);
+			note_name(p, c->buf[i]);
+			p->glf->BindBuffer(target, c->buf[i]);
+			p->glf->BufferData(target, (GLsizeiptr)b->count * b->elem, b->data, GL_STATIC_DRAW);
+			p->glf->BindBuffer(target, 0);
 		}
 	} else {
-		c->list = glGenLists(1);
+		c->list = p->glf->GenLists(1);
 		if (!c->list)
 			return -1;
-		client_arrays(pv, c, 0);
-		glNewList(c->list, GL_COMPILE);
-		draw_arrays(pv, c, 0);
-		glEndList();
+		note_name(p, c->list);
+		client_arrays(p, pv, c, 0);
+		p->glf->NewList(c->list, GL_COMPILE);
+		draw_arrays(p, pv, c, 0);
+		p->glf->EndList();
 	}
 	c->key = pv->key;
 	c->gen = pv->v.gen;
-	if (glGetError() != GL_NO_ERROR) {
+	if (p->glf->GetError() != GL_NO_ERROR) {
 		prim_delete(p, c);
 		return -1;
 	}
@@ -349,7 +365,7 @@ static void bind_texture(struct sg_pipe *p, const struct sg_tex_ver *tv, uint32_
 	struct sg_cache_tex *c;
 	if (!tv) {
 		if (p->gl.texture) {
-			glDisable(GL_TEXTURE_2D);
+			p->glf->Disable(GL_TEXTURE_2D);
 			p->gl.texture = 0;
 		}
 		return;
@@ -361,33 +377,34 @@ static void bind_texture(struct sg_pipe *p, const struct sg_tex_ver *tv, uint32_
 	c = &p->tc[slot];
 	if (c->key_id != tv->key_id || c->gen != tv->v.gen) {
 		tex_delete(p, c);
-		glGenTextures(1, &c->name);
+		p->glf->GenTextures(1, &c->name);
+		note_name(p, c->name);
 		c->key_id = tv->key_id;
 		c->gen = tv->v.gen;
 		c->key_data = 0;
 		stat_add(p, gl_alive, 1);
 	}
-	glBindTexture(GL_TEXTURE_2D, c->name);
+	p->glf->BindTexture(GL_TEXTURE_2D, c->name);
 	p->gl.tex_name = c->name;
 	if (c->key_data != tv->key_data) {
 		/* Same texture object, new texels or parameters. */
 		const sg_texture_params *tp = &tv->params;
 		GLint minf = tp->mipmap ? (tp->min_filter == SG_FILTER_LINEAR ? GL_LINEAR_MIPMAP_LINEAR : GL_NEAREST_MIPMAP_NEAREST)
 		                        : (tp->min_filter == SG_FILTER_LINEAR ? GL_LINEAR : GL_NEAREST);
-		glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, tv->width, tv->height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+		p->glf->TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, tv->width, tv->height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
 		             tv->texels->data);
 		if (tp->mipmap)
-			glGenerateMipmap(GL_TEXTURE_2D);
-		glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, minf);
-		glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, tp->mag_filter == SG_FILTER_LINEAR ? GL_LINEAR : GL_NEAREST);
-		glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, tp->wrap_s == SG_WRAP_CLAMP ? GL_CLAMP_TO_EDGE : GL_REPEAT);
-		glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, tp->wrap_t == SG_WRAP_CLAMP ? GL_CLAMP_TO_EDGE : GL_REPEAT);
-		glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+			p->glf->GenerateMipmap(GL_TEXTURE_2D);
+		p->glf->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, minf);
+		p->glf->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, tp->mag_filter == SG_FILTER_LINEAR ? GL_LINEAR : GL_NEAREST);
+		p->glf->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, tp->wrap_s == SG_WRAP_CLAMP ? GL_CLAMP_TO_EDGE : GL_REPEAT);
+		p->glf->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, tp->wrap_t == SG_WRAP_CLAMP ? GL_CLAMP_TO_EDGE : GL_REPEAT);
+		p->glf->TexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
 		c->key_data = tv->key_data;
 		stat_add(p, rebuilds, 1);
 	}
 	if (!p->gl.texture) {
-		glEnable(GL_TEXTURE_2D);
+		p->glf->Enable(GL_TEXTURE_2D);
 		p->gl.texture = 1;
 	}
 }
@@ -415,16 +432,16 @@ static void draw(struct sg_pipe *p, uint32_t slot, const struct sg_prim_ver *pv,
 	bind_texture(p, pv->tex ? tv : NULL, pv->tex ? pv->tex - 1 : 0);
 	if (colors != p->gl.color_material) {
 		if (colors)
-			glEnable(GL_COLOR_MATERIAL);
+			p->glf->Enable(GL_COLOR_MATERIAL);
 		else
-			glDisable(GL_COLOR_MATERIAL);
+			p->glf->Disable(GL_COLOR_MATERIAL);
 		p->gl.color_material = colors;
 	}
 	if (c->list)
-		glCallList(c->list);
+		p->glf->CallList(c->list);
 	else {
-		client_arrays(pv, c, 1);
-		draw_arrays(pv, c, 1);
+		client_arrays(p, pv, c, 1);
+		draw_arrays(p, pv, c, 1);
 	}
 	if (colors) { /* the list left its last vertex colour current */
 		p->gl.props = NULL;
@@ -440,28 +457,28 @@ static void set_normalize(struct sg_pipe *p, int on)
 		return;
 	p->gl.normalize = on;
 	if (on)
-		glEnable(GL_NORMALIZE);
+		p->glf->Enable(GL_NORMALIZE);
 	else
-		glDisable(GL_NORMALIZE);
+		p->glf->Disable(GL_NORMALIZE);
 }
 
 uint32_t sg_exec_entry(struct sg_pipe *p, struct sg_dlist *d, const struct sg_dl_entry *e)
 {
 	switch (e->op) {
 	case OP_PROJECTION:
-		glMatrixMode(GL_PROJECTION);
-		glLoadMatrixf(d->mat[e->value]);
-		glMatrixMode(GL_MODELVIEW);
+		p->glf->MatrixMode(GL_PROJECTION);
+		p->glf->LoadMatrixf(d->mat[e->value]);
+		p->glf->MatrixMode(GL_MODELVIEW);
 		break;
 	case OP_MATRIX:
-		glLoadMatrixf(d->mat[e->value]);
+		p->glf->LoadMatrixf(d->mat[e->value]);
 		set_normalize(p, e->aux != NULL);
 		break;
 	case OP_XLATE: {
 		float m[16];
 		memcpy(m, d->mat[e->value & ~SG_DL_SCALES], 12 * sizeof *m);
 		memcpy(m + 12, e->col, sizeof e->col);
-		glLoadMatrixf(m);
+		p->glf->LoadMatrixf(m);
 		set_normalize(p, (e->value & SG_DL_SCALES) != 0);
 		break;
 	}
@@ -482,16 +499,16 @@ uint32_t sg_exec_entry(struct sg_pipe *p, struct sg_dlist *d, const struct sg_dl
 		draw(p, e->value, e->data, e->aux);
 		break;
 	case OP_LIGHTS:
-		apply_lights(e->data, d->mat[e->value]);
+		apply_lights(p, e->data, d->mat[e->value]);
 		break;
 	case OP_LIGHTS_OFF:
-		default_light();
+		default_light(p);
 		break;
 	case OP_FOG:
-		apply_fog(e->data);
+		apply_fog(p, e->data);
 		break;
 	case OP_CLIP:
-		apply_clip(e->data, e->data ? d->mat[e->value] : NULL);
+		apply_clip(p, e->data, e->data ? d->mat[e->value] : NULL);
 		break;
 	case OP_CALLBACK: {
 		const struct sg_node_ver *n = e->data;
@@ -527,31 +544,31 @@ void sg_exec_begin_channel(struct sg_pipe *p, struct sg_dlist *d, int ch)
 	int anaglyph = p->cfg.stereo == SG_STEREO_ANAGLYPH;
 	if (ch == 0)
 		sg_exec_drain(p);
-	glViewport(0, 0, p->cfg.width, p->cfg.height);
+	p->glf->Viewport(0, 0, p->cfg.width, p->cfg.height);
 	if (anaglyph)
-		glColorMask(ch == 0, ch == 1, ch == 1, GL_TRUE);
-	glDepthMask(GL_TRUE);
-	glDisable(GL_BLEND);
+		p->glf->ColorMask(ch == 0, ch == 1, ch == 1, GL_TRUE);
+	p->glf->DepthMask(GL_TRUE);
+	p->glf->Disable(GL_BLEND);
 	if (anaglyph && ch == 1) {
-		glClear(GL_DEPTH_BUFFER_BIT);
+		p->glf->Clear(GL_DEPTH_BUFFER_BIT);
 	} else {
-		glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-		glClearColor(d->clear[0], d->clear[1], d->clear[2], d->clear[3]);
-		glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+		p->glf->ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+		p->glf->ClearColor(d->clear[0], d->clear[1], d->clear[2], d->clear[3]);
+		p->glf->Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 		if (anaglyph)
-			glColorMask(GL_TRUE, GL_FALSE, GL_FALSE, GL_TRUE);
+			p->glf->ColorMask(GL_TRUE, GL_FALSE, GL_FALSE, GL_TRUE);
 	}
-	glMatrixMode(GL_PROJECTION);
-	glLoadIdentity();
-	glMatrixMode(GL_MODELVIEW);
-	glLoadIdentity();
-	default_light();
-	glDisable(GL_FOG);
-	apply_clip(NULL, NULL);
+	p->glf->MatrixMode(GL_PROJECTION);
+	p->glf->LoadIdentity();
+	p->glf->MatrixMode(GL_MODELVIEW);
+	p->glf->LoadIdentity();
+	default_light(p);
+	p->glf->Disable(GL_FOG);
+	apply_clip(p, NULL, NULL);
 	p->gl.props = NULL;
 	p->gl.valid = 0;
 	p->gl.normalize = 0;
-	glDisable(GL_NORMALIZE);
+	p->glf->Disable(GL_NORMALIZE);
 }
 
 void sg_render_rest(struct sg_pipe *p, struct sg_dlist *d, int c)
@@ -562,44 +579,44 @@ void sg_render_rest(struct sg_pipe *p, struct sg_dlist *d, int c)
 	if (ch->ntrans) {
 		/* Transparent pass: back to front, blended, depth-tested but not
 		 * depth-written so that farther transparent surfaces show through. */
-		glEnable(GL_BLEND);
-		glDepthMask(GL_FALSE);
-		default_light();
-		glDisable(GL_FOG);
-		apply_clip(NULL, NULL);
+		p->glf->Enable(GL_BLEND);
+		p->glf->DepthMask(GL_FALSE);
+		default_light(p);
+		p->glf->Disable(GL_FOG);
+		apply_clip(p, NULL, NULL);
 		if (ch->proj != UINT32_MAX) {
-			glMatrixMode(GL_PROJECTION);
-			glLoadMatrixf(d->mat[ch->proj]);
-			glMatrixMode(GL_MODELVIEW);
+			p->glf->MatrixMode(GL_PROJECTION);
+			p->glf->LoadMatrixf(d->mat[ch->proj]);
+			p->glf->MatrixMode(GL_MODELVIEW);
 		}
 		for (i = 0; i < ch->ntrans; i++) {
 			const struct sg_dl_sorted *t = &ch->trans[i];
 			if (t->lights != lights) {
 				if (t->lights)
-					apply_lights(t->lights, d->mat[t->lights_mat]);
+					apply_lights(p, t->lights, d->mat[t->lights_mat]);
 				else
-					default_light();
+					default_light(p);
 				lights = t->lights;
 			}
 			apply_props(p, &d->props[t->props]);
-			glLoadMatrixf(d->mat[t->matrix]);
+			p->glf->LoadMatrixf(d->mat[t->matrix]);
 			set_normalize(p, t->normalize);
 			draw(p, t->slot, t->prim, t->tex);
 		}
-		glDepthMask(GL_TRUE);
-		glDisable(GL_BLEND);
+		p->glf->DepthMask(GL_TRUE);
+		p->glf->Disable(GL_BLEND);
 	}
 	if (ch->overlay.n) {
 		/* 2D pass: over everything, in the 2D camera's square. */
-		glDisable(GL_DEPTH_TEST);
-		glEnable(GL_BLEND);
-		glMatrixMode(GL_PROJECTION);
-		glLoadMatrixf(d->mat[ch->proj2d]);
-		glMatrixMode(GL_MODELVIEW);
+		p->glf->Disable(GL_DEPTH_TEST);
+		p->glf->Enable(GL_BLEND);
+		p->glf->MatrixMode(GL_PROJECTION);
+		p->glf->LoadMatrixf(d->mat[ch->proj2d]);
+		p->glf->MatrixMode(GL_MODELVIEW);
 		for (i = 0; i < ch->overlay.n;)
 			i += sg_exec_entry(p, d, &ch->overlay.e[i]);
-		glDisable(GL_BLEND);
-		glEnable(GL_DEPTH_TEST);
+		p->glf->Disable(GL_BLEND);
+		p->glf->Enable(GL_DEPTH_TEST);
 	}
 }
 

@@ -1,5 +1,5 @@
 /*
- * pipe.c — pipes: the OSMesa context, the stage threads of each
+ * pipe.c — pipes: the GL context (platform.h), the stage threads of each
  * processing mode (paper Table 2), read-back, statistics.
  *
  * Who touches what:
@@ -16,13 +16,11 @@
  *     stage pops, under delq_mtx.
  *   - images and stats: under their mutexes, written at frame end.
  */
-#define GL_GLEXT_PROTOTYPES 1
-#include <GL/gl.h>
-#include <GL/osmesa.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
+#include "platform.h"
 #include "render.h"
 
 uint64_t sg_now_ns(void)
@@ -45,6 +43,8 @@ void sg_pipe_config_default(sg_pipe_config *c, int width, int height)
 	c->retained = SG_RETAINED_DISPLAY_LISTS;
 	c->clear[3] = 1;
 	c->delete_budget = 256;
+	c->platform = SG_PLATFORM_AUTO;
+	c->device = -1;
 }
 
 /* ---------------------------------------------------------- stage threads */
@@ -131,39 +131,28 @@ static void stage_stop(struct sg_stage_thread *t)
 /* ------------------------------------------------------------ GL context */
 static sg_status gl_create(struct sg_pipe *p)
 {
-	OSMesaContext ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, NULL);
-	if (!ctx)
-		return sg_err(SG_EGL, "sg_pipe_create: OSMesaCreateContextExt failed");
-	if (!OSMesaMakeCurrent(ctx, p->buf, GL_UNSIGNED_BYTE, p->cfg.width, p->cfg.height)) {
-		OSMesaDestroyContext(ctx);
-		return sg_err(SG_EGL, "sg_pipe_create: OSMesaMakeCurrent failed");
-	}
-	p->ctx = ctx;
-	/* Rows top-down, as sg_image has them: a finished buffer is published
-	 * as it is (sg_publish_image). */
-	OSMesaPixelStore(OSMESA_Y_UP, 0);
+	sg_status st = sg_plat_create(&p->plat, p->platform, p->device, p->cfg.width, p->cfg.height, p->buf);
+	if (st)
+		return st;
+	p->glf = &p->plat->gl;
+	p->platform = p->plat->kind;
 	return sg_gl_init(p);
 }
 
 static void gl_destroy(struct sg_pipe *p)
 {
-	if (!p->ctx)
+	if (!p->plat)
 		return;
 	sg_make_current(p);
 	sg_gl_delete_all(p);
-	glFinish();
-	OSMesaMakeCurrent(NULL, NULL, 0, 0, 0);
-	OSMesaDestroyContext(p->ctx);
-	p->ctx = NULL;
+	sg_plat_note_names_left((int)sg_gl_names_alive(p));
+	sg_plat_destroy(p->plat);
+	p->plat = NULL;
 }
 
 /* Several pipes may share one thread (serial, multistage, view-parallel
  * modes): make ours current before any GL call.  Cheap when it already is. */
-void sg_make_current(struct sg_pipe *p)
-{
-	if (OSMesaGetCurrentContext() != p->ctx)
-		OSMesaMakeCurrent(p->ctx, p->buf, GL_UNSIGNED_BYTE, p->cfg.width, p->cfg.height);
-}
+void sg_make_current(struct sg_pipe *p) { sg_plat_make_current(p->plat); }
 
 static void job_gl_create(struct sg_pipe *p, void *a) { *(sg_status *)a = gl_create(p); }
 static void job_gl_destroy(struct sg_pipe *p, void *a)
@@ -202,15 +191,16 @@ static void on_slot_free(void *arg, int kind, uint32_t idx, uint32_t gen)
 /* -------------------------------------------------------------- frames */
 /*
  * The finished buffer becomes the published image and the image's old
- * buffer the next target: no copy per frame (llvmpipe writes the whole
- * buffer at every finish, and never reads it: shared notes on OSMesa).
+ * buffer the next target: no copy per frame on OSMesa (llvmpipe writes the
+ * whole buffer at every finish, and never reads it: shared notes on
+ * OSMesa); on EGL the frame is read back into it from the FBO.
  * Readers copy the image out under img_mtx.
  */
 void sg_publish_image(struct sg_pipe *p, int eye)
 {
 	sg_image *im = &p->img[eye];
 	unsigned char *next;
-	glFinish(); /* llvmpipe fills our buffer here */
+	sg_plat_read_image(p->plat, p->buf); /* waits for the frame */
 	pthread_mutex_lock(&p->img_mtx);
 	next = im->rgba;
 	if (!next && !(next = sg_malloc((size_t)p->cfg.width * p->cfg.height * 4))) {
@@ -224,7 +214,7 @@ void sg_publish_image(struct sg_pipe *p, int eye)
 	p->buf = next;
 	p->have_img |= 1 << eye;
 	pthread_mutex_unlock(&p->img_mtx);
-	OSMesaMakeCurrent(p->ctx, p->buf, GL_UNSIGNED_BYTE, p->cfg.width, p->cfg.height);
+	sg_plat_retarget(p->plat, p->buf);
 }
 
 static void frame_done(struct sg_pipe *p, struct sg_dlist *d, uint64_t render_ns)
@@ -432,7 +422,7 @@ sg_status sg_pipe_flush(sg_pipe *p)
 }
 
 /* ------------------------------------------------------------ lifecycle */
-static sg_status check_config(const sg_pipe_config *c)
+static sg_status check_config(const sg_pipe_config *c, sg_platform *platform, int *device)
 {
 	int dw = c->display_width ? c->display_width : c->width;
 	int dh = c->display_height ? c->display_height : c->height;
@@ -448,7 +438,7 @@ static sg_status check_config(const sg_pipe_config *c)
 	/* Mesa crashes on an unknown driver name instead of failing. */
 	if (drv && strcmp(drv, "llvmpipe") && strcmp(drv, "softpipe"))
 		return sg_err(SG_EGL, "sg_pipe_create: GALLIUM_DRIVER=%s is not llvmpipe or softpipe", drv);
-	return SG_OK;
+	return sg_plat_resolve(c, platform, device, "sg_pipe_create");
 }
 
 static void pipe_free(struct sg_pipe *p)
@@ -472,15 +462,18 @@ sg_status sg_pipe_create(sg_scene *s, const sg_pipe_config *cfg, sg_pipe **out)
 {
 	struct sg_pipe *p;
 	sg_status st;
-	int i;
+	sg_platform platform;
+	int i, device;
 	if (!s || !cfg || !out)
 		return sg_err(SG_EINVAL, "sg_pipe_create: NULL argument");
-	if ((st = check_config(cfg)))
+	if ((st = check_config(cfg, &platform, &device)))
 		return st;
 	if (!(p = sg_calloc(1, sizeof *p)))
 		return sg_err(SG_ENOMEM, "sg_pipe_create");
 	p->s = s;
 	p->cfg = *cfg;
+	p->platform = platform;
+	p->device = device;
 	if (!p->cfg.display_width)
 		p->cfg.display_width = cfg->width;
 	if (!p->cfg.display_height)
@@ -607,3 +600,5 @@ sg_status sg_pipe_stats_get(sg_pipe *p, sg_pipe_stats *out)
 	pthread_mutex_unlock(&p->stats_mtx);
 	return SG_OK;
 }
+
+sg_platform sg_pipe_platform(const sg_pipe *p) { return p ? p->platform : SG_PLATFORM_AUTO; }

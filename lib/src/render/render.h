@@ -19,6 +19,9 @@
 #include "internal.h"
 #include "sg/pipe.h"
 
+struct sg_plat;
+struct sg_gl;
+
 enum sg_op {
 	OP_MATRIX = 0,  /* value: matrix index (modelview); aux non-NULL: it scales */
 	OP_PROPS,       /* value: props index (effective render properties) */
@@ -124,8 +127,11 @@ struct sg_pipe {
 	sg_scene *s;
 	sg_pipe_config cfg;
 	pthread_t owner;
-	void *ctx;                 /* OSMesaContext */
-	unsigned char *buf;        /* OSMesa colour buffer, bottom-up RGBA */
+	struct sg_plat *plat;      /* the GL context (platform.h) */
+	const struct sg_gl *glf;   /* its entry points (gl_fns.h) */
+	sg_platform platform;      /* as chosen (sg_pipe_platform) */
+	int device;                /* EGL device asked for, resolved */
+	unsigned char *buf;        /* the next image's buffer, rows top-down */
 	struct sg_dlist dl[2];     /* multi-buffered */
 	int cur;                   /* list the next view stage fills */
 	int pending_render;        /* a list waiting for its render stage (latency modes) */
@@ -139,6 +145,7 @@ struct sg_pipe {
 	/* render-stage state: touched only by the thread that owns the context */
 	struct sg_cache_prim *pc; uint32_t npc;
 	struct sg_cache_tex *tc; uint32_t ntc;
+	uint32_t max_name;         /* highest GL name the cache generated */
 	struct {                   /* what GL has now, to skip redundant calls */
 		const sg_props *props;
 		sg_props cur;
@@ -195,6 +202,9 @@ void sg_exec_begin_channel(struct sg_pipe *p, struct sg_dlist *d, int ch);
 /* Draws channel ch's transparent and 2D lists (the serial mode's tail). */
 void sg_render_rest(struct sg_pipe *p, struct sg_dlist *d, int ch);
 void sg_gl_delete_all(struct sg_pipe *p);
+/* Lists, buffers and textures alive among the names the cache generated
+ * (glIs*): gl_alive of the stats while rendering, zero after delete_all. */
+uint32_t sg_gl_names_alive(struct sg_pipe *p);
 /* Deletes GL objects of destroyed slots, at most delete_budget of them. */
 void sg_exec_drain(struct sg_pipe *p);
 
