@@ -13,6 +13,19 @@ ap.add_argument("--seconds", default="?")
 a = ap.parse_args()
 
 rows = [json.loads(l) for l in open(a.raw) if l.strip()]
+# Platforms (sg_platform): the backend scenarios ran on the first; the
+# renderer's targets on each, a record of another platform filed under its
+# scenario's name + "@platform" (records from before platforms: the first).
+plats = []
+for r in rows:
+    if r.get("platform") and r["platform"] not in plats:
+        plats.append(r["platform"])
+plats.sort(key=lambda p: p != "osmesa")
+p0 = plats[0] if plats else "osmesa"
+def at(sc, p):
+    return sc if p == p0 else f"{sc}@{p}"
+for r in rows:
+    r["scenario"] = at(r["scenario"], r.get("platform", p0))
 by = collections.defaultdict(list)
 for r in rows:
     by[(r["scenario"], r["backend"])].append(r)
@@ -77,10 +90,11 @@ def machine():
         pass
     mesa = "?"
     try:
-        mesa = subprocess.run(["dpkg-query", "-W", "-f=${Version}", "libosmesa6"], capture_output=True, text=True).stdout or "?"
+        mesa = subprocess.run(["dpkg-query", "-W", "-f=${Version}", "libegl-mesa0"], capture_output=True, text=True).stdout or "?"
     except OSError:
         pass
-    return f"{os.cpu_count()} CPUs ({cpu}), {platform.system()} {platform.release()}, OSMesa {mesa} (llvmpipe)"
+    return (f"{os.cpu_count()} CPUs ({cpu}), {platform.system()} {platform.release()}, Mesa {mesa} (llvmpipe), "
+            f"platforms {', '.join(plats) or p0} (backend scenarios on {p0})")
 
 out = []
 w = out.append
@@ -116,23 +130,39 @@ scenario_table("write-heavy", "Write-heavy (2 writers: payload replacement, topo
 
 # Targets.
 w("\n## Targets\n")
-w("| target | measured | met |")
-w("|---|---|---|")
-def target(name, val, ok):
-    w(f"| {name} | {fmt(val, 3)} | {'-' if val is None else ('yes' if ok(val) else 'no')} |")
-def target_paired(name, pr, ok):
+w("| target | platform | measured | met |")
+w("|---|---|---|---|")
+def target(name, val, ok, pl=p0):
+    w(f"| {name} | {pl} | {fmt(val, 3)} | {'-' if val is None else ('yes' if ok(val) else 'no')} |")
+def target_paired(name, pr, ok, pl=p0):
     if pr is None:
-        return target(name, None, ok)
+        return target(name, None, ok, pl)
     m, lo, hi, n = pr
-    w(f"| {name} | {m:.3f} (pairs {lo:.3f}-{hi:.3f}, {n}) | {'yes' if ok(m) else 'no'} |")
-for b in backends:
-    for n in (1000, 10000, 100000):
-        sc = f"scale-{n}"
-        target_paired(f"{b}: frame time / floor, {n} leaves (<= 1.10)", paired(sc, b, "frame_ms_p50"), lambda v: v <= 1.10)
-    for p in (2, 4):
-        sc = f"threads-{p}"
-        target_paired(f"{b}: aggregate frames/s of {p} pipes / floor's {p} threads (>= 0.95)", paired(sc, b, "fps_aggregate"), lambda v: v >= 0.95)
-    target(f"{b}: view stage ns per visible leaf, 10k leaves (<= 70)", med("scale-10000", b, "view_ns_per_leaf_p50"), lambda v: v <= 70)
+    w(f"| {name} | {pl} | {m:.3f} (pairs {lo:.3f}-{hi:.3f}, {n}) | {'yes' if ok(m) else 'no'} |")
+# The renderer's targets on every platform, each against its own floor.
+for pl in plats or [p0]:
+    for b in backends:
+        for n in (1000, 10000, 100000):
+            sc = at(f"scale-{n}", pl)
+            target_paired(f"{b}: frame time / floor, {n} leaves (<= 1.10)", paired(sc, b, "frame_ms_p50"), lambda v: v <= 1.10, pl)
+        for p in (2, 4):
+            sc = at(f"threads-{p}", pl)
+            target_paired(f"{b}: aggregate frames/s of {p} pipes / floor's {p} threads (>= 0.95)", paired(sc, b, "fps_aggregate"), lambda v: v >= 0.95, pl)
+        target(f"{b}: view stage ns per visible leaf, 10k leaves (<= 70)", med(at("scale-10000", pl), b, "view_ns_per_leaf_p50"), lambda v: v <= 70, pl)
+# EGL pipes against OSMesa pipes: each EGL run over the mean of the OSMesa
+# runs just before and after it (scripts/compare, platform-N).
+def platform_pairs(sc, k):
+    ref = {(r["rep"], r["slot"]): r[k] for b in backends for r in by.get((sc, b), []) if k in r and "slot" in r}
+    q = []
+    for b in backends:
+        for r in by.get((at(sc, "egl"), b), []):
+            f = [ref[x] for x in ((r["rep"], r["slot"]), (r["rep"], r["slot"] + 1)) if ref.get(x)]
+            if k in r and f:
+                q.append(r[k] / (sum(f) / len(f)))
+    return (statistics.median(q), min(q), max(q), len(q)) if q else None
+for sc in sorted({r["scenario"] for r in rows if r["scenario"].startswith("platform-") and "@" not in r["scenario"]}):
+    target_paired(f"EGL pipes' frame time / OSMesa pipes', {sc.split('-')[1]} leaves (<= 1.05)",
+                  platform_pairs(sc, "frame_ms_p50"), lambda v: v <= 1.05, "egl / osmesa")
 for b in backends[1:]:
     target(f"{b}: writer p99 / mutex's, read-mostly (<= 0.01)", ratio(med("read-mostly", b, "write_us_p99"), med("read-mostly", "mutex", "write_us_p99")), lambda v: v <= 0.01)
     name, pr = f"{b}: frames/s with 2 writers / with none (>= 0.95)", within_rep("writers-2", "writers-0", b, "fps")
@@ -145,10 +175,10 @@ for b in backends:
     t = sum(r.get("torn_frames", 0) for r in rows if r["backend"] == b)
     c = sum(r.get("checked_frames", 0) for r in rows if r["backend"] == b)
     l = sum(r.get("lost_updates", 0) for r in rows if r["backend"] == b)
-    w(f"| {b}: torn frames / checked frames, all scenarios (0) | {t} / {c} | {'yes' if t == 0 else 'no'} |")
-    w(f"| {b}: lost updates, all scenarios (0) | {l} | {'yes' if l == 0 else 'no'} |")
+    w(f"| {b}: torn frames / checked frames, all scenarios (0) | all | {t} / {c} | {'yes' if t == 0 else 'no'} |")
+    w(f"| {b}: lost updates, all scenarios (0) | all | {l} | {'yes' if l == 0 else 'no'} |")
 
-def series_table(title, prefix, values, keys, with_floor=False):
+def series_table(title, prefix, values, keys, with_floor=False, pl=None):
     w(f"\n## {title}\n")
     hdr = ["point"] + [f"{b} {kn}" for b in backends for _, kn in keys]
     if with_floor:
@@ -156,7 +186,7 @@ def series_table(title, prefix, values, keys, with_floor=False):
     w("| " + " | ".join(hdr) + " |")
     w("|" + "---|" * len(hdr))
     for v in values:
-        sc = f"{prefix}-{v}"
+        sc = at(f"{prefix}-{v}", pl or p0)
         cells = [str(v)] + [fmt(med(sc, b, k)) for b in backends for k, _ in keys]
         if with_floor:
             cells += [fmt(med(sc, "floor", k)) for k, _ in keys if k in ("fps_aggregate", "frame_ms_p50")]
@@ -172,12 +202,14 @@ w("\nThe baseline's lock takes the writer serialization, which waits for frames 
 
 series_table("Frames/s against writers (xform+material at 1000/s each)", "writers", [0, 1, 2],
              [("fps", "fps"), ("write_us_p99", "write us p99")])
-series_table("Scale (renderer issue's scene; floor = hand-written OSMesa)", "scale", [1000, 10000, 100000],
-             [("frame_ms_p50", "frame ms"), ("view_ns_per_leaf_p50", "view ns/leaf"), ("render_ms_p50", "render ms")], True)
+for pl in plats or [p0]:
+    series_table(f"Scale (renderer issue's scene; floor = hand-written, both on {pl})", "scale", [1000, 10000, 100000],
+                 [("frame_ms_p50", "frame ms"), ("view_ns_per_leaf_p50", "view ns/leaf"), ("render_ms_p50", "render ms")], True, pl)
 series_table("Pipes as tiles of one 800x600 wall (10k leaves)", "pipes", [1, 2, 4],
              [("fps", "wall fps"), ("fps_aggregate", "pipe-frames/s")])
-series_table("Pipes each drawing the whole view, against the floor's threads", "threads", [1, 2, 4],
-             [("fps_aggregate", "aggregate fps"), ("frame_ms_p50", "frame ms")], True)
+for pl in plats or [p0]:
+    series_table(f"Pipes each drawing the whole view, against the floor's threads (on {pl})", "threads", [1, 2, 4],
+                 [("fps_aggregate", "aggregate fps"), ("frame_ms_p50", "frame ms")], True, pl)
 
 # Plots.
 def dat(name, lines):

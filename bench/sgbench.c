@@ -6,7 +6,7 @@
  *           [--mode serial|multistage|parallel|viewparallel] [--retained dl|vbo]
  *           [--stereo mono|anaglyph] [--writers W] [--ops LIST] [--rate R]
  *           [--seconds S] [--warmup S] [--frames F] [--no-check] [--broken]
- *           [--png PATH]
+ *           [--png PATH] [--platform osmesa|egl|egl-device[:N]|auto]
  *
  * Scene: the renderer issue's box hierarchy (scene_boxes.c), plus
  *   - probes: K quads in the 2D pass whose colours every checked
@@ -49,6 +49,8 @@ struct opts {
 	sg_mode mode;
 	sg_retained retained;
 	sg_stereo stereo;
+	sg_platform platform; /* --platform (SG_PLATFORM overrides it) */
+	int device;
 	int writers, ops;
 	double rate, seconds, warmup;
 	long frames;
@@ -128,6 +130,7 @@ static double now(void)
 
 /* ------------------------------------------------------------- world */
 static struct opts O;
+static atomic_int platform_used; /* pipe 0's, as chosen (sg_pipe_platform) */
 static sg_scene *S;
 static struct boxes B;
 static sg_node probes[NPROBE], counters[NCOUNTER], dyn_group;
@@ -471,6 +474,8 @@ static void *pipe_main(void *a)
 	c.mode = O.mode;
 	c.retained = O.retained;
 	c.stereo = O.stereo;
+	c.platform = O.platform;
+	c.device = O.device;
 	c.display_width = display_w();
 	c.display_height = display_h();
 	c.tile_x = O.same ? 0 : tx * O.width;
@@ -480,6 +485,8 @@ static void *pipe_main(void *a)
 		atomic_fetch_add(&failures, 1);
 		return NULL;
 	}
+	if (pp->id == 0)
+		atomic_store(&platform_used, (int)sg_pipe_platform(p));
 	while (atomic_load(&phase) < 2) {
 		int measuring = atomic_load(&phase) == 1;
 		double t0 = now(), t1;
@@ -564,6 +571,7 @@ static void usage(void)
 	        "               [--stereo mono|anaglyph] [--writers W] [--ops xform,material,payload,topology,merge]\n"
 	        "               [--rate OPS_PER_S] [--seconds S] [--warmup S] [--frames F] [--no-check] [--broken]\n"
 	        "               [--plain] [--layout wall|same] [--png PATH] [--lat-out PATH]\n"
+	        "               [--platform osmesa|egl|egl-device[:N]|auto]\n"
 	        "               [--model FILE [--lods 1-4]] [--samples FILE] [--lock-bench]\n"
 	        "  --model: each visible leaf draws the model (OBJ, PLY, STL, glTF...) instead\n"
 	        "           of its box, with --lods levels of detail (default 3)\n"
@@ -583,6 +591,8 @@ static int parse(int argc, char **argv)
 	O.pipes = 1;
 	O.mode = SG_MODE_MULTISTAGE;
 	O.retained = SG_RETAINED_DISPLAY_LISTS;
+	O.platform = SG_PLATFORM_AUTO;
+	O.device = -1;
 	O.ops = OP_XFORM;
 	O.seconds = 2;
 	O.warmup = 0.5;
@@ -625,6 +635,21 @@ static int parse(int argc, char **argv)
 				O.mode = SG_MODE_MULTISTAGE_PARALLEL;
 			else if (!strcmp(v, "viewparallel"))
 				O.mode = SG_MODE_VIEW_PARALLEL;
+			else
+				goto bad;
+		} else if (!strcmp(a, "--platform")) {
+			NEED;
+			O.device = -1;
+			if (!strcmp(v, "osmesa"))
+				O.platform = SG_PLATFORM_OSMESA;
+			else if (!strcmp(v, "egl"))
+				O.platform = SG_PLATFORM_EGL_SURFACELESS;
+			else if (!strcmp(v, "egl-device"))
+				O.platform = SG_PLATFORM_EGL_DEVICE;
+			else if (!strncmp(v, "egl-device:", 11) && v[11] >= '0' && v[11] <= '9')
+				O.platform = SG_PLATFORM_EGL_DEVICE, O.device = atoi(v + 11);
+			else if (!strcmp(v, "auto"))
+				O.platform = SG_PLATFORM_AUTO;
 			else
 				goto bad;
 		} else if (!strcmp(a, "--retained")) {
@@ -902,14 +927,14 @@ int main(int argc, char **argv)
 		free(wr[i].lat.v);
 	sg_scene_stats_get(S, &ss);
 
-	printf("{\"backend\":\"%s\",\"scenario\":\"%s\",\"leaves\":%ld,\"visible\":%ld,\"width\":%d,\"height\":%d,"
+	printf("{\"backend\":\"%s\",\"platform\":\"%s\",\"scenario\":\"%s\",\"leaves\":%ld,\"visible\":%ld,\"width\":%d,\"height\":%d,"
 	       "\"pipes\":%d,\"layout\":\"%s\",\"writers\":%d,\"mode\":\"%s\",\"retained\":\"%s\",\"stereo\":\"%s\",\"rate\":%g,"
 	       "\"seconds\":%.3f,\"frames\":%ld,\"fps\":%.3f,\"fps_aggregate\":%.3f,"
 	       "\"frame_ms_p50\":%.4f,\"frame_ms_p99\":%.4f,\"view_ms_p50\":%.4f,\"render_ms_p50\":%.4f,"
 	       "\"view_ns_per_leaf_p50\":%.2f,\"write_us_p50\":%.3f,\"write_us_p99\":%.3f,\"write_us_max\":%.3f,"
 	       "\"writes_per_s\":%.1f,\"torn_frames\":%ld,\"checked_frames\":%ld,\"lost_updates\":%lld,"
 	       "\"lock_root_us_p50\":%.3f,\"lock_leaf_us_p50\":%.3f,\"model\":\"%s\",\"rss_mb\":%.1f,\"versions_live\":%llu,\"failures\":%ld}\n",
-	       sg_backend_name(), O.scenario, O.leaves, B.visible, O.width, O.height, O.pipes, O.same ? "same" : "wall", O.writers,
+	       sg_backend_name(), sg_platform_name((sg_platform)atomic_load(&platform_used)), O.scenario, O.leaves, B.visible, O.width, O.height, O.pipes, O.same ? "same" : "wall", O.writers,
 	       mode_name[O.mode], O.retained ? "vbo" : "dl", O.stereo ? "anaglyph" : "mono", O.rate, elapsed, frames,
 	       (double)frames / O.pipes / elapsed, (double)frames / elapsed, pct(&fm, 0.5), pct(&fm, 0.99),
 	       pct(&vm, 0.5), pct(&rm, 0.5), pct(&vl, 0.5), pct(&wl, 0.5), pct(&wl, 0.99), pct(&wl, 1.0),
