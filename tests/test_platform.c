@@ -3,7 +3,8 @@
  * platform the build has draws the same images, bit for bit, in every mode
  * and stereo and tile setting, in one process and in one thread taking
  * turns; selection and its refusals; several EGL pipes in threads; nothing
- * left behind (contexts, EGL displays, GL names).
+ * left behind (contexts, GL names; EGL displays, kept for the process, are
+ * not made again).
  *
  * Runs with SG_PLATFORM unset: it sets and restores it itself.
  */
@@ -334,12 +335,15 @@ static void test_threads(void **st)
 
 /* The cache's GL names are alive while the pipe is (counted through glIs*,
  * as teardown counts them), and none is left after it, on any platform;
- * no context and no EGL display either. */
+ * no context either, and no EGL display beyond the one per platform and
+ * device that the process keeps. */
 static void test_nothing_left(void **st)
 {
 	sg_platform pl[8];
-	int dev[8], n = platforms(pl, dev), i, r;
+	int dev[8], n = platforms(pl, dev), i, r, neg = 0;
 	(void)st;
+	for (i = 0; i < n; i++)
+		neg += pl[i] != SG_PLATFORM_OSMESA;
 	for (i = 0; i < n; i++)
 		for (r = 0; r < 2; r++) {
 			sg_pipe_config c;
@@ -361,7 +365,7 @@ static void test_nothing_left(void **st)
 		}
 	assert_int_equal(sg_plat_names_left(), 0);
 	assert_int_equal(sg_plat_contexts_alive(), 0);
-	assert_int_equal(sg_plat_egl_displays_alive(), 0);
+	assert_int_equal(sg_plat_egl_displays_alive(), neg);
 }
 
 int main(void)

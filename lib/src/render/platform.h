@@ -76,7 +76,8 @@ static inline void sg_plat_read_image(struct sg_plat *pl, unsigned char *rgba) {
 static inline void sg_plat_retarget(struct sg_plat *pl, unsigned char *rgba) { pl->ops->retarget(pl, rgba); }
 
 /* Contexts alive in the process, of every platform (tests: zero after
- * teardown), and EGL displays initialised by the library. */
+ * teardown), and EGL displays initialised by the library (one per EGL
+ * platform and device used, kept for the process: platform_egl.c). */
 int sg_plat_contexts_alive(void);
 int sg_plat_egl_displays_alive(void);
 /* GL names found alive (glIs*) after a pipe deleted everything: zero

@@ -7,8 +7,10 @@
  * flipped to top-down by GL_MESA_pack_invert where the driver has it.
  *
  * Displays are shared by the process's pipes, initialised with the first
- * context on them and terminated with the last (EGL does not count
- * eglInitialize calls), under one mutex.  Contexts are compatibility
+ * context on them, under one mutex, and kept for the process: terminating
+ * one unloads Mesa's driver, which then leaves what it allocated under an
+ * unknown module (LeakSanitizer: tens of leaks no suppression can name),
+ * and the next pipe would load the driver again.  Contexts are compatibility
  * profile (no attributes: the highest version with the fixed-function
  * pipeline, display lists and buffer objects).
  */
@@ -28,13 +30,13 @@ static int surfaceless;               /* the surfaceless platform is there */
 static int ndev = -1;                 /* -1: no device enumeration */
 static EGLDeviceEXT devs[MAX_DEVICES];
 static int soft[MAX_DEVICES];
-/* Displays: 0 surfaceless, 1 + i device i. */
-static struct { EGLDisplay d; int refs; } disp[1 + MAX_DEVICES];
+/* Displays: 0 surfaceless, 1 + i device i; initialised once, kept. */
+static EGLDisplay disp[1 + MAX_DEVICES];
 static int displays_alive;
 
 struct egl {
 	int slot;          /* in disp[] */
-	EGLDisplay d;      /* disp[slot].d, initialised while we hold a reference */
+	EGLDisplay d;      /* disp[slot] */
 	EGLContext ctx;
 	GLuint fbo, rb[2]; /* colour, depth-stencil */
 	int invert;        /* GL_MESA_pack_invert: rows come top-down */
@@ -119,40 +121,27 @@ int sg_plat_egl_displays_alive(void)
 	return n;
 }
 
-static EGLDisplay display_ref(int slot)
+static EGLDisplay display_get(int slot)
 {
-	EGLDisplay d = EGL_NO_DISPLAY;
+	EGLDisplay d;
 	pthread_mutex_lock(&mtx);
 	probe();
-	if (disp[slot].refs) {
-		disp[slot].refs++;
-		d = disp[slot].d;
-	} else {
+	if (!(d = disp[slot])) {
 		if (slot == 0 && surfaceless)
 			d = eglGetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, NULL);
 		else if (slot > 0 && slot - 1 < ndev)
 			d = eglGetPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devs[slot - 1], NULL);
+		else
+			d = EGL_NO_DISPLAY;
 		if (d != EGL_NO_DISPLAY && !eglInitialize(d, NULL, NULL))
 			d = EGL_NO_DISPLAY;
 		if (d != EGL_NO_DISPLAY) {
-			disp[slot].d = d;
-			disp[slot].refs = 1;
+			disp[slot] = d;
 			displays_alive++;
 		}
 	}
 	pthread_mutex_unlock(&mtx);
 	return d;
-}
-
-static void display_unref(int slot)
-{
-	pthread_mutex_lock(&mtx);
-	if (--disp[slot].refs == 0) {
-		eglTerminate(disp[slot].d);
-		disp[slot].d = EGL_NO_DISPLAY;
-		displays_alive--;
-	}
-	pthread_mutex_unlock(&mtx);
 }
 
 static sg_status fbo_create(struct sg_plat *pl, struct egl *e)
@@ -216,7 +205,6 @@ static void egl_destroy(struct sg_plat *pl)
 		/* The thread's EGL state (nothing is current in it now). */
 		eglReleaseThread();
 	}
-	display_unref(e->slot);
 	sg_free(e->row);
 	sg_free(e);
 	pl->impl = NULL;
@@ -232,7 +220,7 @@ static sg_status egl_create(struct sg_plat *pl, int device, unsigned char *buf)
 		return sg_err(SG_ENOMEM, "sg_pipe_create");
 	e->slot = pl->kind == SG_PLATFORM_EGL_DEVICE ? 1 + device : 0;
 	e->ctx = EGL_NO_CONTEXT;
-	if ((e->d = d = display_ref(e->slot)) == EGL_NO_DISPLAY) {
+	if ((e->d = d = display_get(e->slot)) == EGL_NO_DISPLAY) {
 		sg_free(e);
 		return sg_err(SG_EGL, "sg_pipe_create: cannot initialise the EGL display (%s)",
 		              pl->kind == SG_PLATFORM_EGL_DEVICE ? "device" : "surfaceless");
