@@ -6,7 +6,8 @@
  * left behind (contexts, GL names; EGL displays, kept for the process, are
  * not made again).
  *
- * Runs with SG_PLATFORM unset: it sets and restores it itself.
+ * Runs with SG_PLATFORM unset: it sets and unsets it itself.
+ * SG_PLATFORM_DIFF=1 prints how far each comparison of images is off.
  */
 #include <pthread.h>
 
@@ -130,6 +131,10 @@ static void test_same_images(void **st)
 			sg_image im;
 			long nd = 0;
 			int md = 0, eye = 0;
+			/* An EGL device takes the surfaceless platform's path but for
+			 * its display: the first variant is enough (CI time). */
+			if (v && pl[i] == SG_PLATFORM_EGL_DEVICE && i > 1)
+				continue;
 			cfg_at(&c, pl[i], dev[i]);
 			switch (v) {
 			case 1: c.retained = SG_RETAINED_BUFFERS; break;
