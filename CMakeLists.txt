@@ -59,6 +59,8 @@ if(SG_CLUSTER)
   find_package(MPI COMPONENTS C)
 endif()
 
+# The GL platforms a pipe may render on (OSMesa, EGL): cmake/platform.cmake.
+include(cmake/platform.cmake)
 # The libraries, their exports and how they install: cmake/sg_library.cmake.
 include(cmake/sg_library.cmake)
 foreach(b ${SG_BACKENDS})

@@ -36,7 +36,7 @@
 # Every pkg-config dependency of the library, PREFIX=module: found here as
 # PkgConfig::PREFIX, found again by the installed sgConfig.cmake under the
 # same names, and listed in the .pc files' Requires.private.
-set(SG_LIB_PKG CGLM=cglm OSMESA=osmesa SPNG=spng ASSIMP=assimp)
+set(SG_LIB_PKG CGLM=cglm ${SG_PLATFORM_PKG} SPNG=spng ASSIMP=assimp)
 
 # sg_pkg_targets(out pairs...): pkg_check_modules for each PREFIX=module.
 macro(sg_pkg_targets out)
@@ -67,6 +67,9 @@ set(SG_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/sg)
 # the library stay direct (inlinable) as in a non-PIC build.
 file(GLOB SG_CORE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/src/*.c
      ${PROJECT_SOURCE_DIR}/lib/src/render/*.c)
+# The platforms' files are this build's choice (cmake/platform.cmake).
+list(FILTER SG_CORE_SOURCES EXCLUDE REGEX "/render/platform[^/]*\\.c$")
+list(APPEND SG_CORE_SOURCES ${SG_PLATFORM_SOURCES})
 add_library(sg_core OBJECT ${SG_CORE_SOURCES})
 function(sg_objects target)
   set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)

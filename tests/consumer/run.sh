@@ -55,7 +55,7 @@ fi
 step "pkg-config sg-$b"
 export PKG_CONFIG_PATH=$pcdir
 static_libs=$(pkg-config --static --libs "sg-$b")
-want="-lOSMesa -lspng -lassimp -lmeshoptimizer -lm -pthread"
+want="${SG_CONSUMER_PLATFORM_LIBS:--lOSMesa} -lspng -lassimp -lmeshoptimizer -lm -pthread"
 case $b in
 rcu) want+=" -lurcu" ;;
 epoch) want+=" -lck" ;;

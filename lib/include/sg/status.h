@@ -34,7 +34,7 @@ typedef enum sg_status {
 	                 section, a frame begun and not waited for */
 	SG_ETHREAD,  /**< call made from a thread that does not own the object */
 	SG_EIO,      /**< reading or writing a file failed, or it is malformed */
-	SG_EGL,      /**< the GL/OSMesa layer failed */
+	SG_EGL,      /**< the GL platform (OSMesa, EGL) failed, or lacks what was asked for */
 	SG_ETIMEDOUT,/**< a bounded wait ran out */
 	SG_EREMOTE,  /**< another rank failed, or a change set did not apply (sg/cluster.h) */
 	SG_STATUS_COUNT /**< the number of codes; not a code */
