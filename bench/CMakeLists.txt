@@ -11,3 +11,8 @@ if(TARGET sg_cluster)
   add_executable(mpibench mpibench.c scene_boxes.c)
   target_link_libraries(mpibench PRIVATE sg_cluster)
 endif()
+
+# A user's program: the benchmark scene on one default pipe, no settings of
+# its own (scripts/compare sets it against sgbench).
+add_executable(plain plain.c scene_boxes.c)
+target_link_libraries(plain PRIVATE sg)

@@ -110,9 +110,8 @@
  *
  *   --png PATH writes thread 0's last frame (rows flipped to top-down).
  *
- *   Build, standalone:
- *     gcc -O2 -std=c11 -Ilib/include bench/floor.c lib/src/image.c \
- *         $(pkg-config --cflags --libs osmesa spng) -lm -lpthread
+ *   Build (bench/CMakeLists.txt): links libsg for its PNG writer and its
+ *   malloc setting alone; every GL call here is its own.
  *   Link -lOSMesa only, never -lGL (see shared/notes/osmesa.md).
  */
 #if !defined(_GNU_SOURCE) && !defined(_POSIX_C_SOURCE)
@@ -125,7 +124,6 @@
 
 #include <errno.h>
 #include <limits.h>
-#include <malloc.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdint.h>
@@ -134,6 +132,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "malloc_tune.h"
 #include "sg/image.h"
 
 #define WARMUP_FRAMES 2
@@ -654,20 +653,6 @@ static int cmp_double(const void *a, const void *b)
 	return (x > y) - (x < y);
 }
 
-/*
- * llvmpipe allocates and frees its large binning buffers every frame.  With
- * glibc's default thresholds a small process serves them with mmap and
- * munmap, and every frame then page-faults its way through fresh memory
- * (measured: 3-4x slower frames); a process with a grown heap does not.
- * Both benchmark programs set the same thresholds, so that neither is
- * measured against the other's malloc luck.
- */
-static void bench_malloc_setup(void)
-{
-	mallopt(M_MMAP_THRESHOLD, 256 << 20);
-	mallopt(M_TRIM_THRESHOLD, 512 << 20);
-}
-
 int main(int argc, char **argv)
 {
 	struct options opt;
@@ -677,7 +662,13 @@ int main(int argc, char **argv)
 	}
 	if (check_gallium_driver() != 0)
 		return 2;
-	bench_malloc_setup();
+	/* The library's own malloc setting (sg/pipe.h "Memory"), so that the
+	 * floor is timed as a library program runs, not luckier or unluckier. */
+	{
+		sg_pipe_config c;
+		sg_pipe_config_default(&c, 1, 1);
+		sg_malloc_tune(&c);
+	}
 
 	struct scene scene;
 	if (scene_build(&scene, opt.leaves, opt.width * opt.tile_cols, opt.height * opt.tile_rows) != 0) {

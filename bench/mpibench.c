@@ -28,7 +28,6 @@
  *   poll_cores        the part of it the frames' waits spent polling.
  * It measures; it asserts nothing about speed.
  */
-#include <malloc.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdatomic.h>
@@ -183,10 +182,6 @@ int main(int argc, char **argv)
 		                "[--frames F] [--writers K] [--rate OPS] [--png PATH] [--spin-us US] [--idle-us US] [--latency L] [--gather 0|1]\n");
 		return 2;
 	}
-	/* The same malloc thresholds as sgbench and floor (llvmpipe's per-frame
-	 * buffers would otherwise page-fault in a small process). */
-	mallopt(M_MMAP_THRESHOLD, 64 << 20);
-	mallopt(M_TRIM_THRESHOLD, 128 << 20);
 	setenv("MESA_SHADER_CACHE_DISABLE", "true", 0);
 	if (o.ranks_mode) {
 		sg_cluster_config cc;

@@ -535,7 +535,8 @@ static double rss_now_mb(void)
 }
 
 /* Bytes the heap has handed out and not got back (RSS keeps the heap's
- * high-water mark, as the mallopt thresholds above disable trimming). */
+ * high-water mark, as the library's trim threshold keeps freed memory:
+ * sg/pipe.h "Memory"). */
 static double heap_mb(void)
 {
 	struct mallinfo2 mi = mallinfo2();
@@ -737,20 +738,6 @@ static int parse(int argc, char **argv)
 	return 0;
 }
 
-/*
- * llvmpipe allocates and frees its large binning buffers every frame.  With
- * glibc's default thresholds a small process serves them with mmap and
- * munmap, and every frame then page-faults its way through fresh memory
- * (measured: 3-4x slower frames); a process with a grown heap does not.
- * Both benchmark programs set the same thresholds, so that neither is
- * measured against the other's malloc luck.
- */
-static void bench_malloc_setup(void)
-{
-	mallopt(M_MMAP_THRESHOLD, 256 << 20);
-	mallopt(M_TRIM_THRESHOLD, 512 << 20);
-}
-
 int main(int argc, char **argv)
 {
 	pthread_t pt[4], *wt;
@@ -766,7 +753,6 @@ int main(int argc, char **argv)
 	static const char *const mode_name[] = {"serial", "multistage", "parallel", "viewparallel"};
 	sg_scene_stats ss;
 
-	bench_malloc_setup();
 	if (parse(argc, argv))
 		return 2;
 	if (sg_scene_create(NULL, &S) != SG_OK || build_world()) {

@@ -97,3 +97,21 @@ else()
   add_test(NAME test_mpi_skipped COMMAND sh -c "echo 'MPI not found: the cluster tests are skipped'; exit 77")
   set_tests_properties(test_mpi_skipped PROPERTIES SKIP_RETURN_CODE 77 LABELS mpi)
 endif()
+
+# The library's malloc setting (sg/pipe.h "Memory"), each case its own
+# process (the setting is per process).  glibc's allocator only: not in the
+# sanitizer or fuzz builds, whose allocators replace it.
+if(SG_SANITIZE STREQUAL "" AND NOT SG_FUZZ)
+  add_executable(test_malloc_tune test_malloc_tune.c)
+  target_link_libraries(test_malloc_tune PRIVATE sg)
+  set(mt_env "MESA_SHADER_CACHE_DISABLE=true")
+  add_test(NAME malloc_tune_default COMMAND test_malloc_tune kept)
+  add_test(NAME malloc_tune_env_off COMMAND test_malloc_tune trimmed)
+  add_test(NAME malloc_tune_config_off COMMAND test_malloc_tune trimmed --keep-malloc)
+  add_test(NAME malloc_tune_user_tunable COMMAND test_malloc_tune trimmed)
+  set_tests_properties(malloc_tune_default malloc_tune_config_off PROPERTIES LABELS unit ENVIRONMENT "${mt_env}")
+  set_tests_properties(malloc_tune_env_off PROPERTIES LABELS unit ENVIRONMENT "${mt_env};SG_MALLOC_TUNE=0")
+  # The user's own threshold (glibc's default, 128 KiB) stands.
+  set_tests_properties(malloc_tune_user_tunable PROPERTIES LABELS unit
+    ENVIRONMENT "${mt_env};GLIBC_TUNABLES=glibc.malloc.trim_threshold=131072")
+endif()

@@ -477,6 +477,7 @@ sg_status sg_pipe_create(sg_scene *s, const sg_pipe_config *cfg, sg_pipe **out)
 		return sg_err(SG_EINVAL, "sg_pipe_create: NULL argument");
 	if ((st = check_config(cfg)))
 		return st;
+	sg_malloc_tune(cfg); /* before the first context: llvmpipe's threads start with it */
 	if (!(p = sg_calloc(1, sizeof *p)))
 		return sg_err(SG_ENOMEM, "sg_pipe_create");
 	p->s = s;

@@ -17,6 +17,7 @@
 #include <pthread.h>
 
 #include "internal.h"
+#include "malloc_tune.h"
 #include "sg/pipe.h"
 
 enum sg_op {
