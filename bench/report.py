@@ -142,6 +142,9 @@ for b in backends[1:]:
         target(name, ratio(med("writers-2", b, "fps"), med("writers-0", b, "fps")), lambda v: v >= 0.95)
     target(f"{b}: frames/s, no writers / mutex's (>= 0.98)", ratio(med("read-only", b, "fps"), med("read-only", "mutex", "fps")), lambda v: v >= 0.98)
 for b in backends:
+    target_paired(f"{b}: a user's program (bench/plain) / sgbench, frame time, 10k leaves (<= 1.05)",
+                  within_rep("user-plain", "user-sgbench", b, "frame_ms_p50"), lambda v: v <= 1.05)
+for b in backends:
     t = sum(r.get("torn_frames", 0) for r in rows if r["backend"] == b)
     c = sum(r.get("checked_frames", 0) for r in rows if r["backend"] == b)
     l = sum(r.get("lost_updates", 0) for r in rows if r["backend"] == b)
@@ -161,6 +164,23 @@ def series_table(title, prefix, values, keys, with_floor=False):
         if with_floor:
             cells += [fmt(med(sc, "floor", k)) for k, _ in keys if k in ("fps_aggregate", "frame_ms_p50")]
         w("| " + " | ".join(cells) + " |")
+
+# A user's program (sg/pipe.h "Memory"): bench/plain makes no settings of
+# its own; each ratio is within one repetition (the three ran back to back).
+if any(("user-plain", b) in by for b in backends):
+    w("\n## A user's program against the benchmark\n")
+    w("`bench/plain` draws the benchmark scene on one default pipe and sets nothing itself; `sgbench` draws the "
+      "same (`--plain`); `plain, tune off` is `bench/plain` with `SG_MALLOC_TUNE=0`, i.e. without the trim "
+      "threshold the library sets at the first pipe. Ratios are medians of ratios taken within one repetition.\n")
+    w("| backend | sgbench frame ms | plain frame ms | plain / sgbench | plain, tune off, frame ms | tune off / plain | faults per frame, plain | faults per frame, tune off | RSS MB plain / tune off |")
+    w("|---|---|---|---|---|---|---|---|---|")
+    def pr(x):
+        return "-" if x is None else f"{x[0]:.3f} ({x[1]:.3f}-{x[2]:.3f}, {x[3]})"
+    for b in backends:
+        w(f"| {b} | {fmt(med('user-sgbench', b, 'frame_ms_p50'))} | {fmt(med('user-plain', b, 'frame_ms_p50'))} | "
+          f"{pr(within_rep('user-plain', 'user-sgbench', b, 'frame_ms_p50'))} | {fmt(med('user-untuned', b, 'frame_ms_p50'))} | "
+          f"{pr(within_rep('user-untuned', 'user-plain', b, 'frame_ms_p50'))} | {fmt(med('user-plain', b, 'faults_per_frame'), 0)} | "
+          f"{fmt(med('user-untuned', b, 'faults_per_frame'), 0)} | {fmt(med('user-plain', b, 'rss_mb'), 1)} / {fmt(med('user-untuned', b, 'rss_mb'), 1)} |")
 
 w("\n## Subtree locks (lock + unlock, while a pipe renders and a writer writes)\n")
 w("| backend | whole scene (10k leaves) us p50 | one leaf us p50 |")

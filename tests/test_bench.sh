@@ -83,13 +83,33 @@ done
 rc=$?
 if [[ $rc == 1 ]] && grep -q "cannot write" "$tmp/err"; then ok "unwritable PNG path"; else bad "unwritable PNG path: rc=$rc"; fi
 
-# The compare command's tiny mode on this build.
+# The user's program (bench/plain): JSON with its fields; bad arguments exit 2.
+pl=$build/bench/plain
+if "$pl" --leaves 200 --frames 3 --warmup 0 >"$tmp/plain.json" 2>"$tmp/plain.err" &&
+	python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["frames"] == 3 and d["frame_ms_p50"] > 0 and "faults_per_frame" in d' "$tmp/plain.json"; then
+	ok "plain"
+else
+	bad "plain: $(cat "$tmp/plain.err" "$tmp/plain.json")"
+fi
+for args in "--leaves abc" "--size 10" "--nonsense" "--seconds"; do
+	# shellcheck disable=SC2086
+	"$pl" $args >/dev/null 2>"$tmp/err"
+	rc=$?
+	if [[ $rc == 2 && -s $tmp/err ]]; then ok "plain bad args '$args'"; else bad "plain bad args '$args': rc=$rc"; fi
+done
+
+# The compare command's tiny mode on this build: the table, the plots, the
+# user's-program section, progress with a step count; a bad option exits 2.
 if "$src/scripts/compare" --tiny --build-dir "$build" --out "$tmp/cmp" >"$tmp/cmp.log" 2>&1 &&
-	grep -q "^## Targets" "$tmp/cmp/results.md" && [[ -s $tmp/cmp/fps_vs_writers.png && -s $tmp/cmp/wall_mono.png ]]; then
+	grep -q "^## Targets" "$tmp/cmp/results.md" && [[ -s $tmp/cmp/fps_vs_writers.png && -s $tmp/cmp/wall_mono.png ]] &&
+	grep -q "^## A user's program" "$tmp/cmp/results.md" && grep -q "^\[2/[0-9]*, about [0-9]* s left\]" "$tmp/cmp.log"; then
 	ok "compare --tiny"
 else
 	bad "compare --tiny: $(tail -5 "$tmp/cmp.log")"
 fi
+"$src/scripts/compare" --tiny --out "$tmp/x" --update-docs >/dev/null 2>&1
+rc=$?
+[[ $rc == 2 ]] && ok "compare: --out with --update-docs refused" || bad "compare --out --update-docs: rc=$rc"
 
 echo "$pass passed, $fail failed"
 ((fail == 0))
