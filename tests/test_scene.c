@@ -205,6 +205,101 @@ static void test_stats(void **state)
 
 /* grow = 0: the pool answers SG_EFULL at its initial size, for each kind,
  * and the refused creation changes nothing. */
+/* sg_scene_stats_get waits for no writer and no frame: while another
+ * thread holds a transaction open (or, on mutex, a reader section, which
+ * excludes writers there), a stats call from a third thread returns, and
+ * shows the counters as of the last transaction's end.  The call runs in
+ * its own thread with a deadline, so that a call that waits fails the
+ * test instead of hanging it. */
+struct holder {
+	sg_scene *s;
+	int reader;                 /* hold a reader section instead */
+	pthread_mutex_t mtx;
+	pthread_cond_t cond;
+	int holding, release, polled;
+	sg_scene_stats st;
+	sg_status st_rc;
+	sg_node made;
+};
+
+static void *hold_main(void *arg)
+{
+	struct holder *h = arg;
+	sg_status st = h->reader ? sg_read_begin(h->s) : sg_txn_begin(h->s);
+	if (st == SG_OK && !h->reader)
+		st = sg_node_create(h->s, &h->made); /* uncommitted: not in the counters */
+	pthread_mutex_lock(&h->mtx);
+	h->holding = st == SG_OK ? 1 : -1;
+	pthread_cond_broadcast(&h->cond);
+	while (!h->release)
+		pthread_cond_wait(&h->cond, &h->mtx);
+	pthread_mutex_unlock(&h->mtx);
+	if (st == SG_OK)
+		st = h->reader ? sg_read_end(h->s) : sg_txn_commit(h->s);
+	return (void *)(intptr_t)st;
+}
+
+static void *poll_main(void *arg)
+{
+	struct holder *h = arg;
+	sg_status st = sg_scene_stats_get(h->s, &h->st);
+	pthread_mutex_lock(&h->mtx);
+	h->st_rc = st;
+	h->polled = 1;
+	pthread_cond_broadcast(&h->cond);
+	pthread_mutex_unlock(&h->mtx);
+	return NULL;
+}
+
+static void stats_while_held(sg_scene *s, int reader)
+{
+	struct holder h = {.s = s, .reader = reader};
+	sg_scene_stats before, after;
+	pthread_t ht, pt;
+	struct timespec dl;
+	void *hrc;
+	int waited_out = 0;
+	pthread_mutex_init(&h.mtx, NULL);
+	pthread_cond_init(&h.cond, NULL);
+	OK(sg_scene_stats_get(s, &before));
+	assert_int_equal(pthread_create(&ht, NULL, hold_main, &h), 0);
+	pthread_mutex_lock(&h.mtx);
+	while (!h.holding)
+		pthread_cond_wait(&h.cond, &h.mtx);
+	pthread_mutex_unlock(&h.mtx);
+	assert_int_equal(h.holding, 1);
+	assert_int_equal(pthread_create(&pt, NULL, poll_main, &h), 0);
+	clock_gettime(CLOCK_REALTIME, &dl);
+	dl.tv_sec += 10; /* generous for TSan on a loaded machine; a waiting call never returns */
+	pthread_mutex_lock(&h.mtx);
+	while (!h.polled && !waited_out)
+		waited_out = pthread_cond_timedwait(&h.cond, &h.mtx, &dl) != 0;
+	h.release = 1; /* either way, let the holder finish (a waiting poll then returns) */
+	pthread_cond_broadcast(&h.cond);
+	pthread_mutex_unlock(&h.mtx);
+	pthread_join(pt, NULL);
+	pthread_join(ht, &hrc);
+	assert_int_equal((sg_status)(intptr_t)hrc, SG_OK);
+	assert_false(waited_out);
+	OK(h.st_rc);
+	assert_int_equal(h.st.nodes, before.nodes);
+	assert_int_equal(h.st.commits, before.commits);
+	assert_int_equal(h.st.seq, before.seq);
+	OK(sg_scene_stats_get(s, &after));
+	assert_int_equal(after.nodes, before.nodes + !reader);
+	assert_int_equal(after.commits, before.commits + !reader);
+	if (!reader)
+		OK(sg_node_destroy(s, h.made));
+	pthread_cond_destroy(&h.cond);
+	pthread_mutex_destroy(&h.mtx);
+}
+
+static void test_stats_no_wait(void **state)
+{
+	stats_while_held(*state, 0);
+	stats_while_held(*state, 1);
+}
+
 static void test_pool_full(void **state)
 {
 	sg_scene_config c;
@@ -721,6 +816,7 @@ int main(void)
 		cmocka_unit_test(test_backend_name),
 		cmocka_unit_test_setup_teardown(test_quiesce, sgt_setup_scene, sgt_teardown_scene),
 		cmocka_unit_test_setup_teardown(test_stats, sgt_setup_scene, sgt_teardown_scene),
+		cmocka_unit_test_setup_teardown(test_stats_no_wait, sgt_setup_scene, sgt_teardown_scene),
 		cmocka_unit_test(test_pool_full),
 		cmocka_unit_test(test_pool_growth),
 		cmocka_unit_test_setup_teardown(test_stale_after_reuse, sgt_setup_scene, sgt_teardown_scene),

@@ -336,6 +336,8 @@ struct sg_reclaim {
 };
 
 /* ------------------------------------------------------------- scene */
+/* Published counters: nodes, prims, textures, their slots, commits, seq. */
+#define SG_STATS_PUB 8
 struct sg_txn;
 struct sg_repl_ops;
 
@@ -358,6 +360,13 @@ struct sg_scene {
 	 * any writer, then read-only. */
 	const struct sg_repl_ops *repl;
 	void *repl_arg;
+	/* sg_scene_stats_get's counters as of the last transaction's end,
+	 * published by the writer under a sequence count (odd: being written),
+	 * so that a reader of them waits for no writer (scene.c). */
+	struct {
+		_Atomic uint64_t gen;
+		_Atomic uint64_t v[SG_STATS_PUB];
+	} pub;
 };
 
 /* Per-thread state. */
@@ -412,6 +421,9 @@ static inline const struct sg_ver *sg_read_ver(sg_scene *s, int kind, uint32_t i
 int sg_reclaim_start(sg_scene *s);
 void sg_reclaim_stop(sg_scene *s);
 void sg_reclaim_hand(sg_scene *s, struct sg_retired *list, uint64_t n); /* writer */
+/* W (or before the scene is shared): publishes the counters that
+ * sg_scene_stats_get reads. */
+void sg_stats_publish(sg_scene *s);
 sg_status sg_pin_acquire(sg_scene *s, int *pin);
 /* The smallest pin (UINT64_MAX when none is set). */
 uint64_t sg_pins_min(sg_scene *s);

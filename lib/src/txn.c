@@ -41,6 +41,7 @@ static void txn_close(struct sg_txn *tx)
 	if (s->repl && !tx->replay)
 		s->repl->release(s->repl_arg, &tx->cs);
 	sg_cs_free(&tx->cs);
+	sg_stats_publish(s); /* committed or aborted: the counters as they now are */
 	sg_sync_write_unlock(s->sync);
 	sg_free(tx->t);
 	sg_free(tx);

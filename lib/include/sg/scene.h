@@ -86,6 +86,16 @@ typedef struct sg_scene_stats {
 	uint64_t seq;             /* current committed version number */
 } sg_scene_stats;
 
+/*
+ * Objects, slots, commits and seq as of the last transaction's end
+ * (committed or aborted: an open transaction's own creations are not in
+ * them); versions_live and retired_pending as they are now.  Any thread;
+ * refused inside a transaction or reader section (SG_ESTATE, out as it
+ * was).  Waits for no writer and no frame on any backend: the writer
+ * publishes the counters at the end of each transaction and this call reads
+ * the latest, so a thread that polls stats never blocks behind an open
+ * transaction (and, on mutex, behind frames).
+ */
 sg_status sg_scene_stats_get(sg_scene *scene, sg_scene_stats *out);
 
 #ifdef __cplusplus
