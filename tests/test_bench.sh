@@ -2,8 +2,9 @@
 # test_bench.sh BUILD_DIR — tests the benchmark's own logic (not its speed):
 # every scenario kind prints valid JSON with every field; the torn-frame and
 # lost-update detectors catch a writer that skips its transactions; bad
-# arguments get a message and exit 2; the compare command's tiny mode runs
-# and writes its table and plots.
+# arguments get a message and exit 2; bench/plain (a user's program) prints
+# its JSON and refuses bad arguments; the compare command's tiny mode runs
+# and writes its table, plots and user's-program section, with progress.
 set -uo pipefail
 build=$1
 src=$(cd "$(dirname "$0")/.." && pwd)

@@ -33,20 +33,22 @@
  * and everything it draws stays alive until its render stage is done.
  *
  * Memory: the one thing the library does to the process.  The first
- * sg_pipe_create sets glibc's malloc trim threshold to 64 MiB
+ * sg_pipe_create (of any scene, any thread) whose config does not set
+ * keep_malloc sets glibc's malloc trim threshold to 64 MiB
  * (mallopt(M_TRIM_THRESHOLD)), once, for the whole process.  llvmpipe
  * allocates and frees its scratch buffers every frame; with glibc's small
  * dynamic default the heap gives them back to the kernel at every free and
- * the next frame page-faults them in again (20x the page faults, frames up
- * to 3-4x slower: docs/renderer.md).  Costs: each malloc arena may keep up
- * to 64 MiB of freed memory instead of returning it (measured: the peak
- * resident set of the benchmark program grows 1-4 MB), and, as with any
- * fixed threshold, glibc stops raising its mmap threshold, so allocations
- * of 128 KiB and more stay mmap'ed.  It is not done when the pipe's
- * config sets keep_malloc, when the environment sets SG_MALLOC_TUNE=0, or
- * when GLIBC_TUNABLES already names a glibc.malloc tunable (the user's
- * own choice stands).  A program that calls mallopt itself and wants its
- * values kept calls it after its first pipe, or sets keep_malloc.
+ * the next frame page-faults them in again (measured: about 2700 faults a
+ * frame instead of a few tens, and frames up to 3-4x slower where faults
+ * are dear: docs/renderer.md).  Costs: each malloc arena may keep up to
+ * 64 MiB of freed memory instead of returning it (measured: the peak
+ * resident set of the benchmark scene's program grows 0.5-4 MB), and, as
+ * with any fixed threshold, glibc stops raising its mmap threshold, so
+ * allocations of 128 KiB and more stay mmap'ed.  It is not done when the
+ * environment sets SG_MALLOC_TUNE=0, or when GLIBC_TUNABLES already names
+ * a glibc.malloc tunable (the user's own choice stands).  A program that
+ * calls mallopt itself and wants its values kept calls it after its first
+ * pipe, or sets keep_malloc in every pipe's config.
  */
 #ifndef SG_PIPE_H
 #define SG_PIPE_H
