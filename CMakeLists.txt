@@ -22,6 +22,7 @@ option(SG_WERROR "warnings are errors (the project's presets and CI; off for a u
 option(SG_BUILD_TESTS "build the test suite (needs cmocka)" ON)
 option(SG_BUILD_BENCH "build the benchmarks" ON)
 option(SG_BUILD_EXAMPLES "build the examples" ON)
+option(SG_BUILD_TOOLS "build the tools (sgview)" ON)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -97,6 +98,9 @@ if(SG_BUILD_BENCH)
 endif()
 if(SG_BUILD_EXAMPLES)
   add_subdirectory(examples)
+endif()
+if(SG_BUILD_TOOLS)
+  add_subdirectory(tools)
 endif()
 
 # The API reference (target sg_docs, test "docs"), when doxygen is found.

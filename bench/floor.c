@@ -118,7 +118,8 @@
  *   frame ends at glFinish, which writes the thread's buffer.
  *
  *   Built with the library (bench/CMakeLists.txt): GL entry points come
- *   from the platform's get-proc-address, never from linked gl* symbols.
+ *   from the platform's get-proc-address, never from linked gl* symbols;
+ *   it takes the library's malloc setting (sg/pipe.h, "Memory"), as a pipe does.
  */
 #if !defined(_GNU_SOURCE) && !defined(_POSIX_C_SOURCE)
 #define _POSIX_C_SOURCE 200809L
@@ -128,7 +129,6 @@
 
 #include <errno.h>
 #include <limits.h>
-#include <malloc.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdint.h>
@@ -138,6 +138,7 @@
 #include <time.h>
 
 #include "render/platform.h"
+#include "malloc_tune.h"
 #include "sg/image.h"
 
 /* This thread's GL entry points, from its platform (render/gl_fns.h): the
@@ -685,20 +686,6 @@ static int cmp_double(const void *a, const void *b)
 	return (x > y) - (x < y);
 }
 
-/*
- * llvmpipe allocates and frees its large binning buffers every frame.  With
- * glibc's default thresholds a small process serves them with mmap and
- * munmap, and every frame then page-faults its way through fresh memory
- * (measured: 3-4x slower frames); a process with a grown heap does not.
- * Both benchmark programs set the same thresholds, so that neither is
- * measured against the other's malloc luck.
- */
-static void bench_malloc_setup(void)
-{
-	mallopt(M_MMAP_THRESHOLD, 256 << 20);
-	mallopt(M_TRIM_THRESHOLD, 512 << 20);
-}
-
 int main(int argc, char **argv)
 {
 	struct options opt;
@@ -708,7 +695,13 @@ int main(int argc, char **argv)
 	}
 	if (check_gallium_driver() != 0)
 		return 2;
-	bench_malloc_setup();
+	/* The library's own malloc setting (sg/pipe.h "Memory"), so that the
+	 * floor is timed as a library program runs, not luckier or unluckier. */
+	{
+		sg_pipe_config c;
+		sg_pipe_config_default(&c, 1, 1);
+		sg_malloc_tune(&c);
+	}
 
 	struct scene scene;
 	if (scene_build(&scene, opt.leaves, opt.width * opt.tile_cols, opt.height * opt.tile_rows) != 0) {

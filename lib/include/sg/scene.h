@@ -134,11 +134,15 @@ typedef struct sg_scene_stats {
 } sg_scene_stats;
 
 /**
- * Copies the scene's counters into `*out`, all from one moment of the
- * writers' order.  Any thread, but not inside a transaction or reader
- * section.  On rcu and epoch it never waits; on mutex it waits like a
- * writer call, for another thread's transaction and for open frames and
- * reader sections.
+ * Copies the scene's counters into `*out`: objects, slots, commits and seq
+ * as of the last transaction's end
+ * (committed or aborted: an open transaction's own creations are not in
+ * them); versions_live and retired_pending as they are now.  Any thread;
+ * refused inside a transaction or reader section (SG_ESTATE, out as it
+ * was).  Waits for no writer and no frame on any backend: the writer
+ * publishes the counters at the end of each transaction and this call reads
+ * the latest, so a thread that polls stats never blocks behind an open
+ * transaction (and, on mutex, behind frames).
  *
  * Errors: SG_EINVAL (a NULL argument), SG_ESTATE (inside a transaction or
  * a reader section).
