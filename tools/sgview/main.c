@@ -59,6 +59,10 @@ int main(int argc, char **argv)
 		rc = SGV_FAIL;
 	}
 	sgv_stats_init(&st);
+	if (o.window && !rc) {
+		rc = sgv_interact(&w, &o, &d, &ws, &st);
+		o.frames = 0; /* the window's loop drew them */
+	}
 	for (i = 0; i < o.frames && !rc; i++) {
 		double t0 = sgv_now(), vns, rns;
 		sg_status s;
@@ -77,7 +81,7 @@ int main(int argc, char **argv)
 	}
 	/* A pipe completes its last frame on a flush; a wall's tiles keep theirs
 	 * (sg/wall.h), so a wall in those modes writes frames 0 .. N-2. */
-	if (!rc && o.mode >= SG_MODE_MULTISTAGE_PARALLEL && !o.cols) {
+	if (!rc && !o.window && o.mode >= SG_MODE_MULTISTAGE_PARALLEL && !o.cols) {
 		if (sgv_display_flush(d) != SG_OK || (o.out && write_frame(d, &o, o.frames - 1)))
 			rc = SGV_FAIL;
 	}

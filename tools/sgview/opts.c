@@ -36,6 +36,12 @@ static void help(FILE *f)
 	        "      --rate R           each writer's transactions per second (default 200; 0: flat out)\n"
 	        "  -o, --out PATTERN      write frame i to PATTERN with one %%d, e.g. frame%%04d.png\n"
 	        "  -q, --quiet            no stats lines\n"
+	        "      --window           show the frames in an X11 window ($DISPLAY) until it is\n"
+	        "                         closed (or --frames run out); the camera stays still unless\n"
+	        "                         --orbit is given. Mouse: drag with button 1 to orbit, wheel\n"
+	        "                         or button 3 drag to zoom. Keys: m next processing mode,\n"
+	        "                         s stereo mono/anaglyph, o stats overlay on/off, r home\n"
+	        "                         view, q or Esc quit\n"
 	        "  -h, --help             this text\n"
 	        "\n"
 	        "Stats line: frames/s and frame time p50 over the last second, view and render stage\n"
@@ -154,7 +160,8 @@ int sgv_parse(int argc, char **argv, struct sgv_opts *o, int *done)
 		{"frames", required_argument, NULL, 'n'}, {"orbit", required_argument, NULL, 4},
 		{"writers", required_argument, NULL, 5}, {"rate", required_argument, NULL, 6},
 		{"out", required_argument, NULL, 'o'},   {"quiet", no_argument, NULL, 'q'},
-		{"help", no_argument, NULL, 'h'},        {0, 0, 0, 0}};
+		{"window", no_argument, NULL, 7},        {"help", no_argument, NULL, 'h'},
+		{0, 0, 0, 0}};
 	static const char *const modes[] = {"serial", "multistage", "parallel", "viewparallel"};
 	static const char *const stereos[] = {"mono", "anaglyph", "pair"};
 	static const char *const retained[] = {"dl", "vbo"};
@@ -211,10 +218,12 @@ int sgv_parse(int argc, char **argv, struct sgv_opts *o, int *done)
 		case 'n':
 			if (num_long(v, 1, 100000000, &o->frames))
 				return bad("--frames", v);
+			o->frames_set = 1;
 			break;
 		case 4:
 			if (num_double(v, -36000, 36000, &o->orbit_deg))
 				return bad("--orbit", v);
+			o->orbit_set = 1;
 			break;
 		case 5:
 			if (num_long(v, 0, 64, &x))
@@ -233,6 +242,7 @@ int sgv_parse(int argc, char **argv, struct sgv_opts *o, int *done)
 			o->out = v;
 			break;
 		case 'q': o->quiet = 1; break;
+		case 7: o->window = 1; break;
 		case 'h':
 			help(stdout);
 			*done = 1;
@@ -265,6 +275,10 @@ int sgv_parse(int argc, char **argv, struct sgv_opts *o, int *done)
 		fprintf(stderr, "sgview: a wall draws mono or anaglyph, not --stereo pair\n");
 		return SGV_USAGE;
 	}
+	if (o->window && !o->frames_set)
+		o->frames = 100000000; /* until the window closes */
+	if (o->window && !o->orbit_set)
+		o->orbit_deg = 0;      /* the mouse turns it */
 	if (o->model && access(o->model, R_OK)) {
 		fprintf(stderr, "sgview: cannot read model '%s': %s\n", o->model, strerror(errno));
 		return SGV_USAGE;

@@ -1,8 +1,9 @@
 /*
  * sgview.h — the parts of sgview (tools/sgview), a viewer that writes images:
  * options (opts.c), the scene (world.c), writer threads (writers.c), the
- * display — pipes or a wall — (display.c), the stats line (stats.c).
- * A window (EGL) is meant to be one more kind of display.
+ * display — pipes or a wall — (display.c), the stats line (stats.c), and
+ * with --window the interactive loop (interact.c) showing the display's
+ * images in an X11 window (window.c).
  */
 #ifndef SGVIEW_H
 #define SGVIEW_H
@@ -32,6 +33,9 @@ struct sgv_opts {
 	double rate;            /* each writer's transactions per second (0: flat out) */
 	const char *out;        /* PNG file name pattern with one %d (frame), or NULL */
 	int quiet;              /* no stats lines */
+	int window;             /* --window: show the frames in an X11 window */
+	int frames_set;         /* --frames given (a window otherwise runs until closed) */
+	int orbit_set;          /* --orbit given (a window otherwise starts still) */
 };
 
 /* Parses argv; SGV_OK, or SGV_USAGE after a message (--help: prints the
@@ -54,6 +58,10 @@ struct sgv_world {
 int sgv_world_build(struct sgv_world *w, const struct sgv_opts *o);
 /* Puts the camera at its orbit position for frame i of n. */
 sg_status sgv_world_orbit(struct sgv_world *w, const struct sgv_opts *o, long i);
+/* Puts the camera at the home view turned by az_deg about the vertical axis
+ * through the point looked at, raised by el_deg (clamped short of the
+ * poles) and at zoom times the home distance. */
+sg_status sgv_world_view(struct sgv_world *w, double az_deg, double el_deg, double zoom);
 void sgv_world_free(struct sgv_world *w);
 
 /* Writer threads: each commits transactions that move the scene. */
@@ -97,6 +105,13 @@ void sgv_stats_frame(struct sgv_stats *st, double ms, double view_ns, double ren
 /* Prints a line once a second has passed (or when `force`: the rest). */
 void sgv_stats_maybe_print(struct sgv_stats *st, struct sgv_writers *ws, int force, int quiet);
 void sgv_stats_free(struct sgv_stats *st);
+
+/* --window: renders into an X11 window until it is closed (or --frames
+ * run out); mouse and keys steer it (interact.c's help).  *d may be
+ * replaced (a new mode or stereo makes a new display).  Returns an exit
+ * code; SGV_USAGE when this build or the machine has no X display. */
+int sgv_interact(struct sgv_world *w, struct sgv_opts *o, struct sgv_display **d, struct sgv_writers *ws,
+                 struct sgv_stats *st);
 double sgv_now(void);
 
 #endif

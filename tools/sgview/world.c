@@ -69,14 +69,28 @@ int sgv_world_build(struct sgv_world *w, const struct sgv_opts *o)
 
 sg_status sgv_world_orbit(struct sgv_world *w, const struct sgv_opts *o, long i)
 {
-	sg_camera3d c = w->home;
-	double a = o->orbit_deg * M_PI / 180.0 * (double)i / (double)o->frames;
-	double dx = w->home.eye[0] - w->home.at[0], dz = w->home.eye[2] - w->home.at[2];
 	if (o->orbit_deg == 0)
 		return SG_OK;
-	/* About the vertical axis through the point looked at. */
-	c.eye[0] = w->home.at[0] + (float)(dx * cos(a) + dz * sin(a));
-	c.eye[2] = w->home.at[2] + (float)(-dx * sin(a) + dz * cos(a));
+	return sgv_world_view(w, o->orbit_deg * (double)i / (double)o->frames, 0, 1);
+}
+
+sg_status sgv_world_view(struct sgv_world *w, double az_deg, double el_deg, double zoom)
+{
+	sg_camera3d c = w->home;
+	const float *at = w->home.at;
+	double v[3] = {w->home.eye[0] - at[0], w->home.eye[1] - at[1], w->home.eye[2] - at[2]};
+	double r = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]), h = hypot(v[0], v[2]);
+	/* The home eye's own azimuth and elevation, then the user's on top. */
+	double az = atan2(v[0], v[2]) + az_deg * M_PI / 180.0;
+	double el = atan2(v[1], h) + el_deg * M_PI / 180.0;
+	if (el > 1.5)
+		el = 1.5;
+	if (el < -1.5)
+		el = -1.5;
+	r *= zoom;
+	c.eye[0] = at[0] + (float)(r * cos(el) * sin(az));
+	c.eye[1] = at[1] + (float)(r * sin(el));
+	c.eye[2] = at[2] + (float)(r * cos(el) * cos(az));
 	return sg_node_set_camera3d(w->s, w->root, &c);
 }
 
