@@ -3,7 +3,7 @@ add_executable(floor floor.c ${PROJECT_SOURCE_DIR}/lib/src/image.c)
 target_include_directories(floor PRIVATE ${PROJECT_SOURCE_DIR}/lib/include ${PROJECT_SOURCE_DIR}/lib/src)
 target_link_libraries(floor PRIVATE sg)
 
-add_executable(sgbench sgbench.c scene_boxes.c)
+add_executable(sgbench sgbench.c scene_boxes.c edits.c)
 target_link_libraries(sgbench PRIVATE sg)
 
 # Scale-out (sg/cluster.h): the same wall as threads or as MPI ranks.

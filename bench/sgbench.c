@@ -6,7 +6,12 @@
  *           [--mode serial|multistage|parallel|viewparallel] [--retained dl|vbo]
  *           [--stereo mono|anaglyph] [--writers W] [--ops LIST] [--rate R]
  *           [--seconds S] [--warmup S] [--frames F] [--no-check] [--broken]
- *           [--png PATH]
+ *           [--png PATH] [--kmax K] [--reps N]
+ *
+ * --scenario edits: no rendering; the edit costs against list length of
+ * edits.c, for K = 100 .. --kmax (default 100000).  Every run also reports
+ * the scene's build time and the heap bytes per node after the build and
+ * sg_scene_quiesce (the `scale` scenario runs it for 1k .. 1M leaves).
  *
  * Scene: the renderer issue's box hierarchy (scene_boxes.c), plus
  *   - probes: K quads in the 2D pass whose colours every checked
@@ -33,6 +38,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "edits.h"
 #include "scene_boxes.h"
 #include "sg/sg.h"
 
@@ -59,6 +65,8 @@ struct opts {
 	const char *samples; /* --samples: one line a second: time, RSS, versions, GL objects */
 	int lods;
 	int lock_bench; /* --lock-bench: time subtree lock+unlock of the root and a leaf */
+	long kmax;      /* --kmax: the edits scenario's largest K */
+	int reps;       /* --reps: the edits scenario's calls per figure */
 };
 
 /*
@@ -565,6 +573,8 @@ static void usage(void)
 	        "               [--rate OPS_PER_S] [--seconds S] [--warmup S] [--frames F] [--no-check] [--broken]\n"
 	        "               [--plain] [--layout wall|same] [--png PATH] [--lat-out PATH]\n"
 	        "               [--model FILE [--lods 1-4]] [--samples FILE] [--lock-bench]\n"
+	        "               [--kmax K] [--reps N]\n"
+	        "  --scenario edits: edit costs against list length K = 100 .. --kmax (edits.c)\n"
 	        "  --model: each visible leaf draws the model (OBJ, PLY, STL, glTF...) instead\n"
 	        "           of its box, with --lods levels of detail (default 3)\n"
 	        "  --layout same: every pipe draws the whole view (default wall: tiles)\n"
@@ -588,6 +598,8 @@ static int parse(int argc, char **argv)
 	O.warmup = 0.5;
 	O.check = 1;
 	O.lods = 3;
+	O.kmax = 100000;
+	O.reps = 1000;
 	for (i = 1; i < argc; i++) {
 		const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
 		char *end = NULL;
@@ -699,6 +711,16 @@ static int parse(int argc, char **argv)
 			O.png = v;
 		} else if (!strcmp(a, "--lock-bench")) {
 			O.lock_bench = 1;
+		} else if (!strcmp(a, "--kmax")) {
+			NEED;
+			O.kmax = strtol(v, &end, 10);
+			if (*end || O.kmax < 100)
+				goto bad;
+		} else if (!strcmp(a, "--reps")) {
+			NEED;
+			O.reps = (int)strtol(v, &end, 10);
+			if (*end || O.reps < 1)
+				goto bad;
 		} else if (!strcmp(a, "--samples")) {
 			NEED;
 			O.samples = v;
@@ -762,17 +784,26 @@ int main(int argc, char **argv)
 	uint64_t total = 0;
 	int i, tty = isatty(2);
 	FILE *samples_f = NULL;
-	double next_sample = 0;
+	double next_sample = 0, heap0, build_s, node_bytes;
 	static const char *const mode_name[] = {"serial", "multistage", "parallel", "viewparallel"};
 	sg_scene_stats ss;
 
 	bench_malloc_setup();
 	if (parse(argc, argv))
 		return 2;
+	if (!strcmp(O.scenario, "edits"))
+		return edits_run(O.kmax, O.reps);
+	heap0 = heap_mb();
+	build_s = now();
 	if (sg_scene_create(NULL, &S) != SG_OK || build_world()) {
 		fprintf(stderr, "sgbench: cannot build the scene%s%s\n", O.model ? " with " : "", O.model ? O.model : "");
 		return 1;
 	}
+	build_s = now() - build_s;
+	sg_scene_quiesce(S);
+	sg_scene_stats_get(S, &ss);
+	/* The scene's heap after its old versions are gone, per live node. */
+	node_bytes = ss.nodes ? (heap_mb() - heap0) * 1048576.0 / (double)ss.nodes : 0;
 	memset(pp, 0, sizeof pp);
 	wr = calloc((size_t)O.writers + 1, sizeof *wr);
 	wt = calloc((size_t)O.writers + 1, sizeof *wt);
@@ -908,13 +939,15 @@ int main(int argc, char **argv)
 	       "\"frame_ms_p50\":%.4f,\"frame_ms_p99\":%.4f,\"view_ms_p50\":%.4f,\"render_ms_p50\":%.4f,"
 	       "\"view_ns_per_leaf_p50\":%.2f,\"write_us_p50\":%.3f,\"write_us_p99\":%.3f,\"write_us_max\":%.3f,"
 	       "\"writes_per_s\":%.1f,\"torn_frames\":%ld,\"checked_frames\":%ld,\"lost_updates\":%lld,"
-	       "\"lock_root_us_p50\":%.3f,\"lock_leaf_us_p50\":%.3f,\"model\":\"%s\",\"rss_mb\":%.1f,\"versions_live\":%llu,\"failures\":%ld}\n",
+	       "\"lock_root_us_p50\":%.3f,\"lock_leaf_us_p50\":%.3f,\"model\":\"%s\",\"rss_mb\":%.1f,\"versions_live\":%llu,"
+	       "\"build_s\":%.4f,\"nodes\":%llu,\"heap_bytes_per_node\":%.1f,\"failures\":%ld}\n",
 	       sg_backend_name(), O.scenario, O.leaves, B.visible, O.width, O.height, O.pipes, O.same ? "same" : "wall", O.writers,
 	       mode_name[O.mode], O.retained ? "vbo" : "dl", O.stereo ? "anaglyph" : "mono", O.rate, elapsed, frames,
 	       (double)frames / O.pipes / elapsed, (double)frames / elapsed, pct(&fm, 0.5), pct(&fm, 0.99),
 	       pct(&vm, 0.5), pct(&rm, 0.5), pct(&vl, 0.5), pct(&wl, 0.5), pct(&wl, 0.99), pct(&wl, 1.0),
 	       (double)wops / elapsed, tornf, checkedf, (long long)atomic_load(&increments) - (long long)total,
-	       pct(&lock_root, 0.5), pct(&lock_leaf, 0.5), O.model ? O.model : "", rss_mb(), (unsigned long long)ss.versions_live, (long)atomic_load(&failures));
+	       pct(&lock_root, 0.5), pct(&lock_leaf, 0.5), O.model ? O.model : "", rss_mb(), (unsigned long long)ss.versions_live,
+	       build_s, (unsigned long long)ss.nodes, node_bytes, (long)atomic_load(&failures));
 	boxes_free(&B);
 	sg_scene_destroy(S);
 	free(wr);

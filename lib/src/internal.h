@@ -68,16 +68,76 @@ static inline struct sg_blob *sg_blob_ref(struct sg_blob *b)
 }
 void sg_blob_unref(struct sg_blob *b);
 
-/* Id lists (children, parents, primitives, owners) are blobs of uint32 slot
- * indices.  These return new blobs; NULL on ENOMEM. */
-struct sg_blob *sg_ids_with(const struct sg_blob *ids, uint32_t id);
-struct sg_blob *sg_ids_without(const struct sg_blob *ids, uint32_t id);
-int sg_ids_has(const struct sg_blob *ids, uint32_t id);
-static inline uint32_t sg_ids_count(const struct sg_blob *ids) { return ids ? ids->count : 0; }
-static inline const uint32_t *sg_ids_data(const struct sg_blob *ids)
-{
-	return ids ? (const uint32_t *)ids->data : NULL;
-}
+/* ------------------------------------------------ id lists (ids.c) */
+/*
+ * Children, parents, primitives and owners: persistent B+-trees of (id,
+ * key) entries in key order, which is the order of the calls that added
+ * them.  Versions share them; an edit copies one path.  NULL is the empty
+ * list.  ids.c has the shape and the reclamation argument.
+ */
+struct sg_box { float min[3], max[3]; int empty; };
+
+#define SG_IDS_DEPTH 10 /* levels at most (ids.c compacts before more) */
+struct sg_ids {
+	_Atomic uint32_t refs;
+	uint8_t level;     /* 0: a leaf of ids */
+	uint8_t stale;     /* box not summed yet (only nodes of an open txn) */
+	uint16_t n;        /* entries here: ids (leaf) or subtrees */
+	uint32_t total;    /* ids in this subtree */
+	struct sg_box box; /* children lists: union of the children's bounds */
+	/* then a leaf's uint32 ids[n], then (8-aligned) uint64 keys[n]; an
+	 * inner node's subtree pointers[n], then their largest keys[n] */
+};
+
+struct sg_ids *sg_ids_ref(const struct sg_ids *t);
+void sg_ids_unref(struct sg_ids *t);
+static inline uint32_t sg_ids_count(const struct sg_ids *t) { return t ? t->total : 0; }
+static inline const uint32_t *sg_ids_leaf(const struct sg_ids *leaf) { return (const uint32_t *)(leaf + 1); }
+const uint64_t *sg_ids_leaf_keys(const struct sg_ids *leaf);
+/* New lists in *out (NULL: empty); 0, -1 when out of memory, 1 when key
+ * is not there (remove, touch).  The source list is unchanged.  append
+ * wants a key above every key of the list; touch copies the path to key
+ * (marking it stale) for a box pass to sum again. */
+int sg_ids_append(const struct sg_ids *t, uint32_t id, uint64_t key, struct sg_ids **out);
+int sg_ids_remove(const struct sg_ids *t, uint64_t key, struct sg_ids **out);
+int sg_ids_touch(const struct sg_ids *t, uint64_t key, struct sg_ids **out);
+/* Linear: the first entry naming id (for short lists: the other end of a
+ * relation is searched by key). */
+int sg_ids_find(const struct sg_ids *t, uint32_t id, uint64_t *key);
+/* Logarithmic, by key. */
+int sg_ids_find_key(const struct sg_ids *t, uint64_t key, uint32_t *id);
+uint32_t sg_ids_at(const struct sg_ids *t, uint32_t i); /* SG_NIL past the end */
+uint64_t sg_ids_last_key(const struct sg_ids *t);
+
+/* Leaves in order: contiguous runs of ids for loops. */
+struct sg_ids_it {
+	const struct sg_ids *st[SG_IDS_DEPTH + 1];
+	uint16_t at[SG_IDS_DEPTH + 1];
+	int d;
+};
+void sg_ids_it_init(struct sg_ids_it *it, const struct sg_ids *t);
+const struct sg_ids *sg_ids_it_next(struct sg_ids_it *it);
+/* for (each id x of list t) body — x in scope of body. */
+#define SG_IDS_EACH(t, x, body)                                                   \
+	do {                                                                      \
+		struct sg_ids_it it_;                                             \
+		const struct sg_ids *l_;                                          \
+		sg_ids_it_init(&it_, (t));                                        \
+		while ((l_ = sg_ids_it_next(&it_)))                               \
+			for (uint32_t j_ = 0; j_ < l_->n; j_++) {                 \
+				uint32_t x = sg_ids_leaf(l_)[j_];                 \
+				body;                                             \
+			}                                                         \
+	} while (0)
+
+/* Sums the stale nodes' boxes: fn adds entry id's bounds to acc. */
+typedef void (*sg_ids_box_fn)(void *arg, uint32_t id, struct sg_box *acc);
+void sg_ids_fix(struct sg_ids *t, sg_ids_box_fn fn, void *arg);
+/* What turns `from` into `to`: removed keys, then appended entries, in key
+ * order; leaves both share are skipped.  Stops at a callback's nonzero. */
+typedef int (*sg_ids_rm_fn)(void *arg, uint64_t key);
+typedef int (*sg_ids_add_fn)(void *arg, uint32_t id, uint64_t key);
+int sg_ids_diff(const struct sg_ids *from, const struct sg_ids *to, sg_ids_rm_fn rm, sg_ids_add_fn add, void *arg);
 
 /* ------------------------------------------------------------ versions */
 enum sg_kind { SG_K_NODE = 0, SG_K_PRIM, SG_K_TEX, SG_K_COUNT };
@@ -90,8 +150,6 @@ struct sg_ver {
 	uint8_t kind;
 	uint8_t dead;         /* R: tombstone of a destroyed object */
 };
-
-struct sg_box { float min[3], max[3]; int empty; };
 
 struct sg_params { /* scene parameters, shared between versions */
 	_Atomic uint32_t refs;
@@ -139,7 +197,7 @@ struct sg_node_ver {
 	uint8_t lod_mode;
 	uint8_t lod_count;
 	uint8_t identity;        /* local is the identity (skip it when drawing) */
-	struct sg_blob *children, *prims; /* ids */
+	struct sg_ids *children, *prims;
 	struct sg_params *params; /* NULL when none */
 	/* Sealed by the commit that publishes the version (sg_node_seal). */
 	uint8_t empty;           /* box.empty */
@@ -162,7 +220,7 @@ struct sg_node_ver {
 	void *view_user, *render_user, *switch_user;
 	/* cold */
 	sg_props props;          /* as set (sg_node_set_props) */
-	struct sg_blob *parents;
+	struct sg_ids *parents;
 	float t[3], r[4], sc[3]; /* translate, rotate (quaternion xyzw), scale */
 	float m[16];             /* explicit matrix */
 	char name[SG_NAME_MAX];
@@ -179,7 +237,7 @@ struct sg_prim_ver {
 	uint32_t tex_gen;
 	uint64_t key;                     /* context cache key */
 	struct sg_blob *a[SG_ATTR_COUNT]; /* arrays, NULL when absent */
-	struct sg_blob *owners;           /* ids of nodes holding it */
+	struct sg_ids *owners;            /* nodes holding it */
 	struct sg_box box;
 };
 
@@ -203,7 +261,7 @@ static inline void sg_node_seal(struct sg_node_ver *n)
 	n->empty = (uint8_t)(n->box.empty != 0);
 	n->has_cb = n->view_pre || n->view_post || n->render_pre || n->render_post || n->switch_cb;
 	n->nprim = c <= 1 ? (uint8_t)c : SG_NODE_PRIMS_OUT;
-	n->prim0 = c ? sg_ids_data(n->prims)[0] : UINT32_MAX;
+	n->prim0 = c ? sg_ids_at(n->prims, 0) : UINT32_MAX;
 	n->opacity = n->props.opacity;
 	n->props_len = sg_props_pack(&n->pprops, &n->props);
 	n->xlate = 1;
@@ -212,15 +270,22 @@ static inline void sg_node_seal(struct sg_node_ver *n)
 			n->xlate &= n->local[i] == (i % 5 == 0 ? 1.0f : 0.0f);
 }
 /* The node's prim ids: the sealed copy when there is one (a leaf's single
- * primitive costs no extra cache line), else the list. */
-static inline const uint32_t *sg_node_prims(const struct sg_node_ver *n, uint32_t *count)
+ * primitive costs no extra cache line), else the list's first leaf; *more
+ * is the rest (sg_ids_it) when the list has more than one leaf. */
+static inline const uint32_t *sg_node_prims(const struct sg_node_ver *n, uint32_t *count, int *more)
 {
+	*more = 0;
 	if (n->nprim != SG_NODE_PRIMS_OUT) {
 		*count = n->nprim;
 		return &n->prim0;
 	}
-	*count = sg_ids_count(n->prims);
-	return sg_ids_data(n->prims);
+	if (n->prims->level) {
+		*more = 1;
+		*count = 0;
+		return NULL;
+	}
+	*count = n->prims->n;
+	return sg_ids_leaf(n->prims);
 }
 
 #define NODE(v) ((struct sg_node_ver *)(v))
@@ -345,6 +410,7 @@ struct sg_scene {
 	_Atomic uint64_t seq;   /* last committed version number */
 	uint64_t commits;       /* W */
 	uint64_t stamp;         /* W: graph-walk stamps */
+	uint64_t keys;          /* W: last relation key handed out (ids.c) */
 	_Atomic uint64_t versions_live;
 	struct sg_reclaim rc;
 	pthread_mutex_t lock_mtx; /* node-lock waits */

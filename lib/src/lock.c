@@ -62,7 +62,7 @@ static uint32_t walk_up(struct sg_txn *tx, uint32_t from, int (*stop)(struct sg_
 		}
 		c = v ? sg_ids_count(v->parents) : 0;
 		for (k = 0; k < c; k++) {
-			uint32_t p = sg_ids_data(v->parents)[k];
+			uint32_t p = sg_ids_at(v->parents, k);
 			struct sg_slot *sl = nslot(tx->s, p);
 			if (sl->stamp == stamp)
 				continue;

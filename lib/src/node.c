@@ -77,48 +77,78 @@ static int reaches_up(struct sg_txn *tx, uint32_t from, uint32_t target, int *no
 		return 0;
 	}
 	stack[n++] = from;
-	while (n && !found) {
-		uint32_t i = stack[--n], k, c;
+	while (n && !found && !*nomem) {
+		uint32_t i = stack[--n];
 		const struct sg_node_ver *v = CNODE(sg_w_peek(tx, SG_K_NODE, i));
 		if (i == target) {
 			found = 1;
 			break;
 		}
-		c = sg_ids_count(v->parents);
-		for (k = 0; k < c; k++) {
-			uint32_t p = sg_ids_data(v->parents)[k];
+		SG_IDS_EACH(v->parents, p, {
 			struct sg_slot *sl = sg_pool_slot(&tx->s->pools[SG_K_NODE], p);
-			if (sl->stamp == stamp)
+			if (sl->stamp == stamp || *nomem)
 				continue;
 			sl->stamp = stamp;
 			if (n == cap) {
 				uint32_t *ns = sg_realloc(stack, 2 * cap * sizeof *ns);
 				if (!ns) {
 					*nomem = 1;
-					sg_free(stack);
-					return 0;
+					continue;
 				}
 				stack = ns;
 				cap *= 2;
 			}
 			stack[n++] = p;
-		}
+		});
 	}
 	sg_free(stack);
-	return found;
+	return *nomem ? 0 : found;
 }
 
-static void swap_blob(struct sg_blob **slot, struct sg_blob *nb)
+static void swap_ids(struct sg_ids **slot, struct sg_ids *nt)
 {
-	sg_blob_unref(*slot);
-	*slot = nb;
+	sg_ids_unref(*slot);
+	*slot = nt;
+}
+
+/* The key of the relation that is `a_id` in list a and `b_id` in list b
+ * (its two ends), searched in the shorter list: a child in a group of 100k
+ * children finds its edge in its own list of parents. */
+static int rel_find(const struct sg_ids *a, uint32_t a_id, const struct sg_ids *b, uint32_t b_id, uint64_t *key)
+{
+	return sg_ids_count(a) <= sg_ids_count(b) ? sg_ids_find(a, a_id, key) : sg_ids_find(b, b_id, key);
+}
+
+/* Both ends of a new relation, or neither (0; -1 out of memory). */
+static int rel_add(struct sg_ids **a, uint32_t a_id, struct sg_ids **b, uint32_t b_id, uint64_t key)
+{
+	struct sg_ids *na = NULL, *nb = NULL;
+	if (sg_ids_append(*a, a_id, key, &na) || sg_ids_append(*b, b_id, key, &nb)) {
+		sg_ids_unref(na);
+		return -1;
+	}
+	swap_ids(a, na);
+	swap_ids(b, nb);
+	return 0;
+}
+
+static int rel_remove(struct sg_ids **a, struct sg_ids **b, uint64_t key)
+{
+	struct sg_ids *na = NULL, *nb = NULL;
+	if (sg_ids_remove(*a, key, &na) || sg_ids_remove(*b, key, &nb)) {
+		sg_ids_unref(na);
+		return -1;
+	}
+	swap_ids(a, na);
+	swap_ids(b, nb);
+	return 0;
 }
 
 static sg_status do_add_child(struct sg_txn *tx, sg_node parent, sg_node child, int merge, const char *fn)
 {
 	uint32_t pi, ci;
 	struct sg_node_ver *pe, *ce;
-	struct sg_blob *nc, *np;
+	const struct sg_node_ver *pv, *cv;
 	int nomem;
 	sg_status st;
 	if ((st = sg_w_check(tx, SG_K_NODE, parent.id, fn, &pi)) ||
@@ -127,25 +157,19 @@ static sg_status do_add_child(struct sg_txn *tx, sg_node parent, sg_node child, 
 		return st;
 	if (pi == ci)
 		return sg_err(SG_ECYCLE, "%s: a node cannot be its own child", fn);
-	if (merge && sg_ids_count(CNODE(sg_w_peek(tx, SG_K_NODE, ci))->parents))
+	pv = CNODE(sg_w_peek(tx, SG_K_NODE, pi));
+	cv = CNODE(sg_w_peek(tx, SG_K_NODE, ci));
+	if (merge && sg_ids_count(cv->parents))
 		return sg_err(SG_EINVAL, "%s: the subgraph to merge is not detached (it has a parent)", fn);
-	if (sg_ids_has(CNODE(sg_w_peek(tx, SG_K_NODE, pi))->children, ci))
+	if (rel_find(pv->children, ci, cv->parents, pi, NULL))
 		return sg_err(SG_EEXIST, "%s: already a child of this parent", fn);
 	if (reaches_up(tx, pi, ci, &nomem))
 		return sg_err(SG_ECYCLE, "%s: child is an ancestor of parent", fn);
 	if (nomem)
 		return sg_err(SG_ENOMEM, "%s", fn);
-	if (!(pe = NODE(sg_w_edit(tx, SG_K_NODE, pi))) || !(ce = NODE(sg_w_edit(tx, SG_K_NODE, ci))))
+	if (!(pe = NODE(sg_w_edit(tx, SG_K_NODE, pi))) || !(ce = NODE(sg_w_edit(tx, SG_K_NODE, ci))) ||
+	    rel_add(&pe->children, ci, &ce->parents, pi, sg_w_key(tx)))
 		return sg_err(SG_ENOMEM, "%s", fn);
-	nc = sg_ids_with(pe->children, ci);
-	np = sg_ids_with(ce->parents, pi);
-	if (!nc || !np) {
-		sg_blob_unref(nc);
-		sg_blob_unref(np);
-		return sg_err(SG_ENOMEM, "%s", fn);
-	}
-	swap_blob(&pe->children, nc);
-	swap_blob(&ce->parents, np);
 	sg_w_flag(tx, SG_K_NODE, pi, SG_CH_BOUNDS);
 	return SG_OK;
 }
@@ -164,26 +188,19 @@ static sg_status do_remove_child(struct sg_txn *tx, sg_node parent, sg_node chil
 {
 	const char *fn = "sg_node_remove_child";
 	uint32_t pi, ci;
+	uint64_t key;
 	struct sg_node_ver *pe, *ce;
-	struct sg_blob *nc, *np;
 	sg_status st;
 	if ((st = sg_w_check(tx, SG_K_NODE, parent.id, fn, &pi)) ||
 	    (st = sg_w_check(tx, SG_K_NODE, child.id, fn, &ci)) || (st = sg_w_lockcheck(tx, pi, fn)) ||
 	    (st = sg_w_lockcheck(tx, ci, fn)))
 		return st;
-	if (!sg_ids_has(CNODE(sg_w_peek(tx, SG_K_NODE, pi))->children, ci))
+	if (!rel_find(CNODE(sg_w_peek(tx, SG_K_NODE, pi))->children, ci,
+	              CNODE(sg_w_peek(tx, SG_K_NODE, ci))->parents, pi, &key))
 		return sg_err(SG_ENOENT, "%s: not a child of this parent", fn);
-	if (!(pe = NODE(sg_w_edit(tx, SG_K_NODE, pi))) || !(ce = NODE(sg_w_edit(tx, SG_K_NODE, ci))))
+	if (!(pe = NODE(sg_w_edit(tx, SG_K_NODE, pi))) || !(ce = NODE(sg_w_edit(tx, SG_K_NODE, ci))) ||
+	    rel_remove(&pe->children, &ce->parents, key))
 		return sg_err(SG_ENOMEM, "%s", fn);
-	nc = sg_ids_without(pe->children, ci);
-	np = sg_ids_without(ce->parents, pi);
-	if (!nc || !np) {
-		sg_blob_unref(nc);
-		sg_blob_unref(np);
-		return sg_err(SG_ENOMEM, "%s", fn);
-	}
-	swap_blob(&pe->children, nc);
-	swap_blob(&ce->parents, np);
 	sg_w_flag(tx, SG_K_NODE, pi, SG_CH_BOUNDS);
 	return SG_OK;
 }
@@ -197,30 +214,23 @@ static sg_status do_prim_rel(struct sg_txn *tx, sg_node n, sg_prim p, int add)
 {
 	const char *fn = add ? "sg_node_add_prim" : "sg_node_remove_prim";
 	uint32_t ni, pi;
+	uint64_t key;
 	struct sg_node_ver *ne;
 	struct sg_prim_ver *pe;
-	struct sg_blob *nb, *pb;
 	int has;
 	sg_status st;
 	if ((st = sg_w_check(tx, SG_K_NODE, n.id, fn, &ni)) || (st = sg_w_check(tx, SG_K_PRIM, p.id, fn, &pi)) ||
 	    (st = sg_w_lockcheck(tx, ni, fn)))
 		return st;
-	has = sg_ids_has(CNODE(sg_w_peek(tx, SG_K_NODE, ni))->prims, pi);
+	has = rel_find(CNODE(sg_w_peek(tx, SG_K_NODE, ni))->prims, pi, CPRIM(sg_w_peek(tx, SG_K_PRIM, pi))->owners,
+	               ni, &key);
 	if (add && has)
 		return sg_err(SG_EEXIST, "%s: node already holds this primitive", fn);
 	if (!add && !has)
 		return sg_err(SG_ENOENT, "%s: node does not hold this primitive", fn);
-	if (!(ne = NODE(sg_w_edit(tx, SG_K_NODE, ni))) || !(pe = PRIM(sg_w_edit(tx, SG_K_PRIM, pi))))
+	if (!(ne = NODE(sg_w_edit(tx, SG_K_NODE, ni))) || !(pe = PRIM(sg_w_edit(tx, SG_K_PRIM, pi))) ||
+	    (add ? rel_add(&ne->prims, pi, &pe->owners, ni, sg_w_key(tx)) : rel_remove(&ne->prims, &pe->owners, key)))
 		return sg_err(SG_ENOMEM, "%s", fn);
-	nb = add ? sg_ids_with(ne->prims, pi) : sg_ids_without(ne->prims, pi);
-	pb = add ? sg_ids_with(pe->owners, ni) : sg_ids_without(pe->owners, ni);
-	if (!nb || !pb) {
-		sg_blob_unref(nb);
-		sg_blob_unref(pb);
-		return sg_err(SG_ENOMEM, "%s", fn);
-	}
-	swap_blob(&ne->prims, nb);
-	swap_blob(&pe->owners, pb);
 	sg_w_flag(tx, SG_K_NODE, ni, SG_CH_BOUNDS);
 	return SG_OK;
 }
@@ -230,43 +240,49 @@ sg_status sg_node_remove_prim(sg_scene *s, sg_node n, sg_prim p) { SG_WRITER(s, 
 
 /* ---------------------------------------------------------- destruction */
 /*
- * Detaching: every neighbour gets a new id list without `self`.  All lists
- * are built first; only when all exist are they swapped in.
+ * Detaching: every neighbour gets a new list without the relation to
+ * `self` (found by its key).  All lists are built first; only when all
+ * exist are they swapped in.
  */
-struct detach { int kind; uint32_t idx; struct sg_blob *nb; };
+struct detach { int kind, which; uint32_t idx; uint64_t key; struct sg_ids *nb; };
 
-static sg_status plan_detach(struct sg_txn *tx, int kind, const struct sg_blob *ids, struct detach *d,
-                             size_t *n)
+/* Which id list of a neighbour's writable version names us: a parent's
+ * children (0), a child's parents (1), a primitive's owners (2). */
+static struct sg_ids **detach_list(struct sg_ver *v, int which)
 {
-	uint32_t i, c = sg_ids_count(ids);
-	for (i = 0; i < c; i++) {
-		uint32_t o = sg_ids_data(ids)[i];
-		if (!sg_w_edit(tx, kind, o))
-			return SG_ENOMEM;
-		d[*n].kind = kind;
-		d[*n].idx = o;
-		d[*n].nb = NULL;
-		(*n)++;
-	}
-	return SG_OK;
+	return which == 2 ? &PRIM(v)->owners : which == 0 ? &NODE(v)->children : &NODE(v)->parents;
 }
 
-/* Which id list of a neighbour's writable version names us. */
-static struct sg_blob **node_list(struct sg_ver *v, int which)
+static sg_status plan_detach(struct sg_txn *tx, int kind, int which, const struct sg_ids *t, struct detach *d,
+                             size_t *n)
 {
-	struct sg_node_ver *n = NODE(v);
-	return which == 0 ? &n->children : which == 1 ? &n->parents : &n->prims;
+	struct sg_ids_it it;
+	const struct sg_ids *l;
+	uint32_t i;
+	sg_ids_it_init(&it, t);
+	while ((l = sg_ids_it_next(&it)))
+		for (i = 0; i < l->n; i++) {
+			uint32_t o = sg_ids_leaf(l)[i];
+			if (!sg_w_edit(tx, kind, o))
+				return SG_ENOMEM;
+			d[*n].kind = kind;
+			d[*n].which = which;
+			d[*n].idx = o;
+			d[*n].key = sg_ids_leaf_keys(l)[i];
+			d[*n].nb = NULL;
+			(*n)++;
+		}
+	return SG_OK;
 }
 
 static sg_status do_node_destroy(struct sg_txn *tx, sg_node n)
 {
 	const char *fn = "sg_node_destroy";
-	uint32_t idx, i;
+	uint32_t idx;
 	const struct sg_node_ver *v;
-	struct sg_blob *par, *chi, *pri;
+	struct sg_ids *par, *chi, *pri;
 	struct detach *d = NULL;
-	int *which = NULL;
-	size_t nd = 0, total;
+	size_t nd = 0, total, i;
 	sg_status st;
 	if ((st = sg_w_check(tx, SG_K_NODE, n.id, fn, &idx)))
 		return st;
@@ -283,37 +299,28 @@ static sg_status do_node_destroy(struct sg_txn *tx, sg_node n)
 	 * do; checking only our own let another thread change a locked
 	 * node's children under its holder.  Before any edit, so that an
 	 * implicit call may still wait and start over. */
-	for (i = 0; i < sg_ids_count(v->parents); i++)
-		if ((st = sg_w_lockcheck(tx, sg_ids_data(v->parents)[i], fn)))
+	SG_IDS_EACH(v->parents, p, {
+		if ((st = sg_w_lockcheck(tx, p, fn)))
 			return st;
-	for (i = 0; i < sg_ids_count(v->children); i++)
-		if ((st = sg_w_lockcheck(tx, sg_ids_data(v->children)[i], fn)))
+	});
+	SG_IDS_EACH(v->children, c, {
+		if ((st = sg_w_lockcheck(tx, c, fn)))
 			return st;
-	par = sg_blob_ref(v->parents);
-	chi = sg_blob_ref(v->children);
-	pri = sg_blob_ref(v->prims);
+	});
+	par = sg_ids_ref(v->parents);
+	chi = sg_ids_ref(v->children);
+	pri = sg_ids_ref(v->prims);
 	total = sg_ids_count(par) + sg_ids_count(chi) + sg_ids_count(pri);
-	if (total && (!(d = sg_calloc(total, sizeof *d)) || !(which = sg_calloc(total, sizeof *which)))) {
+	if (total && !(d = sg_calloc(total, sizeof *d))) {
 		st = SG_ENOMEM;
 		goto out;
 	}
-	/* parents lose us from children (0), children from parents (1). */
-	if ((st = plan_detach(tx, SG_K_NODE, par, d, &nd)))
+	if ((st = plan_detach(tx, SG_K_NODE, 0, par, d, &nd)) || (st = plan_detach(tx, SG_K_NODE, 1, chi, d, &nd)) ||
+	    (st = plan_detach(tx, SG_K_PRIM, 2, pri, d, &nd)))
 		goto out;
-	for (i = 0; i < nd; i++)
-		which[i] = 0;
-	if ((st = plan_detach(tx, SG_K_NODE, chi, d, &nd)))
-		goto out;
-	for (; i < nd; i++)
-		which[i] = 1;
-	if ((st = plan_detach(tx, SG_K_PRIM, pri, d, &nd)))
-		goto out;
-	for (; i < nd; i++)
-		which[i] = 2;
 	for (i = 0; i < nd; i++) {
 		struct sg_ver *e = sg_w_edit(tx, d[i].kind, d[i].idx);
-		struct sg_blob *cur = d[i].kind == SG_K_PRIM ? PRIM(e)->owners : *node_list(e, which[i]);
-		if (!(d[i].nb = sg_ids_without(cur, idx))) {
+		if (sg_ids_remove(*detach_list(e, d[i].which), d[i].key, &d[i].nb)) {
 			st = SG_ENOMEM;
 			goto out;
 		}
@@ -322,37 +329,38 @@ static sg_status do_node_destroy(struct sg_txn *tx, sg_node n)
 		goto out;
 	/* Nothing can fail from here. */
 	for (i = 0; i < nd; i++) {
-		struct sg_ver *e = sg_w_edit(tx, d[i].kind, d[i].idx);
-		swap_blob(d[i].kind == SG_K_PRIM ? &PRIM(e)->owners : node_list(e, which[i]), d[i].nb);
+		swap_ids(detach_list(sg_w_edit(tx, d[i].kind, d[i].idx), d[i].which), d[i].nb);
 		d[i].nb = NULL;
-		if (which[i] == 0)
+		if (d[i].which == 0)
 			sg_w_flag(tx, SG_K_NODE, d[i].idx, SG_CH_BOUNDS);
 	}
 out:
 	for (i = 0; i < nd; i++)
-		sg_blob_unref(d[i].nb);
+		sg_ids_unref(d[i].nb);
 	sg_free(d);
-	sg_free(which);
-	sg_blob_unref(par);
-	sg_blob_unref(chi);
-	sg_blob_unref(pri);
+	sg_ids_unref(par);
+	sg_ids_unref(chi);
+	sg_ids_unref(pri);
 	return st == SG_ENOMEM ? sg_err(st, "%s", fn) : st;
 }
 
 sg_status sg_node_destroy(sg_scene *s, sg_node n) { SG_WRITER(s, do_node_destroy(tx, n)); }
 
 /* ------------------------------------------------------------- getters */
-static sg_status copy_ids(struct sg_rd *rd, int kind, const struct sg_blob *ids, uint64_t *out, size_t cap,
+static sg_status copy_ids(struct sg_rd *rd, int kind, const struct sg_ids *ids, uint64_t *out, size_t cap,
                           size_t *count)
 {
-	uint32_t i, c = sg_ids_count(ids);
+	size_t i = 0;
 	if (!count)
 		return sg_err(SG_EINVAL, "count is NULL");
 	if (cap && !out)
 		return sg_err(SG_EINVAL, "out is NULL with cap > 0");
-	for (i = 0; i < c && i < cap; i++)
-		out[i] = sg_r_handle(rd, kind, sg_ids_data(ids)[i]);
-	*count = c;
+	SG_IDS_EACH(ids, x, {
+		if (i >= cap)
+			break;
+		out[i++] = sg_r_handle(rd, kind, x);
+	});
+	*count = sg_ids_count(ids);
 	return SG_OK;
 }
 

@@ -18,12 +18,12 @@ static const char *const attr_name[SG_ATTR_COUNT] = {"positions", "normals", "co
  * subtree lock over any owner forbids changing it. */
 static sg_status owners_check(struct sg_txn *tx, uint32_t idx, const char *fn)
 {
-	const struct sg_blob *o = CPRIM(sg_w_peek(tx, SG_K_PRIM, idx))->owners;
-	uint32_t i;
+	const struct sg_ids *o = CPRIM(sg_w_peek(tx, SG_K_PRIM, idx))->owners;
 	sg_status st;
-	for (i = 0; i < sg_ids_count(o); i++)
-		if ((st = sg_w_subcheck(tx, sg_ids_data(o)[i], fn)))
+	SG_IDS_EACH(o, x, {
+		if ((st = sg_w_subcheck(tx, x, fn)))
 			return st;
+	});
 	return SG_OK;
 }
 
@@ -70,44 +70,59 @@ sg_status sg_prim_create(sg_scene *s, sg_prim_type type, sg_prim *out)
 static sg_status do_destroy(struct sg_txn *tx, sg_prim p)
 {
 	const char *fn = "sg_prim_destroy";
-	uint32_t idx, i, c;
-	struct sg_blob *owners, **nb = NULL;
+	uint32_t idx, i, c, k = 0;
+	struct sg_ids *owners, **nb = NULL;
+	uint32_t *who = NULL;
 	sg_status st = SG_OK;
 	if ((st = sg_w_check(tx, SG_K_PRIM, p.id, fn, &idx)))
 		return st;
-	owners = sg_blob_ref(CPRIM(sg_w_peek(tx, SG_K_PRIM, idx))->owners);
+	owners = sg_ids_ref(CPRIM(sg_w_peek(tx, SG_K_PRIM, idx))->owners);
 	c = sg_ids_count(owners);
-	for (i = 0; i < c && !st; i++)
-		st = sg_w_lockcheck(tx, sg_ids_data(owners)[i], fn);
+	SG_IDS_EACH(owners, o, {
+		if (!st)
+			st = sg_w_lockcheck(tx, o, fn);
+	});
 	if (st)
 		goto out;
-	if (c && !(nb = sg_calloc(c, sizeof *nb))) {
+	if (c && (!(nb = sg_calloc(c, sizeof *nb)) || !(who = sg_calloc(c, sizeof *who)))) {
 		st = sg_err(SG_ENOMEM, "%s", fn);
 		goto out;
 	}
-	for (i = 0; i < c; i++) {
-		struct sg_node_ver *e = NODE(sg_w_edit(tx, SG_K_NODE, sg_ids_data(owners)[i]));
-		if (!e || !(nb[i] = sg_ids_without(e->prims, idx))) {
-			st = sg_err(SG_ENOMEM, "%s", fn);
-			goto out;
-		}
+	/* Each owner loses the use by its key: a search, not a scan. */
+	{
+		struct sg_ids_it it;
+		const struct sg_ids *l;
+		sg_ids_it_init(&it, owners);
+		while (!st && (l = sg_ids_it_next(&it)))
+			for (i = 0; i < l->n; i++, k++) {
+				struct sg_node_ver *e = NODE(sg_w_edit(tx, SG_K_NODE, sg_ids_leaf(l)[i]));
+				who[k] = sg_ids_leaf(l)[i];
+				if (!e || sg_ids_remove(e->prims, sg_ids_leaf_keys(l)[i], &nb[k])) {
+					st = sg_err(SG_ENOMEM, "%s", fn);
+					k++;
+					break;
+				}
+			}
 	}
+	if (st)
+		goto out;
 	if ((st = sg_w_kill(tx, SG_K_PRIM, idx))) {
 		st = sg_err(st, "%s", fn);
 		goto out;
 	}
 	for (i = 0; i < c; i++) {
-		struct sg_node_ver *e = NODE(sg_w_edit(tx, SG_K_NODE, sg_ids_data(owners)[i]));
-		sg_blob_unref(e->prims);
+		struct sg_node_ver *e = NODE(sg_w_edit(tx, SG_K_NODE, who[i]));
+		sg_ids_unref(e->prims);
 		e->prims = nb[i];
 		nb[i] = NULL;
-		sg_w_flag(tx, SG_K_NODE, sg_ids_data(owners)[i], SG_CH_BOUNDS);
+		sg_w_flag(tx, SG_K_NODE, who[i], SG_CH_BOUNDS);
 	}
 out:
 	for (i = 0; nb && i < c; i++)
-		sg_blob_unref(nb[i]);
+		sg_ids_unref(nb[i]);
 	sg_free(nb);
-	sg_blob_unref(owners);
+	sg_free(who);
+	sg_ids_unref(owners);
 	return st;
 }
 

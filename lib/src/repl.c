@@ -8,7 +8,9 @@
  *            then, unless dead, the version's bytes and its references
  *   ref      u8 code: 0 none, 1 the same as the slot's current version's,
  *            2 inline: u32 count, u32 elem, count*elem bytes (a blob), or
- *            the parameter block's bytes
+ *            the parameter block's bytes,
+ *            3 an id list as its change from the current version's:
+ *            u32 n, n u64 keys removed, u32 m, m (u32 id, u64 key) appended
  *
  * Versions travel as their struct's bytes: the ranks of one cluster run one
  * binary, so layouts agree; every pointer in them is replaced on arrival.
@@ -21,7 +23,7 @@
 
 #define CS_MAGIC 0x53474353u /* "SGCS" */
 
-enum { REF_NONE = 0, REF_SAME = 1, REF_INLINE = 2 };
+enum { REF_NONE = 0, REF_SAME = 1, REF_INLINE = 2, REF_DIFF = 3 };
 
 static const size_t ver_bytes[SG_K_COUNT] = {
 	[SG_K_NODE] = sizeof(struct sg_node_ver),
@@ -85,15 +87,56 @@ static int put_blob(struct sg_cs *cs, const struct sg_blob *b, const struct sg_b
 	       put(cs, b->data, (size_t)b->count * b->elem);
 }
 
+/* An id list travels as what changed (ids.c's diff: the leaves both
+ * versions share are skipped), so adding a child to a group of 100k sends
+ * one entry, not the list. */
+struct diffw { struct sg_cs *cs; uint32_t n; int pass; };
+static int diff_rm(void *arg, uint64_t key)
+{
+	struct diffw *d = arg;
+	if (d->pass)
+		return 0;
+	d->n++;
+	return put(d->cs, &key, sizeof key);
+}
+static int diff_add(void *arg, uint32_t id, uint64_t key)
+{
+	struct diffw *d = arg;
+	if (!d->pass)
+		return 0;
+	d->n++;
+	return put_u32(d->cs, id) | put(d->cs, &key, sizeof key);
+}
+
+static int put_ids(struct sg_cs *cs, const struct sg_ids *t, const struct sg_ids *cur)
+{
+	int pass;
+	if (!t)
+		return put_u8(cs, REF_NONE);
+	if (t == cur)
+		return put_u8(cs, REF_SAME);
+	if (put_u8(cs, REF_DIFF))
+		return -1;
+	/* Removed keys, then appended entries: two walks, one count each. */
+	for (pass = 0; pass < 2; pass++) {
+		struct diffw d = {cs, 0, pass};
+		size_t at = cs->len;
+		if (put_u32(cs, 0) || sg_ids_diff(cur, t, diff_rm, diff_add, &d) || cs->failed)
+			return -1;
+		memcpy(cs->buf + at, &d.n, sizeof d.n);
+	}
+	return 0;
+}
+
 static int put_body(struct sg_cs *cs, const struct sg_ver *v, const struct sg_ver *cur)
 {
 	int r = put(cs, v, ver_bytes[v->kind]), i;
 	switch (v->kind) {
 	case SG_K_NODE: {
 		const struct sg_node_ver *n = CNODE(v), *c = cur ? CNODE(cur) : NULL;
-		r |= put_blob(cs, n->children, c ? c->children : NULL);
-		r |= put_blob(cs, n->prims, c ? c->prims : NULL);
-		r |= put_blob(cs, n->parents, c ? c->parents : NULL);
+		r |= put_ids(cs, n->children, c ? c->children : NULL);
+		r |= put_ids(cs, n->prims, c ? c->prims : NULL);
+		r |= put_ids(cs, n->parents, c ? c->parents : NULL);
 		if (!n->params)
 			r |= put_u8(cs, REF_NONE);
 		else if (c && n->params == c->params)
@@ -106,7 +149,7 @@ static int put_body(struct sg_cs *cs, const struct sg_ver *v, const struct sg_ve
 		const struct sg_prim_ver *p = CPRIM(v), *c = cur ? CPRIM(cur) : NULL;
 		for (i = 0; i < SG_ATTR_COUNT; i++)
 			r |= put_blob(cs, p->a[i], c ? c->a[i] : NULL);
-		r |= put_blob(cs, p->owners, c ? c->owners : NULL);
+		r |= put_ids(cs, p->owners, c ? c->owners : NULL);
 		break;
 	}
 	case SG_K_TEX: {
@@ -196,7 +239,7 @@ void sg_cs_free(struct sg_cs *cs)
 }
 
 /* ------------------------------------------------------------- decoding */
-struct rd { const unsigned char *p, *end; int bad; };
+struct rd { const unsigned char *p, *end; int bad; uint64_t maxkey; };
 
 static const void *get(struct rd *r, size_t n)
 {
@@ -247,6 +290,70 @@ static int get_blob(struct rd *r, struct sg_blob **out, struct sg_blob *cur)
 		return -1;
 	data = get(r, (size_t)count * elem);
 	return (*out = sg_blob_copy(data, count, elem)) ? 0 : -2;
+}
+
+static uint64_t get_u64(struct rd *r)
+{
+	const void *p = get(r, 8);
+	uint64_t v = 0;
+	if (p)
+		memcpy(&v, p, 8);
+	return v;
+}
+
+/* An id list: the current version's with the change applied (put_ids).
+ * Removed keys must be there and appended ones above every key. */
+static int get_ids(struct rd *r, struct sg_ids **out, struct sg_ids *cur)
+{
+	uint8_t code = get_u8(r);
+	uint32_t n, i, id;
+	struct sg_ids *t, *nt;
+	uint64_t key;
+	*out = NULL;
+	if (code == REF_NONE)
+		return r->bad ? -1 : 0;
+	if (code == REF_SAME) {
+		if (!cur)
+			return -1;
+		*out = sg_ids_ref(cur);
+		return 0;
+	}
+	if (code != REF_DIFF)
+		return -1;
+	t = sg_ids_ref(cur);
+	n = get_u32(r);
+	for (i = 0; i < n && !r->bad; i++) {
+		int e = sg_ids_remove(t, get_u64(r), &nt);
+		if (e || r->bad) {
+			sg_ids_unref(t);
+			return e < 0 ? -2 : -1;
+		}
+		sg_ids_unref(t);
+		t = nt;
+	}
+	n = get_u32(r);
+	for (i = 0; i < n && !r->bad; i++) {
+		id = get_u32(r);
+		key = get_u64(r);
+		if (r->bad || (t && key <= sg_ids_last_key(t))) {
+			sg_ids_unref(t);
+			return -1;
+		}
+		if (sg_ids_append(t, id, key, &nt)) {
+			sg_ids_unref(t);
+			return -2;
+		}
+		sg_ids_unref(t);
+		t = nt;
+		if (key > r->maxkey)
+			r->maxkey = key;
+	}
+	if (r->bad) {
+		sg_ids_unref(t);
+		return -1;
+	}
+	*out = t;
+	return 0;
 }
 
 static int get_params(struct rd *r, struct sg_params **out, struct sg_params *cur)
@@ -302,9 +409,9 @@ static int get_body(struct rd *r, int kind, const struct sg_ver *cur, struct sg_
 		n->view_user = c ? c->view_user : NULL;
 		n->render_user = c ? c->render_user : NULL;
 		n->switch_user = c ? c->switch_user : NULL;
-		if ((e = get_blob(r, &n->children, c ? c->children : NULL)) ||
-		    (e = get_blob(r, &n->prims, c ? c->prims : NULL)) ||
-		    (e = get_blob(r, &n->parents, c ? c->parents : NULL)) ||
+		if ((e = get_ids(r, &n->children, c ? c->children : NULL)) ||
+		    (e = get_ids(r, &n->prims, c ? c->prims : NULL)) ||
+		    (e = get_ids(r, &n->parents, c ? c->parents : NULL)) ||
 		    (e = get_params(r, &n->params, c ? c->params : NULL)))
 			break;
 		break;
@@ -318,7 +425,7 @@ static int get_body(struct rd *r, int kind, const struct sg_ver *cur, struct sg_
 		for (i = 0; i < SG_ATTR_COUNT && !e; i++)
 			e = get_blob(r, &p->a[i], c ? c->a[i] : NULL);
 		if (!e)
-			e = get_blob(r, &p->owners, c ? c->owners : NULL);
+			e = get_ids(r, &p->owners, c ? c->owners : NULL);
 		break;
 	}
 	case SG_K_TEX: {
@@ -359,8 +466,20 @@ static int skip_body(struct rd *r, int kind)
 	if (!get(r, ver_bytes[kind]))
 		return -1;
 	for (i = 0; i < nref; i++) {
+		int list = kind == SG_K_NODE || (kind == SG_K_PRIM && i == SG_ATTR_COUNT);
 		uint8_t code = get_u8(r);
-		if (code == REF_INLINE) {
+		if (list) {
+			uint32_t n;
+			if (code == REF_DIFF) {
+				n = get_u32(r);
+				if ((uint64_t)n * 8 > (uint64_t)(r->end - r->p) || !get(r, (size_t)n * 8))
+					return -1;
+				n = get_u32(r);
+				if ((uint64_t)n * 12 > (uint64_t)(r->end - r->p) || !get(r, (size_t)n * 12))
+					return -1;
+			} else if (code > REF_SAME)
+				return -1;
+		} else if (code == REF_INLINE) {
 			uint32_t count = get_u32(r), elem = get_u32(r);
 			if ((uint64_t)count * elem > (uint64_t)(r->end - r->p) || !get(r, (size_t)count * elem))
 				return -1;
@@ -386,7 +505,7 @@ static sg_status malformed(const char *why)
  * with the reclaimer (SG_EBUSY).  Also checks the whole format once. */
 static sg_status scan(sg_scene *s, const unsigned char *buf, size_t len, uint32_t *committed, uint32_t *nrec)
 {
-	struct rd r = {buf, buf + len, 0};
+	struct rd r = {buf, buf + len, 0, 0};
 	struct rec x;
 	uint32_t i;
 	sg_status st = SG_OK;
@@ -416,7 +535,7 @@ static sg_status scan(sg_scene *s, const unsigned char *buf, size_t len, uint32_
 sg_status sg_repl_apply(sg_scene *s, const void *buf, size_t len, uint64_t *seq)
 {
 	struct sg_txn *tx;
-	struct rd r = {buf, (const unsigned char *)buf + len, 0};
+	struct rd r = {buf, (const unsigned char *)buf + len, 0, 0};
 	uint32_t committed = 0, nrec = 0, i;
 	sg_status st;
 	if (!s || !buf)
@@ -460,6 +579,9 @@ sg_status sg_repl_apply(sg_scene *s, const void *buf, size_t len, uint64_t *seq)
 		*seq = atomic_load_explicit(&s->seq, memory_order_relaxed);
 		return SG_OK;
 	}
+	/* Keys this replica hands out later stay above the origin's. */
+	if (r.maxkey > s->keys)
+		s->keys = r.maxkey;
 	st = sg_w_replay_end(tx, 1);
 	*seq = atomic_load_explicit(&s->seq, memory_order_relaxed);
 	return st;
@@ -478,6 +600,19 @@ static void mix(struct fnv *f, const void *p, size_t n)
 		f->h = (f->h ^ b[i]) * 0x100000001b3ull;
 }
 #define MIX(f, x) mix((f), &(x), sizeof(x))
+
+static void mix_ids(struct fnv *f, const struct sg_ids *t)
+{
+	struct sg_ids_it it;
+	const struct sg_ids *l;
+	uint32_t c = sg_ids_count(t);
+	MIX(f, c);
+	sg_ids_it_init(&it, t);
+	while ((l = sg_ids_it_next(&it))) {
+		mix(f, sg_ids_leaf(l), (size_t)l->n * sizeof(uint32_t));
+		mix(f, sg_ids_leaf_keys(l), (size_t)l->n * sizeof(uint64_t));
+	}
+}
 
 static void mix_blob(struct fnv *f, const struct sg_blob *b)
 {
@@ -498,9 +633,9 @@ static void mix_ver(struct fnv *f, const struct sg_ver *v)
 		MIX(f, n->kind);
 		MIX(f, n->lod_mode);
 		MIX(f, n->lod_count);
-		mix_blob(f, n->children);
-		mix_blob(f, n->prims);
-		mix_blob(f, n->parents);
+		mix_ids(f, n->children);
+		mix_ids(f, n->prims);
+		mix_ids(f, n->parents);
 		if (n->params)
 			mix(f, &n->params->has, sizeof *n->params - offsetof(struct sg_params, has));
 		MIX(f, n->center);
@@ -525,7 +660,7 @@ static void mix_ver(struct fnv *f, const struct sg_ver *v)
 			mix_blob(f, p->a[i]);
 		MIX(f, p->tex);
 		MIX(f, p->tex_gen);
-		mix_blob(f, p->owners);
+		mix_ids(f, p->owners);
 		MIX(f, p->box);
 		/* Not the key: keys name cache entries of this process's pipes and
 		 * are unique across its scenes, so replicas draw their own. */

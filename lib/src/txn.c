@@ -160,6 +160,7 @@ static struct sg_ver *head(struct sg_txn *tx, int kind, uint32_t idx)
 {
 	return atomic_load_explicit(sg_pool_head(&tx->s->pools[kind], idx), memory_order_relaxed);
 }
+static struct sg_ver *head_of(struct sg_txn *tx, int kind, uint32_t idx) { return head(tx, kind, idx); }
 
 sg_status sg_w_check(struct sg_txn *tx, int kind, uint64_t h, const char *fn, uint32_t *idx)
 {
@@ -362,20 +363,25 @@ static void sphere_from_box(struct sg_node_ver *n)
 	n->radius = sqrtf(r2);
 }
 
+/* A child's bounds in its parent's frame: what a children list sums. */
+static void child_box(void *arg, uint32_t idx, struct sg_box *acc)
+{
+	const struct sg_node_ver *ch = CNODE(sg_w_peek(arg, SG_K_NODE, idx));
+	if (ch)
+		sg_box_add_transformed(acc, &ch->box, ch->local);
+}
+
+/* The children list keeps partial boxes (ids.c): only the paths this
+ * transaction copied are summed again, so a group of 100k children costs
+ * its changed children, not all of them.  The stale nodes are the
+ * transaction's own (write-once before publication). */
 static void node_box(struct sg_txn *tx, const struct sg_node_ver *n, struct sg_box *out)
 {
-	uint32_t i, c;
-	const uint32_t *ids;
 	sg_box_empty(out);
-	ids = sg_ids_data(n->prims);
-	c = sg_ids_count(n->prims);
-	for (i = 0; i < c; i++)
-		sg_box_add_box(out, &CPRIM(sg_w_peek(tx, SG_K_PRIM, ids[i]))->box);
-	ids = sg_ids_data(n->children);
-	c = sg_ids_count(n->children);
-	for (i = 0; i < c; i++) {
-		const struct sg_node_ver *ch = CNODE(sg_w_peek(tx, SG_K_NODE, ids[i]));
-		sg_box_add_transformed(out, &ch->box, ch->local);
+	SG_IDS_EACH(n->prims, x, sg_box_add_box(out, &CPRIM(sg_w_peek(tx, SG_K_PRIM, x))->box));
+	if (n->children) {
+		sg_ids_fix(n->children, child_box, tx);
+		sg_box_add_box(out, &n->children->box);
 	}
 }
 
@@ -399,12 +405,43 @@ static int wl_push(struct worklist *w, struct sg_txn *tx, uint32_t idx)
 	return 0;
 }
 
-static int wl_push_ids(struct worklist *w, struct sg_txn *tx, const struct sg_blob *ids)
+static int wl_push_ids(struct worklist *w, struct sg_txn *tx, const struct sg_ids *ids)
 {
-	uint32_t i, c = sg_ids_count(ids);
-	for (i = 0; i < c; i++)
-		if (wl_push(w, tx, sg_ids_data(ids)[i]) != 0)
+	SG_IDS_EACH(ids, x, {
+		if (wl_push(w, tx, x) != 0)
 			return -1;
+	});
+	return 0;
+}
+
+/* Node idx's bounds or transform changed: each parent's children list
+ * sums its entry again (the path to the edge's key is copied stale), and
+ * the parent goes on the worklist. */
+static int wl_push_parents(struct worklist *w, struct sg_txn *tx, const struct sg_ids *parents)
+{
+	struct sg_ids_it it;
+	const struct sg_ids *l;
+	uint32_t i;
+	sg_ids_it_init(&it, parents);
+	while ((l = sg_ids_it_next(&it)))
+		for (i = 0; i < l->n; i++) {
+			struct sg_node_ver *pe = NODE(sg_w_edit(tx, SG_K_NODE, sg_ids_leaf(l)[i]));
+			struct sg_ids *nt;
+			if (!pe)
+				return -1;
+			switch (sg_ids_touch(pe->children, sg_ids_leaf_keys(l)[i], &nt)) {
+			case 0:
+				sg_ids_unref(pe->children);
+				pe->children = nt;
+				break;
+			case 1: /* not a child there: nothing of it to sum */
+				break;
+			default:
+				return -1;
+			}
+			if (wl_push(w, tx, sg_ids_leaf(l)[i]) != 0)
+				return -1;
+		}
 	return 0;
 }
 
@@ -427,11 +464,15 @@ static sg_status propagate_bounds(struct sg_txn *tx)
 			continue;
 		if (tx->t[i].kind == SG_K_NODE) {
 			const struct sg_node_ver *n = CNODE(v);
+			const struct sg_ver *h = sl->created ? NULL : head_of(tx, SG_K_NODE, tx->t[i].idx);
 			if (v->dead)
 				continue;
-			if ((sl->flags & SG_CH_BOUNDS) && wl_push(&w, tx, tx->t[i].idx))
+			/* A new children list has stale paths to sum, whatever
+			 * set it (a call, a replica's change set). */
+			if (((sl->flags & SG_CH_BOUNDS) || (h ? CNODE(h)->children : NULL) != n->children) &&
+			    wl_push(&w, tx, tx->t[i].idx))
 				goto nomem;
-			if ((sl->flags & SG_CH_XFORM) && wl_push_ids(&w, tx, n->parents))
+			if ((sl->flags & SG_CH_XFORM) && wl_push_parents(&w, tx, n->parents))
 				goto nomem;
 		} else if (tx->t[i].kind == SG_K_PRIM && (sl->flags & SG_CH_BOUNDS) && !v->dead) {
 			if (wl_push_ids(&w, tx, CPRIM(v)->owners))
@@ -454,7 +495,7 @@ static sg_status propagate_bounds(struct sg_txn *tx)
 			goto nomem;
 		e->box = b;
 		sphere_from_box(e);
-		if (wl_push_ids(&w, tx, e->parents))
+		if (wl_push_parents(&w, tx, e->parents))
 			goto nomem;
 	}
 	goto out;

@@ -3,7 +3,7 @@
  *
  * A clone shares every blob and parameter block with its original (taking
  * references), so a transform edit copies a few hundred bytes, never a
- * vertex array or a child list.
+ * vertex array or a child list (and a list edit copies one path, ids.c).
  */
 #include <stdlib.h>
 
@@ -66,9 +66,9 @@ struct sg_ver *sg_ver_clone(const struct sg_ver *src)
 	switch (src->kind) {
 	case SG_K_NODE: {
 		struct sg_node_ver *n = (struct sg_node_ver *)v;
-		sg_blob_ref(n->children);
-		sg_blob_ref(n->parents);
-		sg_blob_ref(n->prims);
+		sg_ids_ref(n->children);
+		sg_ids_ref(n->parents);
+		sg_ids_ref(n->prims);
 		params_ref(n->params);
 		break;
 	}
@@ -76,7 +76,7 @@ struct sg_ver *sg_ver_clone(const struct sg_ver *src)
 		struct sg_prim_ver *p = (struct sg_prim_ver *)v;
 		for (i = 0; i < SG_ATTR_COUNT; i++)
 			sg_blob_ref(p->a[i]);
-		sg_blob_ref(p->owners);
+		sg_ids_ref(p->owners);
 		break;
 	}
 	case SG_K_TEX: {
@@ -97,9 +97,9 @@ void sg_ver_free(struct sg_ver *v)
 	switch (v->kind) {
 	case SG_K_NODE: {
 		struct sg_node_ver *n = (struct sg_node_ver *)v;
-		sg_blob_unref(n->children);
-		sg_blob_unref(n->parents);
-		sg_blob_unref(n->prims);
+		sg_ids_unref(n->children);
+		sg_ids_unref(n->parents);
+		sg_ids_unref(n->prims);
 		sg_params_unref(n->params);
 		break;
 	}
@@ -107,7 +107,7 @@ void sg_ver_free(struct sg_ver *v)
 		struct sg_prim_ver *p = (struct sg_prim_ver *)v;
 		for (i = 0; i < SG_ATTR_COUNT; i++)
 			sg_blob_unref(p->a[i]);
-		sg_blob_unref(p->owners);
+		sg_ids_unref(p->owners);
 		break;
 	}
 	case SG_K_TEX: {

@@ -73,6 +73,8 @@ sg_status sg_w_subcheck(struct sg_txn *tx, uint32_t idx, const char *fn);
  */
 sg_status sg_w_wait(struct sg_txn *tx, _Atomic uint64_t *field, uint64_t value, const char *fn, const char *what);
 uint64_t sg_w_handle(struct sg_txn *tx, int kind, uint32_t idx);
+/* A key for a new relation: above every key any list holds (ids.c). */
+static inline uint64_t sg_w_key(struct sg_txn *tx) { return ++tx->s->keys; }
 
 /* Replicas (repl.c): a transaction that applies a change set.  install
  * takes the slot (created: at generation gen) with version v (NULL: a

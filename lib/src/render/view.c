@@ -492,11 +492,12 @@ static void prefetch_children(struct vctx *v, const uint32_t *ids, uint32_t c)
 	}
 	for (i = 0; i < n; i++) {
 		const struct sg_ver *x;
-		const struct sg_blob *k = h[i] ? h[i]->children : NULL;
-		if (k && k->count) {
-			/* A group's own child list, header to last id. */
+		const struct sg_ids *k = h[i] ? h[i]->children : NULL;
+		if (k) {
+			/* A group's own child list, header to last id (a
+			 * leaf; a longer list's first node). */
 			__builtin_prefetch(k);
-			__builtin_prefetch(sg_ids_data(k) + k->count - 1);
+			__builtin_prefetch(sg_ids_leaf(k) + k->n - 1);
 		}
 		if (!h[i] || h[i]->nprim != 1 || h[i]->prim0 >= pn)
 			continue;
@@ -572,20 +573,27 @@ static int visit_leaf(struct vctx *v, uint32_t idx, struct level *parent, int de
 static void visit_children(struct vctx *v, const struct sg_node_ver *n, uint32_t idx, struct level *lv,
                            int depth)
 {
-	uint32_t i, c = sg_ids_count(n->children);
-	const uint32_t *ids = sg_ids_data(n->children);
+	const struct sg_ids *t = n->children, *l;
+	struct sg_ids_it it;
+	uint32_t i;
 	int pick = choose(v, n, idx, lv);
-	if (pick == -1)
+	if (pick == -1 || !t)
 		return;
 	if (pick >= 0) {
-		if ((uint32_t)pick < c)
-			visit(v, ids[pick], lv, depth + 1);
+		if ((uint32_t)pick < t->total)
+			visit(v, sg_ids_at(t, (uint32_t)pick), lv, depth + 1);
 		return;
 	}
-	prefetch_children(v, ids, c);
-	for (i = 0; i < c; i++)
-		if (!visit_leaf(v, ids[i], lv, depth + 1))
-			visit(v, ids[i], lv, depth + 1);
+	/* Leaf by leaf: each is a contiguous run of ids (one, for a group
+	 * of up to 64 children). */
+	sg_ids_it_init(&it, t);
+	while ((l = sg_ids_it_next(&it))) {
+		const uint32_t *ids = sg_ids_leaf(l);
+		prefetch_children(v, ids, l->n);
+		for (i = 0; i < l->n; i++)
+			if (!visit_leaf(v, ids[i], lv, depth + 1))
+				visit(v, ids[i], lv, depth + 1);
+	}
 }
 
 static void visit(struct vctx *v, uint32_t idx, struct level *parent, int depth)
@@ -596,7 +604,9 @@ static void visit(struct vctx *v, uint32_t idx, struct level *parent, int depth)
 	struct camera cam;
 	uint32_t passes, i, c;
 	const uint32_t *prims;
-	int overlay, lit = 0, fog = 0, clip = 0;
+	struct sg_ids_it pit;
+	const struct sg_ids *pl;
+	int overlay, lit = 0, fog = 0, clip = 0, more;
 	const struct sg_params *saved_lights = v->lights;
 	uint32_t saved_lights_mat = v->lights_mat;
 	sg_view_info info;
@@ -716,17 +726,27 @@ static void visit(struct vctx *v, uint32_t idx, struct level *parent, int depth)
 	if (n->has_cb && n->render_pre && !v->pick)
 		emit(v, overlay ? &v->ch->overlay : &v->ch->opaque, OP_CALLBACK, idx, n, NULL);
 
-	prims = sg_node_prims(n, &c);
-	for (i = 0; i < c; i++) {
-		uint32_t pi = prims[i];
-		const struct sg_ver *pv = sg_read_ver(v->s, SG_K_PRIM, pi, v->snap);
-		if (!pv || pv->dead)
-			continue;
-		if (!v->pick)
-			emit_prim(v, &lv, pi, CPRIM(pv), overlay);
-		else if (lv.cam && !overlay)
-			sg_pick_prim(v->pick, lv.cam->ray_o, lv.cam->ray_d, (const float *)lv.model,
-			             (const float *)lv.cam->pv, idx, n->v.gen, pi, CPRIM(pv));
+	prims = sg_node_prims(n, &c, &more);
+	if (more) /* over 64 primitives: the list's leaves in turn */
+		sg_ids_it_init(&pit, n->prims);
+	while (!more || (pl = sg_ids_it_next(&pit))) {
+		if (more) {
+			prims = sg_ids_leaf(pl);
+			c = pl->n;
+		}
+		for (i = 0; i < c; i++) {
+			uint32_t pi = prims[i];
+			const struct sg_ver *pv = sg_read_ver(v->s, SG_K_PRIM, pi, v->snap);
+			if (!pv || pv->dead)
+				continue;
+			if (!v->pick)
+				emit_prim(v, &lv, pi, CPRIM(pv), overlay);
+			else if (lv.cam && !overlay)
+				sg_pick_prim(v->pick, lv.cam->ray_o, lv.cam->ray_d, (const float *)lv.model,
+				             (const float *)lv.cam->pv, idx, n->v.gen, pi, CPRIM(pv));
+		}
+		if (!more)
+			break;
 	}
 	visit_children(v, n, idx, &lv, depth);
 

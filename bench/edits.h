@@ -1,0 +1,12 @@
+/*
+ * edits.h — sgbench's `edits` scenario (edits.c).
+ */
+#ifndef EDITS_H
+#define EDITS_H
+
+#include "sg/sg.h"
+
+/* One JSON line per K = 100, 1000, ... <= kmax on stdout; 0 on success. */
+int edits_run(long kmax, int reps);
+
+#endif

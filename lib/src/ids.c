@@ -1,0 +1,548 @@
+/*
+ * ids.c — id lists as persistent B+-trees (children, parents, primitives,
+ * owners).
+ *
+ * A list is an ordered sequence of (id, key) entries, keys increasing.
+ * A key names one relation (a parent-child edge, a node-primitive use) and
+ * both ends store it: the scene hands out keys from one counter that only
+ * grows (sg_w_key), so appending in call order keeps a list sorted by key,
+ * and removing an edge from a list of 100k is a search by the key that the
+ * other end's — short — list holds, not a scan.
+ *
+ * Shape: leaves of at most IDS_LEAF entries, inner nodes of at most
+ * IDS_INNER subtrees, each inner entry keyed by its subtree's largest key.
+ * Every operation copies the path it changes (a leaf, and one inner node
+ * per level) and shares the rest: an edit costs O(log K) nodes whatever the
+ * list's length.  Nodes never shrink below one entry but are not merged;
+ * when a root would pass IDS_DEPTH levels the tree is built again compact
+ * (rare: height only grows by filling a whole rightmost path).
+ *
+ * Reclamation invariant (the argument that old versions stay readable):
+ *   1. A node is immutable once it is reachable from a published version.
+ *      Operations only write nodes they allocated in the same call, and the
+ *      box pass (sg_ids_fix) only writes nodes still marked stale, which are
+ *      exactly the ones made by the open transaction (the commit fixes
+ *      every stale node of a children list before it publishes; the other
+ *      lists never read their boxes).
+ *   2. refs counts the versions and inner nodes that point at a node.
+ *      Sharing a subtree takes a reference; a node is freed when the last
+ *      holder goes, and then drops its subtrees' references.
+ *   3. Versions are freed only after the grace period that follows their
+ *      unpublication (reclaim.c), so a reader that reached a version reaches
+ *      only nodes that version holds, directly or through other nodes:
+ *      none is freed before the reader is done.  A writer that drops its
+ *      own unpublished copy frees only nodes no published version holds
+ *      (their count would not reach zero otherwise).
+ * Counts are atomic because the reclaimer drops references while writers
+ * take them (as for blobs).
+ */
+#include <stdlib.h>
+
+#include "internal.h"
+
+#define IDS_LEAF 64
+#define IDS_INNER 32
+
+static size_t leaf_keys_off(uint32_t n) { return ((size_t)n * 4 + 7) & ~(size_t)7; }
+
+static uint64_t *keys(struct sg_ids *t)
+{
+	char *d = (char *)(t + 1);
+	return (uint64_t *)(d + (t->level ? (size_t)t->n * sizeof(struct sg_ids *) : leaf_keys_off(t->n)));
+}
+static const uint64_t *ckeys(const struct sg_ids *t) { return keys((struct sg_ids *)t); }
+static uint32_t *ids(struct sg_ids *t) { return (uint32_t *)(t + 1); }
+static struct sg_ids **kids(const struct sg_ids *t) { return (struct sg_ids **)(t + 1); }
+
+static struct sg_ids *node_new(uint8_t level, uint32_t n)
+{
+	size_t bytes = sizeof(struct sg_ids) + (level ? (size_t)n * (sizeof(struct sg_ids *) + 8)
+	                                              : leaf_keys_off(n) + (size_t)n * 8);
+	struct sg_ids *t = sg_malloc(bytes);
+	if (!t)
+		return NULL;
+	atomic_init(&t->refs, 1);
+	t->level = level;
+	t->stale = 1;
+	t->n = (uint16_t)n;
+	t->total = 0;
+	sg_box_empty(&t->box);
+	return t;
+}
+
+struct sg_ids *sg_ids_ref(const struct sg_ids *t)
+{
+	/* Relaxed: the caller holds a reference, so t cannot die. */
+	if (t)
+		atomic_fetch_add_explicit(&((struct sg_ids *)t)->refs, 1, memory_order_relaxed);
+	return (struct sg_ids *)t;
+}
+
+void sg_ids_unref(struct sg_ids *t)
+{
+	uint32_t i;
+	/* acq_rel: the last holder sees every other holder's reads done. */
+	if (!t || atomic_fetch_sub_explicit(&t->refs, 1, memory_order_acq_rel) != 1)
+		return;
+	if (t->level)
+		for (i = 0; i < t->n; i++)
+			sg_ids_unref(kids(t)[i]);
+	sg_free(t);
+}
+
+/* An inner node like t with subtree i replaced by k (n kids), or with k
+ * appended (n + 1); references taken on the shared subtrees, k's given. */
+static struct sg_ids *inner_with(const struct sg_ids *t, uint32_t i, struct sg_ids *k, uint32_t n)
+{
+	struct sg_ids *c = node_new(t->level, n);
+	uint32_t j, m = t->n;
+	if (!c)
+		return NULL;
+	for (j = 0; j < m && j < n; j++) {
+		kids(c)[j] = j == i ? k : sg_ids_ref(kids(t)[j]);
+		keys(c)[j] = ckeys(t)[j];
+		c->total += kids(c)[j]->total;
+	}
+	if (n > m) {
+		kids(c)[m] = k;
+		c->total += k->total;
+	}
+	if (k)
+		keys(c)[i] = ckeys(k)[k->n - 1];
+	return c;
+}
+
+/* ------------------------------------------------------------- append */
+/* *out: t's new version (a reference), *split: a new right sibling at t's
+ * level when t had no room (then *out is t itself). */
+static int app(const struct sg_ids *t, uint32_t id, uint64_t key, struct sg_ids **out, struct sg_ids **split)
+{
+	struct sg_ids *k, *s, *c;
+	*split = NULL;
+	if (t->level == 0) {
+		uint32_t n = t->n;
+		if (n == IDS_LEAF) {
+			if (!(c = node_new(0, 1)))
+				return -1;
+			ids(c)[0] = id;
+			keys(c)[0] = key;
+			c->total = 1;
+			*out = sg_ids_ref(t);
+			*split = c;
+			return 0;
+		}
+		if (!(c = node_new(0, n + 1)))
+			return -1;
+		memcpy(ids(c), ids((struct sg_ids *)t), n * sizeof(uint32_t));
+		memcpy(keys(c), ckeys(t), n * sizeof(uint64_t));
+		ids(c)[n] = id;
+		keys(c)[n] = key;
+		c->total = n + 1;
+		*out = c;
+		return 0;
+	}
+	if (app(kids(t)[t->n - 1], id, key, &k, &s))
+		return -1;
+	if (!s) {
+		c = inner_with(t, t->n - 1, k, t->n);
+	} else if (t->n < IDS_INNER) {
+		sg_ids_unref(k); /* t's own last subtree, unchanged */
+		if ((c = inner_with(t, t->n, s, t->n + 1)))
+			keys(c)[t->n] = key;
+		k = s;
+	} else {
+		sg_ids_unref(k);
+		if (!(c = node_new(t->level, 1))) {
+			sg_ids_unref(s);
+			return -1;
+		}
+		kids(c)[0] = s;
+		keys(c)[0] = key;
+		c->total = s->total;
+		*out = sg_ids_ref(t);
+		*split = c;
+		return 0;
+	}
+	if (!c) {
+		sg_ids_unref(k);
+		return -1;
+	}
+	*out = c;
+	return 0;
+}
+
+/* Bulk build of `n` entries, compact: leaves full, inner nodes full. */
+static struct sg_ids *build(const uint32_t *id, const uint64_t *key, uint32_t n)
+{
+	struct sg_ids **lv, *root = NULL;
+	uint32_t m = (n + IDS_LEAF - 1) / IDS_LEAF, i, j;
+	uint8_t level = 0;
+	if (!n)
+		return NULL;
+	if (!(lv = sg_calloc(m, sizeof *lv)))
+		return NULL;
+	for (i = 0; i < m; i++) {
+		uint32_t c = n - i * IDS_LEAF < IDS_LEAF ? n - i * IDS_LEAF : IDS_LEAF;
+		if (!(lv[i] = node_new(0, c)))
+			goto fail;
+		memcpy(ids(lv[i]), id + (size_t)i * IDS_LEAF, c * sizeof *id);
+		memcpy(keys(lv[i]), key + (size_t)i * IDS_LEAF, c * sizeof *key);
+		lv[i]->total = c;
+	}
+	while (m > 1) {
+		uint32_t up = (m + IDS_INNER - 1) / IDS_INNER;
+		level++;
+		for (i = 0; i < up; i++) {
+			uint32_t c = m - i * IDS_INNER < IDS_INNER ? m - i * IDS_INNER : IDS_INNER;
+			struct sg_ids *p = node_new(level, c);
+			if (!p)
+				goto fail_up;
+			for (j = 0; j < c; j++) {
+				struct sg_ids *k = lv[i * IDS_INNER + j];
+				kids(p)[j] = k;
+				keys(p)[j] = ckeys(k)[k->n - 1];
+				p->total += k->total;
+				lv[i * IDS_INNER + j] = NULL;
+			}
+			lv[i] = p;
+			continue;
+		fail_up: /* below i: new parents; from i * IDS_INNER: unmoved subtrees */
+			for (j = 0; j < i; j++)
+				sg_ids_unref(lv[j]), lv[j] = NULL;
+			for (j = i * IDS_INNER; j < m; j++)
+				sg_ids_unref(lv[j]), lv[j] = NULL;
+			m = 0;
+			goto fail;
+		}
+		m = up;
+	}
+	root = lv[0];
+	sg_free(lv);
+	return root;
+fail:
+	for (i = 0; i < m; i++)
+		sg_ids_unref(lv[i]);
+	sg_free(lv);
+	return NULL;
+}
+
+static int rebuild(const struct sg_ids *t, struct sg_ids **out)
+{
+	uint32_t n = sg_ids_count(t), i = 0, j;
+	uint32_t *id = sg_malloc((size_t)n * sizeof *id + 1);
+	uint64_t *key = sg_malloc((size_t)n * sizeof *key + 1);
+	struct sg_ids_it it;
+	const struct sg_ids *l;
+	int r = 0;
+	if (!id || !key) {
+		r = -1;
+		goto out;
+	}
+	sg_ids_it_init(&it, t);
+	while ((l = sg_ids_it_next(&it)))
+		for (j = 0; j < l->n; j++, i++) {
+			id[i] = sg_ids_leaf(l)[j];
+			key[i] = ckeys(l)[j];
+		}
+	if (!(*out = build(id, key, n)))
+		r = -1;
+out:
+	sg_free(id);
+	sg_free(key);
+	return r;
+}
+
+int sg_ids_append(const struct sg_ids *t, uint32_t id, uint64_t key, struct sg_ids **out)
+{
+	struct sg_ids *nt, *s, *r;
+	if (!t) {
+		if (!(r = node_new(0, 1)))
+			return -1;
+		ids(r)[0] = id;
+		keys(r)[0] = key;
+		r->total = 1;
+		*out = r;
+		return 0;
+	}
+	if (app(t, id, key, &nt, &s))
+		return -1;
+	if (!s) {
+		*out = nt;
+		return 0;
+	}
+	if (t->level + 1 >= SG_IDS_DEPTH) {
+		/* Too tall after many removals: compact, then append. */
+		struct sg_ids *c;
+		sg_ids_unref(nt);
+		sg_ids_unref(s);
+		if (rebuild(t, &c))
+			return -1;
+		r = NULL;
+		if (app(c, id, key, &nt, &s) == 0 && !s) {
+			r = nt;
+		} else if (s) { /* c was built full on its right edge */
+			if ((r = node_new((uint8_t)(c->level + 1), 2))) {
+				kids(r)[0] = nt;
+				kids(r)[1] = s;
+				keys(r)[0] = ckeys(nt)[nt->n - 1];
+				keys(r)[1] = key;
+				r->total = nt->total + s->total;
+			} else {
+				sg_ids_unref(nt);
+				sg_ids_unref(s);
+			}
+		}
+		sg_ids_unref(c);
+		if (!r)
+			return -1;
+		*out = r;
+		return 0;
+	}
+	if (!(r = node_new((uint8_t)(t->level + 1), 2))) {
+		sg_ids_unref(nt);
+		sg_ids_unref(s);
+		return -1;
+	}
+	kids(r)[0] = nt;
+	kids(r)[1] = s;
+	keys(r)[0] = ckeys(nt)[nt->n - 1];
+	keys(r)[1] = key;
+	r->total = nt->total + s->total;
+	*out = r;
+	return 0;
+}
+
+/* ------------------------------------------------- remove and touch */
+/* Index of the first key >= key (n if none). */
+static uint32_t lower(const uint64_t *k, uint32_t n, uint64_t key)
+{
+	uint32_t lo = 0, hi = n;
+	while (lo < hi) {
+		uint32_t mid = (lo + hi) / 2;
+		if (k[mid] < key)
+			lo = mid + 1;
+		else
+			hi = mid;
+	}
+	return lo;
+}
+
+/* *out: t's new version without `key` (remove) or with the path to it
+ * copied (touch); NULL when removal empties t.  1: no such key. */
+static int edit(const struct sg_ids *t, uint64_t key, int remove, struct sg_ids **out)
+{
+	uint32_t i = lower(ckeys(t), t->n, key), n = t->n;
+	struct sg_ids *k, *c;
+	int r;
+	if (i == n)
+		return 1;
+	if (t->level == 0) {
+		if (ckeys(t)[i] != key)
+			return 1;
+		if (remove && n == 1) {
+			*out = NULL;
+			return 0;
+		}
+		if (!(c = node_new(0, remove ? n - 1 : n)))
+			return -1;
+		if (!remove) {
+			memcpy(ids(c), ids((struct sg_ids *)t), n * sizeof(uint32_t));
+			memcpy(keys(c), ckeys(t), n * sizeof(uint64_t));
+		} else {
+			memcpy(ids(c), ids((struct sg_ids *)t), i * sizeof(uint32_t));
+			memcpy(ids(c) + i, ids((struct sg_ids *)t) + i + 1, (n - i - 1) * sizeof(uint32_t));
+			memcpy(keys(c), ckeys(t), i * sizeof(uint64_t));
+			memcpy(keys(c) + i, ckeys(t) + i + 1, (n - i - 1) * sizeof(uint64_t));
+		}
+		c->total = c->n;
+		*out = c;
+		return 0;
+	}
+	if ((r = edit(kids(t)[i], key, remove, &k)))
+		return r;
+	if (k) {
+		c = inner_with(t, i, k, n);
+	} else if (n == 1) {
+		*out = NULL;
+		return 0;
+	} else if ((c = node_new(t->level, n - 1))) {
+		uint32_t j, o = 0;
+		for (j = 0; j < n; j++) {
+			if (j == i)
+				continue;
+			kids(c)[o] = sg_ids_ref(kids(t)[j]);
+			keys(c)[o] = ckeys(t)[j];
+			c->total += kids(c)[o]->total;
+			o++;
+		}
+	}
+	if (!c) {
+		sg_ids_unref(k);
+		return -1;
+	}
+	*out = c;
+	return 0;
+}
+
+int sg_ids_remove(const struct sg_ids *t, uint64_t key, struct sg_ids **out)
+{
+	struct sg_ids *r;
+	int e;
+	if (!t)
+		return 1;
+	if ((e = edit(t, key, 1, &r)))
+		return e;
+	/* An inner root of one subtree is that subtree. */
+	while (r && r->level && r->n == 1) {
+		struct sg_ids *k = sg_ids_ref(kids(r)[0]);
+		sg_ids_unref(r);
+		r = k;
+	}
+	*out = r;
+	return 0;
+}
+
+int sg_ids_touch(const struct sg_ids *t, uint64_t key, struct sg_ids **out)
+{
+	return t ? edit(t, key, 0, out) : 1;
+}
+
+/* ------------------------------------------------------------ reading */
+void sg_ids_it_init(struct sg_ids_it *it, const struct sg_ids *t)
+{
+	it->d = t ? 0 : -1;
+	if (t) {
+		it->st[0] = t;
+		it->at[0] = 0;
+	}
+}
+
+const struct sg_ids *sg_ids_it_next(struct sg_ids_it *it)
+{
+	while (it->d >= 0) {
+		const struct sg_ids *t = it->st[it->d];
+		if (t->level == 0) {
+			it->d--;
+			return t;
+		}
+		if (it->at[it->d] == t->n) {
+			it->d--;
+			continue;
+		}
+		it->st[it->d + 1] = kids(t)[it->at[it->d]++];
+		it->at[++it->d] = 0;
+	}
+	return NULL;
+}
+
+const uint64_t *sg_ids_leaf_keys(const struct sg_ids *leaf) { return ckeys(leaf); }
+
+int sg_ids_find(const struct sg_ids *t, uint32_t id, uint64_t *key)
+{
+	struct sg_ids_it it;
+	const struct sg_ids *l;
+	uint32_t i;
+	sg_ids_it_init(&it, t);
+	while ((l = sg_ids_it_next(&it)))
+		for (i = 0; i < l->n; i++)
+			if (sg_ids_leaf(l)[i] == id) {
+				if (key)
+					*key = ckeys(l)[i];
+				return 1;
+			}
+	return 0;
+}
+
+int sg_ids_find_key(const struct sg_ids *t, uint64_t key, uint32_t *id)
+{
+	while (t) {
+		uint32_t i = lower(ckeys(t), t->n, key);
+		if (i == t->n)
+			return 0;
+		if (t->level == 0) {
+			if (ckeys(t)[i] != key)
+				return 0;
+			if (id)
+				*id = sg_ids_leaf(t)[i];
+			return 1;
+		}
+		t = kids(t)[i];
+	}
+	return 0;
+}
+
+uint32_t sg_ids_at(const struct sg_ids *t, uint32_t i)
+{
+	while (t && t->level) {
+		uint32_t j;
+		for (j = 0; j < t->n && i >= kids(t)[j]->total; j++)
+			i -= kids(t)[j]->total;
+		if (j == t->n)
+			return SG_NIL;
+		t = kids(t)[j];
+	}
+	return t && i < t->n ? sg_ids_leaf(t)[i] : SG_NIL;
+}
+
+uint64_t sg_ids_last_key(const struct sg_ids *t) { return t ? ckeys(t)[t->n - 1] : 0; }
+
+/* --------------------------------------------------------------- boxes */
+void sg_ids_fix(struct sg_ids *t, sg_ids_box_fn fn, void *arg)
+{
+	uint32_t i;
+	if (!t || !t->stale)
+		return;
+	sg_box_empty(&t->box);
+	if (t->level == 0) {
+		for (i = 0; i < t->n; i++)
+			fn(arg, ids(t)[i], &t->box);
+	} else {
+		for (i = 0; i < t->n; i++) {
+			sg_ids_fix(kids(t)[i], fn, arg);
+			sg_box_add_box(&t->box, &kids(t)[i]->box);
+		}
+	}
+	t->stale = 0;
+}
+
+/* ---------------------------------------------------------------- diff */
+int sg_ids_diff(const struct sg_ids *from, const struct sg_ids *to, sg_ids_rm_fn rm, sg_ids_add_fn add, void *arg)
+{
+	struct sg_ids_it ia, ib;
+	const struct sg_ids *a, *b;
+	uint32_t i = 0, j = 0;
+	sg_ids_it_init(&ia, from);
+	sg_ids_it_init(&ib, to);
+	a = sg_ids_it_next(&ia);
+	b = sg_ids_it_next(&ib);
+	while (a || b) {
+		if (a && b && a == b && !i && !j) { /* shared leaf: nothing changed here */
+			a = sg_ids_it_next(&ia);
+			b = sg_ids_it_next(&ib);
+			continue;
+		}
+		if (a && i == a->n) {
+			a = sg_ids_it_next(&ia);
+			i = 0;
+			continue;
+		}
+		if (b && j == b->n) {
+			b = sg_ids_it_next(&ib);
+			j = 0;
+			continue;
+		}
+		if (a && (!b || ckeys(a)[i] < ckeys(b)[j])) {
+			if (rm(arg, ckeys(a)[i]))
+				return -1;
+			i++;
+		} else if (b && (!a || ckeys(b)[j] < ckeys(a)[i])) {
+			if (add(arg, sg_ids_leaf(b)[j], ckeys(b)[j]))
+				return -1;
+			j++;
+		} else {
+			i++;
+			j++;
+		}
+	}
+	return 0;
+}
