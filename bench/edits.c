@@ -1,14 +1,15 @@
 /*
  * edits.c — the `edits` scenario of sgbench: what one topology edit costs
  * against the length of the list it changes (fan-out: a group of K
- * children; fan-in: a primitive used by K nodes), for K = 100, 1k, ... up
- * to kmax.  One JSON object per K, each figure the median of `reps`
+ * children; fan-in: a primitive used by K nodes), for K = kmin, 10 kmin, ...
+ * up to kmax.  One JSON object per K, each figure the median of `reps`
  * calls, each call its own commit; it measures, never judges.
  *
  *   add_child_us / remove_child_us  a leaf added to / removed from the group
  *   add_prim_us / remove_prim_us    a node taking / dropping the primitive
  *   txn_child_us                    a transaction moving one of the group's
  *                                   children (its bounds change the group's)
+ *   txn_child_hot_us                the same on the first 100 children only
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -60,7 +61,7 @@ static int one_k(long k, int reps)
 	sg_prim q, p;
 	double *ac = calloc((size_t)reps, sizeof(double)), *rc = calloc((size_t)reps, sizeof(double));
 	double *ap = calloc((size_t)reps, sizeof(double)), *rp = calloc((size_t)reps, sizeof(double));
-	double *tc = calloc((size_t)reps, sizeof(double)), t0, build;
+	double *tc = calloc((size_t)reps, sizeof(double)), t0, build, m[6];
 	long i;
 	int r = -1;
 	if (!kid || !x || !ac || !rc || !ap || !rp || !tc)
@@ -117,11 +118,27 @@ static int one_k(long k, int reps)
 		TRY(sg_txn_commit(s));
 		tc[i] = now_s() - a;
 	}
+	/* The same on the first 100 children only: their versions stay in
+	 * cache, as every child's does at K = 100, so the difference from
+	 * txn_child_us is what cold memory costs, not the lists. */
+	m[0] = median_us(ac, reps);
+	m[1] = median_us(rc, reps);
+	m[2] = median_us(ap, reps);
+	m[3] = median_us(rp, reps);
+	m[4] = median_us(tc, reps);
+	for (i = 0; i < reps; i++) {
+		float t[3] = {(float)(i % 100) * 0.5f, 0.25f, 0};
+		double a = now_s();
+		TRY(sg_txn_begin(s));
+		TRY(sg_node_set_translate(s, kid[(i * 7919) % (k < 100 ? k : 100)], t));
+		TRY(sg_txn_commit(s));
+		tc[i] = now_s() - a;
+	}
+	m[5] = median_us(tc, reps);
 	printf("{\"backend\":\"%s\",\"scenario\":\"edits\",\"k\":%ld,\"reps\":%d,\"build_s\":%.4f,"
 	       "\"add_child_us\":%.3f,\"remove_child_us\":%.3f,\"add_prim_us\":%.3f,\"remove_prim_us\":%.3f,"
-	       "\"txn_child_us\":%.3f}\n",
-	       sg_backend_name(), k, reps, build, median_us(ac, reps), median_us(rc, reps), median_us(ap, reps),
-	       median_us(rp, reps), median_us(tc, reps));
+	       "\"txn_child_us\":%.3f,\"txn_child_hot_us\":%.3f}\n",
+	       sg_backend_name(), k, reps, build, m[0], m[1], m[2], m[3], m[4], m[5]);
 	fflush(stdout);
 	r = 0;
 fail:
@@ -137,10 +154,10 @@ fail:
 	return r;
 }
 
-int edits_run(long kmax, int reps)
+int edits_run(long kmin, long kmax, int reps)
 {
 	long k;
-	for (k = getenv("SGB_KMIN") ? atol(getenv("SGB_KMIN")) : 100; k <= kmax; k *= 10)
+	for (k = kmin; k <= kmax; k *= 10)
 		if (one_k(k, reps))
 			return 1;
 	return 0;

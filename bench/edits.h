@@ -6,7 +6,7 @@
 
 #include "sg/sg.h"
 
-/* One JSON line per K = 100, 1000, ... <= kmax on stdout; 0 on success. */
-int edits_run(long kmax, int reps);
+/* One JSON line per K = kmin, 10 kmin, ... <= kmax on stdout; 0 on success. */
+int edits_run(long kmin, long kmax, int reps);
 
 #endif

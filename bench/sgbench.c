@@ -6,10 +6,10 @@
  *           [--mode serial|multistage|parallel|viewparallel] [--retained dl|vbo]
  *           [--stereo mono|anaglyph] [--writers W] [--ops LIST] [--rate R]
  *           [--seconds S] [--warmup S] [--frames F] [--no-check] [--broken]
- *           [--png PATH] [--kmax K] [--reps N]
+ *           [--png PATH] [--kmin K] [--kmax K] [--reps N]
  *
  * --scenario edits: no rendering; the edit costs against list length of
- * edits.c, for K = 100 .. --kmax (default 100000).  Every run also reports
+ * edits.c, for K = --kmin (100) .. --kmax (100000) by tens.  Every run also reports
  * the scene's build time and the heap bytes per node after the build and
  * sg_scene_quiesce (the `scale` scenario runs it for 1k .. 1M leaves).
  *
@@ -65,7 +65,7 @@ struct opts {
 	const char *samples; /* --samples: one line a second: time, RSS, versions, GL objects */
 	int lods;
 	int lock_bench; /* --lock-bench: time subtree lock+unlock of the root and a leaf */
-	long kmax;      /* --kmax: the edits scenario's largest K */
+	long kmin, kmax; /* --kmin, --kmax: the edits scenario's K range */
 	int reps;       /* --reps: the edits scenario's calls per figure */
 };
 
@@ -573,7 +573,7 @@ static void usage(void)
 	        "               [--rate OPS_PER_S] [--seconds S] [--warmup S] [--frames F] [--no-check] [--broken]\n"
 	        "               [--plain] [--layout wall|same] [--png PATH] [--lat-out PATH]\n"
 	        "               [--model FILE [--lods 1-4]] [--samples FILE] [--lock-bench]\n"
-	        "               [--kmax K] [--reps N]\n"
+	        "               [--kmin K] [--kmax K] [--reps N]\n"
 	        "  --scenario edits: edit costs against list length K = 100 .. --kmax (edits.c)\n"
 	        "  --model: each visible leaf draws the model (OBJ, PLY, STL, glTF...) instead\n"
 	        "           of its box, with --lods levels of detail (default 3)\n"
@@ -598,6 +598,7 @@ static int parse(int argc, char **argv)
 	O.warmup = 0.5;
 	O.check = 1;
 	O.lods = 3;
+	O.kmin = 100;
 	O.kmax = 100000;
 	O.reps = 1000;
 	for (i = 1; i < argc; i++) {
@@ -711,10 +712,15 @@ static int parse(int argc, char **argv)
 			O.png = v;
 		} else if (!strcmp(a, "--lock-bench")) {
 			O.lock_bench = 1;
+		} else if (!strcmp(a, "--kmin")) {
+			NEED;
+			O.kmin = strtol(v, &end, 10);
+			if (*end || O.kmin < 1)
+				goto bad;
 		} else if (!strcmp(a, "--kmax")) {
 			NEED;
 			O.kmax = strtol(v, &end, 10);
-			if (*end || O.kmax < 100)
+			if (*end || O.kmax < 1)
 				goto bad;
 		} else if (!strcmp(a, "--reps")) {
 			NEED;
@@ -792,7 +798,7 @@ int main(int argc, char **argv)
 	if (parse(argc, argv))
 		return 2;
 	if (!strcmp(O.scenario, "edits"))
-		return edits_run(O.kmax, O.reps);
+		return edits_run(O.kmin, O.kmax, O.reps);
 	heap0 = heap_mb();
 	build_s = now();
 	if (sg_scene_create(NULL, &S) != SG_OK || build_world()) {

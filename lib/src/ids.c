@@ -9,7 +9,8 @@
  * and removing an edge from a list of 100k is a search by the key that the
  * other end's — short — list holds, not a scan.
  *
- * Shape: leaves of at most IDS_LEAF entries, inner nodes of at most
+ * Shape: leaves of at most IDS_LEAF entries (a children list's leaves also
+ * keep each entry's box and which entries to sum again), inner nodes of at most
  * IDS_INNER subtrees, each inner entry keyed by its subtree's largest key.
  * Every operation copies the path it changes (a leaf, and one inner node
  * per level) and shares the rest: an edit costs O(log K) nodes whatever the
@@ -40,8 +41,10 @@
 
 #include "internal.h"
 
-#define IDS_LEAF 64
+#define IDS_LEAF 32
 #define IDS_INNER 32
+
+struct ebox { float min[3], max[3]; }; /* an entry's box; min > max: empty */
 
 static size_t leaf_keys_off(uint32_t n) { return ((size_t)n * 4 + 7) & ~(size_t)7; }
 
@@ -53,21 +56,49 @@ static uint64_t *keys(struct sg_ids *t)
 static const uint64_t *ckeys(const struct sg_ids *t) { return keys((struct sg_ids *)t); }
 static uint32_t *ids(struct sg_ids *t) { return (uint32_t *)(t + 1); }
 static struct sg_ids **kids(const struct sg_ids *t) { return (struct sg_ids **)(t + 1); }
+/* Boxed leaves: the entries' boxes after the keys, then the dirty mask
+ * (bit i: entry i's box to sum again; IDS_LEAF is 64). */
+static struct ebox *eboxes(const struct sg_ids *t) { return (struct ebox *)(ckeys(t) + t->n); }
+static uint64_t *dirty(const struct sg_ids *t) { return (uint64_t *)(eboxes(t) + t->n + (t->n & 1)); }
+static int boxed_leaf(const struct sg_ids *t) { return !t->level && (t->flags & SG_IDS_BOXED); }
 
-static struct sg_ids *node_new(uint8_t level, uint32_t n)
+static struct sg_ids *node_new(uint8_t level, uint32_t n, uint8_t boxed)
 {
 	size_t bytes = sizeof(struct sg_ids) + (level ? (size_t)n * (sizeof(struct sg_ids *) + 8)
 	                                              : leaf_keys_off(n) + (size_t)n * 8);
-	struct sg_ids *t = sg_malloc(bytes);
-	if (!t)
+	struct sg_ids *t;
+	if (!level && boxed)
+		bytes += (size_t)(n + (n & 1)) * sizeof(struct ebox) + 8;
+	if (!(t = sg_malloc(bytes)))
 		return NULL;
 	atomic_init(&t->refs, 1);
 	t->level = level;
-	t->stale = 1;
+	t->flags = (uint8_t)(SG_IDS_STALE | (boxed ? SG_IDS_BOXED : 0));
 	t->n = (uint16_t)n;
 	t->total = 0;
 	sg_box_empty(&t->box);
+	if (!level && boxed)
+		*dirty(t) = 0;
 	return t;
+}
+
+static uint8_t boxed_of(const struct sg_ids *t) { return (uint8_t)((t->flags & SG_IDS_BOXED) != 0); }
+
+/* Copies leaf entries [from, from + c) of src to [to, ...) of dst, boxes
+ * and dirty bits included. */
+static void leaf_copy(struct sg_ids *dst, uint32_t to, const struct sg_ids *src, uint32_t from, uint32_t c)
+{
+	if (!c)
+		return;
+	memcpy(ids(dst) + to, sg_ids_leaf(src) + from, c * sizeof(uint32_t));
+	memcpy(keys(dst) + to, ckeys(src) + from, c * sizeof(uint64_t));
+	if (boxed_leaf(dst)) {
+		uint64_t m = *dirty(src) >> from;
+		if (c < 64)
+			m &= ((uint64_t)1 << c) - 1;
+		memcpy(eboxes(dst) + to, eboxes(src) + from, c * sizeof(struct ebox));
+		*dirty(dst) |= m << to;
+	}
 }
 
 struct sg_ids *sg_ids_ref(const struct sg_ids *t)
@@ -94,7 +125,7 @@ void sg_ids_unref(struct sg_ids *t)
  * appended (n + 1); references taken on the shared subtrees, k's given. */
 static struct sg_ids *inner_with(const struct sg_ids *t, uint32_t i, struct sg_ids *k, uint32_t n)
 {
-	struct sg_ids *c = node_new(t->level, n);
+	struct sg_ids *c = node_new(t->level, n, boxed_of(t));
 	uint32_t j, m = t->n;
 	if (!c)
 		return NULL;
@@ -113,6 +144,19 @@ static struct sg_ids *inner_with(const struct sg_ids *t, uint32_t i, struct sg_i
 }
 
 /* ------------------------------------------------------------- append */
+static struct sg_ids *leaf_one(uint32_t id, uint64_t key, uint8_t boxed)
+{
+	struct sg_ids *c = node_new(0, 1, boxed);
+	if (!c)
+		return NULL;
+	ids(c)[0] = id;
+	keys(c)[0] = key;
+	c->total = 1;
+	if (boxed)
+		*dirty(c) = 1;
+	return c;
+}
+
 /* *out: t's new version (a reference), *split: a new right sibling at t's
  * level when t had no room (then *out is t itself). */
 static int app(const struct sg_ids *t, uint32_t id, uint64_t key, struct sg_ids **out, struct sg_ids **split)
@@ -122,21 +166,19 @@ static int app(const struct sg_ids *t, uint32_t id, uint64_t key, struct sg_ids 
 	if (t->level == 0) {
 		uint32_t n = t->n;
 		if (n == IDS_LEAF) {
-			if (!(c = node_new(0, 1)))
+			if (!(c = leaf_one(id, key, boxed_of(t))))
 				return -1;
-			ids(c)[0] = id;
-			keys(c)[0] = key;
-			c->total = 1;
 			*out = sg_ids_ref(t);
 			*split = c;
 			return 0;
 		}
-		if (!(c = node_new(0, n + 1)))
+		if (!(c = node_new(0, n + 1, boxed_of(t))))
 			return -1;
-		memcpy(ids(c), ids((struct sg_ids *)t), n * sizeof(uint32_t));
-		memcpy(keys(c), ckeys(t), n * sizeof(uint64_t));
+		leaf_copy(c, 0, t, 0, n);
 		ids(c)[n] = id;
 		keys(c)[n] = key;
+		if (boxed_leaf(c))
+			*dirty(c) |= (uint64_t)1 << n;
 		c->total = n + 1;
 		*out = c;
 		return 0;
@@ -152,7 +194,7 @@ static int app(const struct sg_ids *t, uint32_t id, uint64_t key, struct sg_ids 
 		k = s;
 	} else {
 		sg_ids_unref(k);
-		if (!(c = node_new(t->level, 1))) {
+		if (!(c = node_new(t->level, 1, boxed_of(t)))) {
 			sg_ids_unref(s);
 			return -1;
 		}
@@ -172,7 +214,7 @@ static int app(const struct sg_ids *t, uint32_t id, uint64_t key, struct sg_ids 
 }
 
 /* Bulk build of `n` entries, compact: leaves full, inner nodes full. */
-static struct sg_ids *build(const uint32_t *id, const uint64_t *key, uint32_t n)
+static struct sg_ids *build(const uint32_t *id, const uint64_t *key, uint32_t n, uint8_t boxed)
 {
 	struct sg_ids **lv, *root = NULL;
 	uint32_t m = (n + IDS_LEAF - 1) / IDS_LEAF, i, j;
@@ -183,10 +225,12 @@ static struct sg_ids *build(const uint32_t *id, const uint64_t *key, uint32_t n)
 		return NULL;
 	for (i = 0; i < m; i++) {
 		uint32_t c = n - i * IDS_LEAF < IDS_LEAF ? n - i * IDS_LEAF : IDS_LEAF;
-		if (!(lv[i] = node_new(0, c)))
+		if (!(lv[i] = node_new(0, c, boxed)))
 			goto fail;
 		memcpy(ids(lv[i]), id + (size_t)i * IDS_LEAF, c * sizeof *id);
 		memcpy(keys(lv[i]), key + (size_t)i * IDS_LEAF, c * sizeof *key);
+		if (boxed) /* every entry summed again: rare (sg_ids_append) */
+			*dirty(lv[i]) = c < 64 ? ((uint64_t)1 << c) - 1 : ~(uint64_t)0;
 		lv[i]->total = c;
 	}
 	while (m > 1) {
@@ -194,7 +238,7 @@ static struct sg_ids *build(const uint32_t *id, const uint64_t *key, uint32_t n)
 		level++;
 		for (i = 0; i < up; i++) {
 			uint32_t c = m - i * IDS_INNER < IDS_INNER ? m - i * IDS_INNER : IDS_INNER;
-			struct sg_ids *p = node_new(level, c);
+			struct sg_ids *p = node_new(level, c, boxed);
 			if (!p)
 				goto fail_up;
 			for (j = 0; j < c; j++) {
@@ -244,7 +288,7 @@ static int rebuild(const struct sg_ids *t, struct sg_ids **out)
 			id[i] = sg_ids_leaf(l)[j];
 			key[i] = ckeys(l)[j];
 		}
-	if (!(*out = build(id, key, n)))
+	if (!(*out = build(id, key, n, boxed_of(t))))
 		r = -1;
 out:
 	sg_free(id);
@@ -252,18 +296,11 @@ out:
 	return r;
 }
 
-int sg_ids_append(const struct sg_ids *t, uint32_t id, uint64_t key, struct sg_ids **out)
+int sg_ids_append(const struct sg_ids *t, uint32_t id, uint64_t key, int boxed, struct sg_ids **out)
 {
 	struct sg_ids *nt, *s, *r;
-	if (!t) {
-		if (!(r = node_new(0, 1)))
-			return -1;
-		ids(r)[0] = id;
-		keys(r)[0] = key;
-		r->total = 1;
-		*out = r;
-		return 0;
-	}
+	if (!t)
+		return (*out = leaf_one(id, key, (uint8_t)(boxed != 0))) ? 0 : -1;
 	if (app(t, id, key, &nt, &s))
 		return -1;
 	if (!s) {
@@ -281,7 +318,7 @@ int sg_ids_append(const struct sg_ids *t, uint32_t id, uint64_t key, struct sg_i
 		if (app(c, id, key, &nt, &s) == 0 && !s) {
 			r = nt;
 		} else if (s) { /* c was built full on its right edge */
-			if ((r = node_new((uint8_t)(c->level + 1), 2))) {
+			if ((r = node_new((uint8_t)(c->level + 1), 2, boxed_of(t)))) {
 				kids(r)[0] = nt;
 				kids(r)[1] = s;
 				keys(r)[0] = ckeys(nt)[nt->n - 1];
@@ -298,7 +335,7 @@ int sg_ids_append(const struct sg_ids *t, uint32_t id, uint64_t key, struct sg_i
 		*out = r;
 		return 0;
 	}
-	if (!(r = node_new((uint8_t)(t->level + 1), 2))) {
+	if (!(r = node_new((uint8_t)(t->level + 1), 2, boxed_of(t)))) {
 		sg_ids_unref(nt);
 		sg_ids_unref(s);
 		return -1;
@@ -343,16 +380,15 @@ static int edit(const struct sg_ids *t, uint64_t key, int remove, struct sg_ids 
 			*out = NULL;
 			return 0;
 		}
-		if (!(c = node_new(0, remove ? n - 1 : n)))
+		if (!(c = node_new(0, remove ? n - 1 : n, boxed_of(t))))
 			return -1;
 		if (!remove) {
-			memcpy(ids(c), ids((struct sg_ids *)t), n * sizeof(uint32_t));
-			memcpy(keys(c), ckeys(t), n * sizeof(uint64_t));
+			leaf_copy(c, 0, t, 0, n);
+			if (boxed_leaf(c))
+				*dirty(c) |= (uint64_t)1 << i;
 		} else {
-			memcpy(ids(c), ids((struct sg_ids *)t), i * sizeof(uint32_t));
-			memcpy(ids(c) + i, ids((struct sg_ids *)t) + i + 1, (n - i - 1) * sizeof(uint32_t));
-			memcpy(keys(c), ckeys(t), i * sizeof(uint64_t));
-			memcpy(keys(c) + i, ckeys(t) + i + 1, (n - i - 1) * sizeof(uint64_t));
+			leaf_copy(c, 0, t, 0, i);
+			leaf_copy(c, i, t, i + 1, n - i - 1);
 		}
 		c->total = c->n;
 		*out = c;
@@ -365,7 +401,7 @@ static int edit(const struct sg_ids *t, uint64_t key, int remove, struct sg_ids 
 	} else if (n == 1) {
 		*out = NULL;
 		return 0;
-	} else if ((c = node_new(t->level, n - 1))) {
+	} else if ((c = node_new(t->level, n - 1, boxed_of(t)))) {
 		uint32_t j, o = 0;
 		for (j = 0; j < n; j++) {
 			if (j == i)
@@ -490,10 +526,29 @@ uint64_t sg_ids_last_key(const struct sg_ids *t) { return t ? ckeys(t)[t->n - 1]
 void sg_ids_fix(struct sg_ids *t, sg_ids_box_fn fn, void *arg)
 {
 	uint32_t i;
-	if (!t || !t->stale)
+	if (!t || !(t->flags & SG_IDS_STALE))
 		return;
 	sg_box_empty(&t->box);
-	if (t->level == 0) {
+	if (boxed_leaf(t)) {
+		/* Only the entries added or touched are summed again: a
+		 * leaf of 64 children costs one child's transform. */
+		uint64_t m = *dirty(t);
+		for (i = 0; i < t->n; i++) {
+			struct ebox *e = &eboxes(t)[i];
+			if (m >> i & 1) {
+				struct sg_box b;
+				sg_box_empty(&b);
+				fn(arg, ids(t)[i], &b);
+				memcpy(e->min, b.min, sizeof e->min);
+				memcpy(e->max, b.max, sizeof e->max);
+			}
+			if (e->min[0] <= e->max[0]) {
+				sg_box_add_point(&t->box, e->min);
+				sg_box_add_point(&t->box, e->max);
+			}
+		}
+		*dirty(t) = 0;
+	} else if (t->level == 0) {
 		for (i = 0; i < t->n; i++)
 			fn(arg, ids(t)[i], &t->box);
 	} else {
@@ -502,7 +557,7 @@ void sg_ids_fix(struct sg_ids *t, sg_ids_box_fn fn, void *arg)
 			sg_box_add_box(&t->box, &kids(t)[i]->box);
 		}
 	}
-	t->stale = 0;
+	t->flags &= (uint8_t)~SG_IDS_STALE;
 }
 
 /* ---------------------------------------------------------------- diff */

@@ -81,13 +81,16 @@ struct sg_box { float min[3], max[3]; int empty; };
 struct sg_ids {
 	_Atomic uint32_t refs;
 	uint8_t level;     /* 0: a leaf of ids */
-	uint8_t stale;     /* box not summed yet (only nodes of an open txn) */
+	uint8_t flags;     /* SG_IDS_STALE: box not summed yet (only nodes an
+	                      open transaction made); SG_IDS_BOXED: sums boxes */
 	uint16_t n;        /* entries here: ids (leaf) or subtrees */
 	uint32_t total;    /* ids in this subtree */
 	struct sg_box box; /* children lists: union of the children's bounds */
-	/* then a leaf's uint32 ids[n], then (8-aligned) uint64 keys[n]; an
-	 * inner node's subtree pointers[n], then their largest keys[n] */
+	/* then a leaf's uint32 ids[n], then (8-aligned) uint64 keys[n], and
+	 * if boxed each entry's box (6 floats) and a mask of the entries to
+	 * sum again; an inner node's subtree pointers[n], their largest keys */
 };
+enum { SG_IDS_STALE = 1, SG_IDS_BOXED = 2 };
 
 struct sg_ids *sg_ids_ref(const struct sg_ids *t);
 void sg_ids_unref(struct sg_ids *t);
@@ -96,9 +99,10 @@ static inline const uint32_t *sg_ids_leaf(const struct sg_ids *leaf) { return (c
 const uint64_t *sg_ids_leaf_keys(const struct sg_ids *leaf);
 /* New lists in *out (NULL: empty); 0, -1 when out of memory, 1 when key
  * is not there (remove, touch).  The source list is unchanged.  append
- * wants a key above every key of the list; touch copies the path to key
- * (marking it stale) for a box pass to sum again. */
-int sg_ids_append(const struct sg_ids *t, uint32_t id, uint64_t key, struct sg_ids **out);
+ * wants a key above every key of the list (boxed: a new list sums its
+ * entries' boxes, as children lists do); touch marks the entry for the box
+ * pass to sum again, copying the path to it. */
+int sg_ids_append(const struct sg_ids *t, uint32_t id, uint64_t key, int boxed, struct sg_ids **out);
 int sg_ids_remove(const struct sg_ids *t, uint64_t key, struct sg_ids **out);
 int sg_ids_touch(const struct sg_ids *t, uint64_t key, struct sg_ids **out);
 /* Linear: the first entry naming id (for short lists: the other end of a
@@ -130,7 +134,8 @@ const struct sg_ids *sg_ids_it_next(struct sg_ids_it *it);
 			}                                                         \
 	} while (0)
 
-/* Sums the stale nodes' boxes: fn adds entry id's bounds to acc. */
+/* Sums the stale nodes' boxes: fn adds entry id's bounds to acc (called
+ * for the entries added or touched since the last pass only). */
 typedef void (*sg_ids_box_fn)(void *arg, uint32_t id, struct sg_box *acc);
 void sg_ids_fix(struct sg_ids *t, sg_ids_box_fn fn, void *arg);
 /* What turns `from` into `to`: removed keys, then appended entries, in key

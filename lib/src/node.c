@@ -119,11 +119,12 @@ static int rel_find(const struct sg_ids *a, uint32_t a_id, const struct sg_ids *
 	return sg_ids_count(a) <= sg_ids_count(b) ? sg_ids_find(a, a_id, key) : sg_ids_find(b, b_id, key);
 }
 
-/* Both ends of a new relation, or neither (0; -1 out of memory). */
-static int rel_add(struct sg_ids **a, uint32_t a_id, struct sg_ids **b, uint32_t b_id, uint64_t key)
+/* Both ends of a new relation, or neither (0; -1 out of memory); a boxed
+ * list sums its entries' bounds (children). */
+static int rel_add(struct sg_ids **a, uint32_t a_id, int a_boxed, struct sg_ids **b, uint32_t b_id, uint64_t key)
 {
 	struct sg_ids *na = NULL, *nb = NULL;
-	if (sg_ids_append(*a, a_id, key, &na) || sg_ids_append(*b, b_id, key, &nb)) {
+	if (sg_ids_append(*a, a_id, key, a_boxed, &na) || sg_ids_append(*b, b_id, key, 0, &nb)) {
 		sg_ids_unref(na);
 		return -1;
 	}
@@ -168,7 +169,7 @@ static sg_status do_add_child(struct sg_txn *tx, sg_node parent, sg_node child, 
 	if (nomem)
 		return sg_err(SG_ENOMEM, "%s", fn);
 	if (!(pe = NODE(sg_w_edit(tx, SG_K_NODE, pi))) || !(ce = NODE(sg_w_edit(tx, SG_K_NODE, ci))) ||
-	    rel_add(&pe->children, ci, &ce->parents, pi, sg_w_key(tx)))
+	    rel_add(&pe->children, ci, 1, &ce->parents, pi, sg_w_key(tx)))
 		return sg_err(SG_ENOMEM, "%s", fn);
 	sg_w_flag(tx, SG_K_NODE, pi, SG_CH_BOUNDS);
 	return SG_OK;
@@ -229,7 +230,7 @@ static sg_status do_prim_rel(struct sg_txn *tx, sg_node n, sg_prim p, int add)
 	if (!add && !has)
 		return sg_err(SG_ENOENT, "%s: node does not hold this primitive", fn);
 	if (!(ne = NODE(sg_w_edit(tx, SG_K_NODE, ni))) || !(pe = PRIM(sg_w_edit(tx, SG_K_PRIM, pi))) ||
-	    (add ? rel_add(&ne->prims, pi, &pe->owners, ni, sg_w_key(tx)) : rel_remove(&ne->prims, &pe->owners, key)))
+	    (add ? rel_add(&ne->prims, pi, 0, &pe->owners, ni, sg_w_key(tx)) : rel_remove(&ne->prims, &pe->owners, key)))
 		return sg_err(SG_ENOMEM, "%s", fn);
 	sg_w_flag(tx, SG_K_NODE, ni, SG_CH_BOUNDS);
 	return SG_OK;

@@ -303,7 +303,7 @@ static uint64_t get_u64(struct rd *r)
 
 /* An id list: the current version's with the change applied (put_ids).
  * Removed keys must be there and appended ones above every key. */
-static int get_ids(struct rd *r, struct sg_ids **out, struct sg_ids *cur)
+static int get_ids(struct rd *r, struct sg_ids **out, struct sg_ids *cur, int boxed)
 {
 	uint8_t code = get_u8(r);
 	uint32_t n, i, id;
@@ -339,7 +339,7 @@ static int get_ids(struct rd *r, struct sg_ids **out, struct sg_ids *cur)
 			sg_ids_unref(t);
 			return -1;
 		}
-		if (sg_ids_append(t, id, key, &nt)) {
+		if (sg_ids_append(t, id, key, boxed, &nt)) {
 			sg_ids_unref(t);
 			return -2;
 		}
@@ -409,9 +409,9 @@ static int get_body(struct rd *r, int kind, const struct sg_ver *cur, struct sg_
 		n->view_user = c ? c->view_user : NULL;
 		n->render_user = c ? c->render_user : NULL;
 		n->switch_user = c ? c->switch_user : NULL;
-		if ((e = get_ids(r, &n->children, c ? c->children : NULL)) ||
-		    (e = get_ids(r, &n->prims, c ? c->prims : NULL)) ||
-		    (e = get_ids(r, &n->parents, c ? c->parents : NULL)) ||
+		if ((e = get_ids(r, &n->children, c ? c->children : NULL, 1)) ||
+		    (e = get_ids(r, &n->prims, c ? c->prims : NULL, 0)) ||
+		    (e = get_ids(r, &n->parents, c ? c->parents : NULL, 0)) ||
 		    (e = get_params(r, &n->params, c ? c->params : NULL)))
 			break;
 		break;
@@ -425,7 +425,7 @@ static int get_body(struct rd *r, int kind, const struct sg_ver *cur, struct sg_
 		for (i = 0; i < SG_ATTR_COUNT && !e; i++)
 			e = get_blob(r, &p->a[i], c ? c->a[i] : NULL);
 		if (!e)
-			e = get_ids(r, &p->owners, c ? c->owners : NULL);
+			e = get_ids(r, &p->owners, c ? c->owners : NULL, 0);
 		break;
 	}
 	case SG_K_TEX: {
