@@ -170,6 +170,95 @@ static void test_calls_replicate(void **state)
 	pair_close(&p);
 }
 
+/* A group of N children and a primitive of N users: one edit's change set
+ * carries what changed (ids.c's diff), not the lists; replicas still agree
+ * on children, order and bounds; and a replica's own edits get keys above
+ * the origin's (else its lists would leave key order and the origin would
+ * refuse them). */
+#define HUGE_N 20000
+static void expect_same_group(struct pair *p, sg_node g)
+{
+	static sg_node ka[HUGE_N + 64], kb[HUGE_N + 64];
+	size_t ca, cb;
+	sg_bounds ba, bb;
+	OK(sg_node_get_children(p->a, g, ka, HUGE_N + 64, &ca));
+	OK(sg_node_get_children(p->b, g, kb, HUGE_N + 64, &cb));
+	assert_int_equal(ca, cb);
+	assert_memory_equal(ka, kb, ca * sizeof *ka);
+	OK(sg_node_get_bounds(p->a, g, &ba));
+	OK(sg_node_get_bounds(p->b, g, &bb));
+	assert_memory_equal(&ba, &bb, sizeof ba);
+}
+
+static void test_huge_lists_travel_as_changes(void **state)
+{
+	struct pair p;
+	sg_node g, x, kid[HUGE_N];
+	sg_prim q;
+	size_t i;
+	(void)state;
+	pair_open(&p);
+	OK(sg_node_create(p.a, &g));
+	OK(sg_prim_create(p.a, SG_TRIANGLES, &q));
+	OK(sg_prim_set_array(p.a, q, SG_ATTR_POSITION, tri, 3, SG_COPY, NULL, NULL));
+	for (i = 0; i < HUGE_N; i++) {
+		float t[3] = {(float)(i % 100), (float)(i / 100), 0};
+		if (i % 1024 == 0)
+			OK(sg_txn_begin(p.a));
+		OK(sg_node_create(p.a, &kid[i]));
+		OK(sg_node_set_translate(p.a, kid[i], t));
+		OK(sg_node_add_prim(p.a, kid[i], q));
+		OK(sg_node_add_child(p.a, g, kid[i]));
+		if (i % 1024 == 1023 || i == HUGE_N - 1)
+			OK(sg_txn_commit(p.a));
+	}
+	OK(sg_node_create(p.a, &x));
+	pair_sync(&p);
+	expect_same_group(&p, g);
+	/* Each edit alone: a few versions' bytes, far below the N * 12 bytes
+	 * a list would take. */
+	{
+		float t[3] = {-5, 7, 0};
+		OK(sg_node_add_child(p.a, g, x));
+		assert_int_equal(p.log.n, 1);
+		assert_true(p.log.len[0] < 4096);
+		pair_sync(&p);
+		OK(sg_node_remove_child(p.a, g, kid[HUGE_N / 2]));
+		assert_true(p.log.len[0] < 4096);
+		pair_sync(&p);
+		OK(sg_node_add_prim(p.a, x, q));
+		assert_true(p.log.len[0] < 4096);
+		pair_sync(&p);
+		OK(sg_txn_begin(p.a));
+		OK(sg_node_set_translate(p.a, kid[77], t));
+		OK(sg_txn_commit(p.a));
+		assert_true(p.log.len[0] < 4096);
+		pair_sync(&p);
+		expect_same_group(&p, g);
+	}
+	/* Churn in one transaction, then the replica writes. */
+	OK(sg_txn_begin(p.a));
+	for (i = 0; i < 300; i++) {
+		OK(sg_node_remove_child(p.a, g, kid[(i * 7919) % HUGE_N]));
+		OK(sg_node_add_child(p.a, g, kid[(i * 7919) % HUGE_N]));
+	}
+	OK(sg_txn_commit(p.a));
+	pair_sync(&p);
+	expect_same_group(&p, g);
+	OK(sg_node_remove_child(p.b, g, kid[3]));
+	OK(sg_node_add_child(p.b, g, kid[3]));
+	assert_int_equal(p.log.n, 2);
+	for (i = 0; i < p.log.n; i++) {
+		uint64_t seq;
+		OK(sg_repl_apply(p.a, p.log.buf[i], p.log.len[i], &seq));
+		free(p.log.buf[i]);
+	}
+	p.log.n = 0;
+	assert_true(sg_repl_digest(p.a) == sg_repl_digest(p.b));
+	expect_same_group(&p, g);
+	pair_close(&p);
+}
+
 /* Random churn: creates, destroys (so slots come back from the reclaimers
  * at different times on the two sides), edits, topology, transactions. */
 static void test_random_churn(void **state)
@@ -331,6 +420,7 @@ int main(void)
 		cmocka_unit_test(test_attach_rules),
 		cmocka_unit_test(test_calls_replicate),
 		cmocka_unit_test(test_random_churn),
+		cmocka_unit_test(test_huge_lists_travel_as_changes),
 		cmocka_unit_test(test_reuse_waits_for_replica_reclaimer),
 		cmocka_unit_test(test_malformed_refused),
 		cmocka_unit_test(test_divergence_detected),
