@@ -179,6 +179,55 @@ series_table("Pipes as tiles of one 800x600 wall (10k leaves)", "pipes", [1, 2, 
 series_table("Pipes each drawing the whole view, against the floor's threads", "threads", [1, 2, 4],
              [("fps_aggregate", "aggregate fps"), ("frame_ms_p50", "frame ms")], True)
 
+# Edits against list length (bench/edits.c) and the scale series' build
+# time and heap per node (every sgbench run reports them).
+EDIT_OPS = [("add_child_us", "add child"), ("remove_child_us", "remove child"), ("add_prim_us", "add prim"),
+            ("remove_prim_us", "remove prim"), ("txn_child_us", "txn: move a child"),
+            ("txn_child_hot_us", "txn: move a warm child")]
+def edit_med(b, k, key):
+    v = [r[key] for r in by.get(("edits", b), []) if r.get("k") == k and key in r]
+    return statistics.median(v) if v else None
+edit_ks = sorted({r["k"] for r in rows if r["scenario"] == "edits"})
+if edit_ks:
+    w("\n## Edits against list length (us per call, one commit each)\n")
+    w("A group of K children (add/remove child, a transaction moving one child) and a primitive of K users "
+      "(add/remove prim); medians of single calls (bench/edits.c).\n")
+    hdr = ["backend", "K"] + [n for _, n in EDIT_OPS]
+    w("| " + " | ".join(hdr) + " |")
+    w("|" + "---|" * len(hdr))
+    for b in backends:
+        for k in edit_ks:
+            w(f"| {b} | {k} | " + " | ".join(fmt(edit_med(b, k, key)) for key, _ in EDIT_OPS) + " |")
+        if len(edit_ks) > 1:
+            lo, hi = edit_ks[0], edit_ks[-1]
+            w(f"| {b} | {hi} / {lo} | " + " | ".join(fmt(ratio(edit_med(b, hi, key), edit_med(b, lo, key)), 2) for key, _ in EDIT_OPS) + " |")
+scale_pts = sorted({int(r["scenario"].split("-")[1]) for r in rows if r["scenario"].startswith("scale-")})
+if scale_pts:
+    w("\n## Scale: build time, heap per node, view cost\n")
+    w("Build: the scene's construction through the public API; heap: bytes in use after the build and "
+      "`sg_scene_quiesce`, per live node (mallinfo2).\n")
+    keys = [("build_s", "build s"), ("heap_bytes_per_node", "heap B/node"), ("view_ns_per_leaf_p50", "view ns/leaf"),
+            ("frame_ms_p50", "frame ms")]
+    hdr = ["leaves"] + [f"{b} {kn}" for b in backends for _, kn in keys]
+    w("| " + " | ".join(hdr) + " |")
+    w("|" + "---|" * len(hdr))
+    for n in scale_pts:
+        w(f"| {n} | " + " | ".join(fmt(med(f"scale-{n}", b, k), 3 if k == "build_s" else 2) for b in backends for k, _ in keys) + " |")
+w("\n## Targets of the large-scene issue\n")
+w("| target | measured | met |")
+w("|---|---|---|")
+for b in backends:
+    if 100 in edit_ks and 100000 in edit_ks:
+        for key, name in EDIT_OPS[:5]:
+            target(f"{b}: {name}, K = 100k / K = 100 (<= 2)", ratio(edit_med(b, 100000, key), edit_med(b, 100, key)), lambda v: v <= 2)
+    if 100000 in scale_pts and 1000000 in scale_pts:
+        target(f"{b}: build of 1M leaves / of 100k (<= 10)", ratio(med("scale-1000000", b, "build_s"), med("scale-100000", b, "build_s")), lambda v: v <= 10)
+        target(f"{b}: build of 1M leaves, s (<= 15)", med("scale-1000000", b, "build_s"), lambda v: v <= 15)
+        target(f"{b}: heap bytes per node, 1M leaves (<= 256)", med("scale-1000000", b, "heap_bytes_per_node"), lambda v: v <= 256)
+    for n in (10000, 1000000):
+        if n in scale_pts:
+            target(f"{b}: view ns per visible leaf, {n} leaves (<= 27)", med(f"scale-{n}", b, "view_ns_per_leaf_p50"), lambda v: v <= 27)
+
 # Plots.
 def dat(name, lines):
     p = os.path.join(a.out, name)
@@ -218,6 +267,18 @@ if plot("view_cost_vs_nodes.png", "View stage cost per visible leaf", "leaves", 
 s = [(dat(f"threads_{b}.dat", [f"{p} {med(f'threads-{p}', b, 'fps_aggregate') or 0}" for p in (1, 2, 4)]), b) for b in backends]
 s.append((dat("threads_floor.dat", [f"{p} {med(f'threads-{p}', 'floor', 'fps_aggregate') or 0}" for p in (1, 2, 4)]), "floor (hand-written)"))
 if plot("fps_vs_pipes.png", "Aggregate frames/s against pipes (10k leaves, each the whole view)", "pipes", "frames/s", s): plots.append("fps_vs_pipes.png")
+
+if edit_ks:
+    s = []
+    for b in backends:
+        for key, name in (EDIT_OPS[0], EDIT_OPS[2], EDIT_OPS[4]):
+            s.append((dat(f"edits_{b}_{key}.dat", [f"{k} {edit_med(b, k, key) or 0}" for k in edit_ks]), f"{b} {name}"))
+    if plot("edits_vs_k.png", "One edit against list length K", "K (children of the group / users of the primitive)", "us per call", s, logx=True): plots.append("edits_vs_k.png")
+if scale_pts:
+    s = [(dat(f"build_{b}.dat", [f"{n} {med(f'scale-{n}', b, 'build_s') or 0}" for n in scale_pts]), b) for b in backends]
+    if plot("build_vs_leaves.png", "Scene build time against leaves", "leaves", "seconds", s, logx=True, logy=True): plots.append("build_vs_leaves.png")
+    s = [(dat(f"heap_{b}.dat", [f"{n} {med(f'scale-{n}', b, 'heap_bytes_per_node') or 0}" for n in scale_pts]), b) for b in backends]
+    if plot("heap_per_node.png", "Heap bytes per node after quiesce", "leaves", "bytes per node", s, logx=True): plots.append("heap_per_node.png")
 
 w("\n## Plots and frames\n")
 for p in plots:

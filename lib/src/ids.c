@@ -56,18 +56,21 @@ static uint64_t *keys(struct sg_ids *t)
 static const uint64_t *ckeys(const struct sg_ids *t) { return keys((struct sg_ids *)t); }
 static uint32_t *ids(struct sg_ids *t) { return (uint32_t *)(t + 1); }
 static struct sg_ids **kids(const struct sg_ids *t) { return (struct sg_ids **)(t + 1); }
-/* Boxed leaves: the entries' boxes after the keys, then the dirty mask
- * (bit i: entry i's box to sum again; IDS_LEAF is 64). */
+/* Boxed nodes (children lists): each entry's box — a leaf's child, an
+ * inner node's subtree — after the keys, then the dirty mask (bit i: entry
+ * i's box to sum again).  Inner nodes keep their subtrees' boxes so that
+ * summing a copied path reads one node per level, not every sibling. */
 static struct ebox *eboxes(const struct sg_ids *t) { return (struct ebox *)(ckeys(t) + t->n); }
 static uint64_t *dirty(const struct sg_ids *t) { return (uint64_t *)(eboxes(t) + t->n + (t->n & 1)); }
-static int boxed_leaf(const struct sg_ids *t) { return !t->level && (t->flags & SG_IDS_BOXED); }
+static int boxed(const struct sg_ids *t) { return (t->flags & SG_IDS_BOXED) != 0; }
+static uint64_t all_bits(uint32_t n) { return n < 64 ? ((uint64_t)1 << n) - 1 : ~(uint64_t)0; }
 
 static struct sg_ids *node_new(uint8_t level, uint32_t n, uint8_t boxed)
 {
 	size_t bytes = sizeof(struct sg_ids) + (level ? (size_t)n * (sizeof(struct sg_ids *) + 8)
 	                                              : leaf_keys_off(n) + (size_t)n * 8);
 	struct sg_ids *t;
-	if (!level && boxed)
+	if (boxed)
 		bytes += (size_t)(n + (n & 1)) * sizeof(struct ebox) + 8;
 	if (!(t = sg_malloc(bytes)))
 		return NULL;
@@ -77,12 +80,22 @@ static struct sg_ids *node_new(uint8_t level, uint32_t n, uint8_t boxed)
 	t->n = (uint16_t)n;
 	t->total = 0;
 	sg_box_empty(&t->box);
-	if (!level && boxed)
+	if (boxed)
 		*dirty(t) = 0;
 	return t;
 }
 
 static uint8_t boxed_of(const struct sg_ids *t) { return (uint8_t)((t->flags & SG_IDS_BOXED) != 0); }
+
+/* Entries [from, from + c) of src's boxes and dirty bits to [to, ...) of
+ * dst's, if boxed. */
+static void box_copy(struct sg_ids *dst, uint32_t to, const struct sg_ids *src, uint32_t from, uint32_t c)
+{
+	if (c && boxed(dst)) {
+		memcpy(eboxes(dst) + to, eboxes(src) + from, c * sizeof(struct ebox));
+		*dirty(dst) |= ((*dirty(src) >> from) & all_bits(c)) << to;
+	}
+}
 
 /* Copies leaf entries [from, from + c) of src to [to, ...) of dst, boxes
  * and dirty bits included. */
@@ -92,13 +105,13 @@ static void leaf_copy(struct sg_ids *dst, uint32_t to, const struct sg_ids *src,
 		return;
 	memcpy(ids(dst) + to, sg_ids_leaf(src) + from, c * sizeof(uint32_t));
 	memcpy(keys(dst) + to, ckeys(src) + from, c * sizeof(uint64_t));
-	if (boxed_leaf(dst)) {
-		uint64_t m = *dirty(src) >> from;
-		if (c < 64)
-			m &= ((uint64_t)1 << c) - 1;
-		memcpy(eboxes(dst) + to, eboxes(src) + from, c * sizeof(struct ebox));
-		*dirty(dst) |= m << to;
-	}
+	box_copy(dst, to, src, from, c);
+}
+
+static void mark(struct sg_ids *t, uint32_t i)
+{
+	if (boxed(t))
+		*dirty(t) |= (uint64_t)1 << i;
 }
 
 struct sg_ids *sg_ids_ref(const struct sg_ids *t)
@@ -134,12 +147,14 @@ static struct sg_ids *inner_with(const struct sg_ids *t, uint32_t i, struct sg_i
 		keys(c)[j] = ckeys(t)[j];
 		c->total += kids(c)[j]->total;
 	}
+	box_copy(c, 0, t, 0, m < n ? m : n);
 	if (n > m) {
 		kids(c)[m] = k;
 		c->total += k->total;
 	}
 	if (k)
 		keys(c)[i] = ckeys(k)[k->n - 1];
+	mark(c, i);
 	return c;
 }
 
@@ -177,8 +192,7 @@ static int app(const struct sg_ids *t, uint32_t id, uint64_t key, struct sg_ids 
 		leaf_copy(c, 0, t, 0, n);
 		ids(c)[n] = id;
 		keys(c)[n] = key;
-		if (boxed_leaf(c))
-			*dirty(c) |= (uint64_t)1 << n;
+		mark(c, n);
 		c->total = n + 1;
 		*out = c;
 		return 0;
@@ -201,6 +215,7 @@ static int app(const struct sg_ids *t, uint32_t id, uint64_t key, struct sg_ids 
 		kids(c)[0] = s;
 		keys(c)[0] = key;
 		c->total = s->total;
+		mark(c, 0);
 		*out = sg_ids_ref(t);
 		*split = c;
 		return 0;
@@ -230,7 +245,7 @@ static struct sg_ids *build(const uint32_t *id, const uint64_t *key, uint32_t n,
 		memcpy(ids(lv[i]), id + (size_t)i * IDS_LEAF, c * sizeof *id);
 		memcpy(keys(lv[i]), key + (size_t)i * IDS_LEAF, c * sizeof *key);
 		if (boxed) /* every entry summed again: rare (sg_ids_append) */
-			*dirty(lv[i]) = c < 64 ? ((uint64_t)1 << c) - 1 : ~(uint64_t)0;
+			*dirty(lv[i]) = all_bits(c);
 		lv[i]->total = c;
 	}
 	while (m > 1) {
@@ -248,6 +263,8 @@ static struct sg_ids *build(const uint32_t *id, const uint64_t *key, uint32_t n,
 				p->total += k->total;
 				lv[i * IDS_INNER + j] = NULL;
 			}
+			if (boxed)
+				*dirty(p) = all_bits(c);
 			lv[i] = p;
 			continue;
 		fail_up: /* below i: new parents; from i * IDS_INNER: unmoved subtrees */
@@ -324,6 +341,8 @@ int sg_ids_append(const struct sg_ids *t, uint32_t id, uint64_t key, int boxed, 
 				keys(r)[0] = ckeys(nt)[nt->n - 1];
 				keys(r)[1] = key;
 				r->total = nt->total + s->total;
+				mark(r, 0);
+				mark(r, 1);
 			} else {
 				sg_ids_unref(nt);
 				sg_ids_unref(s);
@@ -345,6 +364,8 @@ int sg_ids_append(const struct sg_ids *t, uint32_t id, uint64_t key, int boxed, 
 	keys(r)[0] = ckeys(nt)[nt->n - 1];
 	keys(r)[1] = key;
 	r->total = nt->total + s->total;
+	mark(r, 0);
+	mark(r, 1);
 	*out = r;
 	return 0;
 }
@@ -384,8 +405,7 @@ static int edit(const struct sg_ids *t, uint64_t key, int remove, struct sg_ids 
 			return -1;
 		if (!remove) {
 			leaf_copy(c, 0, t, 0, n);
-			if (boxed_leaf(c))
-				*dirty(c) |= (uint64_t)1 << i;
+			mark(c, i);
 		} else {
 			leaf_copy(c, 0, t, 0, i);
 			leaf_copy(c, i, t, i + 1, n - i - 1);
@@ -411,6 +431,8 @@ static int edit(const struct sg_ids *t, uint64_t key, int remove, struct sg_ids 
 			c->total += kids(c)[o]->total;
 			o++;
 		}
+		box_copy(c, 0, t, 0, i);
+		box_copy(c, i, t, i + 1, n - i - 1);
 	}
 	if (!c) {
 		sg_ids_unref(k);
@@ -529,18 +551,26 @@ void sg_ids_fix(struct sg_ids *t, sg_ids_box_fn fn, void *arg)
 	if (!t || !(t->flags & SG_IDS_STALE))
 		return;
 	sg_box_empty(&t->box);
-	if (boxed_leaf(t)) {
+	if (boxed(t)) {
 		/* Only the entries added or touched are summed again: a
-		 * leaf of 64 children costs one child's transform. */
+		 * leaf costs one child's transform, an inner node one
+		 * subtree's pass, whatever the list's length. */
 		uint64_t m = *dirty(t);
 		for (i = 0; i < t->n; i++) {
 			struct ebox *e = &eboxes(t)[i];
 			if (m >> i & 1) {
 				struct sg_box b;
-				sg_box_empty(&b);
-				fn(arg, ids(t)[i], &b);
+				if (t->level) {
+					sg_ids_fix(kids(t)[i], fn, arg);
+					b = kids(t)[i]->box;
+				} else {
+					sg_box_empty(&b);
+					fn(arg, ids(t)[i], &b);
+				}
 				memcpy(e->min, b.min, sizeof e->min);
 				memcpy(e->max, b.max, sizeof e->max);
+				if (b.empty)
+					e->min[0] = 1, e->max[0] = 0;
 			}
 			if (e->min[0] <= e->max[0]) {
 				sg_box_add_point(&t->box, e->min);
