@@ -285,8 +285,8 @@ static uint64_t fan_digest(sg_scene *s, sg_node g, size_t cap)
 #define UNDER_FAULTS(s, g, cap, what)                                                  \
 	do {                                                                           \
 		long n_;                                                               \
+		uint64_t d0_ = fan_digest((s), (g), (cap)), d1_;                         \
 		for (n_ = 0;; n_++) {                                                  \
-			uint64_t d0_ = fan_digest((s), (g), (cap)), d1_;                 \
 			sg_status st_;                                                 \
 			sg_fault_fail_after(n_);                                       \
 			st_ = (what);                                                  \

@@ -50,51 +50,72 @@ static size_t leaf_keys_off(uint32_t n) { return ((size_t)n * 4 + 7) & ~(size_t)
 
 static uint64_t *keys(struct sg_ids *t)
 {
-	char *d = (char *)(t + 1);
-	return (uint64_t *)(d + (t->level ? (size_t)t->n * sizeof(struct sg_ids *) : leaf_keys_off(t->n)));
+	return (uint64_t *)(t->data + (t->level ? (size_t)t->n * sizeof(struct sg_ids *) : leaf_keys_off(t->n)));
 }
 static const uint64_t *ckeys(const struct sg_ids *t) { return keys((struct sg_ids *)t); }
-static uint32_t *ids(struct sg_ids *t) { return (uint32_t *)(t + 1); }
-static struct sg_ids **kids(const struct sg_ids *t) { return (struct sg_ids **)(t + 1); }
-/* Boxed nodes (children lists): each entry's box — a leaf's child, an
- * inner node's subtree — after the keys, then the dirty mask (bit i: entry
- * i's box to sum again).  Inner nodes keep their subtrees' boxes so that
- * summing a copied path reads one node per level, not every sibling. */
-static struct ebox *eboxes(const struct sg_ids *t) { return (struct ebox *)(ckeys(t) + t->n); }
-static uint64_t *dirty(const struct sg_ids *t) { return (uint64_t *)(eboxes(t) + t->n + (t->n & 1)); }
+static uint32_t *ids(struct sg_ids *t) { return (uint32_t *)t->data; }
+static struct sg_ids **kids(const struct sg_ids *t) { return (struct sg_ids **)t->data; }
+/*
+ * Boxed nodes (children lists) have, after the keys, the union of their
+ * entries' boxes, then each entry's box — a leaf's child, an inner node's
+ * subtree — and the dirty mask (bit i: entry i's box to sum again).  Inner
+ * nodes keep their subtrees' boxes so that summing a copied path reads one
+ * node per level, not every sibling.  A leaf of up to IDS_SMALL entries
+ * keeps the union alone and sums all its entries again (cheaper than the
+ * room per entry: most groups are small, and the view stage reads their
+ * lists).
+ */
+#define IDS_SMALL 8
 static int boxed(const struct sg_ids *t) { return (t->flags & SG_IDS_BOXED) != 0; }
+static int eboxed(const struct sg_ids *t) { return boxed(t) && (t->level || t->n > IDS_SMALL); }
+static struct sg_box *bbox(const struct sg_ids *t) { return (struct sg_box *)(ckeys(t) + t->n); }
+static struct ebox *eboxes(const struct sg_ids *t) { return (struct ebox *)(bbox(t) + 1); }
+static uint64_t *dirty(const struct sg_ids *t)
+{
+	uintptr_t p = (uintptr_t)(eboxes(t) + t->n);
+	return (uint64_t *)((p + 7) & ~(uintptr_t)7);
+}
 static uint64_t all_bits(uint32_t n) { return n < 64 ? ((uint64_t)1 << n) - 1 : ~(uint64_t)0; }
 
-static struct sg_ids *node_new(uint8_t level, uint32_t n, uint8_t boxed)
+static struct sg_ids *node_new(uint8_t level, uint32_t n, uint8_t box)
 {
 	size_t bytes = sizeof(struct sg_ids) + (level ? (size_t)n * (sizeof(struct sg_ids *) + 8)
 	                                              : leaf_keys_off(n) + (size_t)n * 8);
 	struct sg_ids *t;
-	if (boxed)
-		bytes += (size_t)(n + (n & 1)) * sizeof(struct ebox) + 8;
+	if (box)
+		bytes += sizeof(struct sg_box);
+	if (box && (level || n > IDS_SMALL))
+		bytes += (size_t)n * sizeof(struct ebox) + 8 + 8;
 	if (!(t = sg_malloc(bytes)))
 		return NULL;
 	atomic_init(&t->refs, 1);
 	t->level = level;
-	t->flags = (uint8_t)(SG_IDS_STALE | (boxed ? SG_IDS_BOXED : 0));
+	t->flags = (uint8_t)(SG_IDS_STALE | (box ? SG_IDS_BOXED : 0));
 	t->n = (uint16_t)n;
 	t->total = 0;
-	sg_box_empty(&t->box);
-	if (boxed)
+	if (box)
+		sg_box_empty(bbox(t));
+	if (eboxed(t))
 		*dirty(t) = 0;
 	return t;
 }
 
+const struct sg_box *sg_ids_box(const struct sg_ids *t) { return t && boxed(t) ? bbox(t) : NULL; }
+
 static uint8_t boxed_of(const struct sg_ids *t) { return (uint8_t)((t->flags & SG_IDS_BOXED) != 0); }
 
 /* Entries [from, from + c) of src's boxes and dirty bits to [to, ...) of
- * dst's, if boxed. */
+ * dst's, if dst keeps them (from a small leaf: all to sum again). */
 static void box_copy(struct sg_ids *dst, uint32_t to, const struct sg_ids *src, uint32_t from, uint32_t c)
 {
-	if (c && boxed(dst)) {
-		memcpy(eboxes(dst) + to, eboxes(src) + from, c * sizeof(struct ebox));
-		*dirty(dst) |= ((*dirty(src) >> from) & all_bits(c)) << to;
+	if (!c || !eboxed(dst))
+		return;
+	if (!eboxed(src)) {
+		*dirty(dst) |= all_bits(c) << to;
+		return;
 	}
+	memcpy(eboxes(dst) + to, eboxes(src) + from, c * sizeof(struct ebox));
+	*dirty(dst) |= ((*dirty(src) >> from) & all_bits(c)) << to;
 }
 
 /* Copies leaf entries [from, from + c) of src to [to, ...) of dst, boxes
@@ -110,7 +131,7 @@ static void leaf_copy(struct sg_ids *dst, uint32_t to, const struct sg_ids *src,
 
 static void mark(struct sg_ids *t, uint32_t i)
 {
-	if (boxed(t))
+	if (eboxed(t))
 		*dirty(t) |= (uint64_t)1 << i;
 }
 
@@ -167,8 +188,7 @@ static struct sg_ids *leaf_one(uint32_t id, uint64_t key, uint8_t boxed)
 	ids(c)[0] = id;
 	keys(c)[0] = key;
 	c->total = 1;
-	if (boxed)
-		*dirty(c) = 1;
+	mark(c, 0);
 	return c;
 }
 
@@ -244,7 +264,7 @@ static struct sg_ids *build(const uint32_t *id, const uint64_t *key, uint32_t n,
 			goto fail;
 		memcpy(ids(lv[i]), id + (size_t)i * IDS_LEAF, c * sizeof *id);
 		memcpy(keys(lv[i]), key + (size_t)i * IDS_LEAF, c * sizeof *key);
-		if (boxed) /* every entry summed again: rare (sg_ids_append) */
+		if (eboxed(lv[i])) /* every entry summed again: rare (sg_ids_append) */
 			*dirty(lv[i]) = all_bits(c);
 		lv[i]->total = c;
 	}
@@ -263,7 +283,7 @@ static struct sg_ids *build(const uint32_t *id, const uint64_t *key, uint32_t n,
 				p->total += k->total;
 				lv[i * IDS_INNER + j] = NULL;
 			}
-			if (boxed)
+			if (eboxed(p))
 				*dirty(p) = all_bits(c);
 			lv[i] = p;
 			continue;
@@ -547,11 +567,16 @@ uint64_t sg_ids_last_key(const struct sg_ids *t) { return t ? ckeys(t)[t->n - 1]
 /* --------------------------------------------------------------- boxes */
 void sg_ids_fix(struct sg_ids *t, sg_ids_box_fn fn, void *arg)
 {
+	struct sg_box *u;
 	uint32_t i;
-	if (!t || !(t->flags & SG_IDS_STALE))
+	if (!t || !(t->flags & SG_IDS_STALE) || !boxed(t))
 		return;
-	sg_box_empty(&t->box);
-	if (boxed(t)) {
+	u = bbox(t);
+	sg_box_empty(u);
+	if (!eboxed(t)) { /* a small leaf: all of it */
+		for (i = 0; i < t->n; i++)
+			fn(arg, ids(t)[i], u);
+	} else {
 		/* Only the entries added or touched are summed again: a
 		 * leaf costs one child's transform, an inner node one
 		 * subtree's pass, whatever the list's length. */
@@ -562,7 +587,7 @@ void sg_ids_fix(struct sg_ids *t, sg_ids_box_fn fn, void *arg)
 				struct sg_box b;
 				if (t->level) {
 					sg_ids_fix(kids(t)[i], fn, arg);
-					b = kids(t)[i]->box;
+					b = *bbox(kids(t)[i]);
 				} else {
 					sg_box_empty(&b);
 					fn(arg, ids(t)[i], &b);
@@ -573,19 +598,11 @@ void sg_ids_fix(struct sg_ids *t, sg_ids_box_fn fn, void *arg)
 					e->min[0] = 1, e->max[0] = 0;
 			}
 			if (e->min[0] <= e->max[0]) {
-				sg_box_add_point(&t->box, e->min);
-				sg_box_add_point(&t->box, e->max);
+				sg_box_add_point(u, e->min);
+				sg_box_add_point(u, e->max);
 			}
 		}
 		*dirty(t) = 0;
-	} else if (t->level == 0) {
-		for (i = 0; i < t->n; i++)
-			fn(arg, ids(t)[i], &t->box);
-	} else {
-		for (i = 0; i < t->n; i++) {
-			sg_ids_fix(kids(t)[i], fn, arg);
-			sg_box_add_box(&t->box, &kids(t)[i]->box);
-		}
 	}
 	t->flags &= (uint8_t)~SG_IDS_STALE;
 }

@@ -85,17 +85,17 @@ struct sg_ids {
 	                      open transaction made); SG_IDS_BOXED: sums boxes */
 	uint16_t n;        /* entries here: ids (leaf) or subtrees */
 	uint32_t total;    /* ids in this subtree */
-	struct sg_box box; /* children lists: union of the children's bounds */
-	/* then a leaf's uint32 ids[n], then (8-aligned) uint64 keys[n], and
-	 * if boxed each entry's box (6 floats) and a mask of the entries to
-	 * sum again; an inner node's subtree pointers[n], their largest keys */
+	/* A leaf's uint32 ids[n], then (8-aligned) uint64 keys[n]; an inner
+	 * node's subtree pointers[n], then their largest keys[n].  Then, in a
+	 * children list, the boxes (ids.c). */
+	_Alignas(8) unsigned char data[];
 };
 enum { SG_IDS_STALE = 1, SG_IDS_BOXED = 2 };
 
 struct sg_ids *sg_ids_ref(const struct sg_ids *t);
 void sg_ids_unref(struct sg_ids *t);
 static inline uint32_t sg_ids_count(const struct sg_ids *t) { return t ? t->total : 0; }
-static inline const uint32_t *sg_ids_leaf(const struct sg_ids *leaf) { return (const uint32_t *)(leaf + 1); }
+static inline const uint32_t *sg_ids_leaf(const struct sg_ids *leaf) { return (const uint32_t *)leaf->data; }
 const uint64_t *sg_ids_leaf_keys(const struct sg_ids *leaf);
 /* New lists in *out (NULL: empty); 0, -1 when out of memory, 1 when key
  * is not there (remove, touch).  The source list is unchanged.  append
@@ -135,9 +135,11 @@ const struct sg_ids *sg_ids_it_next(struct sg_ids_it *it);
 	} while (0)
 
 /* Sums the stale nodes' boxes: fn adds entry id's bounds to acc (called
- * for the entries added or touched since the last pass only). */
+ * for the entries added or touched since the last pass only).  sg_ids_box
+ * is the union (a children list's, after a pass; NULL for none). */
 typedef void (*sg_ids_box_fn)(void *arg, uint32_t id, struct sg_box *acc);
 void sg_ids_fix(struct sg_ids *t, sg_ids_box_fn fn, void *arg);
+const struct sg_box *sg_ids_box(const struct sg_ids *t);
 /* What turns `from` into `to`: removed keys, then appended entries, in key
  * order; leaves both share are skipped.  Stops at a callback's nonzero. */
 typedef int (*sg_ids_rm_fn)(void *arg, uint64_t key);

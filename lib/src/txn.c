@@ -380,8 +380,10 @@ static void node_box(struct sg_txn *tx, const struct sg_node_ver *n, struct sg_b
 	sg_box_empty(out);
 	SG_IDS_EACH(n->prims, x, sg_box_add_box(out, &CPRIM(sg_w_peek(tx, SG_K_PRIM, x))->box));
 	if (n->children) {
+		const struct sg_box *cb;
 		sg_ids_fix(n->children, child_box, tx);
-		sg_box_add_box(out, &n->children->box);
+		if ((cb = sg_ids_box(n->children)))
+			sg_box_add_box(out, cb);
 	}
 }
 

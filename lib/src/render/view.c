@@ -570,12 +570,56 @@ static int visit_leaf(struct vctx *v, uint32_t idx, struct level *parent, int de
 	return 1;
 }
 
+static void visit_prim(struct vctx *v, struct level *lv, const struct sg_node_ver *n, uint32_t idx, int overlay,
+                       uint32_t pi)
+{
+	const struct sg_ver *pv = sg_read_ver(v->s, SG_K_PRIM, pi, v->snap);
+	if (!pv || pv->dead)
+		return;
+	if (!v->pick)
+		emit_prim(v, lv, pi, CPRIM(pv), overlay);
+	else if (lv->cam && !overlay)
+		sg_pick_prim(v->pick, lv->cam->ray_o, lv->cam->ray_d, (const float *)lv->model,
+		             (const float *)lv->cam->pv, idx, n->v.gen, pi, CPRIM(pv));
+}
+
+/* A node of more than 32 primitives: its list leaf by leaf. */
+static __attribute__((noinline)) void visit_prim_runs(struct vctx *v, struct level *lv, const struct sg_node_ver *n,
+                                                      uint32_t idx, int overlay)
+{
+	struct sg_ids_it it;
+	const struct sg_ids *l;
+	uint32_t i;
+	sg_ids_it_init(&it, n->prims);
+	while ((l = sg_ids_it_next(&it)))
+		for (i = 0; i < l->n; i++)
+			visit_prim(v, lv, n, idx, overlay, sg_ids_leaf(l)[i]);
+}
+
+static void visit_run(struct vctx *v, const uint32_t *ids, uint32_t c, struct level *lv, int depth)
+{
+	uint32_t i;
+	prefetch_children(v, ids, c);
+	for (i = 0; i < c; i++)
+		if (!visit_leaf(v, ids[i], lv, depth + 1))
+			visit(v, ids[i], lv, depth + 1);
+}
+
+/* A list of more than one leaf (over 32 children): leaf by leaf, each a
+ * contiguous run.  Apart, so that the common group's frame stays small. */
+static __attribute__((noinline)) void visit_runs(struct vctx *v, const struct sg_ids *t, struct level *lv, int depth)
+{
+	struct sg_ids_it it;
+	const struct sg_ids *l;
+	sg_ids_it_init(&it, t);
+	while ((l = sg_ids_it_next(&it)))
+		visit_run(v, sg_ids_leaf(l), l->n, lv, depth);
+}
+
 static void visit_children(struct vctx *v, const struct sg_node_ver *n, uint32_t idx, struct level *lv,
                            int depth)
 {
-	const struct sg_ids *t = n->children, *l;
-	struct sg_ids_it it;
-	uint32_t i;
+	const struct sg_ids *t = n->children;
 	int pick = choose(v, n, idx, lv);
 	if (pick == -1 || !t)
 		return;
@@ -584,16 +628,10 @@ static void visit_children(struct vctx *v, const struct sg_node_ver *n, uint32_t
 			visit(v, sg_ids_at(t, (uint32_t)pick), lv, depth + 1);
 		return;
 	}
-	/* Leaf by leaf: each is a contiguous run of ids (one, for a group
-	 * of up to 64 children). */
-	sg_ids_it_init(&it, t);
-	while ((l = sg_ids_it_next(&it))) {
-		const uint32_t *ids = sg_ids_leaf(l);
-		prefetch_children(v, ids, l->n);
-		for (i = 0; i < l->n; i++)
-			if (!visit_leaf(v, ids[i], lv, depth + 1))
-				visit(v, ids[i], lv, depth + 1);
-	}
+	if (!t->level)
+		visit_run(v, sg_ids_leaf(t), t->n, lv, depth);
+	else
+		visit_runs(v, t, lv, depth);
 }
 
 static void visit(struct vctx *v, uint32_t idx, struct level *parent, int depth)
@@ -604,8 +642,6 @@ static void visit(struct vctx *v, uint32_t idx, struct level *parent, int depth)
 	struct camera cam;
 	uint32_t passes, i, c;
 	const uint32_t *prims;
-	struct sg_ids_it pit;
-	const struct sg_ids *pl;
 	int overlay, lit = 0, fog = 0, clip = 0, more;
 	const struct sg_params *saved_lights = v->lights;
 	uint32_t saved_lights_mat = v->lights_mat;
@@ -727,27 +763,10 @@ static void visit(struct vctx *v, uint32_t idx, struct level *parent, int depth)
 		emit(v, overlay ? &v->ch->overlay : &v->ch->opaque, OP_CALLBACK, idx, n, NULL);
 
 	prims = sg_node_prims(n, &c, &more);
-	if (more) /* over 64 primitives: the list's leaves in turn */
-		sg_ids_it_init(&pit, n->prims);
-	while (!more || (pl = sg_ids_it_next(&pit))) {
-		if (more) {
-			prims = sg_ids_leaf(pl);
-			c = pl->n;
-		}
-		for (i = 0; i < c; i++) {
-			uint32_t pi = prims[i];
-			const struct sg_ver *pv = sg_read_ver(v->s, SG_K_PRIM, pi, v->snap);
-			if (!pv || pv->dead)
-				continue;
-			if (!v->pick)
-				emit_prim(v, &lv, pi, CPRIM(pv), overlay);
-			else if (lv.cam && !overlay)
-				sg_pick_prim(v->pick, lv.cam->ray_o, lv.cam->ray_d, (const float *)lv.model,
-				             (const float *)lv.cam->pv, idx, n->v.gen, pi, CPRIM(pv));
-		}
-		if (!more)
-			break;
-	}
+	if (more)
+		visit_prim_runs(v, &lv, n, idx, overlay);
+	for (i = 0; i < c; i++)
+		visit_prim(v, &lv, n, idx, overlay, prims[i]);
 	visit_children(v, n, idx, &lv, depth);
 
 	if (n->has_cb && n->render_post && !v->pick)
