@@ -59,9 +59,11 @@ static sg_node child_at(sg_scene *s, sg_prim q, const float t[3])
 	return n;
 }
 
-/* Every child of g in order, each naming g once, and g's bounds exactly
- * the union of its children's (unit quads, half size h, at f->at). */
-static void check_fan(sg_scene *s, sg_node g, const struct fan *f, float h)
+/* Every child of g in order, and g's bounds exactly the union of its
+ * children's (quads of half size h, at f->at); with links, each child names
+ * g once as its parent (100k getter calls: not after every step, to keep
+ * the sanitizer builds' time down). */
+static void check_fan_(sg_scene *s, sg_node g, const struct fan *f, float h, int links)
 {
 	sg_node *got = malloc((f->n + 1) * sizeof *got), par[4];
 	size_t c, i, np;
@@ -74,9 +76,11 @@ static void check_fan(sg_scene *s, sg_node g, const struct fan *f, float h)
 		if (got[i].id != f->kid[i].id)
 			fail_msg("child %zu of %zu is %#llx, the model says %#llx", i, c, (unsigned long long)got[i].id,
 			         (unsigned long long)f->kid[i].id);
-		OK(sg_node_get_parents(s, got[i], par, 4, &np));
-		if (np != 1 || par[0].id != g.id)
-			fail_msg("child %zu: %zu parents", i, np);
+		if (links) {
+			OK(sg_node_get_parents(s, got[i], par, 4, &np));
+			if (np != 1 || par[0].id != g.id)
+				fail_msg("child %zu: %zu parents", i, np);
+		}
 		for (int a = 0; a < 2; a++) {
 			mn[a] = fminf(mn[a], f->at[i][a] - h);
 			mx[a] = fmaxf(mx[a], f->at[i][a] + h);
@@ -91,6 +95,9 @@ static void check_fan(sg_scene *s, sg_node g, const struct fan *f, float h)
 				         mx[i]);
 	free(got);
 }
+
+#define check_fan(s, g, f, h) check_fan_((s), (g), (f), (h), 0)
+#define check_links(s, g, f, h) check_fan_((s), (g), (f), (h), 1)
 
 static void build_fan(sg_scene *s, sg_node g, sg_prim q, struct fan *f, size_t n)
 {
@@ -178,7 +185,7 @@ static void test_fan_out(void **state)
 	OK(sg_txn_abort(s));
 	OK(sg_node_get_bounds(s, g, &after));
 	assert_memory_equal(&before, &after, sizeof before);
-	check_fan(s, g, &saved, 0.5f);
+	check_links(s, g, &saved, 0.5f);
 
 	/* One child moved out grows the bounds, moved back shrinks them. */
 	{
@@ -205,7 +212,8 @@ static void test_fan_out(void **state)
 		OK(sg_node_destroy(s, f.kid[f.n - 1 - i * 1000]));
 		fan_drop(&f, f.n - 1 - i * 1000);
 	}
-	check_fan(s, g, &f, 0.5f);
+	check_links(s, g, &f, 0.5f);
+	check_links(s, g2, &f2, 0.5f);
 	fan_free(&f);
 	fan_free(&f2);
 	fan_free(&saved);
@@ -220,7 +228,7 @@ static void test_fan_in(void **state)
 	size_t i, c;
 	OK(sg_node_create(s, &h));
 	build_fan(s, h, p, &f, K);
-	check_fan(s, h, &f, 0.5f);
+	check_links(s, h, &f, 0.5f);
 	/* Every 101st user drops the primitive; its bounds go empty. */
 	for (i = 0; i < f.n; i += 101) {
 		sg_bounds b;
@@ -334,7 +342,7 @@ static void test_faults_on_huge_lists(void **state)
 	UNDER_FAULTS(s, g, K + 2, sg_node_remove_prim(s, g, q));
 	UNDER_FAULTS(s, g, K + 2, moved_in_txn(s, f.kid[f.n / 3], in));
 	memcpy(f.at[f.n / 3], in, sizeof in);
-	check_fan(s, g, &f, 0.5f);
+	check_links(s, g, &f, 0.5f);
 	fan_free(&f);
 }
 

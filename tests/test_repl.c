@@ -175,7 +175,11 @@ static void test_calls_replicate(void **state)
  * on children, order and bounds; and a replica's own edits get keys above
  * the origin's (else its lists would leave key order and the origin would
  * refuse them). */
+#ifdef SGT_TSAN
+#define HUGE_N 5000 /* bounded time under TSan */
+#else
 #define HUGE_N 20000
+#endif
 static void expect_same_group(struct pair *p, sg_node g)
 {
 	static sg_node ka[HUGE_N + 64], kb[HUGE_N + 64];
