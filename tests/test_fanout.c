@@ -6,7 +6,8 @@
  * primitives and owners matching, and bounds exact (the children lists sum
  * partial boxes, ids.c; these prove the sums equal a rescan).  A failed
  * edit under the fault injector changes nothing, and readers traversing
- * the group while writers edit it see one snapshot per reader section.
+ * the group while writers edit it see one snapshot per reader section —
+ * getters, and the view stage walking all K children in every frame.
  */
 #include "sgt.h"
 #include "fault.h"
@@ -425,8 +426,8 @@ static void test_readers_see_one_snapshot(void **state)
 	for (i = 0; i < 2; i++)
 		pthread_create(&rt[i], NULL, reader, &w);
 	{
-		double t0 = sgt_now();
-		while (sgt_seconds(t0) < 1.5 || atomic_load(&w.frames) < 20)
+		double end = sgt_now() + sgt_seconds(1.5);
+		while ((sgt_now() < end || atomic_load(&w.frames) < 20) && sgt_now() < end + 60)
 			sgt_sleep_ms(20);
 	}
 	atomic_store(&w.stop, 1);
@@ -437,6 +438,111 @@ static void test_readers_see_one_snapshot(void **state)
 	fan_free(&f);
 }
 
+/* ------------------------------------------------------ frames, writers */
+/* K children, all but V hidden by their mask (the view stage still walks
+ * every one); each transaction swaps a visible child for a new one, so a
+ * frame that drew other than V primitives saw half a transaction. */
+#define V 4
+struct fw { sg_scene *s; sg_node root, g; sg_prim q; _Atomic int stop, bad; _Atomic long frames; };
+
+static void *frame_writer(void *a)
+{
+	struct fw *w = a;
+	sg_node vis[V];
+	size_t n, i;
+	uint64_t seed = 5;
+	TOK(sg_node_get_children(w->s, w->g, NULL, 0, &n));
+	{ /* the visible ones were added last */
+		sg_node *all = malloc(n * sizeof *all);
+		TOK(sg_node_get_children(w->s, w->g, all, n, &n));
+		for (i = 0; i < V; i++)
+			vis[i] = all[n - V + i];
+		free(all);
+	}
+	while (!atomic_load(&w->stop)) {
+		uint32_t k = sgt_rand_below(&seed, V);
+		float t[3] = {sgt_rand_float(&seed, -1, 1), sgt_rand_float(&seed, -1, 1), 0};
+		sg_node c;
+		TOK(sg_txn_begin(w->s));
+		TOK(sg_node_remove_child(w->s, w->g, vis[k]));
+		TOK(sg_node_destroy(w->s, vis[k]));
+		TOK(sg_node_create(w->s, &c));
+		TOK(sg_node_set_translate(w->s, c, t));
+		TOK(sg_node_add_prim(w->s, c, w->q));
+		TOK(sg_node_add_child(w->s, w->g, c));
+		TOK(sg_txn_commit(w->s));
+		vis[k] = c;
+		sgt_sleep_ms(1);
+	}
+	return NULL;
+}
+
+static void *frame_reader(void *a)
+{
+	struct fw *w = a;
+	sg_pipe_config c;
+	sg_pipe *p;
+	sg_pipe_config_default(&c, 48, 36);
+	c.mode = SG_MODE_SERIAL;
+	TOK(sg_pipe_create(w->s, &c, &p));
+	while (!atomic_load(&w->stop)) {
+		sg_pipe_stats st;
+		TOK(sg_pipe_frame(p, w->root));
+		TOK(sg_pipe_stats_get(p, &st));
+		if (st.draws != V) {
+			atomic_fetch_add(&w->bad, 1);
+			TCHECK(0, "a frame drew %llu of the %d visible children", (unsigned long long)st.draws, V);
+		}
+		atomic_fetch_add(&w->frames, 1);
+	}
+	TOK(sg_pipe_destroy(p));
+	return NULL;
+}
+
+static void test_frames_see_one_snapshot(void **state)
+{
+	struct fw w = {.s = *state};
+	pthread_t wt, rt;
+	size_t i;
+	sg_camera3d cam;
+	memset(&cam, 0, sizeof cam);
+	cam.eye[2] = 7;
+	cam.up[1] = 1;
+	cam.fovy_deg = 45;
+	cam.znear = 0.1f;
+	cam.zfar = 1000;
+	OK(sg_node_create(w.s, &w.root));
+	OK(sg_node_set_camera3d(w.s, w.root, &cam));
+	OK(sg_node_create(w.s, &w.g));
+	OK(sg_node_add_child(w.s, w.root, w.g));
+	w.q = quad(w.s, 0.2f);
+	for (i = 0; i < K + V; i++) {
+		float t[3] = {(float)(i % 5) * 0.2f - 0.4f, (float)(i % 7) * 0.2f - 0.6f, 0};
+		sg_node c;
+		if (i % 1024 == 0)
+			OK(sg_txn_begin(w.s));
+		c = child_at(w.s, w.q, t);
+		if (i < K)
+			OK(sg_node_set_mask(w.s, c, 0));
+		OK(sg_node_add_child(w.s, w.g, c));
+		if (i % 1024 == 1023 || i == K + V - 1)
+			OK(sg_txn_commit(w.s));
+	}
+	pthread_create(&wt, NULL, frame_writer, &w);
+	pthread_create(&rt, NULL, frame_reader, &w);
+	{
+		double end = sgt_now() + sgt_seconds(1.5);
+		while ((sgt_now() < end || atomic_load(&w.frames) < 10) && sgt_now() < end + 60)
+			sgt_sleep_ms(20);
+	}
+	atomic_store(&w.stop, 1);
+	pthread_join(wt, NULL);
+	pthread_join(rt, NULL);
+	assert_no_thread_failures();
+	assert_true(atomic_load(&w.frames) >= 10);
+	assert_int_equal(atomic_load(&w.bad), 0);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -444,6 +550,7 @@ int main(void)
 		cmocka_unit_test_setup_teardown(test_fan_in, sgt_setup_scene, sgt_teardown_scene),
 		cmocka_unit_test_setup_teardown(test_faults_on_huge_lists, sgt_setup_scene, sgt_teardown_scene),
 		cmocka_unit_test_setup_teardown(test_readers_see_one_snapshot, sgt_setup_scene, sgt_teardown_scene),
+		cmocka_unit_test_setup_teardown(test_frames_see_one_snapshot, sgt_setup_scene, sgt_teardown_scene),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
