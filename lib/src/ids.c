@@ -9,9 +9,9 @@
  * and removing an edge from a list of 100k is a search by the key that the
  * other end's — short — list holds, not a scan.
  *
- * Shape: leaves of at most IDS_LEAF entries (a children list's leaves also
- * keep each entry's box and which entries to sum again), inner nodes of at most
- * IDS_INNER subtrees, each inner entry keyed by its subtree's largest key.
+ * Shape: leaves of at most IDS_LEAF entries, inner nodes of at most
+ * IDS_INNER subtrees, each inner entry keyed by its subtree's largest key;
+ * a children list's nodes also keep boxes (see "Boxed nodes" below).
  * Every operation copies the path it changes (a leaf, and one inner node
  * per level) and shares the rest: an edit costs O(log K) nodes whatever the
  * list's length.  Nodes never shrink below one entry but are not merged;
@@ -21,10 +21,11 @@
  * Reclamation invariant (the argument that old versions stay readable):
  *   1. A node is immutable once it is reachable from a published version.
  *      Operations only write nodes they allocated in the same call, and the
- *      box pass (sg_ids_fix) only writes nodes still marked stale, which are
- *      exactly the ones made by the open transaction (the commit fixes
- *      every stale node of a children list before it publishes; the other
- *      lists never read their boxes).
+ *      box pass (sg_ids_fix) only writes boxed nodes still marked stale,
+ *      which are exactly the ones made by the open transaction: the commit
+ *      sums every children list it changed before it publishes (txn.c's
+ *      propagate_bounds pushes each node whose list differs from its
+ *      head's).  Other lists have no boxes; their stale mark is never read.
  *   2. refs counts the versions and inner nodes that point at a node.
  *      Sharing a subtree takes a reference; a node is freed when the last
  *      holder goes, and then drops its subtrees' references.
