@@ -6,9 +6,7 @@
  * Assimp parses); the scene objects are then created in one transaction,
  * so a failure anywhere creates nothing.
  */
-#include <assimp/cimport.h>
 #include <assimp/postprocess.h>
-#include <assimp/scene.h>
 #include <float.h>
 #include <math.h>
 #include <meshoptimizer.h>
@@ -16,12 +14,14 @@
 #include <stdlib.h>
 
 #include "internal.h"
+#include "model_io.h"
 #include "sg/model.h"
 
 void sg_model_options_default(sg_model_options *o)
 {
 	if (!o)
 		return;
+	memset(o, 0, sizeof *o); /* limits 0: the workstation defaults */
 	o->lod_levels = 1;
 	o->lod_ratio = 0.25f;
 	o->lod_pixels[0] = 240;
@@ -30,15 +30,7 @@ void sg_model_options_default(sg_model_options *o)
 	o->size = 1;
 }
 
-struct mesh {
-	float *pos, *nrm;   /* nv * 3 */
-	uint32_t nv;
-	uint32_t *idx[SG_MODEL_MAX_LODS];
-	uint32_t ni[SG_MODEL_MAX_LODS];
-	float colour[4];
-};
-
-static void meshes_free(struct mesh *m, unsigned n)
+void meshes_free(struct mesh *m, unsigned n)
 {
 	unsigned i, k;
 	for (i = 0; m && i < n; i++) {
@@ -50,83 +42,39 @@ static void meshes_free(struct mesh *m, unsigned n)
 	sg_free(m);
 }
 
-/* Copies the triangle meshes out of Assimp's scene; 0 meshes is an error. */
-static sg_status extract(const struct aiScene *sc, const sg_model_options *o, struct mesh **out, unsigned *count,
-                         sg_model_info *info)
+/*
+ * Checks the meshes the importer sent (finite values, indices in range),
+ * takes their bounds and makes the coarser levels.  A mesh left with no
+ * triangle is dropped; none left is an error.
+ */
+static sg_status finish(struct mesh *m, unsigned *count, const sg_model_options *o, sg_model_info *info)
 {
-	struct mesh *m;
-	unsigned i, n = 0, k;
-	if (!(m = sg_calloc(sc->mNumMeshes ? sc->mNumMeshes : 1, sizeof *m)))
-		return sg_err(SG_ENOMEM, "sg_model_load");
+	unsigned i, j, n = 0, k;
 	for (i = 0; i < 3; i++) {
 		info->min[i] = FLT_MAX;
 		info->max[i] = -FLT_MAX;
 	}
-	for (i = 0; i < sc->mNumMeshes; i++) {
-		const struct aiMesh *am = sc->mMeshes[i];
-		struct mesh *me = &m[n];
-		unsigned f, v, ni = 0;
-		struct aiColor4D c = {0.8f, 0.8f, 0.8f, 1};
-		if (!(am->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) || !am->mNumVertices || !am->mNormals)
-			continue;
-		me->nv = am->mNumVertices;
-		me->pos = sg_malloc((size_t)me->nv * 3 * sizeof(float));
-		me->nrm = sg_malloc((size_t)me->nv * 3 * sizeof(float));
-		me->idx[0] = sg_malloc((size_t)am->mNumFaces * 3 * sizeof(uint32_t));
-		if (!me->pos || !me->nrm || !me->idx[0]) {
-			meshes_free(m, n + 1);
-			return sg_err(SG_ENOMEM, "sg_model_load");
+	for (i = 0; i < *count; i++) {
+		struct mesh *me = &m[i];
+		uint32_t v, f;
+		for (v = 0; v < 3 * me->nv; v++)
+			if (!isfinite(me->pos[v]) || !isfinite(me->nrm[v]))
+				return sg_err(SG_EIO, "sg_model_load: mesh %u has non-finite vertices", i);
+		for (v = 0; v < 3 * me->nv; v++) {
+			if (me->pos[v] < info->min[v % 3])
+				info->min[v % 3] = me->pos[v];
+			if (me->pos[v] > info->max[v % 3])
+				info->max[v % 3] = me->pos[v];
 		}
-		for (v = 0; v < me->nv; v++) {
-			const float p[3] = {am->mVertices[v].x, am->mVertices[v].y, am->mVertices[v].z};
-			const float nn[3] = {am->mNormals[v].x, am->mNormals[v].y, am->mNormals[v].z};
-			for (k = 0; k < 3; k++) {
-				if (!isfinite(p[k]) || !isfinite(nn[k])) {
-					meshes_free(m, n + 1);
-					return sg_err(SG_EIO, "sg_model_load: mesh %u has non-finite vertices", i);
-				}
-				me->pos[3 * v + k] = p[k];
-				me->nrm[3 * v + k] = nn[k];
-				if (p[k] < info->min[k])
-					info->min[k] = p[k];
-				if (p[k] > info->max[k])
-					info->max[k] = p[k];
-			}
-		}
-		for (f = 0; f < am->mNumFaces; f++) {
-			const struct aiFace *af = &am->mFaces[f];
-			if (af->mNumIndices != 3)
-				continue; /* points and lines of a mixed mesh */
-			for (k = 0; k < 3; k++) {
-				if (af->mIndices[k] >= me->nv) {
-					meshes_free(m, n + 1);
-					return sg_err(SG_EIO, "sg_model_load: mesh %u has an index out of range", i);
-				}
-				me->idx[0][ni++] = af->mIndices[k];
-			}
-		}
-		if (!ni) {
-			sg_free(me->pos);
-			sg_free(me->nrm);
-			sg_free(me->idx[0]);
-			memset(me, 0, sizeof *me);
-			continue;
-		}
-		me->ni[0] = ni;
-		if (am->mMaterialIndex < sc->mNumMaterials)
-			aiGetMaterialColor(sc->mMaterials[am->mMaterialIndex], AI_MATKEY_COLOR_DIFFUSE, &c);
-		me->colour[0] = c.r;
-		me->colour[1] = c.g;
-		me->colour[2] = c.b;
-		me->colour[3] = 1;
+		for (f = 0; f < me->ni[0]; f++)
+			if (me->idx[0][f] >= me->nv)
+				return sg_err(SG_EIO, "sg_model_load: mesh %u has an index out of range", i);
 		/* Coarser levels: meshoptimizer keeps the shape while dropping
 		 * triangles; the vertex arrays are shared between levels. */
-		for (k = 1; k < (unsigned)o->lod_levels; k++) {
+		for (k = 1; me->ni[0] && k < (unsigned)o->lod_levels; k++) {
 			size_t target = (size_t)((float)me->ni[k - 1] * o->lod_ratio) / 3 * 3;
-			if (!(me->idx[k] = sg_malloc((size_t)me->ni[k - 1] * sizeof(uint32_t)))) {
-				meshes_free(m, n + 1);
+			if (!(me->idx[k] = sg_malloc((size_t)me->ni[k - 1] * sizeof(uint32_t))))
 				return sg_err(SG_ENOMEM, "sg_model_load");
-			}
 			if (target < 3)
 				target = 3;
 			me->ni[k] = (uint32_t)meshopt_simplify(me->idx[k], me->idx[k - 1], me->ni[k - 1], me->pos, me->nv,
@@ -136,77 +84,29 @@ static sg_status extract(const struct aiScene *sc, const sg_model_options *o, st
 				me->ni[k] = me->ni[k - 1];
 			}
 		}
+		if (!me->ni[0])
+			continue;
 		info->vertices += me->nv;
-		info->triangles += ni / 3;
+		info->triangles += me->ni[0] / 3;
 		for (k = 0; k < (unsigned)o->lod_levels; k++)
 			info->lod_triangles[k] += me->ni[k] / 3;
 		n++;
 	}
-	if (!n) {
-		sg_free(m);
+	if (!n)
 		return sg_err(SG_EIO, "sg_model_load: the file holds no triangle mesh with normals");
+	/* Drop the empty meshes: move the others down. */
+	for (i = 0, j = 0; i < *count; i++) {
+		if (!m[i].ni[0]) {
+			sg_free(m[i].pos);
+			sg_free(m[i].nrm);
+			for (k = 0; k < SG_MODEL_MAX_LODS; k++)
+				sg_free(m[i].idx[k]);
+			continue;
+		}
+		m[j++] = m[i];
 	}
-	info->meshes = n;
-	*out = m;
 	*count = n;
-	return SG_OK;
-}
-
-/*
- * Assimp 5.2.5 loops for ever on a binary PLY file whose body is shorter
- * than its header declares (measured: a cube cut to a third of its size).
- * Before handing such a file over, check that the body can hold every
- * element the header declares, counting a list at its smallest (no
- * entries).  Returns SG_OK for anything that is not a binary PLY.
- */
-static sg_status ply_guard(const char *path)
-{
-	static const struct { const char *name; int size; } types[] = {
-		{"char", 1}, {"uchar", 1}, {"int8", 1}, {"uint8", 1}, {"short", 2}, {"ushort", 2},
-		{"int16", 2}, {"uint16", 2}, {"int", 4}, {"uint", 4}, {"int32", 4}, {"uint32", 4},
-		{"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8},
-	};
-	FILE *f = fopen(path, "rb");
-	char line[512];
-	long long need = 0, count = 0, body;
-	int binary = 0, ok = 0;
-	size_t i;
-	if (!f)
-		return SG_OK; /* Assimp reports it */
-	if (!fgets(line, sizeof line, f) || strncmp(line, "ply", 3)) {
-		fclose(f);
-		return SG_OK;
-	}
-	while (fgets(line, sizeof line, f)) {
-		char a[64], b[64], c[64];
-		if (!strncmp(line, "end_header", 10)) {
-			ok = 1;
-			break;
-		}
-		if (sscanf(line, "format %63s", a) == 1)
-			binary = strncmp(a, "binary", 6) == 0;
-		else if (sscanf(line, "element %63s %lld", a, &count) == 2) {
-			if (count < 0)
-				count = 0;
-		} else if (sscanf(line, "property list %63s %63s %63s", a, b, c) == 3) {
-			for (i = 0; i < sizeof types / sizeof types[0]; i++)
-				if (!strcmp(a, types[i].name))
-					need += count * types[i].size;
-		} else if (sscanf(line, "property %63s %63s", a, b) == 2) {
-			for (i = 0; i < sizeof types / sizeof types[0]; i++)
-				if (!strcmp(a, types[i].name))
-					need += count * types[i].size;
-		}
-	}
-	body = ok ? ftell(f) : 0;
-	if (ok && fseek(f, 0, SEEK_END) == 0)
-		body = ftell(f) - body;
-	fclose(f);
-	if (!ok)
-		return sg_err(SG_EIO, "sg_model_load: %s: PLY header has no end_header line", path);
-	if (binary && body < need)
-		return sg_err(SG_EIO, "sg_model_load: %s: binary PLY body holds %lld bytes, its header needs at least %lld",
-		              path, body, need);
+	info->meshes = n;
 	return SG_OK;
 }
 
@@ -278,7 +178,8 @@ sg_status sg_model_load(sg_scene *s, const char *path, const sg_model_options *o
 {
 	sg_model_options o;
 	sg_model_info inf;
-	const struct aiScene *sc;
+	struct mio io;
+	struct mio_file *mf;
 	struct mesh *m = NULL;
 	unsigned n = 0;
 	int own_txn;
@@ -294,15 +195,21 @@ sg_status sg_model_load(sg_scene *s, const char *path, const sg_model_options *o
 		return sg_err(SG_EINVAL, "sg_model_load: lod_levels 1..%d, lod_ratio in (0,1), size >= 0",
 		              SG_MODEL_MAX_LODS);
 	memset(&inf, 0, sizeof inf);
-	if ((st = ply_guard(path)) != SG_OK)
+	/* Every byte Assimp sees comes through io: regular files only, each
+	 * within the limits, the model's declared counts checked first. */
+	mio_init(&io, &o.limits);
+	if ((st = mio_read(&io, path, &mf)) != SG_OK || (st = mio_prescan(&io, mf)) != SG_OK) {
+		mio_free(&io);
 		return st;
-	sc = aiImportFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_GenSmoothNormals |
-	                            aiProcess_PreTransformVertices | aiProcess_SortByPType |
-	                            aiProcess_ValidateDataStructure | aiProcess_FindInvalidData);
-	if (!sc)
-		return sg_err(SG_EIO, "sg_model_load: %s: %s", path, aiGetErrorString());
-	st = extract(sc, &o, &m, &n, &inf);
-	aiReleaseImport(sc);
+	}
+	st = mio_import(&io, path,
+	                aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_GenSmoothNormals |
+	                        aiProcess_PreTransformVertices | aiProcess_SortByPType |
+	                        aiProcess_ValidateDataStructure | aiProcess_FindInvalidData,
+	                &m, &n);
+	mio_free(&io);
+	if (st == SG_OK && (st = finish(m, &n, &o, &inf)) != SG_OK)
+		meshes_free(m, n);
 	if (st)
 		return st;
 	/* One transaction: all of it or nothing.  Inside the caller's own

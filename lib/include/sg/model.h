@@ -17,6 +17,26 @@
  *             └ mesh     one node per mesh: material diffuse colour, and an
  *                        indexed-triangle primitive with positions, normals
  *
+ * Input from outside never takes the process down.  Assimp parses the file
+ * in a child process (fork): an Assimp assertion, crash, endless loop or
+ * leak on a malformed file ends that process, not the caller's, and the
+ * call answers SG_EIO; the child's address space may grow by at most
+ * opts.limits.memory and it is killed after opts.limits.seconds.  The
+ * meshes come back through a pipe and are checked again (counts, finite
+ * values, indices in range) before anything is created.  Only regular files are
+ * read: a FIFO, device, socket or directory answers SG_EIO at once (the
+ * file is opened non-blocking and checked before a byte is read), and so
+ * does every file the model refers to (a glTF's .bin, an OBJ's .mtl).
+ * Each load is bounded by opts.limits: what the file declares (PLY element
+ * counts, STL facet counts, OBJ lines, glTF accessor counts) is checked
+ * against the limits and against what the file's size can really hold
+ * before Assimp allocates anything, and again on what Assimp built before
+ * the library copies it; a load over a limit answers SG_EIO (a file that
+ * is too big, or declares more than it holds) or SG_ENOMEM (the estimated
+ * memory), with sg_errmsg() naming the limit and both numbers.  The
+ * pre-import checks read OBJ, PLY, STL, glTF and glb; other formats Assimp
+ * reads are bounded by the file size and the post-import checks only.
+ *
  * Called inside the caller's own transaction, the model becomes part of
  * that transaction; a failure then leaves what was made so far in it, and
  * the caller aborts to drop it (transactions have no savepoints).
@@ -32,6 +52,26 @@ extern "C" {
 
 #define SG_MODEL_MAX_LODS 4
 
+/**
+ * Bounds on one sg_model_load.  0 in a field means the workstation default
+ * (SG_MODEL_DEFAULT_*), so a zeroed struct is as safe as a defaulted one.
+ */
+typedef struct sg_model_limits {
+	uint64_t file_bytes; /**< largest file read, the model and each file it refers to */
+	uint64_t vertices;   /**< vertices declared or built, all meshes together */
+	uint64_t faces;      /**< faces (triangles, polygons) declared or built */
+	uint64_t memory;     /**< estimated bytes one load allocates: file copies,
+	                          Assimp's scene and the library's copies; also the
+	                          address space Assimp's process may add */
+	uint32_t seconds;    /**< wall time Assimp may take to parse the file */
+} sg_model_limits;
+
+#define SG_MODEL_DEFAULT_FILE_BYTES (1ull << 30)   /**< 1 GiB */
+#define SG_MODEL_DEFAULT_VERTICES (64ull << 20)    /**< 67 M */
+#define SG_MODEL_DEFAULT_FACES (64ull << 20)       /**< 67 M */
+#define SG_MODEL_DEFAULT_MEMORY (8ull << 30)       /**< 8 GiB */
+#define SG_MODEL_DEFAULT_SECONDS 120u              /**< 2 minutes */
+
 typedef struct sg_model_options {
 	int lod_levels;    /* 1..SG_MODEL_MAX_LODS (default 1) */
 	float lod_ratio;   /* each coarser level keeps about this share of triangles (default 0.25) */
@@ -39,6 +79,7 @@ typedef struct sg_model_options {
 	                                            (default 240, 80, 24) */
 	float size;        /* > 0: scaled so its largest extent is `size`, centred at the
 	                      origin (default 1); 0: as in the file */
+	sg_model_limits limits; /* per-call bounds (default: all 0, the workstation defaults) */
 } sg_model_options;
 
 typedef struct sg_model_info {
