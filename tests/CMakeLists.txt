@@ -37,6 +37,10 @@ foreach(t test_render test_render_cache test_render_stress test_frame_accuracy t
     target_compile_definitions(${t} PRIVATE SG_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
   endif()
 endforeach()
+# Model files the fuzzer found that Assimp cannot take (tests/models).
+if(TARGET test_model)
+  target_compile_definitions(test_model PRIVATE SG_TEST_MODELS="${CMAKE_CURRENT_SOURCE_DIR}/models")
+endif()
 
 # The core suite (one source for every backend).  unit: single calls, their
 # error paths, allocation-failure injection.  stress: threads, each test

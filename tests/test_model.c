@@ -2,9 +2,17 @@
  * test_model.c — model files through sg_model_load: real files of several
  * formats (Debian's assimp-testmodels), LOD levels that really simplify,
  * and malformed, truncated, missing and empty files that answer SG_EIO and
- * create nothing.
+ * create nothing; files that are not regular files (refused at once),
+ * declared counts over the limits per format (refused before Assimp
+ * allocates), a file that makes Assimp abort (its process ends, not
+ * ours), and a large well-formed model that loads.
  */
 #include <math.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "render_util.h"
@@ -191,6 +199,203 @@ static void test_bad_files_create_nothing(void **st)
 	assert_int_equal(before, after);
 }
 
+
+static double secs(void)
+{
+	struct timespec t;
+	clock_gettime(CLOCK_MONOTONIC, &t);
+	return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* A FIFO blocked for ever in fopen; a device, socket or directory must
+ * not be read either.  alarm: a regression hangs, and this ends it. */
+static void test_not_regular_files(void **st)
+{
+	char dir[] = "/tmp/sgmodelXXXXXX", fifo[256], sock[256], gltf[256];
+	const char *paths[4];
+	struct sockaddr_un sa;
+	uint64_t before, after;
+	sg_node n;
+	int fd, i;
+	(void)st;
+	assert_non_null(mkdtemp(dir));
+	snprintf(fifo, sizeof fifo, "%s/m.obj", dir);
+	assert_int_equal(mkfifo(fifo, 0600), 0);
+	snprintf(sock, sizeof sock, "%s/s.ply", dir);
+	fd = socket(AF_UNIX, SOCK_STREAM, 0);
+	assert_true(fd >= 0);
+	memset(&sa, 0, sizeof sa);
+	sa.sun_family = AF_UNIX;
+	assert_true(strlen(sock) < sizeof sa.sun_path);
+	memcpy(sa.sun_path, sock, strlen(sock) + 1);
+	assert_int_equal(bind(fd, (struct sockaddr *)&sa, sizeof sa), 0);
+	paths[0] = fifo;
+	paths[1] = "/dev/zero"; /* a device that never ends */
+	paths[2] = sock;
+	paths[3] = dir;
+	alarm(60);
+	counts(&before);
+	for (i = 0; i < 4; i++) {
+		double t0 = secs();
+		assert_int_equal(sg_model_load(scene, paths[i], NULL, &n, NULL), SG_EIO);
+		assert_non_null(strstr(sg_errmsg(), i == 0 ? "FIFO" : i == 1 ? "device" : i == 2 ? "socket" : "directory"));
+		assert_true(secs() - t0 < 1.0);
+	}
+	/* A file the model refers to is checked the same way: a glTF whose
+	 * buffer is the FIFO. */
+	snprintf(gltf, sizeof gltf, "%s/ref.gltf", dir);
+	{
+		FILE *f = fopen(gltf, "w");
+		assert_non_null(f);
+		fprintf(f, "{\"asset\":{\"version\":\"2.0\"},\"buffers\":[{\"byteLength\":36,\"uri\":\"m.obj\"}],"
+		           "\"bufferViews\":[{\"buffer\":0,\"byteLength\":36}],"
+		           "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":3,\"type\":\"VEC3\"}],"
+		           "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0}}]}],"
+		           "\"nodes\":[{\"mesh\":0}],\"scenes\":[{\"nodes\":[0]}],\"scene\":0}");
+		fclose(f);
+	}
+	assert_int_equal(sg_model_load(scene, gltf, NULL, &n, NULL), SG_EIO);
+	assert_non_null(strstr(sg_errmsg(), "FIFO"));
+	alarm(0);
+	counts(&after);
+	assert_int_equal(before, after);
+	close(fd);
+	unlink(sock);
+	unlink(fifo);
+	unlink(gltf);
+	rmdir(dir);
+}
+
+/* Declared counts over the limits, by format: refused before Assimp
+ * allocates (the 2e9-vertex PLY used to reserve 23 GiB), each with the
+ * limit's name in the message. */
+static void test_declared_counts_bounded(void **st)
+{
+	static const struct {
+		const char *ext, *text, *limit;
+		sg_status want;
+	} f[] = {
+		{"ply", "ply\nformat ascii 1.0\nelement vertex 2000000000\nproperty float x\nproperty float y\n"
+		        "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+		        "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "vertices", SG_EIO},
+		{"ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+		        "property float z\nelement face 900000000\nproperty list uchar int vertex_indices\nend_header\n"
+		        "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "faces", SG_EIO},
+		{"ply", "ply\nformat ascii 1.0\nelement vertex 1000000\nproperty float x\nproperty float y\n"
+		        "property float z\nend_header\n0 0 0\n", "body holds", SG_EIO},
+		{"ply", "ply\nformat binary_little_endian 1.0\nelement vertex 40000000\nproperty float x\n"
+		        "property float y\nproperty float z\nend_header\n\1\2\3\4", "body holds", SG_EIO},
+		{"ply", "ply\nformat ascii 1.0\nelement junk 1000000000\nend_header\n", "vertices", SG_EIO},
+		{"gltf", "{\"asset\":{\"version\":\"2.0\"},\"accessors\":[{\"count\":2000000000,\"type\":\"VEC3\","
+		         "\"componentType\":5126}]}", "vertices", SG_EIO},
+		{"gltf", "{\"asset\":{\"version\":\"2.0\"},\"buffers\":[{\"byteLength\":99999999999999}]}",
+		 "file_bytes", SG_EIO},
+		{"obj", NULL, "vertices", SG_EIO},   /* spider.obj with limits.vertices = 100 */
+		{"obj", NULL, "memory", SG_ENOMEM},  /* spider.obj with limits.memory = 200 kB */
+		{"obj", NULL, "file_bytes", SG_EIO}, /* spider.obj with limits.file_bytes = 1000 */
+		{"stl", NULL, "faces", SG_EIO},      /* Spider_binary.stl with limits.faces = 100 */
+	};
+	char dir[] = "/tmp/sgmodelXXXXXX", path[256];
+	uint64_t before, after;
+	sg_node n;
+	size_t i;
+	(void)st;
+	assert_non_null(mkdtemp(dir));
+	counts(&before);
+	for (i = 0; i < sizeof f / sizeof f[0]; i++) {
+		sg_model_options o;
+		double t0 = secs();
+		sg_model_options_default(&o);
+		if (f[i].text) {
+			snprintf(path, sizeof path, "%s/m%zu.%s", dir, i, f[i].ext);
+			write_file(path, f[i].text, strlen(f[i].text));
+		} else if (!strcmp(f[i].ext, "stl")) {
+			snprintf(path, sizeof path, "%s", MODELS "/STL/Spider_binary.stl");
+			o.limits.faces = 100;
+		} else {
+			snprintf(path, sizeof path, "%s", MODELS "/OBJ/spider.obj");
+			if (!strcmp(f[i].limit, "vertices"))
+				o.limits.vertices = 100;
+			else if (!strcmp(f[i].limit, "memory"))
+				o.limits.memory = 200000;
+			else
+				o.limits.file_bytes = 1000;
+		}
+		if (sg_model_load(scene, path, &o, &n, NULL) != f[i].want)
+			fail_msg("case %zu (%s): expected %s, got: %s", i, f[i].ext, sg_strerror(f[i].want), sg_errmsg());
+		if (!strstr(sg_errmsg(), f[i].limit))
+			fail_msg("case %zu: message does not name '%s': %s", i, f[i].limit, sg_errmsg());
+		assert_true(secs() - t0 < 5.0); /* refused, not parsed */
+		if (f[i].text)
+			unlink(path);
+	}
+	counts(&after);
+	assert_int_equal(before, after);
+	rmdir(dir);
+}
+
+/* Assimp 5.2.5 aborts on its own assertion for this PLY (found by
+ * fuzz_model: TriangulateProcess, numOut != mNumFaces), and leaks on a
+ * truncated ASCII STL (assimp/assimp#5946): both in its own process now. */
+static void test_assimp_failures_contained(void **st)
+{
+	char dir[] = "/tmp/sgmodelXXXXXX", path[256];
+	const char *stl = "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0\n";
+	uint64_t before, after;
+	sg_node n;
+	(void)st;
+	counts(&before);
+	assert_int_equal(sg_model_load(scene, SG_TEST_MODELS "/assimp-assert.ply", NULL, &n, NULL), SG_EIO);
+	assert_non_null(strstr(sg_errmsg(), "signal"));
+	assert_non_null(mkdtemp(dir));
+	snprintf(path, sizeof path, "%s/t.stl", dir);
+	write_file(path, stl, strlen(stl));
+	assert_int_equal(sg_model_load(scene, path, NULL, &n, NULL), SG_EIO);
+	unlink(path);
+	rmdir(dir);
+	counts(&after);
+	assert_int_equal(before, after);
+	/* The importer's process does not stay behind. */
+	ROK(sg_model_load(scene, MODELS "/PLY/cube.ply", NULL, &n, NULL));
+}
+
+/* Large and well-formed within the limits: a binary PLY grid of 360,000
+ * vertices and 716,402 triangles loads whole. */
+static void test_large_model_loads(void **st)
+{
+	enum { G = 600 };
+	char dir[] = "/tmp/sgmodelXXXXXX", path[256];
+	sg_model_info inf;
+	sg_node n;
+	FILE *f;
+	int x, y;
+	(void)st;
+	assert_non_null(mkdtemp(dir));
+	snprintf(path, sizeof path, "%s/grid.ply", dir);
+	assert_non_null(f = fopen(path, "wb"));
+	fprintf(f, "ply\nformat binary_little_endian 1.0\nelement vertex %d\nproperty float x\nproperty float y\n"
+	           "property float z\nelement face %d\nproperty list uchar int vertex_indices\nend_header\n",
+	        G * G, 2 * (G - 1) * (G - 1));
+	for (y = 0; y < G; y++)
+		for (x = 0; x < G; x++) {
+			float v[3] = {(float)x, (float)y, (float)((x * 7 + y * 3) % 5)};
+			fwrite(v, sizeof v, 1, f);
+		}
+	for (y = 0; y < G - 1; y++)
+		for (x = 0; x < G - 1; x++) {
+			int32_t a = y * G + x, t1[3] = {a, a + 1, a + G}, t2[3] = {a + 1, a + G + 1, a + G};
+			fputc(3, f);
+			fwrite(t1, sizeof t1, 1, f);
+			fputc(3, f);
+			fwrite(t2, sizeof t2, 1, f);
+		}
+	fclose(f);
+	ROK(sg_model_load(scene, path, NULL, &n, &inf));
+	assert_int_equal(inf.triangles, 2 * (G - 1) * (G - 1));
+	unlink(path);
+	rmdir(dir);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -198,6 +403,10 @@ int main(void)
 		cmocka_unit_test(test_lod_levels_simplify),
 		cmocka_unit_test(test_renders),
 		cmocka_unit_test(test_bad_files_create_nothing),
+		cmocka_unit_test(test_not_regular_files),
+		cmocka_unit_test(test_declared_counts_bounded),
+		cmocka_unit_test(test_assimp_failures_contained),
+		cmocka_unit_test(test_large_model_loads),
 	};
 	return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -225,6 +225,12 @@ static sg_status scan_ply(const struct mio *io, const struct mio_file *f, struct
 	}
 	if (!ok)
 		return sg_err(SG_EIO, "sg_model_load: %s: PLY header has no end_header line", f->name);
+	/* The limits first: their message says more than the body's size. */
+	{
+		sg_status st = mio_check_counts(io, sat_add(c->vertices, c->other), c->faces, "the file declares");
+		if (st != SG_OK)
+			return st;
+	}
 	{
 		uint64_t body = (uint64_t)(end - p);
 		/* The last ASCII property needs no separator after it. */
@@ -232,7 +238,6 @@ static sg_status scan_ply(const struct mio *io, const struct mio_file *f, struct
 			return sg_err(SG_EIO, "sg_model_load: %s: PLY body holds %llu bytes, its header needs at least %llu",
 			              f->name, (unsigned long long)body, (unsigned long long)need);
 	}
-	(void)io;
 	return SG_OK;
 }
 
