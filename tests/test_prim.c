@@ -5,6 +5,9 @@
  * reclaimed (after replacement or destruction, seen after quiesce), or at
  * once when the call that would have taken it fails.
  */
+#include <sys/mman.h>
+#include <unistd.h>
+
 #include "sgt.h"
 
 static uint64_t key(sg_scene *s, sg_prim p)
@@ -90,7 +93,9 @@ static void test_arrays_copy(void **state)
 	OK(sg_prim_get_count(s, p, SG_ATTR_COLOR, &c));
 	assert_int_equal(c, 0);
 	OK(sg_prim_read_array(s, p, SG_ATTR_COLOR, 0, NULL, 0));
-	EXPECT(SG_EINVAL, sg_prim_read_array(s, p, SG_ATTR_COLOR, 0, out, 1));
+	/* An absent array: the same answer from reading as from editing. */
+	EXPECT(SG_ENOENT, sg_prim_read_array(s, p, SG_ATTR_COLOR, 0, out, 1));
+	EXPECT(SG_ENOENT, sg_prim_edit_array(s, p, SG_ATTR_COLOR, 0, out, 1));
 	OK(sg_prim_set_array(s, p, SG_ATTR_COLOR, NULL, 0, SG_BORROW, NULL, NULL)); /* absent: still fine */
 	OK(sg_prim_destroy(s, p));
 }
@@ -130,6 +135,22 @@ static void test_arrays_refused(void **state)
 	EXPECT(SG_EINVAL, sg_prim_edit_array(s, p, SG_ATTR_COUNT, 0, pos, 1));
 	EXPECT(SG_ESTALE, sg_prim_edit_array(s, SG_NULL_PRIM, SG_ATTR_POSITION, 0, pos, 1));
 	EXPECT(SG_EINVAL, sg_prim_edit_array(NULL, p, SG_ATTR_POSITION, 0, pos, 1));
+	/* An out-of-range edit does not read the caller's buffer: one vertex
+	 * just before a page the process may not read, and a count of 1000.
+	 * Reading it first (the finiteness scan) faulted here. */
+	{
+		long pg = sysconf(_SC_PAGESIZE);
+		char *m = mmap(NULL, (size_t)(2 * pg), PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+		float *one;
+		assert_true(m != MAP_FAILED);
+		assert_int_equal(mprotect(m + pg, (size_t)pg, PROT_NONE), 0);
+		one = (float *)(m + pg) - 3;
+		one[0] = one[1] = one[2] = 0.5f;
+		EXPECT(SG_EINVAL, sg_prim_edit_array(s, p, SG_ATTR_POSITION, 0, one, 1000));
+		EXPECT(SG_EINVAL, sg_prim_edit_array(s, p, SG_ATTR_POSITION, 2, one, 1000));
+		EXPECT(SG_ENOENT, sg_prim_edit_array(s, p, SG_ATTR_NORMAL, 0, one, 1000));
+		munmap(m, (size_t)(2 * pg));
+	}
 	sgt_digest(s, NULL, 0, &p, 1, NULL, 0, &d1);
 	assert_true(sgt_buf_eq(&d0, &d1));
 	assert_int_equal(key(s, p), k);

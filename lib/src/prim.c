@@ -202,6 +202,9 @@ static sg_status do_edit_array(struct sg_txn *tx, sg_prim p, sg_attrib a, uint32
 		return sg_err(SG_ENOENT, "%s: primitive has no %s", fn, attr_name[a]);
 	if (first > cur->count || count > cur->count - first)
 		return sg_err(SG_EINVAL, "%s: range [%u, %u) outside 0..%u", fn, first, first + count, cur->count);
+	/* Only now is count known to be what the caller's buffer holds. */
+	if (!finite_data(a, data, count))
+		return sg_err(SG_EINVAL, "%s: %s contain values that are not finite", fn, attr_name[a]);
 	if (!(e = PRIM(sg_w_edit(tx, SG_K_PRIM, idx))) || !(nb = sg_blob_copy(e->a[a]->data, cur->count, cur->elem)))
 		return sg_err(SG_ENOMEM, "%s", fn);
 	memcpy((char *)nb->data + (size_t)first * nb->elem, data, (size_t)count * nb->elem);
@@ -216,7 +219,9 @@ static sg_status do_edit_array(struct sg_txn *tx, sg_prim p, sg_attrib a, uint32
 sg_status sg_prim_edit_array(sg_scene *s, sg_prim p, sg_attrib a, uint32_t first, const void *data,
                              uint32_t count)
 {
-	if ((unsigned)a >= SG_ATTR_COUNT || !data || !count || !finite_data(a, data, count))
+	/* The range is checked (in do_edit_array) before a byte of data is
+	 * read: count may be larger than the caller's buffer. */
+	if ((unsigned)a >= SG_ATTR_COUNT || !data || !count)
 		return sg_err(SG_EINVAL, "sg_prim_edit_array: bad attribute, data or count");
 	SG_WRITER(s, do_edit_array(tx, p, a, first, data, count));
 }
@@ -268,7 +273,9 @@ sg_status sg_prim_read_array(sg_scene *s, sg_prim p, sg_attrib a, uint32_t first
 	PRIM_READER(s, p, "sg_prim_read_array", {
 		const struct sg_blob *b = pv->a[a];
 		uint32_t n = b ? b->count : 0;
-		if (first > n || count > n - first)
+		if (!b && (first || count)) /* as sg_prim_edit_array answers */
+			st_ = sg_err(SG_ENOENT, "sg_prim_read_array: primitive has no %s", attr_name[a]);
+		else if (first > n || count > n - first)
 			st_ = sg_err(SG_EINVAL, "sg_prim_read_array: range outside the array");
 		else if (count)
 			memcpy(out, (const char *)b->data + (size_t)first * b->elem, (size_t)count * b->elem);

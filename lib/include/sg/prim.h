@@ -63,13 +63,20 @@ sg_status sg_prim_destroy(sg_scene *s, sg_prim p);
 sg_status sg_prim_set_array(sg_scene *s, sg_prim p, sg_attrib a, const void *data, uint32_t count,
                             sg_data_mode mode, sg_free_fn free_fn, void *free_arg);
 
-/* Edits elements [first, first+count) of an existing array (copy-on-write). */
+/*
+ * Edits elements [first, first+count) of an existing array (copy-on-write).
+ * An absent array answers SG_ENOENT, a range outside the array SG_EINVAL;
+ * both are decided before `data` is read, so it need hold only the
+ * elements of a range that fits.
+ */
 sg_status sg_prim_edit_array(sg_scene *s, sg_prim p, sg_attrib a, uint32_t first, const void *data,
                              uint32_t count);
 
 /* Elements currently in an array (0 if absent). */
 sg_status sg_prim_get_count(sg_scene *s, sg_prim p, sg_attrib a, uint32_t *count);
-/* Copies elements [first, first+count) of an array out. */
+/* Copies elements [first, first+count) of an array out.  An absent array
+ * answers SG_ENOENT (as sg_prim_edit_array does), except for the empty
+ * read first = count = 0; a range outside the array SG_EINVAL. */
 sg_status sg_prim_read_array(sg_scene *s, sg_prim p, sg_attrib a, uint32_t first, void *out,
                              uint32_t count);
 
