@@ -25,6 +25,7 @@
 #include <cmocka.h>
 
 #include "sg/image.h"
+#include "sg/status.h"
 
 static char tmpdir[PATH_MAX];
 
@@ -598,6 +599,35 @@ static void test_flip_rows(void **state)
 	assert_null(empty.rgba);
 }
 
+/* sg/status.h: every failing call sets sg_errmsg(); the image calls
+ * did not.  Each failure must leave a message naming its call. */
+static void test_failures_set_errmsg(void **state)
+{
+	sg_image a = {0}, b = {0}, empty = {0};
+	long nd;
+	int md;
+	(void)state;
+	assert_int_equal(sg_image_alloc(NULL, 4, 4), SG_EINVAL);
+	assert_non_null(strstr(sg_errmsg(), "sg_image_alloc"));
+	assert_int_equal(sg_image_alloc(&a, 4, 4), SG_OK);
+	assert_int_equal(sg_image_alloc(&b, 8, 8), SG_OK);
+	assert_int_equal(sg_image_blit(&a, 0, 0, &b), SG_EINVAL);
+	assert_non_null(strstr(sg_errmsg(), "sg_image_blit"));
+	assert_int_equal(sg_image_compare(&a, &b, 0, &nd, &md), SG_EINVAL);
+	assert_non_null(strstr(sg_errmsg(), "sg_image_compare"));
+	assert_int_equal(sg_image_write_png(&empty, tmp_path("e.png")), SG_EINVAL);
+	assert_non_null(strstr(sg_errmsg(), "sg_image_write_png"));
+	assert_int_equal(sg_image_write_png(&a, "/nonexistent/dir/x.png"), SG_EIO);
+	assert_non_null(strstr(sg_errmsg(), "sg_image_write_png"));
+	assert_int_equal(errno, ENOENT); /* errno survives the message */
+	assert_int_equal(sg_image_read_png(&empty, "/nonexistent/x.png"), SG_EIO);
+	assert_non_null(strstr(sg_errmsg(), "sg_image_read_png"));
+	assert_int_equal(sg_image_read_png(NULL, "x"), SG_EINVAL);
+	assert_non_null(strstr(sg_errmsg(), "sg_image_read_png"));
+	sg_image_free(&a);
+	sg_image_free(&b);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -614,6 +644,7 @@ int main(void)
 		cmocka_unit_test(test_blit),
 		cmocka_unit_test(test_compare),
 		cmocka_unit_test(test_flip_rows),
+		cmocka_unit_test(test_failures_set_errmsg),
 	};
 	return cmocka_run_group_tests(tests, group_setup, group_teardown);
 }

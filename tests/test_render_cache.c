@@ -7,6 +7,8 @@
 #include <pthread.h>
 
 #include "fault.h"
+#include <math.h>
+
 #include "render_util.h"
 
 #define W 160
@@ -242,6 +244,12 @@ static void test_pipe_refusals(void **st)
 	assert_int_equal(sg_pipe_create(scene, &c, &p), SG_EINVAL);
 	sg_pipe_config_default(&c, W, H);
 	c.mode = (sg_mode)42;
+	assert_int_equal(sg_pipe_create(scene, &c, &p), SG_EINVAL);
+	sg_pipe_config_default(&c, W, H);
+	c.clear[1] = NAN; /* the one float of the config */
+	assert_int_equal(sg_pipe_create(scene, &c, &p), SG_EINVAL);
+	assert_non_null(strstr(sg_errmsg(), "clear"));
+	c.clear[1] = INFINITY;
 	assert_int_equal(sg_pipe_create(scene, &c, &p), SG_EINVAL);
 	sg_pipe_config_default(&c, W, H);
 	setenv("GALLIUM_DRIVER", "nonsense", 1); /* Mesa would crash on it */

@@ -20,6 +20,17 @@
 
 #include <spng.h>
 
+#include "internal.h" /* sg_err: the message behind every failing status */
+
+/* sg_err keeping errno: sg_image_write_png's caller reads it. */
+static sg_status fail(sg_status code, const char *fn, const char *why)
+{
+	int e = errno;
+	sg_err(code, "%s: %s", fn, why);
+	errno = e;
+	return code;
+}
+
 /* Bytes of a w x h RGBA8 image, or 0 when no object that large can exist:
  * C needs pointer differences within an object to fit a ptrdiff_t, and
  * glibc's allocators refuse anything above PTRDIFF_MAX anyway. */
@@ -48,13 +59,13 @@ static int status_from_spng(int err)
 sg_status sg_image_alloc(sg_image *img, int w, int h)
 {
 	if (img == NULL || w <= 0 || h <= 0)
-		return SG_EINVAL;
+		return fail(SG_EINVAL, "sg_image_alloc", "img is NULL or the size is not positive");
 	size_t n = image_bytes(w, h);
 	if (n == 0)
-		return SG_ENOMEM;
+		return fail(SG_ENOMEM, "sg_image_alloc", "w * h * 4 bytes exceed PTRDIFF_MAX");
 	unsigned char *p = calloc(n, 1);
 	if (p == NULL)
-		return SG_ENOMEM;
+		return fail(SG_ENOMEM, "sg_image_alloc", "no memory for the pixels");
 	img->width = w;
 	img->height = h;
 	img->rgba = p;
@@ -74,16 +85,16 @@ void sg_image_free(sg_image *img)
 sg_status sg_image_write_png(const sg_image *img, const char *path)
 {
 	if (!image_ok(img) || path == NULL)
-		return SG_EINVAL;
+		return fail(SG_EINVAL, "sg_image_write_png", "NULL argument or empty image");
 	size_t n = image_bytes(img->width, img->height);
 	if (n == 0)
-		return SG_EINVAL;
+		return fail(SG_EINVAL, "sg_image_write_png", "image size out of range");
 
 	/* Encode into memory first: an encoder failure then leaves the file
 	 * system alone, and the file's I/O errors are all ours to see. */
 	spng_ctx *ctx = spng_ctx_new(SPNG_CTX_ENCODER);
 	if (ctx == NULL)
-		return SG_ENOMEM;
+		return fail(SG_ENOMEM, "sg_image_write_png", "no memory for the encoder");
 	struct spng_ihdr ihdr = {
 		.width = (uint32_t)img->width,
 		.height = (uint32_t)img->height,
@@ -106,7 +117,8 @@ sg_status sg_image_write_png(const sg_image *img, const char *path)
 	spng_ctx_free(ctx);
 	if (png == NULL) {
 		/* err can be 0 here only if libspng misbehaves. */
-		return err != 0 ? status_from_spng(err) : SG_EIO;
+		return fail(err != 0 ? status_from_spng(err) : SG_EIO, "sg_image_write_png",
+			    err != 0 ? spng_strerror(err) : "encoder failed");
 	}
 
 	int status = SG_OK;
@@ -135,6 +147,8 @@ sg_status sg_image_write_png(const sg_image *img, const char *path)
 		}
 	}
 	free(png); /* spng_get_png_buffer hands over a malloc()ed buffer */
+	if (status != SG_OK)
+		return fail(status, "sg_image_write_png", strerror(errno));
 	return status;
 }
 
@@ -164,15 +178,15 @@ static int iend_complete(FILE *f)
 sg_status sg_image_read_png(sg_image *out, const char *path)
 {
 	if (out == NULL || path == NULL)
-		return SG_EINVAL;
+		return fail(SG_EINVAL, "sg_image_read_png", "NULL argument");
 
 	FILE *f = fopen(path, "rb");
 	if (f == NULL)
-		return SG_EIO;
+		return fail(SG_EIO, "sg_image_read_png", strerror(errno));
 	spng_ctx *ctx = spng_ctx_new(0);
 	if (ctx == NULL) {
 		fclose(f);
-		return SG_ENOMEM;
+		return fail(SG_ENOMEM, "sg_image_read_png", "no memory for the decoder");
 	}
 
 	unsigned char *buf = NULL;
@@ -226,7 +240,8 @@ out:
 	fclose(f); /* read-only: nothing to lose on close */
 	if (status != SG_OK) {
 		free(buf);
-		return status;
+		return fail(status, "sg_image_read_png",
+			    err != 0 ? spng_strerror(err) : status == SG_ENOMEM ? "image too large" : "malformed or truncated PNG");
 	}
 	out->width = (int)ihdr.width;
 	out->height = (int)ihdr.height;
@@ -237,12 +252,12 @@ out:
 sg_status sg_image_blit(sg_image *dst, int x, int y, const sg_image *src)
 {
 	if (!image_ok(dst) || !image_ok(src))
-		return SG_EINVAL;
+		return fail(SG_EINVAL, "sg_image_blit", "NULL or empty image");
 	/* Written so that nothing overflows an int. */
 	if (x < 0 || y < 0 || src->width > dst->width ||
 	    src->height > dst->height || x > dst->width - src->width ||
 	    y > dst->height - src->height)
-		return SG_EINVAL;
+		return fail(SG_EINVAL, "sg_image_blit", "source does not fit the destination there");
 	if (dst == src)
 		return SG_OK; /* fits only as the identity copy */
 
@@ -262,9 +277,9 @@ sg_status sg_image_compare(const sg_image *a, const sg_image *b, int tolerance,
 		     long *ndiff, int *maxdiff)
 {
 	if (!image_ok(a) || !image_ok(b) || tolerance < 0)
-		return SG_EINVAL;
+		return fail(SG_EINVAL, "sg_image_compare", "NULL or empty image, or negative tolerance");
 	if (a->width != b->width || a->height != b->height)
-		return SG_EINVAL;
+		return fail(SG_EINVAL, "sg_image_compare", "sizes differ");
 
 	size_t npix = (size_t)a->width * (size_t)a->height;
 	const unsigned char *pa = a->rgba;

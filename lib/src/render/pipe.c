@@ -19,6 +19,7 @@
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/gl.h>
 #include <GL/osmesa.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -445,6 +446,9 @@ static sg_status check_config(const sg_pipe_config *c)
 	if ((unsigned)c->mode >= SG_MODE_COUNT || (unsigned)c->stereo > SG_STEREO_PAIR ||
 	    (unsigned)c->retained > SG_RETAINED_BUFFERS || (c->passes & ~(uint32_t)SG_PASS_ALL) || c->delete_budget < 0)
 		return sg_err(SG_EINVAL, "sg_pipe_create: bad mode, stereo, retained, passes or budget");
+	for (int i = 0; i < 4; i++)
+		if (!isfinite(c->clear[i]))
+			return sg_err(SG_EINVAL, "sg_pipe_create: clear colour is not finite");
 	/* Mesa crashes on an unknown driver name instead of failing. */
 	if (drv && strcmp(drv, "llvmpipe") && strcmp(drv, "softpipe"))
 		return sg_err(SG_EGL, "sg_pipe_create: GALLIUM_DRIVER=%s is not llvmpipe or softpipe", drv);
