@@ -396,6 +396,44 @@ static void test_large_model_loads(void **st)
 	rmdir(dir);
 }
 
+/* Normalising must give finite, non-zero state: coordinates of +-3e38
+ * overflowed the float extent (scale 0), a denormal extent made the
+ * scale inf (found by fuzz_model). */
+static void test_normalise_extremes(void **st)
+{
+	char dir[] = "/tmp/sgmodelXXXXXX", path[256];
+	const char *huge = "v -3e38 -3e38 0\nv 3e38 -3e38 0\nv 0 3e38 0\nf 1 2 3\n";
+	const char *tiny = "v 0 0 0\nv 1e-44 0 0\nv 0 1e-44 0\nf 1 2 3\n";
+	uint64_t before, after;
+	sg_bounds b;
+	float m[16];
+	sg_node n;
+	int k;
+	(void)st;
+	assert_non_null(mkdtemp(dir));
+	snprintf(path, sizeof path, "%s/huge.obj", dir);
+	write_file(path, huge, strlen(huge));
+	ROK(sg_model_load(scene, path, NULL, &n, NULL));
+	ROK(sg_node_get_local_matrix(scene, n, m));
+	for (k = 0; k < 16; k++)
+		assert_true(isfinite(m[k]));
+	assert_true(m[0] > 0);
+	ROK(sg_node_get_bounds(scene, n, &b));
+	for (k = 0; k < 3; k++)
+		assert_true(isfinite(b.min[k]) && isfinite(b.max[k]));
+	snprintf(path, sizeof path, "%s/tiny.obj", dir);
+	write_file(path, tiny, strlen(tiny));
+	counts(&before);
+	assert_int_equal(sg_model_load(scene, path, NULL, &n, NULL), SG_EIO);
+	assert_non_null(strstr(sg_errmsg(), "scaled"));
+	counts(&after);
+	assert_int_equal(before, after);
+	unlink(path);
+	snprintf(path, sizeof path, "%s/huge.obj", dir);
+	unlink(path);
+	rmdir(dir);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -407,6 +445,7 @@ int main(void)
 		cmocka_unit_test(test_declared_counts_bounded),
 		cmocka_unit_test(test_assimp_failures_contained),
 		cmocka_unit_test(test_large_model_loads),
+		cmocka_unit_test(test_normalise_extremes),
 	};
 	return cmocka_run_group_tests(tests, setup, teardown);
 }

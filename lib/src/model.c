@@ -126,19 +126,29 @@ static sg_status build(sg_scene *s, const struct mesh *m, unsigned n, const sg_m
 	int k;
 	TRY(sg_node_create(s, &top));
 	if (o->size > 0) {
-		float ext = 0, c[3], sc[3], t[3];
+		/* In double: max - min of floats near FLT_MAX overflows float, and
+		 * size / a denormal extent is inf.  A model whose normalising
+		 * scale or shift would not be a finite non-zero float is refused
+		 * (the library's rule: no derived state is non-finite). */
+		double ext = 0, c[3], sc, t[3];
 		for (i = 0; i < 3; i++) {
-			c[i] = 0.5f * (info->min[i] + info->max[i]);
-			if (info->max[i] - info->min[i] > ext)
-				ext = info->max[i] - info->min[i];
+			c[i] = 0.5 * ((double)info->min[i] + (double)info->max[i]);
+			if ((double)info->max[i] - (double)info->min[i] > ext)
+				ext = (double)info->max[i] - (double)info->min[i];
 		}
 		if (ext > 0) {
+			float fs[3], ft[3];
+			sc = o->size / ext;
 			for (i = 0; i < 3; i++) {
-				sc[i] = o->size / ext;
-				t[i] = -c[i] * sc[i];
+				t[i] = -c[i] * sc;
+				fs[i] = (float)sc;
+				ft[i] = (float)t[i];
+				if (!isfinite(fs[i]) || fs[i] == 0 || !isfinite(ft[i]))
+					return sg_err(SG_EIO, "sg_model_load: extent %g cannot be scaled to size %g in float", ext,
+					              (double)o->size);
 			}
-			TRY(sg_node_set_scale(s, top, sc));
-			TRY(sg_node_set_translate(s, top, t));
+			TRY(sg_node_set_scale(s, top, fs));
+			TRY(sg_node_set_translate(s, top, ft));
 		}
 	}
 	if (o->lod_levels > 1) {

@@ -39,6 +39,11 @@
 
 #include "model_io.h"
 
+/* Present only in a sanitizer build: there the parent may have set a death
+ * callback (libFuzzer writes its crash file from one) that must not run in
+ * the child. */
+extern void __sanitizer_set_death_callback(void (*cb)(void)) __attribute__((weak));
+
 struct wire_head {
 	int32_t status; /* SG_OK or SG_EIO */
 	char msg[200];
@@ -95,6 +100,8 @@ static void child(struct mio *io, const char *path, unsigned flags, int fd)
 	 * belong to the parent: here a fatal signal only ends the child. */
 	for (i = 0; i < sizeof fatal / sizeof fatal[0]; i++)
 		signal(fatal[i], SIG_DFL);
+	if (__sanitizer_set_death_callback)
+		__sanitizer_set_death_callback(NULL);
 	child_limit(io);
 	mio_aifileio(io, &aio);
 	sc = aiImportFileEx(path, flags, &aio);

@@ -98,6 +98,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	o.limits.vertices = 1u << 17;
 	o.limits.faces = 1u << 17;
 	o.limits.memory = 64u << 20;
+	o.limits.seconds = 2; /* Assimp loops for ever on some inputs: well inside -timeout */
 	before = objects();
 	st = sg_model_load(scene, path[k], &o, &n, &inf);
 	if (st == SG_OK) {
