@@ -4,6 +4,9 @@
  * the user value, bounds.  Every refused call is checked to change nothing
  * (a digest of everything the getters say, before and after).
  */
+#include <float.h>
+#include <math.h>
+
 #include "sgt.h"
 
 #define DIGEST_BEGIN(s, nodes, nn, prims, np)                              \
@@ -752,13 +755,63 @@ static void test_bounds_deep(void **state)
 	OK(sg_prim_destroy(s, p));
 }
 
+/* The non-finite rule (bounds.c): finite inputs whose products overflow
+ * float saturate at +-FLT_MAX in every derived value; before, a scale of
+ * 3e38 under a rotation and FLT_MAX on a matrix diagonal under a scale of
+ * 2 made the local matrix and the bounds up to the root inf or NaN. */
+static void test_derived_state_stays_finite(void **state)
+{
+	sg_scene *s = *state;
+	float cube[6] = {-1, -1, -1, 1, 1, 1}, m[16] = {0}, lm[16];
+	sg_node root, rot, big, mat;
+	sg_bounds b;
+	sg_prim p;
+	int i;
+	OK(sg_prim_create(s, SG_POINTS, &p));
+	OK(sg_prim_set_array(s, p, SG_ATTR_POSITION, cube, 2, SG_COPY, NULL, NULL));
+	OK(sg_node_create(s, &root));
+	OK(sg_node_create(s, &rot));
+	OK(sg_node_create(s, &big));
+	OK(sg_node_create(s, &mat));
+	OK(sg_node_add_child(s, root, rot));
+	OK(sg_node_add_child(s, rot, big));
+	OK(sg_node_add_child(s, root, mat));
+	OK(sg_node_add_prim(s, big, p));
+	OK(sg_node_add_prim(s, mat, p));
+	OK(sg_node_set_scale(s, big, (float[3]){3e38f, 3e38f, 1}));
+	OK(sg_node_set_rotate(s, big, 0.785398f, (float[3]){0, 0, 1}));
+	OK(sg_node_set_scale(s, rot, (float[3]){2, 2, 2}));
+	m[0] = m[5] = m[10] = FLT_MAX;
+	m[15] = 1;
+	OK(sg_node_set_matrix(s, mat, m));
+	OK(sg_node_set_scale(s, mat, (float[3]){2, 2, 2}));
+	OK(sg_node_get_local_matrix(s, big, lm));
+	for (i = 0; i < 16; i++)
+		assert_true(isfinite(lm[i]));
+	OK(sg_node_get_local_matrix(s, mat, lm));
+	for (i = 0; i < 16; i++)
+		assert_true(isfinite(lm[i]));
+	assert_true(lm[0] == FLT_MAX);
+	OK(sg_node_get_bounds(s, root, &b));
+	for (i = 0; i < 3; i++) {
+		assert_true(isfinite(b.min[i]) && isfinite(b.max[i]));
+		assert_true(b.min[i] <= b.max[i]);
+	}
+	assert_true(b.max[0] == FLT_MAX && b.min[0] == -FLT_MAX);
+	OK(sg_node_destroy(s, root));
+	OK(sg_node_destroy(s, rot));
+	OK(sg_node_destroy(s, big));
+	OK(sg_node_destroy(s, mat));
+	OK(sg_prim_destroy(s, p));
+}
+
 int main(void)
 {
 #define T(f) cmocka_unit_test_setup_teardown(f, sgt_setup_scene, sgt_teardown_scene)
 	const struct CMUnitTest tests[] = {
 		T(test_create_destroy), T(test_names),       T(test_children),   T(test_cycles),
 		T(test_prims),          T(test_destroy_detaches), T(test_merge), T(test_transforms),
-		T(test_mask_kind_user), T(test_bounds),      T(test_bounds_deep),
+		T(test_mask_kind_user), T(test_bounds),      T(test_bounds_deep), T(test_derived_state_stays_finite),
 	};
 	return cmocka_run_group_tests_name("node", tests, NULL, NULL);
 }

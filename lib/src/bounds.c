@@ -1,5 +1,15 @@
 /*
  * bounds.c — boxes and the composition of a node's local transform, on cglm.
+ *
+ * The non-finite rule: inputs are refused when not finite (SG_EINVAL at
+ * each setter); everything derived from them — a node's local matrix,
+ * the matrices composed down the graph, bounds up to the root — saturates
+ * at +-FLT_MAX instead of becoming inf or NaN.  Finite inputs can still
+ * overflow float (a scale of 3e38 under a rotation; FLT_MAX on a diagonal
+ * under a scale of 2), and refusing them would need every path above a
+ * node checked at each write.  So products are taken in double, where
+ * the product of two floats and a sum of four cannot overflow, and then
+ * clamped: the result is always finite and is exact whenever it fits.
  */
 #include <cglm/cglm.h>
 #include <float.h>
@@ -33,31 +43,68 @@ void sg_box_add_box(struct sg_box *b, const struct sg_box *o)
 	sg_box_add_point(b, o->max);
 }
 
+static float sat(double v)
+{
+	return v > FLT_MAX ? FLT_MAX : v < -FLT_MAX ? -FLT_MAX : v == v ? (float)v : 0.0f;
+}
+
+void sg_mat4_mul_sat(const float *a, const float *b, float *out)
+{
+	float r[16];
+	int i, j;
+	for (j = 0; j < 4; j++)
+		for (i = 0; i < 4; i++)
+			r[4 * j + i] = sat((double)a[i] * b[4 * j] + (double)a[4 + i] * b[4 * j + 1] +
+			                   (double)a[8 + i] * b[4 * j + 2] + (double)a[12 + i] * b[4 * j + 3]);
+	memcpy(out, r, sizeof r);
+}
+
+void sg_mat4_mulv_sat(const float *m, const float *v, float *out)
+{
+	float r[4];
+	int i;
+	for (i = 0; i < 4; i++)
+		r[i] = sat((double)m[i] * v[0] + (double)m[4 + i] * v[1] + (double)m[8 + i] * v[2] + (double)m[12 + i] * v[3]);
+	memcpy(out, r, sizeof r);
+}
+
+/* The box of o's corners under m (Arvo's method, as glm_aabb_transform),
+ * in double and saturated. */
 void sg_box_add_transformed(struct sg_box *b, const struct sg_box *o, const float m[16])
 {
-	vec3 box[2], out[2];
-	mat4 mm;
+	float lo[3], hi[3];
+	int i, j;
 	if (o->empty)
 		return;
-	memcpy(mm, m, sizeof mm);
-	glm_vec3_copy((float *)o->min, box[0]);
-	glm_vec3_copy((float *)o->max, box[1]);
-	glm_aabb_transform(box, mm, out);
-	sg_box_add_point(b, out[0]);
-	sg_box_add_point(b, out[1]);
+	for (i = 0; i < 3; i++) {
+		double l = m[12 + i], h = m[12 + i];
+		for (j = 0; j < 3; j++) {
+			double e = (double)m[4 * j + i] * o->min[j], f = (double)m[4 * j + i] * o->max[j];
+			l += e < f ? e : f;
+			h += e < f ? f : e;
+		}
+		lo[i] = sat(l);
+		hi[i] = sat(h);
+	}
+	sg_box_add_point(b, lo);
+	sg_box_add_point(b, hi);
 }
 
 void sg_node_compose_local(struct sg_node_ver *n)
 {
 	mat4 t, r, m;
 	versor q;
+	mat4 s = GLM_MAT4_IDENTITY_INIT;
 	glm_translate_make(t, n->t);
 	glm_vec4_copy(n->r, q);
 	glm_quat_mat4(q, r);
-	glm_mat4_mul(t, r, t);
-	glm_scale(t, n->sc);
+	glm_mat4_mul(t, r, t); /* a unit rotation and a translation: no overflow */
+	s[0][0] = n->sc[0];
+	s[1][1] = n->sc[1];
+	s[2][2] = n->sc[2];
+	sg_mat4_mul_sat((float *)t, (float *)s, (float *)t);
 	memcpy(m, n->m, sizeof m);
-	glm_mat4_mul(t, m, t);
+	sg_mat4_mul_sat((float *)t, (float *)m, (float *)t);
 	memcpy(n->local, t, sizeof t);
 	{
 		mat4 id = GLM_MAT4_IDENTITY_INIT;

@@ -440,6 +440,10 @@ void sg_box_empty(struct sg_box *b);
 void sg_box_add_point(struct sg_box *b, const float p[3]);
 void sg_box_add_box(struct sg_box *b, const struct sg_box *o);
 void sg_box_add_transformed(struct sg_box *b, const struct sg_box *o, const float m[16]);
+/* Column-major a * b and m * v, taken in double and saturated at +-FLT_MAX
+ * (bounds.c: the non-finite rule).  out may alias an input. */
+void sg_mat4_mul_sat(const float *a, const float *b, float *out);
+void sg_mat4_mulv_sat(const float *m, const float *v, float *out);
 void sg_node_compose_local(struct sg_node_ver *n);
 
 #endif

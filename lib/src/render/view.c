@@ -539,7 +539,7 @@ static int visit_leaf(struct vctx *v, uint32_t idx, struct level *parent, int de
 		mat4 model;
 		vec4 c4 = {n->center[0], n->center[1], n->center[2], 1}, w;
 		memcpy(model, parent->model, sizeof model);
-		glm_mat4_mulv((vec4 *)parent->model, t, model[3]);
+		sg_mat4_mulv_sat((const float *)parent->model, t, model[3]);
 		glm_mat4_mulv(model, c4, w);
 		if (sphere_test(parent->cam, w, n->radius * parent->scale) < 0) {
 			v->d->culled++;
@@ -564,7 +564,7 @@ static int visit_leaf(struct vctx *v, uint32_t idx, struct level *parent, int de
 		return 1;
 	if ((m = level_matrix(v, parent, 0)) == UINT32_MAX)
 		return 1;
-	glm_mat4_mulv((vec4 *)parent->mv, t, col);
+	sg_mat4_mulv_sat((const float *)parent->mv, t, col);
 	emit_draw(v, 0, props, pend, m, col, scales(parent), n->prim0, pv, prim_tex(v, pv));
 	return 1;
 }
@@ -650,8 +650,8 @@ static void visit(struct vctx *v, uint32_t idx, struct level *parent, int depth)
 		memcpy(t, &n->local[12], sizeof t);
 		memcpy(lv.model, parent->model, sizeof lv.model);
 		memcpy(lv.mv, parent->mv, sizeof lv.mv);
-		glm_mat4_mulv((vec4 *)parent->model, t, lv.model[3]);
-		glm_mat4_mulv((vec4 *)parent->mv, t, lv.mv[3]);
+		sg_mat4_mulv_sat((const float *)parent->model, t, lv.model[3]);
+		sg_mat4_mulv_sat((const float *)parent->mv, t, lv.mv[3]);
 		lv.scale = parent->scale;
 		lv.rigid = parent->rigid;
 		lv.xlate = parent->overlay == overlay;
@@ -660,12 +660,12 @@ static void visit(struct vctx *v, uint32_t idx, struct level *parent, int depth)
 		/* mv = view * model = parent's mv * local. */
 		mat4 local;
 		memcpy(local, n->local, sizeof local);
-		glm_mat4_mul((vec4 *)parent->model, local, lv.model);
-		glm_mat4_mul((vec4 *)parent->mv, local, lv.mv);
+		sg_mat4_mul_sat((const float *)parent->model, (const float *)local, (float *)lv.model);
+		sg_mat4_mul_sat((const float *)parent->mv, (const float *)local, (float *)lv.mv);
 		lv.scale = max_scale(lv.model, &lv.rigid);
 	}
 	if (lv.has_cam) {
-		glm_mat4_mul((vec4 *)lv.cam->view, lv.model, lv.mv);
+		sg_mat4_mul_sat((const float *)lv.cam->view, (const float *)lv.model, (float *)lv.mv);
 		lv.scale = max_scale(lv.model, &lv.rigid);
 	}
 
