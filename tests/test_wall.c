@@ -174,12 +174,148 @@ static void test_wall_bad_use(void **state)
 	ROK(sg_scene_destroy(s));
 }
 
+/* Sizes that overflowed int (cols * rows: 65536 x 65536 was a wall of 0
+ * tiles, 46341 x 46341 a negative count) and walls wider than a display:
+ * each refused, with nothing made. */
+static void test_wall_sizes_checked(void **state)
+{
+	static const int g[][4] = {
+		{65536, 65536, 32, 32}, {46341, 46341, 32, 32}, {65536, 1, 32, 32}, {1, 65536, 32, 32},
+		{257, 1, 32, 32},       {16, 17, 32, 32},       {16, 1, 8192, 32},  {1, 9, 32, 8192},
+		{INT32_MAX, 2, 1, 1},   {2, 2, 8193, 8},        {2, 2, 0, 8},
+	};
+	sg_scene *s;
+	sg_wall_config wc;
+	sg_wall *w = NULL;
+	size_t i;
+	(void)state;
+	ROK(sg_scene_create(NULL, &s));
+	for (i = 0; i < sizeof g / sizeof g[0]; i++) {
+		sg_wall_config_default(&wc, g[i][0], g[i][1], g[i][2], g[i][3]);
+		if (sg_wall_create(s, &wc, &w) != SG_EINVAL)
+			fail_msg("%dx%d tiles of %dx%d accepted", g[i][0], g[i][1], g[i][2], g[i][3]);
+		assert_non_null(strstr(sg_errmsg(), "geometry"));
+		assert_null(w);
+	}
+	sg_wall_config_default(&wc, 1, 2, 8192, 32); /* as wide as a tile may be */
+	ROK(sg_wall_create(s, &wc, &w));
+	ROK(sg_wall_destroy(w));
+	ROK(sg_scene_destroy(s));
+}
+
+/* Errors raised in the tiles' threads carry their message to the caller
+ * (sg_errmsg() is per thread): a bad mode in the pipe config, a null,
+ * stale or foreign root.  Each case is preceded by another error, so a
+ * stale message cannot pass. */
+static void test_wall_tile_errors_have_messages(void **state)
+{
+	sg_scene *s, *other;
+	sg_wall_config wc;
+	sg_wall *w = NULL;
+	sg_node root, foreign, gone;
+	sg_node bad[3];
+	int i;
+	(void)state;
+	ROK(sg_scene_create(NULL, &s));
+	ROK(sg_scene_create(NULL, &other));
+	root = build(s);
+	ROK(sg_node_create(other, &foreign));
+	ROK(sg_node_create(s, &gone));
+	ROK(sg_node_destroy(s, gone));
+	sg_wall_config_default(&wc, 2, 1, 32, 32);
+	wc.pipe.mode = (sg_mode)42;
+	assert_int_equal(sg_wall_create(NULL, &wc, &w), SG_EINVAL); /* "NULL argument" */
+	assert_int_equal(sg_wall_create(s, &wc, &w), SG_EINVAL);
+	assert_non_null(strstr(sg_errmsg(), "sg_pipe_create"));
+	wc.pipe.mode = SG_MODE_MULTISTAGE;
+	ROK(sg_wall_create(s, &wc, &w));
+	bad[0] = SG_NULL_NODE;
+	bad[1] = gone;
+	bad[2] = foreign;
+	for (i = 0; i < 3; i++) {
+		assert_int_equal(sg_wall_read_image(NULL, NULL), SG_EINVAL);
+		assert_int_equal(sg_wall_frame(w, bad[i]), SG_ESTALE);
+		if (!strstr(sg_errmsg(), "root"))
+			fail_msg("root %d: message '%s'", i, sg_errmsg());
+	}
+	ROK(sg_wall_frame(w, root));
+	ROK(sg_wall_destroy(w));
+	ROK(sg_scene_destroy(other));
+	ROK(sg_scene_destroy(s));
+}
+
+/* In the latency modes a pipe's frame call completes the previous frame's
+ * image.  The wall said the seq of the frame just started while showing
+ * the one before, answered SG_OK with an all-zero image after the first
+ * frame, and its flush left the last frame in the pipes.  Now: the seq is
+ * the one the image shows (as a plain pipe's), SG_ENOENT until there is
+ * an image, and sg_wall_flush completes the frame in flight. */
+static void test_wall_latency_modes_seq(void **state)
+{
+	static const sg_mode modes[] = {SG_MODE_MULTISTAGE_PARALLEL, SG_MODE_VIEW_PARALLEL};
+	static const float red[4] = {1, 0, 0, 1}, blue[4] = {0, 0, 1, 1};
+	sg_scene *s;
+	sg_node root;
+	size_t m;
+	(void)state;
+	ROK(sg_scene_create(NULL, &s));
+	root = build(s);
+	for (m = 0; m < sizeof modes / sizeof modes[0]; m++) {
+		sg_wall_config wc;
+		sg_wall *w;
+		sg_wall_stats st;
+		sg_pipe_stats ps;
+		sg_pipe *p;
+		sg_image im = {0};
+		uint64_t seq_red, seq_blue;
+		int tiles;
+		for (tiles = 1; tiles <= 2; tiles++) { /* one tile runs in the caller's thread */
+			sg_wall_config_default(&wc, tiles, 1, 48, 32);
+			wc.pipe.mode = modes[m];
+			ROK(sg_wall_create(s, &wc, &w));
+			ROK(sg_pipe_create(s, &wc.pipe, &p));
+			ROK(sg_node_set_background(s, root, red));
+			seq_red = sg_read_seq(s);
+			ROK(sg_wall_frame(w, root));
+			ROK(sg_pipe_frame(p, root));
+			assert_int_equal(sg_wall_read_image(w, &im), SG_ENOENT);
+			assert_int_equal(sg_pipe_read_image(p, 0, &im), SG_ENOENT);
+			ROK(sg_node_set_background(s, root, blue));
+			seq_blue = sg_read_seq(s);
+			ROK(sg_wall_frame(w, root));
+			ROK(sg_pipe_frame(p, root));
+			ROK(sg_wall_stats_get(w, &st));
+			ROK(sg_pipe_stats_get(p, &ps));
+			assert_int_equal(ps.seq, seq_red);
+			assert_int_equal(st.seq, seq_red); /* as the pipe: the image's */
+			ROK(sg_wall_read_image(w, &im));
+			assert_true(ru_px(&im, 0, 0)[0] > 200 && ru_px(&im, 0, 0)[2] < 50);
+			sg_image_free(&im);
+			ROK(sg_wall_flush(w));
+			ROK(sg_wall_stats_get(w, &st));
+			assert_int_equal(st.seq, seq_blue);
+			ROK(sg_wall_read_image(w, &im));
+			assert_true(ru_px(&im, 0, 0)[2] > 200 && ru_px(&im, 0, 0)[0] < 50);
+			sg_image_free(&im);
+			ROK(sg_wall_flush(w)); /* nothing left: the same image */
+			ROK(sg_wall_stats_get(w, &st));
+			assert_int_equal(st.seq, seq_blue);
+			ROK(sg_pipe_destroy(p));
+			ROK(sg_wall_destroy(w));
+		}
+	}
+	ROK(sg_scene_destroy(s));
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_wall_is_its_tiles),
 		cmocka_unit_test(test_wall_frame_accurate),
 		cmocka_unit_test(test_wall_bad_use),
+		cmocka_unit_test(test_wall_sizes_checked),
+		cmocka_unit_test(test_wall_tile_errors_have_messages),
+		cmocka_unit_test(test_wall_latency_modes_seq),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -38,6 +38,9 @@ void sg_free(void *p);
 /* -------------------------------------------------------------- errors */
 /* Records a detailed message for sg_errmsg() and returns code. */
 sg_status sg_err(sg_status code, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* Sets this thread's message to one another thread recorded (whole, as
+ * sg_errmsg() gave it there) and returns code: a wall's tile threads. */
+sg_status sg_err_relay(sg_status code, const char *msg);
 
 /* -------------------------------------------------- blobs (heavy data) */
 /*

@@ -79,6 +79,12 @@ static _Thread_local char errbuf[256];
 
 const char *sg_errmsg(void) { return errbuf; }
 
+sg_status sg_err_relay(sg_status code, const char *msg)
+{
+	snprintf(errbuf, sizeof errbuf, "%s", msg);
+	return code;
+}
+
 sg_status sg_err(sg_status code, const char *fmt, ...)
 {
 	va_list ap;

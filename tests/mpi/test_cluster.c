@@ -165,6 +165,8 @@ static int case_wall(int argc, char **argv, int latency)
 	for (k = 0; k < latency; k++) {
 		OK(sg_wall_frame(w, root));
 		CHECK(sg_wall_read_image(w, &a) == SG_ENOENT, "latency %d: an image after %d frames", latency, k + 1);
+		OK(sg_wall_stats_get(w, &ws));
+		CHECK(ws.seq == 0, "latency %d: seq %llu names an image not shown yet", latency, (unsigned long long)ws.seq);
 	}
 	OK(sg_wall_frame(w, root)); /* the last from warm caches */
 	if (latency) {
@@ -172,6 +174,8 @@ static int case_wall(int argc, char **argv, int latency)
 		OK(sg_wall_flush(w)); /* nothing left: a no-op */
 	}
 	OK(sg_wall_stats_get(w, &ws));
+	CHECK(ws.seq == sg_read_seq(s), "seq %llu, the scene's %llu: the image shows the last frame",
+	      (unsigned long long)ws.seq, (unsigned long long)sg_read_seq(s));
 	CHECK(ws.local_tiles == (4 + size_ - 1 - rank_) / size_, "local tiles %d", ws.local_tiles);
 	{ /* the frames' waits are counted, and polling took at most their time */
 		sg_cluster_stats st;

@@ -71,20 +71,28 @@ sg_status sg_wall_frame(sg_wall *w, sg_node root);
 
 /* Latency L: completes the frames whose swap barriers and gathers are
  * still in flight, so that sg_wall_read_image gives the last frame drawn.
- * Collective (every rank calls it).  Otherwise it does nothing. */
+ * Collective (every rank calls it).  A wall without a cluster whose tiles
+ * run in a latency mode (SG_MODE_MULTISTAGE_PARALLEL, SG_MODE_VIEW_PARALLEL:
+ * a frame's call completes the previous frame's image, as a pipe's does)
+ * completes the frame still in the tiles' pipes, which becomes the wall
+ * image.  Otherwise it does nothing. */
 sg_status sg_wall_flush(sg_wall *w);
 
 /*
  * The last frame's whole wall (cols*tile_width x rows*tile_height, rows
  * top-down) into `out` (free with sg_image_free).  With a cluster, on rank 0
- * only (SG_ENOENT elsewhere, and without gather); SG_ENOENT before a frame.
+ * only (SG_ENOENT elsewhere, and without gather); SG_ENOENT before a frame
+ * has completed an image (the first L frames with latency L, the first
+ * frame with the tiles in a latency mode).
  */
 sg_status sg_wall_read_image(sg_wall *w, sg_image *out);
 
 typedef struct sg_wall_stats {
 	uint64_t frames;
-	uint64_t seq;          /* the snapshot every tile of the last frame drew
-	                          (latency L: the frame drawn, L newer than the image) */
+	uint64_t seq;          /* the snapshot the wall image shows (every tile drew
+	                          it), in every mode, local or clustered: with
+	                          latency L or tiles in a latency mode, older than
+	                          the frame just drawn; 0 while there is no image */
 	int tiles, local_tiles;
 	uint64_t sync_ns;      /* last frame: agreeing on the snapshot (cluster) */
 	uint64_t render_ns;    /* last frame: this process's tiles */

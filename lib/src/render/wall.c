@@ -14,13 +14,14 @@
  * handing each frame to another thread and back cost two wake-ups a frame,
  * each a scheduling delay on a machine shared by several ranks.
  */
+#include <stdio.h>
 #include <stdlib.h>
 
 #include "../cluster_hooks.h"
 #include "render.h"
 #include "sg/wall.h"
 
-enum { CMD_NONE = 0, CMD_FRAME, CMD_QUIT };
+enum { CMD_NONE = 0, CMD_FRAME, CMD_FLUSH, CMD_QUIT };
 
 struct tile {
 	struct sg_wall *w;
@@ -28,6 +29,7 @@ struct tile {
 	pthread_t th;
 	sg_pipe *pipe;
 	sg_status st;
+	char msg[256];     /* sg_errmsg() in the tile's thread when st failed */
 	sg_image *img;     /* its last image: w->imgs[its index] */
 	uint64_t seen;     /* last command number done */
 	int inline_;       /* runs in the wall's thread (the only tile) */
@@ -55,6 +57,13 @@ struct sg_wall {
 	uint64_t snap;
 	sg_image img;      /* the whole wall */
 	int have_img;
+	/* Which snapshot the images show.  With the tiles in a latency mode
+	 * (multistage-parallel, view-parallel) a frame's call completes the
+	 * previous frame's image: `inflight` is the snapshot still in the
+	 * pipes.  set_seq[k]: the snapshot image set k shows, 0 for none. */
+	int pipelined, have_inflight;
+	uint64_t inflight;
+	uint64_t *set_seq;
 	sg_wall_stats st;
 };
 
@@ -76,6 +85,8 @@ static void tile_report(struct tile *t, sg_status st, uint64_t no)
 	struct sg_wall *w = t->w;
 	pthread_mutex_lock(&w->mtx);
 	t->st = st;
+	if (st) /* read by the wall's thread under mtx (run_tiles) */
+		snprintf(t->msg, sizeof t->msg, "%s", sg_errmsg());
 	t->seen = no;
 	w->ndone++;
 	pthread_cond_broadcast(&w->done);
@@ -95,10 +106,10 @@ static sg_status tile_open(struct tile *t)
 	return sg_pipe_create(w->s, &pc, &t->pipe);
 }
 
-static sg_status tile_frame(struct tile *t)
+static sg_status tile_frame(struct tile *t, int cmd)
 {
 	struct sg_wall *w = t->w;
-	sg_status st = sg_pipe_frame_at(t->pipe, w->root, w->snap);
+	sg_status st = cmd == CMD_FLUSH ? sg_pipe_flush(t->pipe) : sg_pipe_frame_at(t->pipe, w->root, w->snap);
 	if (st == SG_OK) {
 		st = sg_pipe_copy_image(t->pipe, t->img);
 		if (st == SG_ENOENT) /* a latency mode's first frame: nothing yet */
@@ -126,7 +137,7 @@ static void *tile_main(void *arg)
 		pthread_mutex_unlock(&w->mtx);
 		if (cmd == CMD_QUIT)
 			break;
-		tile_report(t, tile_frame(t), no);
+		tile_report(t, tile_frame(t, cmd), no);
 	}
 	sg_pipe_destroy(t->pipe);
 	t->pipe = NULL;
@@ -144,7 +155,7 @@ static sg_status run_tiles(struct sg_wall *w, int cmd)
 			w->t[0].pipe = NULL;
 			return SG_OK;
 		}
-		return w->t[0].st = tile_frame(&w->t[0]);
+		return w->t[0].st = tile_frame(&w->t[0], cmd); /* its message is this thread's already */
 	}
 	pthread_mutex_lock(&w->mtx);
 	w->cmd = cmd;
@@ -154,10 +165,12 @@ static sg_status run_tiles(struct sg_wall *w, int cmd)
 	if (cmd != CMD_QUIT)
 		while (w->ndone < w->n)
 			pthread_cond_wait(&w->done, &w->mtx);
-	pthread_mutex_unlock(&w->mtx);
+	/* The first failing tile's status and its message: sg_errmsg() is
+	 * per thread, and the tile's was set in its own. */
 	for (i = 0; cmd != CMD_QUIT && i < w->n; i++)
 		if (w->t[i].st && !st)
-			st = w->t[i].st;
+			st = sg_err_relay(w->t[i].st, w->t[i].msg);
+	pthread_mutex_unlock(&w->mtx);
 	return st;
 }
 
@@ -179,10 +192,16 @@ sg_status sg_wall_create(sg_scene *s, const sg_wall_config *cfg, sg_wall **out)
 	int i, started = 0, id;
 	if (!s || !cfg || !out)
 		return sg_err(SG_EINVAL, "sg_wall_create: NULL argument");
-	if (cfg->cols < 1 || cfg->rows < 1 || cfg->cols * cfg->rows > 256 || cfg->tile_width < 1 ||
-	    cfg->tile_height < 1 || cfg->tile_width > 8192 || cfg->tile_height > 8192)
-		return sg_err(SG_EINVAL, "sg_wall_create: bad wall geometry %dx%d tiles of %dx%d", cfg->cols, cfg->rows,
-		              cfg->tile_width, cfg->tile_height);
+	/* Without overflow: each factor is bounded before any product (cols *
+	 * rows in int took 65536 x 65536 for 0 tiles).  The wall's pixels per
+	 * side are bounded as a pipe's display is (65536), so its image is at
+	 * most 65536^2 * 4 bytes, counted in size_t. */
+	if (cfg->cols < 1 || cfg->rows < 1 || cfg->cols > 256 || cfg->rows > 256 || cfg->cols * cfg->rows > 256 ||
+	    cfg->tile_width < 1 || cfg->tile_height < 1 || cfg->tile_width > 8192 || cfg->tile_height > 8192 ||
+	    cfg->cols * cfg->tile_width > 65536 || cfg->rows * cfg->tile_height > 65536)
+		return sg_err(SG_EINVAL, "sg_wall_create: bad wall geometry %dx%d tiles of %dx%d (at most 256 tiles, "
+		              "8192 pixels a tile side, 65536 a wall side)", cfg->cols, cfg->rows, cfg->tile_width,
+		              cfg->tile_height);
 	if (cfg->latency < 0 || cfg->latency > SG_WALL_LATENCY_MAX)
 		return sg_err(SG_EINVAL, "sg_wall_create: latency %d (0 to %d)", cfg->latency, SG_WALL_LATENCY_MAX);
 	if (cfg->pipe.stereo == SG_STEREO_PAIR)
@@ -207,7 +226,10 @@ sg_status sg_wall_create(sg_scene *s, const sg_wall_config *cfg, sg_wall **out)
 	w->sets = cfg->cluster ? cfg->latency + 1 : 1;
 	w->imgs = sg_calloc(w->n ? (size_t)(w->n * w->sets) : 1, sizeof *w->imgs);
 	w->ids = sg_calloc(w->n ? (size_t)w->n : 1, sizeof *w->ids);
-	if (!w->t || !w->imgs || !w->ids || sg_pin_acquire(s, &w->pin) != SG_OK) {
+	w->set_seq = sg_calloc((size_t)w->sets, sizeof *w->set_seq);
+	w->pipelined = cfg->pipe.mode == SG_MODE_MULTISTAGE_PARALLEL || cfg->pipe.mode == SG_MODE_VIEW_PARALLEL;
+	if (!w->t || !w->imgs || !w->ids || !w->set_seq || sg_pin_acquire(s, &w->pin) != SG_OK) {
+		sg_free(w->set_seq);
 		sg_free(w->t);
 		sg_free(w->imgs);
 		sg_free(w->ids);
@@ -241,8 +263,10 @@ sg_status sg_wall_create(sg_scene *s, const sg_wall_config *cfg, sg_wall **out)
 		pthread_mutex_lock(&w->mtx);
 		while (w->ndone == 0)
 			pthread_cond_wait(&w->done, &w->mtx);
-		pthread_mutex_unlock(&w->mtx);
 		st = w->t[i].st;
+		if (st)
+			sg_err_relay(st, w->t[i].msg);
+		pthread_mutex_unlock(&w->mtx);
 	}
 	if (cfg->cluster) {
 		sg_status bs = hooks(w)->barrier(cfg->cluster, "sg_wall_create");
@@ -260,6 +284,7 @@ sg_status sg_wall_create(sg_scene *s, const sg_wall_config *cfg, sg_wall **out)
 		sg_free(w->t);
 		sg_free(w->imgs);
 		sg_free(w->ids);
+		sg_free(w->set_seq);
 		sg_free(w);
 		return st;
 	}
@@ -304,6 +329,7 @@ sg_status sg_wall_destroy(sg_wall *w)
 	sg_free(w->t);
 	sg_free(w->imgs);
 	sg_free(w->ids);
+	sg_free(w->set_seq);
 	sg_free(w);
 	return st;
 }
@@ -373,8 +399,13 @@ static sg_status finish(struct sg_wall *w, uint64_t *swap_ns)
 	}
 	if (swap_ns)
 		*swap_ns = ns;
-	if (!st && out)
-		w->have_img = 1;
+	/* Every rank counts the same sets, so every rank reports the same
+	 * seq: the snapshot the wall image of this set shows. */
+	if (!st && w->set_seq[set]) {
+		w->st.seq = w->set_seq[set];
+		if (out)
+			w->have_img = 1;
+	}
 	return st;
 }
 
@@ -403,14 +434,26 @@ sg_status sg_wall_frame(sg_wall *w, sg_node root)
 	rs = run_tiles(w, CMD_FRAME);
 	sg_pin_clear(w->s, w->pin); /* every tile pinned S itself by now */
 	t2 = sg_now_ns();
+	/* What the images just copied show: this snapshot, or in a latency
+	 * mode the one before (none on the first frame). */
+	if (!w->pipelined)
+		w->set_seq[w->cur] = w->snap;
+	else {
+		w->set_seq[w->cur] = w->have_inflight ? w->inflight : 0;
+		w->inflight = w->snap;
+		w->have_inflight = 1;
+	}
 	/* The swap barrier and the gather run even after a tile failed, so no
 	 * other rank waits for this one in vain.  Gathering, the barrier
 	 * travels with the tiles (cluster_hooks.h).  With latency L this
 	 * frame's is posted and frame N-L's waited for, so that ranks drew
 	 * this frame before they wait for each other. */
-	if (!w->cfg.cluster)
-		st = w->cfg.gather ? assemble_local(w) : SG_OK;
-	else if (w->sets > 1) {
+	if (!w->cfg.cluster) {
+		if (w->set_seq[0]) {
+			w->st.seq = w->set_seq[0];
+			st = w->cfg.gather ? assemble_local(w) : SG_OK;
+		}
+	} else if (w->sets > 1) {
 		if (w->posted == w->sets - 1)
 			st = finish(w, &swap_ns);
 		rs2 = post(w);
@@ -421,7 +464,6 @@ sg_status sg_wall_frame(sg_wall *w, sg_node root)
 		st = finish(w, &swap_ns);
 	t3 = sg_now_ns();
 	w->st.frames++;
-	w->st.seq = w->snap;
 	w->st.sync_ns = t1 - t0;
 	w->st.render_ns = t2 - t1;
 	w->st.swap_ns = swap_ns;
@@ -438,6 +480,18 @@ sg_status sg_wall_flush(sg_wall *w)
 		return sg_err(SG_EINVAL, "sg_wall_flush: wall is NULL");
 	if (!pthread_equal(pthread_self(), w->owner))
 		return sg_err(SG_ETHREAD, "sg_wall_flush: wall used from a thread other than its creator");
+	if (sg_self()->txn || sg_self()->rdepth)
+		return sg_err(SG_ESTATE, "sg_wall_flush: inside a transaction or reader section");
+	/* A local wall in a latency mode: the frame still in the tiles'
+	 * pipes is completed and becomes the wall image. */
+	if (!w->cfg.cluster && w->pipelined && w->have_inflight) {
+		w->have_inflight = 0;
+		if ((st = run_tiles(w, CMD_FLUSH)) != SG_OK)
+			return st;
+		w->set_seq[0] = w->inflight;
+		w->st.seq = w->inflight;
+		return w->cfg.gather ? assemble_local(w) : SG_OK;
+	}
 	while (w->posted && !st)
 		st = finish(w, NULL);
 	return st;
