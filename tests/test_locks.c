@@ -29,7 +29,7 @@ static void *run_call(void *arg)
 	case OP_TRYLOCK: c->st = sg_node_trylock(c->s, c->n); break;
 	case OP_LOCK:
 		c->st = sg_node_lock(c->s, c->n);
-		if (c->st == SG_OK)
+		if (c->st == SG_OK || c->st == SG_EOWNERDEAD) /* both grant the lock */
 			c->st2 = sg_node_unlock(c->s, c->n);
 		break;
 	case OP_UNLOCK: c->st = sg_node_unlock(c->s, c->n); break;
@@ -363,12 +363,101 @@ static void test_lock_in_txn(void **state)
 	OK(sg_node_destroy(s, n));
 }
 
+/* A thread that takes a node lock and a subtree lock and ends holding
+ * them (optionally once told to). */
+struct leaver {
+	sg_scene *s;
+	sg_node n, sub;
+	_Atomic int held, go;
+	int wait_for_go;
+	int st1, st2;
+	pthread_t th;
+};
+
+static void *leaver_thread(void *arg)
+{
+	struct leaver *l = arg;
+	l->st1 = sg_node_lock(l->s, l->n);
+	l->st2 = l->sub.id ? sg_subtree_lock(l->s, l->sub) : SG_OK;
+	atomic_store(&l->held, 1);
+	while (l->wait_for_go && !atomic_load(&l->go))
+		sgt_sleep_ms(1);
+	return NULL; /* ends holding both */
+}
+
+/* The owner's death has a defined outcome (sg/lock.h): its locks block
+ * nobody, and the next thread to lock one gets it with SG_EOWNERDEAD.
+ * Without it every lock call waited for ever (SG_EBUSY in the try form). */
+static void test_owner_death(void **state)
+{
+	sg_scene *s = *state;
+	sg_node n, r, kid;
+	struct leaver l = {0};
+	struct call c = {0};
+	OK(sg_node_create(s, &n));
+	OK(sg_node_create(s, &r));
+	OK(sg_node_create(s, &kid));
+	OK(sg_node_add_child(s, r, kid));
+	l.s = s;
+	l.n = n;
+	l.sub = r;
+	assert_int_equal(pthread_create(&l.th, NULL, leaver_thread, &l), 0);
+	pthread_join(l.th, NULL);
+	OK(l.st1);
+	OK(l.st2);
+	/* Writers go on inside the dead thread's subtree and on its node. */
+	OK(sg_node_set_user(s, kid, 7));
+	OK(sg_node_set_user(s, n, 8));
+	/* The next locker learns it and holds the lock. */
+	assert_int_equal(sg_node_trylock(s, n), SG_EOWNERDEAD);
+	assert_non_null(strstr(sg_errmsg(), "ended"));
+	assert_int_equal(elsewhere(s, OP_TRYLOCK, n), SG_EBUSY); /* it is ours now */
+	OK(sg_node_lock(s, n));                                  /* recursive, as ours */
+	OK(sg_node_unlock(s, n));
+	OK(sg_node_unlock(s, n));
+	assert_int_equal(elsewhere(s, OP_UNLOCK, n), SG_ESTATE);
+	OK(sg_node_lock(s, n)); /* a plain lock again */
+	OK(sg_node_unlock(s, n));
+	assert_int_equal(sg_subtree_lock(s, r), SG_EOWNERDEAD);
+	OK(sg_subtree_unlock(s, r));
+	OK(sg_subtree_trylock(s, r));
+	OK(sg_subtree_unlock(s, r));
+
+	/* A locker already waiting when the owner's thread ends gets the lock
+	 * (bounded: it looks again every 20 ms). */
+	memset(&l, 0, sizeof l);
+	l.s = s;
+	l.n = n;
+	l.wait_for_go = 1;
+	assert_int_equal(pthread_create(&l.th, NULL, leaver_thread, &l), 0);
+	while (!atomic_load(&l.held))
+		sgt_sleep_ms(1);
+	OK(l.st1);
+	memset(&c, 0, sizeof c);
+	c.s = s;
+	c.op = OP_LOCK; /* locks (waiting), then unlocks */
+	c.n = n;
+	start(&c);
+	sgt_sleep_ms(50);
+	assert_false(atomic_load(&c.done)); /* waiting for the live owner */
+	atomic_store(&l.go, 1);
+	pthread_join(l.th, NULL);
+	assert_int_equal(finish(&c), SG_EOWNERDEAD);
+	OK(c.st2);
+	OK(sg_node_trylock(s, n)); /* released by the waiter's unlock */
+	OK(sg_node_unlock(s, n));
+	OK(sg_node_destroy(s, kid));
+	OK(sg_node_destroy(s, r));
+	OK(sg_node_destroy(s, n));
+}
+
 int main(void)
 {
 #define T(f) cmocka_unit_test_setup_teardown(f, sgt_setup_scene, sgt_teardown_scene)
 	const struct CMUnitTest tests[] = {
 		T(test_recursive),    T(test_errors),      T(test_destroy_while_held),
 		T(test_writers_wait), T(test_neighbour_destroy_waits), T(test_busy_in_txn), T(test_lock_in_txn),
+		T(test_owner_death),
 	};
 	return cmocka_run_group_tests_name("locks", tests, NULL, NULL);
 }

@@ -354,7 +354,7 @@ struct sg_scene {
 	pthread_cond_t lock_cond;
 	_Atomic int pipes;        /* pipes attached (scene_destroy refuses) */
 	/* Locks held now (node and subtree), W: lock.c. */
-	struct sg_held { uint32_t idx; uint8_t subtree; uint64_t owner; } *held;
+	struct sg_held { uint32_t idx; uint8_t subtree; uint64_t owner; struct sg_life *life; } *held;
 	uint32_t nheld, capheld, nsub;
 	uint64_t lock_visits;     /* W: nodes visited by lock checks (tests: cost) */
 	/* A replica of a graph held by several processes (repl.h); set before
@@ -373,6 +373,26 @@ struct sg_thread {
 	int locks_held;      /* node and subtree locks this thread holds */
 };
 struct sg_thread *sg_self(void);
+
+/*
+ * A thread's liveness, for locks that outlive their owner (lock.c): made
+ * on a thread's first lock, cleared by a pthread key destructor when the
+ * thread ends, freed when the thread and every held-table entry that
+ * names it have let go.
+ */
+struct sg_life {
+	_Atomic int alive;
+	_Atomic uint32_t refs;
+};
+struct sg_life *sg_self_life(void); /* NULL when out of memory */
+void sg_life_ref(struct sg_life *l);
+void sg_life_unref(struct sg_life *l); /* NULL is accepted */
+static inline int sg_life_dead(struct sg_life *l)
+{
+	/* Acquire: pairs with the destructor's release, after the thread's
+	 * last write call. */
+	return l && !atomic_load_explicit(&l->alive, memory_order_acquire);
+}
 
 /* ------------------------------------------------------ core functions */
 int sg_pool_init(struct sg_pool *p, int kind, const sg_pool_config *cfg, uint8_t tag);

@@ -27,6 +27,14 @@
  *     node or subtree lock of its own — so no thread ever waits while
  *     holding something another waiter needs.
  *
+ *   - A lock whose owner's thread has ended (its held entry's sg_life is
+ *     dead: a pthread key destructor clears it) is held by nobody: the
+ *     conflict checks pass it over, so no writer waits on it, and the next
+ *     thread to lock that very lock takes it over with SG_EOWNERDEAD, as a
+ *     robust mutex's next locker does (sg/lock.h says why not release it).
+ *     Waiters already asleep on it look again every 20 ms (sg_w_wait):
+ *     a thread's end broadcasts nothing.
+ *
  *   - Waiters sleep on lock_cond under lock_mtx; an unlocker clears the
  *     owner under the write lock, then broadcasts under lock_mtx (see
  *     sg_w_wait for why no wakeup is lost).  Owner fields are atomics only
@@ -38,6 +46,25 @@
 #include "write.h"
 
 static struct sg_slot *nslot(sg_scene *s, uint32_t idx) { return sg_pool_slot(&s->pools[SG_K_NODE], idx); }
+
+static struct sg_held *held_find(sg_scene *s, uint32_t idx, int subtree)
+{
+	uint32_t i;
+	for (i = 0; i < s->nheld; i++)
+		if (s->held[i].idx == idx && s->held[i].subtree == subtree)
+			return &s->held[i];
+	return NULL;
+}
+
+/* The lock's owner thread has ended (a lock held by nobody: see
+ * sg/lock.h).  Only on a conflict path: held entries are few. */
+static struct sg_life *owner_life(sg_scene *s, uint32_t idx, int subtree)
+{
+	struct sg_held *h = held_find(s, idx, subtree);
+	return h ? h->life : NULL;
+}
+
+static int owner_dead(sg_scene *s, uint32_t idx, int subtree) { return sg_life_dead(owner_life(s, idx, subtree)); }
 
 /*
  * Walks the ancestors-or-self of `from` (writer view).  For each visited
@@ -91,7 +118,7 @@ out:
 static int sub_locked_by_other(struct sg_txn *tx, uint32_t idx, void *me)
 {
 	uint64_t o = atomic_load_explicit(&nslot(tx->s, idx)->sub_owner, memory_order_relaxed);
-	return o && o != *(uint64_t *)me;
+	return o && o != *(uint64_t *)me && !owner_dead(tx->s, idx, 1);
 }
 
 static int is_target(struct sg_txn *tx, uint32_t idx, void *target)
@@ -114,7 +141,8 @@ sg_status sg_w_subcheck(struct sg_txn *tx, uint32_t idx, const char *fn)
 		return SG_OK;
 	{
 		_Atomic uint64_t *f = &nslot(tx->s, at)->sub_owner;
-		return sg_w_wait(tx, f, atomic_load_explicit(f, memory_order_relaxed), fn, "subtree is locked");
+		return sg_w_wait(tx, f, atomic_load_explicit(f, memory_order_relaxed), owner_life(tx->s, at, 1), fn,
+		                 "subtree is locked");
 	}
 }
 
@@ -122,13 +150,13 @@ sg_status sg_w_lockcheck(struct sg_txn *tx, uint32_t idx, const char *fn)
 {
 	struct sg_slot *sl = nslot(tx->s, idx);
 	uint64_t owner = atomic_load_explicit(&sl->lock_owner, memory_order_relaxed);
-	if (owner && owner != sg_self()->tid)
-		return sg_w_wait(tx, &sl->lock_owner, owner, fn, "node is locked");
+	if (owner && owner != sg_self()->tid && !owner_dead(tx->s, idx, 0))
+		return sg_w_wait(tx, &sl->lock_owner, owner, owner_life(tx->s, idx, 0), fn, "node is locked");
 	return sg_w_subcheck(tx, idx, fn);
 }
 
 /* ------------------------------------------------------- the held table */
-static sg_status held_add(sg_scene *s, uint32_t idx, int subtree, uint64_t me)
+static sg_status held_add(sg_scene *s, uint32_t idx, int subtree, uint64_t me, struct sg_life *life)
 {
 	if (s->nheld == s->capheld) {
 		uint32_t nc = s->capheld ? 2 * s->capheld : 16;
@@ -141,6 +169,8 @@ static sg_status held_add(sg_scene *s, uint32_t idx, int subtree, uint64_t me)
 	s->held[s->nheld].idx = idx;
 	s->held[s->nheld].subtree = (uint8_t)subtree;
 	s->held[s->nheld].owner = me;
+	s->held[s->nheld].life = life;
+	sg_life_ref(life);
 	s->nheld++;
 	s->nsub += (uint32_t)subtree;
 	return SG_OK;
@@ -151,6 +181,7 @@ static void held_remove(sg_scene *s, uint32_t idx, int subtree)
 	uint32_t i;
 	for (i = 0; i < s->nheld; i++)
 		if (s->held[i].idx == idx && s->held[i].subtree == subtree) {
+			sg_life_unref(s->held[i].life);
 			s->held[i] = s->held[--s->nheld];
 			s->nsub -= (uint32_t)subtree;
 			return;
@@ -164,13 +195,35 @@ static void broadcast(sg_scene *s)
 	pthread_mutex_unlock(&s->lock_mtx);
 }
 
+/*
+ * The lock at idx is held by a thread that has ended: the caller takes it
+ * over as if it had just locked it, and learns so (SG_EOWNERDEAD).
+ */
+static sg_status take_over(sg_scene *s, uint32_t idx, int subtree, struct sg_life *life, const char *fn)
+{
+	struct sg_thread *t = sg_self();
+	struct sg_slot *sl = nslot(s, idx);
+	struct sg_held *h = held_find(s, idx, subtree);
+	sg_life_unref(h->life);
+	h->life = life;
+	sg_life_ref(life);
+	h->owner = t->tid;
+	atomic_store_explicit(subtree ? &sl->sub_owner : &sl->lock_owner, t->tid, memory_order_relaxed);
+	*(subtree ? &sl->sub_depth : &sl->lock_depth) = 1;
+	t->locks_held++;
+	return sg_err(SG_EOWNERDEAD, "%s: the %s lock's owner thread ended holding it; the caller holds it now", fn,
+	              subtree ? "subtree" : "node");
+}
+
 /* ----------------------------------------------------------- node locks */
 static sg_status do_node_lock(struct sg_txn *tx, sg_node n, int try, const char *fn)
 {
 	struct sg_thread *t = sg_self();
+	struct sg_life *life;
 	uint32_t idx;
 	struct sg_slot *sl;
 	uint64_t owner;
+	int dead;
 	sg_status st;
 	if ((st = sg_w_check(tx, SG_K_NODE, n.id, fn, &idx)))
 		return st;
@@ -180,10 +233,13 @@ static sg_status do_node_lock(struct sg_txn *tx, sg_node n, int try, const char 
 		sl->lock_depth++;
 		return SG_OK;
 	}
-	if (owner) {
+	if (!(life = sg_self_life()))
+		return sg_err(SG_ENOMEM, "%s", fn);
+	dead = owner && owner_dead(tx->s, idx, 0);
+	if (owner && !dead) {
 		if (try)
 			return sg_err(SG_EBUSY, "%s: node is locked by another thread", fn);
-		return sg_w_wait(tx, &sl->lock_owner, owner, fn, "node is locked");
+		return sg_w_wait(tx, &sl->lock_owner, owner, owner_life(tx->s, idx, 0), fn, "node is locked");
 	}
 	/* Inside another thread's locked subtree: that writer owns this node. */
 	if (try && tx->s->nsub) {
@@ -192,7 +248,9 @@ static sg_status do_node_lock(struct sg_txn *tx, sg_node n, int try, const char 
 			return sg_err(nomem ? SG_ENOMEM : SG_EBUSY, "%s: node lies in a subtree locked by another thread", fn);
 	} else if ((st = sg_w_subcheck(tx, idx, fn)))
 		return st;
-	if ((st = held_add(tx->s, idx, 0, t->tid)))
+	if (dead) /* checked as a free node would be; then it is the caller's */
+		return take_over(tx->s, idx, 0, life, fn);
+	if ((st = held_add(tx->s, idx, 0, t->tid, life)))
 		return sg_err(st, "%s", fn);
 	atomic_store_explicit(&sl->lock_owner, t->tid, memory_order_relaxed);
 	sl->lock_depth = 1;
@@ -247,6 +305,7 @@ sg_status sg_node_unlock(sg_scene *s, sg_node n) { return unlock(s, n, 0, "sg_no
 static sg_status do_subtree_lock(struct sg_txn *tx, sg_node n, int try, const char *fn)
 {
 	struct sg_thread *t = sg_self();
+	struct sg_life *life;
 	sg_scene *s = tx->s;
 	uint32_t idx, i, at;
 	struct sg_slot *sl;
@@ -261,6 +320,8 @@ static sg_status do_subtree_lock(struct sg_txn *tx, sg_node n, int try, const ch
 		sl->sub_depth++;
 		return SG_OK;
 	}
+	if (!(life = sg_self_life()))
+		return sg_err(SG_ENOMEM, "%s", fn);
 	/* (a) an ancestor-or-self locked by another thread */
 	at = s->nsub ? walk_up(tx, idx, sub_locked_by_other, &t->tid, &nomem) : SG_NIL;
 	if (s->nsub && nomem)
@@ -269,12 +330,13 @@ static sg_status do_subtree_lock(struct sg_txn *tx, sg_node n, int try, const ch
 		_Atomic uint64_t *f = &nslot(s, at)->sub_owner;
 		if (try)
 			return sg_err(SG_EBUSY, "%s: an enclosing subtree is locked by another thread", fn);
-		return sg_w_wait(tx, f, atomic_load_explicit(f, memory_order_relaxed), fn, "an enclosing subtree is locked");
+		return sg_w_wait(tx, f, atomic_load_explicit(f, memory_order_relaxed), owner_life(s, at, 1), fn,
+		                 "an enclosing subtree is locked");
 	}
 	/* (b) another thread's lock inside the subtree: walk up from each. */
 	for (i = 0; i < s->nheld; i++) {
 		const struct sg_held *h = &s->held[i];
-		if (h->owner == t->tid)
+		if (h->owner == t->tid || sg_life_dead(h->life))
 			continue;
 		if (walk_up(tx, h->idx, is_target, &idx, &nomem) != SG_NIL || nomem) {
 			_Atomic uint64_t *f = h->subtree ? &nslot(s, h->idx)->sub_owner : &nslot(s, h->idx)->lock_owner;
@@ -282,10 +344,12 @@ static sg_status do_subtree_lock(struct sg_txn *tx, sg_node n, int try, const ch
 				return sg_err(SG_ENOMEM, "%s", fn);
 			if (try)
 				return sg_err(SG_EBUSY, "%s: a lock of another thread lies inside the subtree", fn);
-			return sg_w_wait(tx, f, h->owner, fn, "a node inside the subtree is locked");
+			return sg_w_wait(tx, f, h->owner, h->life, fn, "a node inside the subtree is locked");
 		}
 	}
-	if ((st = held_add(s, idx, 1, t->tid)))
+	if (owner) /* (a) passed it over: its owner's thread has ended */
+		return take_over(s, idx, 1, life, fn);
+	if ((st = held_add(s, idx, 1, t->tid, life)))
 		return sg_err(st, "%s", fn);
 	atomic_store_explicit(&sl->sub_owner, t->tid, memory_order_relaxed);
 	sl->sub_depth = 1;

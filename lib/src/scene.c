@@ -100,6 +100,8 @@ sg_status sg_scene_destroy(sg_scene *s)
 	pthread_cond_destroy(&s->lock_cond);
 	pthread_mutex_destroy(&s->lock_mtx);
 	sg_sync_destroy(s->sync);
+	for (i = 0; i < s->nheld; i++)
+		sg_life_unref(s->held[i].life);
 	sg_free(s->held);
 	sg_free(s);
 	return SG_OK;

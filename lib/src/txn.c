@@ -5,6 +5,7 @@
  */
 #include <math.h>
 #include <stdlib.h>
+#include <time.h>
 
 #include "write.h"
 
@@ -324,7 +325,8 @@ sg_status sg_w_replay_end(struct sg_txn *tx, int do_commit)
 	return st;
 }
 
-sg_status sg_w_wait(struct sg_txn *tx, _Atomic uint64_t *field, uint64_t value, const char *fn, const char *what)
+sg_status sg_w_wait(struct sg_txn *tx, _Atomic uint64_t *field, uint64_t value, struct sg_life *owner,
+                    const char *fn, const char *what)
 {
 	sg_scene *s = tx->s;
 	if (!tx->implicit || tx->n)
@@ -337,10 +339,23 @@ sg_status sg_w_wait(struct sg_txn *tx, _Atomic uint64_t *field, uint64_t value, 
 	 * taken before the write lock is released, and the unlocker broadcasts
 	 * under it after clearing the owner, so no wakeup is lost. */
 	pthread_mutex_lock(&s->lock_mtx);
+	if (owner) /* the entry may go while we wait: our own reference */
+		sg_life_ref(owner);
 	txn_close(tx);
-	while (atomic_load_explicit(field, memory_order_relaxed) == value)
-		pthread_cond_wait(&s->lock_cond, &s->lock_mtx);
+	/* An owner whose thread ends never unlocks, and nothing broadcasts
+	 * then: the wait wakes every 20 ms to look (lock.c). */
+	while (atomic_load_explicit(field, memory_order_relaxed) == value && !sg_life_dead(owner)) {
+		struct timespec ts;
+		clock_gettime(CLOCK_REALTIME, &ts);
+		ts.tv_nsec += 20000000;
+		if (ts.tv_nsec >= 1000000000) {
+			ts.tv_sec++;
+			ts.tv_nsec -= 1000000000;
+		}
+		pthread_cond_timedwait(&s->lock_cond, &s->lock_mtx, &ts);
+	}
 	pthread_mutex_unlock(&s->lock_mtx);
+	sg_life_unref(owner);
 	return SG__RETRY;
 }
 

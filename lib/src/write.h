@@ -67,11 +67,13 @@ sg_status sg_w_lockcheck(struct sg_txn *tx, uint32_t idx, const char *fn);
 sg_status sg_w_subcheck(struct sg_txn *tx, uint32_t idx, const char *fn);
 /*
  * A conflict with another thread's lock whose owner field is *field (now
- * `value`).  Waits for it to change and answers SG__RETRY — only in an
+ * `value`).  Waits for it to change, or for its owner's thread to end
+ * (`owner`, may be NULL), and answers SG__RETRY — only in an
  * implicit transaction that has touched nothing, by a thread that holds no
  * lock itself (no hold-and-wait, so no deadlock); SG_EBUSY otherwise.
  */
-sg_status sg_w_wait(struct sg_txn *tx, _Atomic uint64_t *field, uint64_t value, const char *fn, const char *what);
+sg_status sg_w_wait(struct sg_txn *tx, _Atomic uint64_t *field, uint64_t value, struct sg_life *owner,
+                    const char *fn, const char *what);
 uint64_t sg_w_handle(struct sg_txn *tx, int kind, uint32_t idx);
 
 /* Replicas (repl.c): a transaction that applies a change set.  install

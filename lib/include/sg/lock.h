@@ -24,6 +24,19 @@
  * transaction.  All lock state lives under the scene's writer
  * serialization, so taking a lock is atomic with respect to every writer.
  *
+ * A thread that ends holding locks.  Its locks are held by nobody from
+ * then on, as a robust mutex's are (EOWNERDEAD): no writer waits on them
+ * (a waiter already asleep notices within 20 ms), and the next thread to
+ * lock that very lock — sg_node_lock, sg_subtree_lock or a try form — is
+ * granted it and answers SG_EOWNERDEAD, then holds and unlocks it as its
+ * own.  Why not simply release them when the thread ends: the dead thread
+ * took the lock to make a set of writes that belong together, and may
+ * have died half way through them; a silent release would hide that.
+ * Telling the next locker lets it check and repair what the lock guards.
+ * The end of a thread is seen through a pthread key destructor, so it is
+ * the end of a POSIX thread (returning from its start routine or
+ * pthread_exit); a process that exits holds nothing anyway.
+ *
  * Cost: locking visits the ancestors of R and, for each lock held by other
  * threads, that lock's ancestors — never R's subtree, whatever its size.
  * Writer calls pay one upward walk per touched node while any subtree lock

@@ -30,6 +30,12 @@ typedef enum sg_status {
 	SG_EGL,      /* the GL/OSMesa layer failed */
 	SG_ETIMEDOUT,/* a bounded wait ran out */
 	SG_EREMOTE,  /* another rank failed, or a change set did not apply (sg/cluster.h) */
+	/** The lock is granted, but its previous owner's thread ended while
+	 *  holding it (as EOWNERDEAD of a robust mutex): what that thread did
+	 *  under the lock may be half done.  The caller holds the lock now and
+	 *  unlocks it as usual.  The one status other than SG_OK after which a
+	 *  call has changed something: the lock's owner (sg/lock.h). */
+	SG_EOWNERDEAD,
 	SG_STATUS_COUNT
 } sg_status;
 
