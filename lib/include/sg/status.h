@@ -3,7 +3,8 @@
  *
  * Every public call returns an sg_status.  A call that returns anything but
  * SG_OK has changed nothing (SQLite's rule): the graph, the pools and the
- * caller's out-parameters are as they were.  sg_strerror() gives the fixed
+ * caller's out-parameters are as they were.  The one exception is
+ * SG_EOWNERDEAD, a lock granted (sg/lock.h).  sg_strerror() gives the fixed
  * meaning of a code; sg_errmsg() gives the calling thread's last detailed
  * message ("sg_node_add_child: child is an ancestor of parent").
  */
