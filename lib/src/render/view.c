@@ -58,6 +58,41 @@ struct vctx {
 	int oom;
 };
 
+/*
+ * Composition under the non-finite rule (bounds.c): cglm's float product,
+ * which is what frames always drew, and only when that overflowed the
+ * product again in double, saturated.  The check is four or sixteen
+ * compares on the hot path; the double product alone cost the view stage
+ * 9% per leaf (measured, sgbench --plain 10k leaves).
+ */
+static inline int finite_n(const float *v, int n)
+{
+	int i, ok = 1;
+	for (i = 0; i < n; i++)
+		ok &= v[i] - v[i] == 0; /* false for inf and NaN */
+	return ok;
+}
+
+static inline void mulv_sat(const vec4 *m, const float *v, float *out)
+{
+	vec4 r;
+	glm_mat4_mulv((vec4 *)m, (float *)v, r);
+	if (finite_n(r, 4))
+		glm_vec4_copy(r, out);
+	else
+		sg_mat4_mulv_sat((const float *)m, v, out);
+}
+
+static inline void mul_sat(const vec4 *a, const vec4 *b, vec4 *out)
+{
+	mat4 r;
+	glm_mat4_mul((vec4 *)a, (vec4 *)b, r);
+	if (finite_n((const float *)r, 16))
+		glm_mat4_copy(r, out);
+	else
+		sg_mat4_mul_sat((const float *)a, (const float *)b, (float *)out);
+}
+
 struct level {
 	mat4 model;            /* node frame -> camera frame */
 	mat4 mv;               /* node frame -> eye */
@@ -539,7 +574,7 @@ static int visit_leaf(struct vctx *v, uint32_t idx, struct level *parent, int de
 		mat4 model;
 		vec4 c4 = {n->center[0], n->center[1], n->center[2], 1}, w;
 		memcpy(model, parent->model, sizeof model);
-		sg_mat4_mulv_sat((const float *)parent->model, t, model[3]);
+		mulv_sat(parent->model, t, model[3]);
 		glm_mat4_mulv(model, c4, w);
 		if (sphere_test(parent->cam, w, n->radius * parent->scale) < 0) {
 			v->d->culled++;
@@ -564,7 +599,7 @@ static int visit_leaf(struct vctx *v, uint32_t idx, struct level *parent, int de
 		return 1;
 	if ((m = level_matrix(v, parent, 0)) == UINT32_MAX)
 		return 1;
-	sg_mat4_mulv_sat((const float *)parent->mv, t, col);
+	mulv_sat(parent->mv, t, col);
 	emit_draw(v, 0, props, pend, m, col, scales(parent), n->prim0, pv, prim_tex(v, pv));
 	return 1;
 }
@@ -650,8 +685,8 @@ static void visit(struct vctx *v, uint32_t idx, struct level *parent, int depth)
 		memcpy(t, &n->local[12], sizeof t);
 		memcpy(lv.model, parent->model, sizeof lv.model);
 		memcpy(lv.mv, parent->mv, sizeof lv.mv);
-		sg_mat4_mulv_sat((const float *)parent->model, t, lv.model[3]);
-		sg_mat4_mulv_sat((const float *)parent->mv, t, lv.mv[3]);
+		mulv_sat(parent->model, t, lv.model[3]);
+		mulv_sat(parent->mv, t, lv.mv[3]);
 		lv.scale = parent->scale;
 		lv.rigid = parent->rigid;
 		lv.xlate = parent->overlay == overlay;
@@ -660,12 +695,12 @@ static void visit(struct vctx *v, uint32_t idx, struct level *parent, int depth)
 		/* mv = view * model = parent's mv * local. */
 		mat4 local;
 		memcpy(local, n->local, sizeof local);
-		sg_mat4_mul_sat((const float *)parent->model, (const float *)local, (float *)lv.model);
-		sg_mat4_mul_sat((const float *)parent->mv, (const float *)local, (float *)lv.mv);
+		mul_sat(parent->model, local, lv.model);
+		mul_sat(parent->mv, local, lv.mv);
 		lv.scale = max_scale(lv.model, &lv.rigid);
 	}
 	if (lv.has_cam) {
-		sg_mat4_mul_sat((const float *)lv.cam->view, (const float *)lv.model, (float *)lv.mv);
+		mul_sat(lv.cam->view, lv.model, lv.mv);
 		lv.scale = max_scale(lv.model, &lv.rigid);
 	}
 
