@@ -290,6 +290,8 @@ static void test_declared_counts_bounded(void **st)
 		         "\"componentType\":5126}]}", "vertices", SG_EIO},
 		{"gltf", "{\"asset\":{\"version\":\"2.0\"},\"buffers\":[{\"byteLength\":99999999999999}]}",
 		 "file_bytes", SG_EIO},
+		{"glb", "{\"asset\":{\"version\":\"2.0\"},\"accessors\":[{\"count\":3000000000,\"type\":\"VEC3\","
+		        "\"componentType\":5126}]}", "vertices", SG_EIO}, /* written as a glb's JSON chunk */
 		{"obj", NULL, "vertices", SG_EIO},   /* spider.obj with limits.vertices = 100 */
 		{"obj", NULL, "memory", SG_ENOMEM},  /* spider.obj with limits.memory = 200 kB */
 		{"obj", NULL, "file_bytes", SG_EIO}, /* spider.obj with limits.file_bytes = 1000 */
@@ -306,7 +308,20 @@ static void test_declared_counts_bounded(void **st)
 		sg_model_options o;
 		double t0 = secs();
 		sg_model_options_default(&o);
-		if (f[i].text) {
+		if (f[i].text && !strcmp(f[i].ext, "glb")) {
+			/* glTF binary: 12-byte header, then the JSON chunk (padded to 4);
+			 * glb is little-endian, as this machine is. */
+			size_t n = (strlen(f[i].text) + 3) & ~(size_t)3;
+			uint32_t hdr[5] = {0x46546c67u, 2, (uint32_t)(20 + n), (uint32_t)n, 0x4e4f534au};
+			char *buf = calloc(1, 20 + n);
+			assert_non_null(buf);
+			memcpy(buf, hdr, sizeof hdr);
+			memset(buf + 20, ' ', n);
+			memcpy(buf + 20, f[i].text, strlen(f[i].text));
+			snprintf(path, sizeof path, "%s/m%zu.%s", dir, i, f[i].ext);
+			write_file(path, buf, 20 + n);
+			free(buf);
+		} else if (f[i].text) {
 			snprintf(path, sizeof path, "%s/m%zu.%s", dir, i, f[i].ext);
 			write_file(path, f[i].text, strlen(f[i].text));
 		} else if (!strcmp(f[i].ext, "stl")) {
