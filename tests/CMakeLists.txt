@@ -56,6 +56,10 @@ endforeach()
 # Every platform against every other, selection, threads, teardown.
 sg_test(test_platform LABELS render)
 target_compile_definitions(test_platform PRIVATE SG_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
+# Model files the fuzzer found that Assimp cannot take (tests/models).
+if(TARGET test_model)
+  target_compile_definitions(test_model PRIVATE SG_TEST_MODELS="${CMAKE_CURRENT_SOURCE_DIR}/models")
+endif()
 
 # The core suite (one source for every backend).  unit: single calls, their
 # error paths, allocation-failure injection.  stress: threads, each test

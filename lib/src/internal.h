@@ -38,6 +38,9 @@ void sg_free(void *p);
 /* -------------------------------------------------------------- errors */
 /* Records a detailed message for sg_errmsg() and returns code. */
 sg_status sg_err(sg_status code, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* Sets this thread's message to one another thread recorded (whole, as
+ * sg_errmsg() gave it there) and returns code: a wall's tile threads. */
+sg_status sg_err_relay(sg_status code, const char *msg);
 
 /* -------------------------------------------------- blobs (heavy data) */
 /*
@@ -426,7 +429,7 @@ struct sg_scene {
 	pthread_cond_t lock_cond;
 	_Atomic int pipes;        /* pipes attached (scene_destroy refuses) */
 	/* Locks held now (node and subtree), W: lock.c. */
-	struct sg_held { uint32_t idx; uint8_t subtree; uint64_t owner; } *held;
+	struct sg_held { uint32_t idx; uint8_t subtree; uint64_t owner; struct sg_life *life; } *held;
 	uint32_t nheld, capheld, nsub;
 	uint64_t lock_visits;     /* W: nodes visited by lock checks (tests: cost) */
 	/* A replica of a graph held by several processes (repl.h); set before
@@ -452,6 +455,26 @@ struct sg_thread {
 	int locks_held;      /* node and subtree locks this thread holds */
 };
 struct sg_thread *sg_self(void);
+
+/*
+ * A thread's liveness, for locks that outlive their owner (lock.c): made
+ * on a thread's first lock, cleared by a pthread key destructor when the
+ * thread ends, freed when the thread and every held-table entry that
+ * names it have let go.
+ */
+struct sg_life {
+	_Atomic int alive;
+	_Atomic uint32_t refs;
+};
+struct sg_life *sg_self_life(void); /* NULL when out of memory */
+void sg_life_ref(struct sg_life *l);
+void sg_life_unref(struct sg_life *l); /* NULL is accepted */
+static inline int sg_life_dead(struct sg_life *l)
+{
+	/* Acquire: pairs with the destructor's release, after the thread's
+	 * last write call. */
+	return l && !atomic_load_explicit(&l->alive, memory_order_acquire);
+}
 
 /* ------------------------------------------------------ core functions */
 int sg_pool_init(struct sg_pool *p, int kind, const sg_pool_config *cfg, uint8_t tag);
@@ -525,6 +548,10 @@ void sg_box_empty(struct sg_box *b);
 void sg_box_add_point(struct sg_box *b, const float p[3]);
 void sg_box_add_box(struct sg_box *b, const struct sg_box *o);
 void sg_box_add_transformed(struct sg_box *b, const struct sg_box *o, const float m[16]);
+/* Column-major a * b and m * v, taken in double and saturated at +-FLT_MAX
+ * (bounds.c: the non-finite rule).  out may alias an input. */
+void sg_mat4_mul_sat(const float *a, const float *b, float *out);
+void sg_mat4_mulv_sat(const float *m, const float *v, float *out);
 void sg_node_compose_local(struct sg_node_ver *n);
 
 #endif

@@ -18,6 +18,26 @@
  *               └ mesh     one node per mesh: material diffuse colour, and an
  *                          indexed-triangle primitive with positions, normals
  *
+ * Input from outside never takes the process down.  Assimp parses the file
+ * in a child process (fork): an Assimp assertion, crash, endless loop or
+ * leak on a malformed file ends that process, not the caller's, and the
+ * call answers SG_EIO; the child's address space may grow by at most
+ * opts.limits.memory and it is killed after opts.limits.seconds.  The
+ * meshes come back through a pipe and are checked again (counts, finite
+ * values, indices in range) before anything is created.  Only regular files are
+ * read: a FIFO, device, socket or directory answers SG_EIO at once (the
+ * file is opened non-blocking and checked before a byte is read), and so
+ * does every file the model refers to (a glTF's .bin, an OBJ's .mtl).
+ * Each load is bounded by opts.limits: what the file declares (PLY element
+ * counts, STL facet counts, OBJ lines, glTF accessor counts) is checked
+ * against the limits and against what the file's size can really hold
+ * before Assimp allocates anything, and again on what Assimp built before
+ * the library copies it; a load over a limit answers SG_EIO (a file that
+ * is too big, or declares more than it holds) or SG_ENOMEM (the estimated
+ * memory), with sg_errmsg() naming the limit and both numbers.  The
+ * pre-import checks read OBJ, PLY, STL, glTF and glb; other formats Assimp
+ * reads are bounded by the file size and the post-import checks only.
+ *
  * Called inside the caller's own transaction, the model becomes part of
  * that transaction; a failure then leaves what was made so far in it, and
  * the caller aborts to drop it (transactions have no savepoints).
@@ -40,6 +60,26 @@ extern "C" {
 /** Most levels of detail a model is loaded with. */
 #define SG_MODEL_MAX_LODS 4
 
+/**
+ * Bounds on one sg_model_load.  0 in a field means the workstation default
+ * (SG_MODEL_DEFAULT_*), so a zeroed struct is as safe as a defaulted one.
+ */
+typedef struct sg_model_limits {
+	uint64_t file_bytes; /**< largest file read, the model and each file it refers to */
+	uint64_t vertices;   /**< vertices declared or built, all meshes together */
+	uint64_t faces;      /**< faces (triangles, polygons) declared or built */
+	uint64_t memory;     /**< estimated bytes one load allocates: file copies,
+	                          Assimp's scene and the library's copies; also the
+	                          address space Assimp's process may add */
+	uint32_t seconds;    /**< wall time Assimp may take to parse the file */
+} sg_model_limits;
+
+#define SG_MODEL_DEFAULT_FILE_BYTES (1ull << 30)   /**< 1 GiB */
+#define SG_MODEL_DEFAULT_VERTICES (64ull << 20)    /**< 67 M */
+#define SG_MODEL_DEFAULT_FACES (64ull << 20)       /**< 67 M */
+#define SG_MODEL_DEFAULT_MEMORY (8ull << 30)       /**< 8 GiB */
+#define SG_MODEL_DEFAULT_SECONDS 120u              /**< 2 minutes */
+
 /** How a model is loaded (sg_model_options_default gives the defaults). */
 typedef struct sg_model_options {
 	int lod_levels;    /**< 1..SG_MODEL_MAX_LODS (default 1) */
@@ -48,6 +88,7 @@ typedef struct sg_model_options {
 	                                            (default 240, 80, 24) */
 	float size;        /**< > 0: scaled so its largest extent is `size`, centred at the
 	                      origin (default 1); 0: as in the file */
+	sg_model_limits limits; /**< per-call bounds (default: all 0, the workstation defaults) */
 } sg_model_options;
 
 /** What was loaded (sg_model_load's `info`). */
@@ -71,7 +112,9 @@ void sg_model_options_default(sg_model_options *opts);
  * Errors: SG_EINVAL (s, path or out NULL; lod_levels outside
  * 1..SG_MODEL_MAX_LODS, lod_ratio outside (0,1), size negative or not
  * finite), SG_EIO (the file cannot be read, is malformed, has non-finite
- * vertices or bad indices, or holds no triangle mesh), SG_ENOMEM, and the
+ * vertices or bad indices, holds no triangle mesh, is not a regular file,
+ * is over a limit of opts.limits, or Assimp fails on it in its process),
+ * SG_ENOMEM (also: over limits.memory), and the
  * errors of the writer calls that build it (SG_EFULL, SG_ESTATE, ...).
  */
 sg_status sg_model_load(sg_scene *s, const char *path, const sg_model_options *opts, sg_node *out,

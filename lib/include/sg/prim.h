@@ -88,9 +88,10 @@ sg_status sg_prim_set_array(sg_scene *s, sg_prim p, sg_attrib a, const void *dat
 
 /** Overwrites elements [first, first+count) of an existing array with
  * `data` (copied: a new array, so frames drawing the old one keep it).
- * Writer call.  Errors: SG_EINVAL (bad attribute, data NULL, count 0,
- * floats not finite, range outside the array), SG_ENOENT (the primitive
- * has no such array). */
+ * Writer call.  Both refusals on the range are decided before `data` is
+ * read, so it need hold only the elements of a range that fits.
+ * Errors: SG_EINVAL (bad attribute, data NULL, count 0, floats not finite,
+ * range outside the array), SG_ENOENT (the primitive has no such array). */
 sg_status sg_prim_edit_array(sg_scene *s, sg_prim p, sg_attrib a, uint32_t first, const void *data,
                              uint32_t count);
 
@@ -99,7 +100,8 @@ sg_status sg_prim_edit_array(sg_scene *s, sg_prim p, sg_attrib a, uint32_t first
 sg_status sg_prim_get_count(sg_scene *s, sg_prim p, sg_attrib a, uint32_t *count);
 /** Copies elements [first, first+count) of an array into `out`.  Getter.
  * Errors: SG_EINVAL (bad attribute, out NULL with count > 0, range outside
- * the array; an absent array has 0 elements). */
+ * the array), SG_ENOENT (the primitive has no such array, as for
+ * sg_prim_edit_array; except the empty read first = count = 0). */
 sg_status sg_prim_read_array(sg_scene *s, sg_prim p, sg_attrib a, uint32_t first, void *out,
                              uint32_t count);
 

@@ -4,7 +4,9 @@
  *
  * Every public call that can fail returns an sg_status.  A call that
  * returns anything but SG_OK has changed nothing (SQLite's rule): the
- * graph, the pools and the caller's out-parameters are as they were.  sg_strerror() gives the fixed
+ * graph, the pools and the caller's out-parameters are as they were.  The
+ * one exception is SG_EOWNERDEAD, a lock granted (sg/lock.h).
+ * sg_strerror() gives the fixed
  * meaning of a code; sg_errmsg() gives the calling thread's last detailed
  * message ("sg_node_add_child: child is an ancestor of parent").
  *
@@ -37,6 +39,12 @@ typedef enum sg_status {
 	SG_EGL,      /**< the GL platform (OSMesa, EGL) failed, or lacks what was asked for */
 	SG_ETIMEDOUT,/**< a bounded wait ran out */
 	SG_EREMOTE,  /**< another rank failed, or a change set did not apply (sg/cluster.h) */
+	/** The lock is granted, but its previous owner's thread ended while
+	 *  holding it (as EOWNERDEAD of a robust mutex): what that thread did
+	 *  under the lock may be half done.  The caller holds the lock now and
+	 *  unlocks it as usual.  The one status other than SG_OK after which a
+	 *  call has changed something: the lock's owner (sg/lock.h). */
+	SG_EOWNERDEAD,
 	SG_STATUS_COUNT /**< the number of codes; not a code */
 } sg_status;
 
