@@ -32,3 +32,9 @@ sg_example(sg_hello_model hello_model.c)
 sg_example(sg_pipe_writers pipe_writers.c 3)
 # A 2x2 wall of tiles, red-blue stereo.
 sg_example(sg_wall wall.c)
+
+# The sources are installed beside the headers (the -dev package), as
+# programs to copy from; tests/consumer builds them against the install.
+include(GNUInstallDirs)
+install(FILES hello_model.c pipe_writers.c wall.c writers.c
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/sg/examples COMPONENT dev)

@@ -14,7 +14,7 @@ if(X11_FOUND)
   target_compile_definitions(sgview PRIVATE SGV_HAVE_X11)
   target_link_libraries(sgview PRIVATE X11::X11)
 endif()
-install(TARGETS sgview RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS sgview RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT tools)
 
 # Its options and exit codes (tests/test_sgview.sh): small images, few frames.
 add_test(NAME test_sgview COMMAND bash ${PROJECT_SOURCE_DIR}/tests/test_sgview.sh $<TARGET_FILE:sgview>)

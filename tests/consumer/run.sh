@@ -6,6 +6,9 @@
 #      (and sg::cluster-BACKEND where the MPI module is installed)
 #   2. pkg-config sg-BACKEND: shared, and static (--static)
 #   3. find_package with a component not installed fails, naming it.
+#   4. what else is installed works from the install: sgview (bin/) writes
+#      frames, and the installed examples (share/sg/examples) build with
+#      pkg-config and write their images.
 # SG_PREFIX=DIR skips the install and uses DIR (an installed .deb: /usr).
 set -euo pipefail
 build=$1
@@ -74,6 +77,23 @@ LD_LIBRARY_PATH=$libdir "$tmp/pc" "$b"
 	-Wl,-Bstatic $(pkg-config --libs-only-l "sg-$b") -Wl,-Bdynamic -Wl,--as-needed $static_libs
 expect_static "$tmp/pc_static"
 "$tmp/pc_static" "$b"
+
+step "installed sgview and examples"
+model=/usr/share/assimp/models/OBJ/WusonOBJ.obj
+check_png() { python3 "$here/../png_check.py" "$@" || { echo "not a real image: $*"; exit 1; }; }
+if [[ -x $prefix/bin/sgview ]]; then
+	LD_LIBRARY_PATH=$libdir "$prefix/bin/sgview" --boxes 200 --size 160x120 --frames 2 -q --out "$tmp/view%d.png" \
+		>"$tmp/sgview.log" 2>&1 || { cat "$tmp/sgview.log"; exit 1; }
+	check_png "$tmp/view0.png" "$tmp/view1.png"
+fi
+exdir=$prefix/share/sg/examples
+for ex in hello_model pipe_writers wall; do
+	[[ -f $exdir/$ex.c ]] || { echo "$exdir/$ex.c not installed"; exit 1; }
+	# shellcheck disable=SC2046
+	"$cc" -o "$tmp/$ex" "$exdir/$ex.c" $(pkg-config --cflags --libs "sg-$b") -lm
+	LD_LIBRARY_PATH=$libdir "$tmp/$ex" "$model" "$tmp/$ex.png" >"$tmp/$ex.log" 2>&1 || { cat "$tmp/$ex.log"; exit 1; }
+	check_png "$tmp/$ex.png"
+done
 
 step "find_package(sg COMPONENTS no-such-backend) fails"
 if cmake -S "$here" -B "$tmp/bad" -DCMAKE_C_COMPILER="$cc" -DCMAKE_PREFIX_PATH="$prefix" \
