@@ -235,6 +235,7 @@ void sg_reclaim_stop(sg_scene *s)
 }
 
 #define SG_RETIRE_HIGH 32768u
+#define SG_RETIRE_NAP_NS 50000L
 
 void sg_reclaim_hand(sg_scene *s, struct sg_retired *list, uint64_t n)
 {
@@ -264,9 +265,17 @@ void sg_reclaim_hand(sg_scene *s, struct sg_retired *list, uint64_t n)
 	/* Backpressure without waiting: on a small machine a full-rate writer
 	 * can starve the reclaimer of CPU, and memory then grows with every
 	 * commit.  Past a high-water mark the writer offers the CPU once per
-	 * commit; it never waits for a grace period or a frame. */
-	if (backlog > SG_RETIRE_HIGH)
+	 * commit; past twice that (the yield was not enough: CFS may hand the
+	 * CPU straight back, as seen on a loaded 2-core machine, where 220k
+	 * commits/s left 100k versions pending) it sleeps SG_RETIRE_NAP_NS a
+	 * commit, which gives the reclaimer real CPU time.  Either way it never
+	 * waits for a grace period, a reader or a frame: the delay is fixed. */
+	if (backlog > 2 * SG_RETIRE_HIGH) {
+		struct timespec nap = {0, SG_RETIRE_NAP_NS};
+		nanosleep(&nap, NULL);
+	} else if (backlog > SG_RETIRE_HIGH) {
 		sched_yield();
+	}
 }
 
 sg_status sg_scene_quiesce(sg_scene *s)
