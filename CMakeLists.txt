@@ -68,7 +68,6 @@ foreach(b ${SG_BACKENDS})
   sg_add_backend(${b})
 endforeach()
 sg_install_common()
-include(cmake/sg_package.cmake)
 
 # What the tests, benchmarks and examples link: the static libraries of
 # SG_SYNC (the tests call internals that the shared ones do not export).
@@ -105,3 +104,7 @@ endif()
 
 # The API reference (target sg_docs, test "docs"), when doxygen is found.
 add_subdirectory(docs/api)
+
+# Debian packages (cpack -G DEB): last, since CPack takes the list of
+# install components as it stands when it is included (tools, examples).
+include(cmake/sg_package.cmake)
