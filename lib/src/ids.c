@@ -334,6 +334,26 @@ out:
 	return r;
 }
 
+/* A new root over an append's two halves: the old tree nt and the split s,
+ * whose first key is `key`.  Takes both references (dropped on failure). */
+static struct sg_ids *root_of_two(uint8_t level, uint8_t boxed, struct sg_ids *nt, struct sg_ids *s, uint64_t key)
+{
+	struct sg_ids *r = node_new(level, 2, boxed);
+	if (!r) {
+		sg_ids_unref(nt);
+		sg_ids_unref(s);
+		return NULL;
+	}
+	kids(r)[0] = nt;
+	kids(r)[1] = s;
+	keys(r)[0] = ckeys(nt)[nt->n - 1];
+	keys(r)[1] = key;
+	r->total = nt->total + s->total;
+	mark(r, 0);
+	mark(r, 1);
+	return r;
+}
+
 int sg_ids_append(const struct sg_ids *t, uint32_t id, uint64_t key, int boxed, struct sg_ids **out)
 {
 	struct sg_ids *nt, *s, *r;
@@ -356,18 +376,7 @@ int sg_ids_append(const struct sg_ids *t, uint32_t id, uint64_t key, int boxed, 
 		if (app(c, id, key, &nt, &s) == 0 && !s) {
 			r = nt;
 		} else if (s) { /* c was built full on its right edge */
-			if ((r = node_new((uint8_t)(c->level + 1), 2, boxed_of(t)))) {
-				kids(r)[0] = nt;
-				kids(r)[1] = s;
-				keys(r)[0] = ckeys(nt)[nt->n - 1];
-				keys(r)[1] = key;
-				r->total = nt->total + s->total;
-				mark(r, 0);
-				mark(r, 1);
-			} else {
-				sg_ids_unref(nt);
-				sg_ids_unref(s);
-			}
+			r = root_of_two((uint8_t)(c->level + 1), boxed_of(t), nt, s, key);
 		}
 		sg_ids_unref(c);
 		if (!r)
@@ -375,18 +384,8 @@ int sg_ids_append(const struct sg_ids *t, uint32_t id, uint64_t key, int boxed, 
 		*out = r;
 		return 0;
 	}
-	if (!(r = node_new((uint8_t)(t->level + 1), 2, boxed_of(t)))) {
-		sg_ids_unref(nt);
-		sg_ids_unref(s);
+	if (!(r = root_of_two((uint8_t)(t->level + 1), boxed_of(t), nt, s, key)))
 		return -1;
-	}
-	kids(r)[0] = nt;
-	kids(r)[1] = s;
-	keys(r)[0] = ckeys(nt)[nt->n - 1];
-	keys(r)[1] = key;
-	r->total = nt->total + s->total;
-	mark(r, 0);
-	mark(r, 1);
 	*out = r;
 	return 0;
 }
