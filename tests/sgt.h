@@ -8,6 +8,10 @@
  *                                  own (cmocka's asserts longjmp and must not
  *                                  run there): failures are counted and the
  *                                  test asserts the count after joining;
+ *   sgt_writers_overlap_readers    what the backend under test promises
+ *                                  (its backend.cmake's SG_BACKEND_CAPS):
+ *                                  tests for one kind of backend skip()
+ *                                  by it, never by the backend's name;
  *   sgt_now, sgt_seconds           deadlines for stress tests: every stress
  *                                  test runs for a time, not an iteration
  *                                  count, so that it ends under TSan too;
@@ -46,6 +50,18 @@
 #define SGT_TSAN 1
 #endif
 #endif
+
+/* ------------------------------------------------------- capabilities */
+/* A writer never waits for an open reader section (rcu, epoch); without
+ * it writers wait for readers (mutex, the paper's policy): sg/txn.h. */
+static inline int sgt_writers_overlap_readers(void)
+{
+#ifdef SGT_CAP_WRITERS_OVERLAP_READERS
+	return 1;
+#else
+	return 0;
+#endif
+}
 
 /* ------------------------------------------------------------ asserts */
 static const char *const sgt_status_names[SG_STATUS_COUNT] __attribute__((unused)) = {

@@ -19,23 +19,16 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "render_util.h"
+#include "sgt_render.h"
 
 #define W 160
 #define H 120
 #define K 6
 
-static sg_scene *scene;
 static sg_node root, row[K], groups[2];
 static atomic_int stop, broken;
 static atomic_long commits;
 
-static double now(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
-}
 
 static double scale(void)
 {
@@ -52,7 +45,7 @@ static void unlit(sg_node n, float r, float g, float b)
 	pr.diffuse[1] = g;
 	pr.diffuse[2] = b;
 	pr.diffuse[3] = 1;
-	ROK(sg_node_set_props(scene, n, &pr));
+	OK(sg_node_set_props(scene, n, &pr));
 }
 
 /* Row 1 (top): K quads that change colour and move together.  Row 2: one
@@ -62,9 +55,9 @@ static void build(void)
 	sg_prim q;
 	sg_camera3d c;
 	int i, g;
-	ROK(sg_scene_create(NULL, &scene));
-	q = ru_quad(scene, 0.3f);
-	ROK(sg_node_create(scene, &root));
+	OK(sg_scene_create(NULL, &scene));
+	q = sgt_quad_prim(scene, 0.3f);
+	OK(sg_node_create(scene, &root));
 	memset(&c, 0, sizeof c);
 	c.eye[2] = 10;
 	c.up[1] = 1;
@@ -72,32 +65,32 @@ static void build(void)
 	c.ortho_height = 6;
 	c.znear = 1;
 	c.zfar = 100;
-	ROK(sg_node_set_camera3d(scene, root, &c));
+	OK(sg_node_set_camera3d(scene, root, &c));
 	for (i = 0; i < K; i++) {
-		row[i] = ru_node(scene, root, (float)i - (K - 1) / 2.0f, 1.5f, 0);
+		row[i] = sgt_node_at(scene, root, (float)i - (K - 1) / 2.0f, 1.5f, 0);
 		unlit(row[i], 1, 1, 1);
-		ROK(sg_node_add_prim(scene, row[i], q));
+		OK(sg_node_add_prim(scene, row[i], q));
 	}
 	for (g = 0; g < 2; g++) {
-		ROK(sg_node_create(scene, &groups[g]));
+		OK(sg_node_create(scene, &groups[g]));
 		for (i = 0; i < K; i++) {
-			sg_node n = ru_node(scene, groups[g], (float)i - (K - 1) / 2.0f, -1.5f, 0);
+			sg_node n = sgt_node_at(scene, groups[g], (float)i - (K - 1) / 2.0f, -1.5f, 0);
 			unlit(n, g == 0, g == 1, 0);
-			ROK(sg_node_add_prim(scene, n, q));
+			OK(sg_node_add_prim(scene, n, q));
 		}
 	}
-	ROK(sg_node_add_child(scene, root, groups[0]));
+	OK(sg_node_add_child(scene, root, groups[0]));
 }
 
 static void txn_begin(void)
 {
 	if (!atomic_load(&broken))
-		ROK(sg_txn_begin(scene));
+		OK(sg_txn_begin(scene));
 }
 static void txn_commit(void)
 {
 	if (!atomic_load(&broken))
-		ROK(sg_txn_commit(scene));
+		OK(sg_txn_commit(scene));
 	atomic_fetch_add(&commits, 1);
 }
 
@@ -118,16 +111,16 @@ static void *writer(void *a)
 			float y = (v / 3) % 2 ? 1.9f : 1.5f;
 			for (i = 0; i < K; i++) {
 				float t[3] = {(float)i - (K - 1) / 2.0f, y, 0};
-				ROK(sg_node_set_translate(scene, row[i], t));
+				OK(sg_node_set_translate(scene, row[i], t));
 			}
 		} else {
 			size_t n;
 			sg_node kids[K + 2], kid;
 			/* The attached group is root's last child. */
-			ROK(sg_node_get_children(scene, root, kids, K + 2, &n));
+			OK(sg_node_get_children(scene, root, kids, K + 2, &n));
 			kid = kids[n - 1];
-			ROK(sg_node_remove_child(scene, root, kid));
-			ROK(sg_node_add_child(scene, root, kid.id == groups[0].id ? groups[1] : groups[0]));
+			OK(sg_node_remove_child(scene, root, kid));
+			OK(sg_node_add_child(scene, root, kid.id == groups[0].id ? groups[1] : groups[0]));
 		}
 		txn_commit();
 		nanosleep(&pause, NULL);
@@ -139,7 +132,7 @@ static void *writer(void *a)
 static const unsigned char *at(const sg_image *im, float x, float y)
 {
 	int px = (int)((x / (6.0f * W / H) + 0.5f) * W), py = (int)((0.5f - y / 6.0f) * H);
-	return ru_px(im, px, py);
+	return sgt_px(im, px, py);
 }
 
 static int covered(const unsigned char *p) { return p[0] > 10 || p[1] > 10 || p[2] > 10; }
@@ -182,22 +175,22 @@ static long run_modes(double seconds, long *frames_out, long per_mode[SG_MODE_CO
 	for (m = 0; m < SG_MODE_COUNT; m++) {
 		sg_pipe_config c;
 		sg_pipe *p;
-		double end = now() + seconds;
+		double end = sgt_now() + seconds;
 		long f = 0;
 		sg_pipe_config_default(&c, W, H);
 		c.mode = (sg_mode)m;
-		ROK(sg_pipe_create(scene, &c, &p));
+		OK(sg_pipe_create(scene, &c, &p));
 		per_mode[m] = 0;
-		while (now() < end || f < 20) {
+		while (sgt_now() < end || f < 20) {
 			sg_image im = {0};
-			ROK(sg_pipe_frame(p, root));
+			OK(sg_pipe_frame(p, root));
 			if (sg_pipe_read_image(p, 0, &im) != SG_OK)
 				continue; /* latency modes: no image after the first call */
 			per_mode[m] += torn(&im);
 			sg_image_free(&im);
 			f++;
 		}
-		ROK(sg_pipe_destroy(p));
+		OK(sg_pipe_destroy(p));
 		total_torn += per_mode[m];
 		frames += f;
 	}
@@ -222,7 +215,7 @@ static void test_no_torn_frames(void **st)
 	       atomic_load(&commits) - c0, per_mode[0], per_mode[1], per_mode[2], per_mode[3]);
 	assert_true(atomic_load(&commits) - c0 > 20); /* the writer really ran during the frames */
 	assert_int_equal(t, 0);
-	ROK(sg_scene_destroy(scene));
+	OK(sg_scene_destroy(scene));
 }
 
 static void test_broken_writer_is_caught(void **st)
@@ -237,13 +230,13 @@ static void test_broken_writer_is_caught(void **st)
 	assert_int_equal(pthread_create(&th, NULL, writer, NULL), 0);
 	/* A writer without transactions commits each object alone: frames land
 	 * between its commits.  Keep drawing until one is caught (bounded). */
-	for (end = now() + 20 * scale(); t == 0 && now() < end;)
+	for (end = sgt_now() + 20 * scale(); t == 0 && sgt_now() < end;)
 		t += run_modes(0.2, &frames, per_mode);
 	atomic_store(&stop, 1);
 	pthread_join(th, NULL);
 	printf("%s: broken writer caught in %ld frames\n", sg_backend_name(), t);
 	assert_true(t > 0);
-	ROK(sg_scene_destroy(scene));
+	OK(sg_scene_destroy(scene));
 }
 
 /* ------------------------------------------------------------- churn */
@@ -296,12 +289,12 @@ static void test_churn(void **st)
 	(void)st;
 	if (tsan)
 		total = atol(tsan);
-	ROK(sg_scene_create(NULL, &s));
+	OK(sg_scene_create(NULL, &s));
 	scene = s;
-	ROK(sg_node_create(s, &r));
-	ru_camera(s, r, 0, 0, 40);
-	ROK(sg_node_create(s, &grp));
-	ROK(sg_node_add_child(s, r, grp));
+	OK(sg_node_create(s, &r));
+	sgt_camera(s, r, 0, 0, 40);
+	OK(sg_node_create(s, &grp));
+	OK(sg_node_add_child(s, r, grp));
 	atomic_store(&stop, 0);
 	for (i = 0; i < 2; i++) {
 		cp[i].s = s;
@@ -317,20 +310,20 @@ static void test_churn(void **st)
 		sg_prim pprev[100], pcur[100];
 		int have_prev = 0;
 		while (made < total) {
-			ROK(sg_txn_begin(s));
+			OK(sg_txn_begin(s));
 			for (i = 0; i < 100; i++) {
-				cur[i] = ru_node(s, grp, (float)(i % 10) - 5, (float)(i / 10) - 5, 0);
-				pcur[i] = ru_box(s, NULL);
-				ROK(sg_node_add_prim(s, cur[i], pcur[i]));
+				cur[i] = sgt_node_at(s, grp, (float)(i % 10) - 5, (float)(i / 10) - 5, 0);
+				pcur[i] = sgt_box_prim(s, NULL);
+				OK(sg_node_add_prim(s, cur[i], pcur[i]));
 			}
-			ROK(sg_txn_commit(s));
+			OK(sg_txn_commit(s));
 			if (have_prev) {
-				ROK(sg_txn_begin(s));
+				OK(sg_txn_begin(s));
 				for (i = 0; i < 100; i++) {
-					ROK(sg_node_destroy(s, prev[i]));
-					ROK(sg_prim_destroy(s, pprev[i]));
+					OK(sg_node_destroy(s, prev[i]));
+					OK(sg_prim_destroy(s, pprev[i]));
 				}
-				ROK(sg_txn_commit(s));
+				OK(sg_txn_commit(s));
 			}
 			memcpy(prev, cur, sizeof prev);
 			memcpy(pprev, pcur, sizeof pprev);
@@ -349,8 +342,8 @@ static void test_churn(void **st)
 			assert_true(atomic_load(&cp[i].frames) >= f0 + 2);
 		}
 		for (i = 0; i < 100; i++) {
-			ROK(sg_node_destroy(s, prev[i]));
-			ROK(sg_prim_destroy(s, pprev[i]));
+			OK(sg_node_destroy(s, prev[i]));
+			OK(sg_prim_destroy(s, pprev[i]));
 		}
 	}
 	atomic_store(&stop, 1);
@@ -360,16 +353,16 @@ static void test_churn(void **st)
 		assert_int_equal(cp[i].st.gl_alive, 0); /* every GL object deleted by its own pipe */
 		assert_true(cp[i].st.deletions > 0);
 	}
-	ROK(sg_node_destroy(s, grp));
-	ROK(sg_node_destroy(s, r));
-	ROK(sg_scene_quiesce(s));
-	ROK(sg_scene_stats_get(s, &ss));
+	OK(sg_node_destroy(s, grp));
+	OK(sg_node_destroy(s, r));
+	OK(sg_scene_quiesce(s));
+	OK(sg_scene_stats_get(s, &ss));
 	printf("after quiesce: nodes %lu prims %lu versions %lu pending %lu\n", (unsigned long)ss.nodes,
 	       (unsigned long)ss.prims, (unsigned long)ss.versions_live, (unsigned long)ss.retired_pending);
 	assert_int_equal(ss.nodes + ss.prims, 0);
 	assert_int_equal(ss.versions_live, 0);
 	printf("churn: %ld objects, frames %ld / %ld\n", made, atomic_load(&cp[0].frames), atomic_load(&cp[1].frames));
-	ROK(sg_scene_destroy(s));
+	OK(sg_scene_destroy(s));
 }
 
 /* ----------------------------------------------------------- overlap */
@@ -379,11 +372,11 @@ static double released_at;
 /* A render callback that holds the frame open until told to go on. */
 static void hold(sg_node n, void *u)
 {
-	double end = now() + 10;
+	double end = sgt_now() + 10;
 	(void)n;
 	(void)u;
 	atomic_store(&in_frame_cb, 1);
-	while (!atomic_load(&release_frame) && now() < end) {
+	while (!atomic_load(&release_frame) && sgt_now() < end) {
 		struct timespec ts = {0, 1000000};
 		nanosleep(&ts, NULL);
 	}
@@ -404,7 +397,7 @@ static void *ov_writer(void *a)
 	float t[3] = {1, 2, 3};
 	wait_in_frame();
 	o->st = sg_node_set_translate(scene, o->n, t);
-	o->returned_at = now();
+	o->returned_at = sgt_now();
 	return NULL;
 }
 
@@ -414,7 +407,7 @@ static void *ov_releaser(void *a)
 	(void)a;
 	wait_in_frame();
 	nanosleep(&ts, NULL);
-	released_at = now();
+	released_at = sgt_now();
 	atomic_store(&release_frame, 1);
 	return NULL;
 }
@@ -427,31 +420,31 @@ static void test_overlap(void **st)
 	sg_pipe *p;
 	pthread_t tw, tr;
 	struct ov o = {{0}, 0, SG_OK};
-	int rcu = strcmp(sg_backend_name(), "mutex") != 0;
+	int rcu = sgt_writers_overlap_readers();
 	(void)st;
-	ROK(sg_scene_create(NULL, &scene));
-	ROK(sg_node_create(scene, &root));
-	o.n = ru_node(scene, root, 0, 0, 0);
-	ROK(sg_node_add_prim(scene, o.n, ru_box(scene, NULL)));
-	ROK(sg_node_set_render_callbacks(scene, o.n, hold, NULL, NULL));
+	OK(sg_scene_create(NULL, &scene));
+	OK(sg_node_create(scene, &root));
+	o.n = sgt_node_at(scene, root, 0, 0, 0);
+	OK(sg_node_add_prim(scene, o.n, sgt_box_prim(scene, NULL)));
+	OK(sg_node_set_render_callbacks(scene, o.n, hold, NULL, NULL));
 	atomic_store(&in_frame_cb, 0);
 	atomic_store(&release_frame, 0);
 	sg_pipe_config_default(&c, 32, 32);
-	ROK(sg_pipe_create(scene, &c, &p));
+	OK(sg_pipe_create(scene, &c, &p));
 	assert_int_equal(pthread_create(&tw, NULL, ov_writer, &o), 0);
 	assert_int_equal(pthread_create(&tr, NULL, ov_releaser, NULL), 0);
-	ROK(sg_pipe_frame(p, root)); /* multistage: held open in hold() for 300 ms */
+	OK(sg_pipe_frame(p, root)); /* multistage: held open in hold() for 300 ms */
 	pthread_join(tw, NULL);
 	pthread_join(tr, NULL);
-	ROK(o.st);
+	OK(o.st);
 	printf("%s: writer returned %+.1f ms relative to the frame's release\n", sg_backend_name(),
 	       (o.returned_at - released_at) * 1e3);
 	if (rcu)
 		assert_true(o.returned_at < released_at);
 	else
 		assert_true(o.returned_at >= released_at);
-	ROK(sg_pipe_destroy(p));
-	ROK(sg_scene_destroy(scene));
+	OK(sg_pipe_destroy(p));
+	OK(sg_scene_destroy(scene));
 }
 
 int main(void)

@@ -3,8 +3,8 @@
  * answers SG_ESTALE, even when the other scene has a live object in the
  * same slot with the same reuse count.
  */
-#define SG_GOLDEN_DIR "" /* render_util.h wants one; no golden image here */
-#include "render_util.h"
+#define SG_GOLDEN_DIR "" /* sgt_render.h wants one; no golden image here */
+#include "sgt_render.h"
 
 static void test_foreign_handles(void **st)
 {
@@ -13,24 +13,24 @@ static void test_foreign_handles(void **st)
 	sg_prim pa, pb;
 	char name[16];
 	(void)st;
-	ROK(sg_scene_create(NULL, &a));
-	ROK(sg_scene_create(NULL, &b));
+	OK(sg_scene_create(NULL, &a));
+	OK(sg_scene_create(NULL, &b));
 	/* The first object of each pool: the same slot, the same reuse count. */
-	ROK(sg_node_create(a, &na));
-	ROK(sg_node_create(b, &nb));
-	ROK(sg_prim_create(a, SG_TRIANGLES, &pa));
-	ROK(sg_prim_create(b, SG_TRIANGLES, &pb));
+	OK(sg_node_create(a, &na));
+	OK(sg_node_create(b, &nb));
+	OK(sg_prim_create(a, SG_TRIANGLES, &pa));
+	OK(sg_prim_create(b, SG_TRIANGLES, &pb));
 	assert_true(na.id != nb.id);
-	ROK(sg_node_set_name(b, nb, "b's"));
+	OK(sg_node_set_name(b, nb, "b's"));
 	assert_int_equal(sg_node_set_name(b, na, "a's"), SG_ESTALE);
 	assert_int_equal(sg_node_get_name(b, na, name, sizeof name), SG_ESTALE);
 	assert_int_equal(sg_node_destroy(b, na), SG_ESTALE);
 	assert_int_equal(sg_prim_destroy(b, pa), SG_ESTALE);
 	assert_int_equal(sg_node_add_prim(b, nb, pa), SG_ESTALE);
-	ROK(sg_node_get_name(b, nb, name, sizeof name));
+	OK(sg_node_get_name(b, nb, name, sizeof name));
 	assert_string_equal(name, "b's"); /* untouched */
-	ROK(sg_scene_destroy(a));
-	ROK(sg_scene_destroy(b));
+	OK(sg_scene_destroy(a));
+	OK(sg_scene_destroy(b));
 }
 
 int main(void)

@@ -22,10 +22,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <cmocka.h>
-
-#include "sg/image.h"
-#include "sg/status.h"
+#include "sgt.h"
 
 static char tmpdir[PATH_MAX];
 
@@ -141,7 +138,7 @@ static unsigned char *read_bytes(const char *path, size_t *len)
 static void assert_read_fails_eio(const char *path)
 {
 	sg_image out = {.width = 123, .height = 456, .rgba = NULL};
-	assert_int_equal(sg_image_read_png(&out, path), SG_EIO);
+	EXPECT(SG_EIO, sg_image_read_png(&out, path));
 	assert_int_equal(out.width, 123);
 	assert_int_equal(out.height, 456);
 	assert_null(out.rgba);
@@ -153,7 +150,7 @@ static void test_alloc_free(void **state)
 {
 	(void)state;
 	sg_image img = {0};
-	assert_int_equal(sg_image_alloc(&img, 5, 3), SG_OK);
+	OK(sg_image_alloc(&img, 5, 3));
 	assert_int_equal(img.width, 5);
 	assert_int_equal(img.height, 3);
 	assert_non_null(img.rgba);
@@ -170,7 +167,7 @@ static void test_alloc_free(void **state)
 	sg_image_free(NULL);
 
 	sg_image one = {0};
-	assert_int_equal(sg_image_alloc(&one, 1, 1), SG_OK);
+	OK(sg_image_alloc(&one, 1, 1));
 	sg_image_free(&one);
 }
 
@@ -178,11 +175,11 @@ static void test_alloc_invalid(void **state)
 {
 	(void)state;
 	sg_image img = {0};
-	assert_int_equal(sg_image_alloc(NULL, 4, 4), SG_EINVAL);
-	assert_int_equal(sg_image_alloc(&img, 0, 4), SG_EINVAL);
-	assert_int_equal(sg_image_alloc(&img, 4, 0), SG_EINVAL);
-	assert_int_equal(sg_image_alloc(&img, -1, 4), SG_EINVAL);
-	assert_int_equal(sg_image_alloc(&img, 4, INT_MIN), SG_EINVAL);
+	EXPECT(SG_EINVAL, sg_image_alloc(NULL, 4, 4));
+	EXPECT(SG_EINVAL, sg_image_alloc(&img, 0, 4));
+	EXPECT(SG_EINVAL, sg_image_alloc(&img, 4, 0));
+	EXPECT(SG_EINVAL, sg_image_alloc(&img, -1, 4));
+	EXPECT(SG_EINVAL, sg_image_alloc(&img, 4, INT_MIN));
 	assert_int_equal(img.width, 0);
 	assert_int_equal(img.height, 0);
 	assert_null(img.rgba);
@@ -193,7 +190,7 @@ static void test_alloc_too_large(void **state)
 	(void)state;
 	/* 2^31 x 2^31 x 4 bytes is ~16 EiB: no allocator gives that. */
 	sg_image img = {0};
-	assert_int_equal(sg_image_alloc(&img, INT_MAX, INT_MAX), SG_ENOMEM);
+	EXPECT(SG_ENOMEM, sg_image_alloc(&img, INT_MAX, INT_MAX));
 	assert_int_equal(img.width, 0);
 	assert_null(img.rgba);
 }
@@ -206,13 +203,12 @@ static void test_png_round_trip(void **state)
 	static const int sizes[][2] = {{1, 1}, {5, 3}, {3, 5}, {257, 129}};
 	for (size_t k = 0; k < sizeof sizes / sizeof sizes[0]; k++) {
 		sg_image a = {0}, b = {0};
-		assert_int_equal(sg_image_alloc(&a, sizes[k][0], sizes[k][1]),
-				 SG_OK);
+		OK(sg_image_alloc(&a, sizes[k][0], sizes[k][1]));
 		fill_pattern(&a, (unsigned)k);
 		set_px(&a, 0, 0, 1, 2, 3, 0); /* fully transparent stays */
 		const char *path = tmp_path("round_trip.png");
-		assert_int_equal(sg_image_write_png(&a, path), SG_OK);
-		assert_int_equal(sg_image_read_png(&b, path), SG_OK);
+		OK(sg_image_write_png(&a, path));
+		OK(sg_image_read_png(&b, path));
 		assert_int_equal(b.width, a.width);
 		assert_int_equal(b.height, a.height);
 		assert_memory_equal(a.rgba, b.rgba,
@@ -220,7 +216,7 @@ static void test_png_round_trip(void **state)
 
 		long nd = -1;
 		int md = -1;
-		assert_int_equal(sg_image_compare(&a, &b, 0, &nd, &md), SG_OK);
+		OK(sg_image_compare(&a, &b, 0, &nd, &md));
 		assert_int_equal(nd, 0);
 		assert_int_equal(md, 0);
 		sg_image_free(&a);
@@ -233,23 +229,21 @@ static void test_png_write_errors(void **state)
 	(void)state;
 	sg_image img = {0};
 	sg_image empty = {0};
-	assert_int_equal(sg_image_alloc(&img, 4, 4), SG_OK);
+	OK(sg_image_alloc(&img, 4, 4));
 
-	assert_int_equal(sg_image_write_png(NULL, tmp_path("x.png")), SG_EINVAL);
-	assert_int_equal(sg_image_write_png(&img, NULL), SG_EINVAL);
-	assert_int_equal(sg_image_write_png(&empty, tmp_path("x.png")),
-			 SG_EINVAL);
+	EXPECT(SG_EINVAL, sg_image_write_png(NULL, tmp_path("x.png")));
+	EXPECT(SG_EINVAL, sg_image_write_png(&img, NULL));
+	EXPECT(SG_EINVAL, sg_image_write_png(&empty, tmp_path("x.png")));
 
 	/* The directory does not exist: SG_EIO, errno says why. */
 	errno = 0;
-	assert_int_equal(sg_image_write_png(&img, tmp_path("nodir/x.png")),
-			 SG_EIO);
+	EXPECT(SG_EIO, sg_image_write_png(&img, tmp_path("nodir/x.png")));
 	assert_int_equal(errno, ENOENT);
 
 	/* A directory is in the way. */
 	const char *dir = tmp_path("isdir.png");
 	assert_int_equal(mkdir(dir, 0700), 0);
-	assert_int_equal(sg_image_write_png(&img, dir), SG_EIO);
+	EXPECT(SG_EIO, sg_image_write_png(&img, dir));
 	assert_int_equal(rmdir(tmp_path("isdir.png")), 0);
 
 	/* /dev/full: open works, the write fails (ENOSPC) at the latest when
@@ -259,7 +253,7 @@ static void test_png_write_errors(void **state)
 	if (stat("/dev/full", &st) == 0 && S_ISCHR(st.st_mode) &&
 	    access("/dev/full", W_OK) == 0) {
 		errno = 0;
-		assert_int_equal(sg_image_write_png(&img, "/dev/full"), SG_EIO);
+		EXPECT(SG_EIO, sg_image_write_png(&img, "/dev/full"));
 		assert_int_equal(errno, ENOSPC);
 		assert_int_equal(stat("/dev/full", &st), 0);
 		assert_true(S_ISCHR(st.st_mode));
@@ -275,8 +269,8 @@ static void test_png_read_missing(void **state)
 	assert_read_fails_eio(tmp_path("no/such/dir.png"));
 
 	sg_image out = {0};
-	assert_int_equal(sg_image_read_png(NULL, tmp_path("a.png")), SG_EINVAL);
-	assert_int_equal(sg_image_read_png(&out, NULL), SG_EINVAL);
+	EXPECT(SG_EINVAL, sg_image_read_png(NULL, tmp_path("a.png")));
+	EXPECT(SG_EINVAL, sg_image_read_png(&out, NULL));
 	assert_null(out.rgba);
 }
 
@@ -292,10 +286,10 @@ static void test_png_read_truncated(void **state)
 {
 	(void)state;
 	sg_image img = {0};
-	assert_int_equal(sg_image_alloc(&img, 64, 48), SG_OK);
+	OK(sg_image_alloc(&img, 64, 48));
 	fill_noise(&img, 42);
 	const char *full = tmp_path("full.png");
-	assert_int_equal(sg_image_write_png(&img, full), SG_OK);
+	OK(sg_image_write_png(&img, full));
 	sg_image_free(&img);
 
 	size_t len = 0;
@@ -320,8 +314,7 @@ static void test_png_read_truncated(void **state)
 	memcpy(longer + len, "extra", 5);
 	write_bytes(tmp_path("trailing.png"), longer, len + 5);
 	sg_image out = {0};
-	assert_int_equal(sg_image_read_png(&out, tmp_path("trailing.png")),
-			 SG_OK);
+	OK(sg_image_read_png(&out, tmp_path("trailing.png")));
 	assert_int_equal(out.width, 64);
 	assert_int_equal(out.height, 48);
 	sg_image_free(&out);
@@ -358,9 +351,9 @@ static void test_png_read_garbage(void **state)
 
 	/* A valid file with one byte of its image data flipped: CRC error. */
 	sg_image img = {0};
-	assert_int_equal(sg_image_alloc(&img, 32, 32), SG_OK);
+	OK(sg_image_alloc(&img, 32, 32));
 	fill_pattern(&img, 3);
-	assert_int_equal(sg_image_write_png(&img, tmp_path("good.png")), SG_OK);
+	OK(sg_image_write_png(&img, tmp_path("good.png")));
 	sg_image_free(&img);
 	size_t len = 0;
 	unsigned char *bytes = read_bytes(tmp_path("good.png"), &len);
@@ -393,7 +386,7 @@ static void test_png_read_converts(void **state)
 	(void)state;
 	sg_image out = {0};
 	write_bytes(tmp_path("rgb.png"), png_rgb_2x2, sizeof png_rgb_2x2);
-	assert_int_equal(sg_image_read_png(&out, tmp_path("rgb.png")), SG_OK);
+	OK(sg_image_read_png(&out, tmp_path("rgb.png")));
 	assert_int_equal(out.width, 2);
 	assert_int_equal(out.height, 2);
 	static const unsigned char want_rgb[16] = {
@@ -403,7 +396,7 @@ static void test_png_read_converts(void **state)
 	sg_image_free(&out);
 
 	write_bytes(tmp_path("ga.png"), png_ga_2x1, sizeof png_ga_2x1);
-	assert_int_equal(sg_image_read_png(&out, tmp_path("ga.png")), SG_OK);
+	OK(sg_image_read_png(&out, tmp_path("ga.png")));
 	assert_int_equal(out.width, 2);
 	assert_int_equal(out.height, 1);
 	static const unsigned char want_ga[8] = {100, 100, 100, 50,
@@ -418,11 +411,11 @@ static void test_blit(void **state)
 {
 	(void)state;
 	sg_image dst = {0}, src = {0};
-	assert_int_equal(sg_image_alloc(&dst, 6, 4), SG_OK);
-	assert_int_equal(sg_image_alloc(&src, 2, 3), SG_OK);
+	OK(sg_image_alloc(&dst, 6, 4));
+	OK(sg_image_alloc(&src, 2, 3));
 	fill_pattern(&src, 11);
 
-	assert_int_equal(sg_image_blit(&dst, 3, 1, &src), SG_OK);
+	OK(sg_image_blit(&dst, 3, 1, &src));
 	for (int y = 0; y < dst.height; y++)
 		for (int x = 0; x < dst.width; x++) {
 			int in = x >= 3 && x < 5 && y >= 1 && y < 4;
@@ -435,18 +428,17 @@ static void test_blit(void **state)
 		}
 
 	/* Touching the bottom-right corner exactly fits. */
-	assert_int_equal(sg_image_blit(&dst, 4, 1, &src), SG_OK);
-	assert_int_equal(sg_image_blit(&dst, 0, 0, &src), SG_OK);
+	OK(sg_image_blit(&dst, 4, 1, &src));
+	OK(sg_image_blit(&dst, 0, 0, &src));
 
 	/* Compose a 2 x 2 wall of tiles and check each quadrant. */
 	sg_image wall = {0}, tile[4] = {{0}};
-	assert_int_equal(sg_image_alloc(&wall, 8, 6), SG_OK);
+	OK(sg_image_alloc(&wall, 8, 6));
 	for (int t = 0; t < 4; t++) {
-		assert_int_equal(sg_image_alloc(&tile[t], 4, 3), SG_OK);
+		OK(sg_image_alloc(&tile[t], 4, 3));
 		fill_pattern(&tile[t], (unsigned)(t * 50));
-		assert_int_equal(sg_image_blit(&wall, (t % 2) * 4, (t / 2) * 3,
-					       &tile[t]),
-				 SG_OK);
+		OK(sg_image_blit(&wall, (t % 2) * 4, (t / 2) * 3,
+					       &tile[t]));
 	}
 	for (int t = 0; t < 4; t++) {
 		for (int y = 0; y < 3; y++)
@@ -461,31 +453,31 @@ static void test_blit(void **state)
 	unsigned char *before = malloc(n);
 	assert_non_null(before);
 	memcpy(before, dst.rgba, n);
-	assert_int_equal(sg_image_blit(&dst, 5, 0, &src), SG_EINVAL);
-	assert_int_equal(sg_image_blit(&dst, 0, 2, &src), SG_EINVAL);
-	assert_int_equal(sg_image_blit(&dst, -1, 0, &src), SG_EINVAL);
-	assert_int_equal(sg_image_blit(&dst, 0, -1, &src), SG_EINVAL);
-	assert_int_equal(sg_image_blit(&dst, INT_MAX, 0, &src), SG_EINVAL);
-	assert_int_equal(sg_image_blit(&dst, 0, INT_MAX, &src), SG_EINVAL);
-	assert_int_equal(sg_image_blit(&dst, INT_MIN, INT_MIN, &src), SG_EINVAL);
+	EXPECT(SG_EINVAL, sg_image_blit(&dst, 5, 0, &src));
+	EXPECT(SG_EINVAL, sg_image_blit(&dst, 0, 2, &src));
+	EXPECT(SG_EINVAL, sg_image_blit(&dst, -1, 0, &src));
+	EXPECT(SG_EINVAL, sg_image_blit(&dst, 0, -1, &src));
+	EXPECT(SG_EINVAL, sg_image_blit(&dst, INT_MAX, 0, &src));
+	EXPECT(SG_EINVAL, sg_image_blit(&dst, 0, INT_MAX, &src));
+	EXPECT(SG_EINVAL, sg_image_blit(&dst, INT_MIN, INT_MIN, &src));
 	/* src larger than dst. */
 	sg_image big = {0};
-	assert_int_equal(sg_image_alloc(&big, 7, 1), SG_OK);
-	assert_int_equal(sg_image_blit(&dst, 0, 0, &big), SG_EINVAL);
+	OK(sg_image_alloc(&big, 7, 1));
+	EXPECT(SG_EINVAL, sg_image_blit(&dst, 0, 0, &big));
 	sg_image_free(&big);
 	assert_memory_equal(dst.rgba, before, n);
 	free(before);
 
 	/* NULL and empty images. */
 	sg_image empty = {0};
-	assert_int_equal(sg_image_blit(NULL, 0, 0, &src), SG_EINVAL);
-	assert_int_equal(sg_image_blit(&dst, 0, 0, NULL), SG_EINVAL);
-	assert_int_equal(sg_image_blit(&dst, 0, 0, &empty), SG_EINVAL);
-	assert_int_equal(sg_image_blit(&empty, 0, 0, &src), SG_EINVAL);
+	EXPECT(SG_EINVAL, sg_image_blit(NULL, 0, 0, &src));
+	EXPECT(SG_EINVAL, sg_image_blit(&dst, 0, 0, NULL));
+	EXPECT(SG_EINVAL, sg_image_blit(&dst, 0, 0, &empty));
+	EXPECT(SG_EINVAL, sg_image_blit(&empty, 0, 0, &src));
 
 	/* An image onto itself: only the identity fits. */
-	assert_int_equal(sg_image_blit(&dst, 0, 0, &dst), SG_OK);
-	assert_int_equal(sg_image_blit(&dst, 1, 0, &dst), SG_EINVAL);
+	OK(sg_image_blit(&dst, 0, 0, &dst));
+	EXPECT(SG_EINVAL, sg_image_blit(&dst, 1, 0, &dst));
 
 	sg_image_free(&dst);
 	sg_image_free(&src);
@@ -497,14 +489,14 @@ static void test_compare(void **state)
 {
 	(void)state;
 	sg_image a = {0}, b = {0};
-	assert_int_equal(sg_image_alloc(&a, 4, 4), SG_OK);
-	assert_int_equal(sg_image_alloc(&b, 4, 4), SG_OK);
+	OK(sg_image_alloc(&a, 4, 4));
+	OK(sg_image_alloc(&b, 4, 4));
 	fill_pattern(&a, 9);
 	fill_pattern(&b, 9);
 
 	long nd = -1;
 	int md = -1;
-	assert_int_equal(sg_image_compare(&a, &b, 0, &nd, &md), SG_OK);
+	OK(sg_image_compare(&a, &b, 0, &nd, &md));
 	assert_int_equal(nd, 0);
 	assert_int_equal(md, 0);
 
@@ -513,51 +505,51 @@ static void test_compare(void **state)
 	px(&b, 3, 3)[1] ^= 1;  /* green off by 1 */
 	px(&b, 3, 3)[2] ^= 2;  /* and blue by 2 in the same pixel */
 
-	assert_int_equal(sg_image_compare(&a, &b, 0, &nd, &md), SG_OK);
+	OK(sg_image_compare(&a, &b, 0, &nd, &md));
 	assert_int_equal(nd, 3);
 	assert_int_equal(md, 10);
-	assert_int_equal(sg_image_compare(&a, &b, 1, &nd, &md), SG_OK);
+	OK(sg_image_compare(&a, &b, 1, &nd, &md));
 	assert_int_equal(nd, 3); /* pixel (3,3) is off by 2 in blue */
-	assert_int_equal(sg_image_compare(&a, &b, 2, &nd, &md), SG_OK);
+	OK(sg_image_compare(&a, &b, 2, &nd, &md));
 	assert_int_equal(nd, 2);
-	assert_int_equal(sg_image_compare(&a, &b, 3, &nd, &md), SG_OK);
+	OK(sg_image_compare(&a, &b, 3, &nd, &md));
 	assert_int_equal(nd, 1);
 	assert_int_equal(md, 10);
-	assert_int_equal(sg_image_compare(&b, &a, 9, &nd, &md), SG_OK);
+	OK(sg_image_compare(&b, &a, 9, &nd, &md));
 	assert_int_equal(nd, 1); /* symmetric */
-	assert_int_equal(sg_image_compare(&a, &b, 10, &nd, &md), SG_OK);
+	OK(sg_image_compare(&a, &b, 10, &nd, &md));
 	assert_int_equal(nd, 0);
 	assert_int_equal(md, 10);
 
 	/* Extremes: 0 against 255 in every channel. */
 	memset(a.rgba, 0, 64);
 	memset(b.rgba, 255, 64);
-	assert_int_equal(sg_image_compare(&a, &b, 254, &nd, &md), SG_OK);
+	OK(sg_image_compare(&a, &b, 254, &nd, &md));
 	assert_int_equal(nd, 16);
 	assert_int_equal(md, 255);
-	assert_int_equal(sg_image_compare(&a, &b, 255, &nd, &md), SG_OK);
+	OK(sg_image_compare(&a, &b, 255, &nd, &md));
 	assert_int_equal(nd, 0);
 
 	/* The out-parameters are optional. */
-	assert_int_equal(sg_image_compare(&a, &b, 0, NULL, NULL), SG_OK);
-	assert_int_equal(sg_image_compare(&a, &b, 0, &nd, NULL), SG_OK);
+	OK(sg_image_compare(&a, &b, 0, NULL, NULL));
+	OK(sg_image_compare(&a, &b, 0, &nd, NULL));
 	assert_int_equal(nd, 16);
 
 	/* Size mismatch, bad tolerance, NULL: SG_EINVAL, outputs untouched. */
 	sg_image c = {0};
-	assert_int_equal(sg_image_alloc(&c, 4, 5), SG_OK);
+	OK(sg_image_alloc(&c, 4, 5));
 	nd = 777;
 	md = 888;
-	assert_int_equal(sg_image_compare(&a, &c, 0, &nd, &md), SG_EINVAL);
-	assert_int_equal(sg_image_compare(&c, &a, 0, &nd, &md), SG_EINVAL);
-	assert_int_equal(sg_image_compare(&a, &b, -1, &nd, &md), SG_EINVAL);
-	assert_int_equal(sg_image_compare(NULL, &b, 0, &nd, &md), SG_EINVAL);
-	assert_int_equal(sg_image_compare(&a, NULL, 0, &nd, &md), SG_EINVAL);
+	EXPECT(SG_EINVAL, sg_image_compare(&a, &c, 0, &nd, &md));
+	EXPECT(SG_EINVAL, sg_image_compare(&c, &a, 0, &nd, &md));
+	EXPECT(SG_EINVAL, sg_image_compare(&a, &b, -1, &nd, &md));
+	EXPECT(SG_EINVAL, sg_image_compare(NULL, &b, 0, &nd, &md));
+	EXPECT(SG_EINVAL, sg_image_compare(&a, NULL, 0, &nd, &md));
 	assert_int_equal(nd, 777);
 	assert_int_equal(md, 888);
 	sg_image_free(&c);
-	assert_int_equal(sg_image_alloc(&c, 5, 4), SG_OK);
-	assert_int_equal(sg_image_compare(&a, &c, 0, &nd, &md), SG_EINVAL);
+	OK(sg_image_alloc(&c, 5, 4));
+	EXPECT(SG_EINVAL, sg_image_compare(&a, &c, 0, &nd, &md));
 	sg_image_free(&c);
 
 	sg_image_free(&a);
@@ -569,8 +561,8 @@ static void test_compare(void **state)
 static void check_flip(int w, int h)
 {
 	sg_image a = {0}, b = {0};
-	assert_int_equal(sg_image_alloc(&a, w, h), SG_OK);
-	assert_int_equal(sg_image_alloc(&b, w, h), SG_OK);
+	OK(sg_image_alloc(&a, w, h));
+	OK(sg_image_alloc(&b, w, h));
 	fill_noise(&a, (uint32_t)(w * 31 + h));
 	size_t row = (size_t)w * 4;
 	memcpy(b.rgba, a.rgba, row * (size_t)h);
@@ -607,22 +599,22 @@ static void test_failures_set_errmsg(void **state)
 	long nd;
 	int md;
 	(void)state;
-	assert_int_equal(sg_image_alloc(NULL, 4, 4), SG_EINVAL);
+	EXPECT(SG_EINVAL, sg_image_alloc(NULL, 4, 4));
 	assert_non_null(strstr(sg_errmsg(), "sg_image_alloc"));
-	assert_int_equal(sg_image_alloc(&a, 4, 4), SG_OK);
-	assert_int_equal(sg_image_alloc(&b, 8, 8), SG_OK);
-	assert_int_equal(sg_image_blit(&a, 0, 0, &b), SG_EINVAL);
+	OK(sg_image_alloc(&a, 4, 4));
+	OK(sg_image_alloc(&b, 8, 8));
+	EXPECT(SG_EINVAL, sg_image_blit(&a, 0, 0, &b));
 	assert_non_null(strstr(sg_errmsg(), "sg_image_blit"));
-	assert_int_equal(sg_image_compare(&a, &b, 0, &nd, &md), SG_EINVAL);
+	EXPECT(SG_EINVAL, sg_image_compare(&a, &b, 0, &nd, &md));
 	assert_non_null(strstr(sg_errmsg(), "sg_image_compare"));
-	assert_int_equal(sg_image_write_png(&empty, tmp_path("e.png")), SG_EINVAL);
+	EXPECT(SG_EINVAL, sg_image_write_png(&empty, tmp_path("e.png")));
 	assert_non_null(strstr(sg_errmsg(), "sg_image_write_png"));
-	assert_int_equal(sg_image_write_png(&a, "/nonexistent/dir/x.png"), SG_EIO);
+	EXPECT(SG_EIO, sg_image_write_png(&a, "/nonexistent/dir/x.png"));
 	assert_non_null(strstr(sg_errmsg(), "sg_image_write_png"));
 	assert_int_equal(errno, ENOENT); /* errno survives the message */
-	assert_int_equal(sg_image_read_png(&empty, "/nonexistent/x.png"), SG_EIO);
+	EXPECT(SG_EIO, sg_image_read_png(&empty, "/nonexistent/x.png"));
 	assert_non_null(strstr(sg_errmsg(), "sg_image_read_png"));
-	assert_int_equal(sg_image_read_png(NULL, "x"), SG_EINVAL);
+	EXPECT(SG_EINVAL, sg_image_read_png(NULL, "x"));
 	assert_non_null(strstr(sg_errmsg(), "sg_image_read_png"));
 	sg_image_free(&a);
 	sg_image_free(&b);

@@ -15,28 +15,15 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "render_util.h"
+#include "sgt_render.h"
 
 #define MODELS "/usr/share/assimp/models"
 
-static sg_scene *scene;
-
-static int setup(void **st)
-{
-	(void)st;
-	return sg_scene_create(NULL, &scene) == SG_OK ? 0 : -1;
-}
-
-static int teardown(void **st)
-{
-	(void)st;
-	return sg_scene_destroy(scene) == SG_OK ? 0 : -1;
-}
 
 static void counts(uint64_t *n)
 {
 	sg_scene_stats s;
-	ROK(sg_scene_stats_get(scene, &s));
+	OK(sg_scene_stats_get(scene, &s));
 	*n = s.nodes + s.prims + s.textures;
 }
 
@@ -57,17 +44,17 @@ static void test_formats(void **st)
 		sg_node n;
 		sg_model_info inf;
 		sg_bounds b;
-		ROK(sg_model_load(scene, f[i].file, NULL, &n, &inf));
+		OK(sg_model_load(scene, f[i].file, NULL, &n, &inf));
 		if (inf.triangles != f[i].triangles)
 			fail_msg("%s: %u triangles, expected %u", f[i].file, inf.triangles, f[i].triangles);
 		/* Scaled to size 1 and centred: the node's matrix maps the file's
 		 * bounds onto an extent of 1 around the origin. */
-		ROK(sg_node_get_bounds(scene, n, &b));
+		OK(sg_node_get_bounds(scene, n, &b));
 		assert_false(b.empty);
 		{
 			float m[16], ext = 0;
 			int k;
-			ROK(sg_node_get_local_matrix(scene, n, m));
+			OK(sg_node_get_local_matrix(scene, n, m));
 			for (k = 0; k < 3; k++) {
 				float e = (b.max[k] - b.min[k]) * m[0];
 				float c = 0.5f * (b.max[k] + b.min[k]) * m[0] + m[12 + k];
@@ -90,16 +77,16 @@ static void test_lod_levels_simplify(void **st)
 	(void)st;
 	sg_model_options_default(&o);
 	o.lod_levels = 3;
-	ROK(sg_model_load(scene, MODELS "/OBJ/WusonOBJ.obj", &o, &n, &inf));
+	OK(sg_model_load(scene, MODELS "/OBJ/WusonOBJ.obj", &o, &n, &inf));
 	assert_true(inf.lod_triangles[0] == inf.triangles);
 	assert_true(inf.lod_triangles[1] < inf.lod_triangles[0] / 2);
 	assert_true(inf.lod_triangles[2] < inf.lod_triangles[1]);
 	assert_true(inf.lod_triangles[2] > 0);
-	ROK(sg_node_get_children(scene, n, kids, 8, &c));
+	OK(sg_node_get_children(scene, n, kids, 8, &c));
 	assert_int_equal(c, 1);
-	ROK(sg_node_get_kind(scene, kids[0], &kind));
+	OK(sg_node_get_kind(scene, kids[0], &kind));
 	assert_int_equal(kind, SG_NODE_LOD);
-	ROK(sg_node_get_children(scene, kids[0], kids, 8, &c));
+	OK(sg_node_get_children(scene, kids[0], kids, 8, &c));
 	assert_int_equal(c, 3);
 }
 
@@ -111,12 +98,12 @@ static void test_renders(void **st)
 	long lit = 0;
 	size_t i;
 	(void)st;
-	ROK(sg_node_create(scene, &root));
-	ru_camera(scene, root, 0, 0, 2.2f);
-	ROK(sg_model_load(scene, MODELS "/OBJ/spider.obj", NULL, &n, NULL));
-	ROK(sg_node_merge(scene, root, n)); /* the loader's detached subgraph */
+	OK(sg_node_create(scene, &root));
+	sgt_camera(scene, root, 0, 0, 2.2f);
+	OK(sg_model_load(scene, MODELS "/OBJ/spider.obj", NULL, &n, NULL));
+	OK(sg_node_merge(scene, root, n)); /* the loader's detached subgraph */
 	sg_pipe_config_default(&c, 160, 120);
-	im = ru_render(scene, root, &c);
+	im = sgt_render(scene, root, &c);
 	for (i = 0; i < (size_t)im.width * im.height; i++)
 		lit += im.rgba[4 * i] > 20 || im.rgba[4 * i + 1] > 20;
 	assert_true(lit > 500); /* the spider covers part of the view */
@@ -175,7 +162,7 @@ static void test_bad_files_create_nothing(void **st)
 			if (s != SG_OK)
 				assert_int_equal(s, SG_EIO);
 			else
-				ROK(sg_node_destroy(scene, n)); /* count it out again below */
+				OK(sg_node_destroy(scene, n)); /* count it out again below */
 			unlink(path);
 		}
 		free(buf);
@@ -200,12 +187,6 @@ static void test_bad_files_create_nothing(void **st)
 }
 
 
-static double secs(void)
-{
-	struct timespec t;
-	clock_gettime(CLOCK_MONOTONIC, &t);
-	return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 /* A FIFO blocked for ever in fopen; a device, socket or directory must
  * not be read either.  alarm: a regression hangs, and this ends it. */
@@ -236,10 +217,10 @@ static void test_not_regular_files(void **st)
 	alarm(60);
 	counts(&before);
 	for (i = 0; i < 4; i++) {
-		double t0 = secs();
+		double t0 = sgt_now();
 		assert_int_equal(sg_model_load(scene, paths[i], NULL, &n, NULL), SG_EIO);
 		assert_non_null(strstr(sg_errmsg(), i == 0 ? "FIFO" : i == 1 ? "device" : i == 2 ? "socket" : "directory"));
-		assert_true(secs() - t0 < 1.0);
+		assert_true(sgt_now() - t0 < 1.0);
 	}
 	/* A file the model refers to is checked the same way: a glTF whose
 	 * buffer is the FIFO. */
@@ -306,7 +287,7 @@ static void test_declared_counts_bounded(void **st)
 	counts(&before);
 	for (i = 0; i < sizeof f / sizeof f[0]; i++) {
 		sg_model_options o;
-		double t0 = secs();
+		double t0 = sgt_now();
 		sg_model_options_default(&o);
 		if (f[i].text && !strcmp(f[i].ext, "glb")) {
 			/* glTF binary: 12-byte header, then the JSON chunk (padded to 4);
@@ -337,10 +318,10 @@ static void test_declared_counts_bounded(void **st)
 				o.limits.file_bytes = 1000;
 		}
 		if (sg_model_load(scene, path, &o, &n, NULL) != f[i].want)
-			fail_msg("case %zu (%s): expected %s, got: %s", i, f[i].ext, sg_strerror(f[i].want), sg_errmsg());
+			fail_msg("case %zu (%s): expected %s, got: %s", i, f[i].ext, sgt_name(f[i].want), sg_errmsg());
 		if (!strstr(sg_errmsg(), f[i].limit))
 			fail_msg("case %zu: message does not name '%s': %s", i, f[i].limit, sg_errmsg());
-		assert_true(secs() - t0 < 5.0); /* refused, not parsed */
+		assert_true(sgt_now() - t0 < 5.0); /* refused, not parsed */
 		if (f[i].text)
 			unlink(path);
 	}
@@ -371,7 +352,7 @@ static void test_assimp_failures_contained(void **st)
 	counts(&after);
 	assert_int_equal(before, after);
 	/* The importer's process does not stay behind. */
-	ROK(sg_model_load(scene, MODELS "/PLY/cube.ply", NULL, &n, NULL));
+	OK(sg_model_load(scene, MODELS "/PLY/cube.ply", NULL, &n, NULL));
 }
 
 /* Large and well-formed within the limits: a binary PLY grid of 360,000
@@ -405,7 +386,7 @@ static void test_large_model_loads(void **st)
 			fwrite(t2, sizeof t2, 1, f);
 		}
 	fclose(f);
-	ROK(sg_model_load(scene, path, NULL, &n, &inf));
+	OK(sg_model_load(scene, path, NULL, &n, &inf));
 	assert_int_equal(inf.triangles, 2 * (G - 1) * (G - 1));
 	unlink(path);
 	rmdir(dir);
@@ -428,12 +409,12 @@ static void test_normalise_extremes(void **st)
 	assert_non_null(mkdtemp(dir));
 	snprintf(path, sizeof path, "%s/huge.obj", dir);
 	write_file(path, huge, strlen(huge));
-	ROK(sg_model_load(scene, path, NULL, &n, NULL));
-	ROK(sg_node_get_local_matrix(scene, n, m));
+	OK(sg_model_load(scene, path, NULL, &n, NULL));
+	OK(sg_node_get_local_matrix(scene, n, m));
 	for (k = 0; k < 16; k++)
 		assert_true(isfinite(m[k]));
 	assert_true(m[0] > 0);
-	ROK(sg_node_get_bounds(scene, n, &b));
+	OK(sg_node_get_bounds(scene, n, &b));
 	for (k = 0; k < 3; k++)
 		assert_true(isfinite(b.min[k]) && isfinite(b.max[k]));
 	snprintf(path, sizeof path, "%s/tiny.obj", dir);
@@ -462,5 +443,5 @@ int main(void)
 		cmocka_unit_test(test_large_model_loads),
 		cmocka_unit_test(test_normalise_extremes),
 	};
-	return cmocka_run_group_tests(tests, setup, teardown);
+	return cmocka_run_group_tests(tests, sgt_group_setup, sgt_group_teardown);
 }

@@ -18,10 +18,10 @@
  */
 #include "sgt.h"
 
-static int is_backend(const char *name) { return strcmp(sg_backend_name(), name) == 0; }
 /* The non-blocking backends (rcu, epoch) make the promises the "rcu" tests
- * check; only the baseline makes writers wait for readers. */
-static int writers_overlap(void) { return !is_backend("mutex"); }
+ * check; only the baseline makes writers wait for readers.  Each backend
+ * says which in its backend.cmake (sgt.h). */
+static int writers_overlap(void) { return sgt_writers_overlap_readers(); }
 
 /* Waits up to `sec` seconds for *flag; returns whether it was set. */
 static int wait_flag(_Atomic int *flag, double sec)
@@ -198,7 +198,7 @@ static void test_mutex_writer_waits_for_reader(void **state)
 	pthread_t rt, wt;
 	uint64_t v;
 	(void)state;
-	if (!is_backend("mutex")) {
+	if (writers_overlap()) {
 		print_message("skipped: the %s backend lets writers run while readers read by design "
 		              "(test_rcu_writer_overlaps_reader checks that)\n",
 		              sg_backend_name());
@@ -290,8 +290,8 @@ static void test_getter_during_txn(void **state)
 
 /*
  * No argument: all three tests (the other backend's skips itself).  "rcu",
- * "mutex": that backend's test alone, exit status 77 (skipped, for ctest)
- * on the other backend.  "common": the test both backends run.
+ * "mutex": that policy's test alone, exit status 77 (skipped, for ctest)
+ * on a backend that promises the other.  "common": the test both run.
  */
 int main(int argc, char **argv)
 {
@@ -300,17 +300,22 @@ int main(int argc, char **argv)
 		cmocka_unit_test(test_mutex_writer_waits_for_reader),
 		cmocka_unit_test(test_getter_during_txn),
 	};
+	const struct CMUnitTest overlap[] = {cmocka_unit_test(test_rcu_writer_overlaps_reader)};
+	const struct CMUnitTest wait[] = {cmocka_unit_test(test_mutex_writer_waits_for_reader)};
+	const struct CMUnitTest common[] = {cmocka_unit_test(test_getter_during_txn)};
 	const char *which = argc > 1 ? argv[1] : "";
-	if (!strcmp(which, "rcu") || !strcmp(which, "mutex")) {
-		if (!strcmp(which, "rcu") ? !writers_overlap() : !is_backend(which)) {
+	int rcu = !strcmp(which, "rcu");
+	if (rcu || !strcmp(which, "mutex")) {
+		if (rcu != writers_overlap()) {
 			printf("SKIPPED: test_%s: the %s backend promises the opposite (test_overlap_%s checks it)\n",
-			       !strcmp(which, "rcu") ? "rcu_writer_overlaps_reader" : "mutex_writer_waits_for_reader",
-			       sg_backend_name(), sg_backend_name());
+			       rcu ? "rcu_writer_overlaps_reader" : "mutex_writer_waits_for_reader", sg_backend_name(),
+			       rcu ? "mutex" : "rcu");
 			return 77;
 		}
-		return _cmocka_run_group_tests(which, &all[!strcmp(which, "rcu") ? 0 : 1], 1, NULL, NULL);
+		return rcu ? cmocka_run_group_tests_name("rcu", overlap, NULL, NULL)
+		           : cmocka_run_group_tests_name("mutex", wait, NULL, NULL);
 	}
 	if (!strcmp(which, "common"))
-		return _cmocka_run_group_tests("overlap", &all[2], 1, NULL, NULL);
+		return cmocka_run_group_tests_name("overlap", common, NULL, NULL);
 	return cmocka_run_group_tests_name("overlap", all, NULL, NULL);
 }

@@ -7,35 +7,27 @@
 #include <pthread.h>
 #include <stdatomic.h>
 
-#include "render_util.h"
+#include "sgt_render.h"
 
 #define W 320
 #define H 240
 
-static sg_scene *scene;
 static sg_node root, boxn[3];
 static sg_prim box;
 
 static int setup(void **st)
 {
 	int i;
-	(void)st;
-	if (sg_scene_create(NULL, &scene))
+	if (sgt_group_setup(st))
 		return -1;
-	ROK(sg_node_create(scene, &root));
-	ru_camera(scene, root, 0, 0, 6);
-	box = ru_box(scene, NULL);
+	OK(sg_node_create(scene, &root));
+	sgt_camera(scene, root, 0, 0, 6);
+	box = sgt_box_prim(scene, NULL);
 	for (i = 0; i < 3; i++) {
-		boxn[i] = ru_node(scene, root, (float)(i - 1) * 1.6f, 0, 0);
-		ROK(sg_node_add_prim(scene, boxn[i], box));
+		boxn[i] = sgt_node_at(scene, root, (float)(i - 1) * 1.6f, 0, 0);
+		OK(sg_node_add_prim(scene, boxn[i], box));
 	}
 	return 0;
-}
-
-static int teardown(void **st)
-{
-	(void)st;
-	return sg_scene_destroy(scene) == SG_OK ? 0 : -1;
 }
 
 /* Where a point of the camera frame lands in a W x H image (camera at z=6,
@@ -52,7 +44,7 @@ static sg_pipe *pipe_new(void)
 	sg_pipe_config c;
 	sg_pipe *p;
 	sg_pipe_config_default(&c, W, H);
-	ROK(sg_pipe_create(scene, &c, &p));
+	OK(sg_pipe_create(scene, &c, &p));
 	return p;
 }
 
@@ -65,7 +57,7 @@ static void test_known_objects(void **st)
 		sg_pick_hit h;
 		int x, y;
 		project((float)(i - 1) * 1.6f, 0, 0.5f, &x, &y);
-		ROK(sg_pipe_pick(p, root, x, y, &h));
+		OK(sg_pipe_pick(p, root, x, y, &h));
 		assert_int_equal(h.node.id, boxn[i].id);
 		assert_int_equal(h.prim.id, box.id);
 		assert_true(fabsf(h.point[2] - 0.5f) < 1e-3f); /* the front face */
@@ -77,18 +69,18 @@ static void test_known_objects(void **st)
 		sg_pick_hit h;
 		assert_int_equal(sg_pipe_pick(p, root, 2, 2, &h), SG_ENOENT); /* background */
 	}
-	ROK(sg_pipe_destroy(p));
+	OK(sg_pipe_destroy(p));
 }
 
 static void test_all_hits_sorted(void **st)
 {
 	sg_pipe *p = pipe_new();
-	sg_node behind = ru_node(scene, root, 0, 0, -3);
+	sg_node behind = sgt_node_at(scene, root, 0, 0, -3);
 	sg_pick_hit h[16];
 	size_t n, i;
 	(void)st;
-	ROK(sg_node_add_prim(scene, behind, box));
-	ROK(sg_pipe_pick_all(p, root, W / 2, H / 2, h, 16, &n));
+	OK(sg_node_add_prim(scene, behind, box));
+	OK(sg_pipe_pick_all(p, root, W / 2, H / 2, h, 16, &n));
 	/* Front and back face of the middle box, then of the one behind it. */
 	assert_int_equal(n, 4);
 	for (i = 1; i < n; i++)
@@ -98,42 +90,42 @@ static void test_all_hits_sorted(void **st)
 	assert_true(fabsf(h[0].point[2] - 0.5f) < 1e-3f && fabsf(h[1].point[2] + 0.5f) < 1e-3f);
 	assert_true(fabsf(h[2].point[2] + 2.5f) < 1e-3f && fabsf(h[3].point[2] + 3.5f) < 1e-3f);
 	/* Fewer slots than hits: the nearest ones, and the full count. */
-	ROK(sg_pipe_pick_all(p, root, W / 2, H / 2, h, 1, &n));
+	OK(sg_pipe_pick_all(p, root, W / 2, H / 2, h, 1, &n));
 	assert_int_equal(n, 4);
 	assert_int_equal(h[0].node.id, boxn[1].id);
-	ROK(sg_node_destroy(scene, behind));
-	ROK(sg_pipe_destroy(p));
+	OK(sg_node_destroy(scene, behind));
+	OK(sg_pipe_destroy(p));
 }
 
 static void test_through_transforms(void **st)
 {
 	sg_pipe *p = pipe_new();
-	sg_node parent = ru_node(scene, root, 0, 1.5f, 0), child;
+	sg_node parent = sgt_node_at(scene, root, 0, 1.5f, 0), child;
 	float sc[3] = {0.5f, 0.5f, 0.5f}, axis[3] = {0, 0, 1};
 	sg_pick_hit h;
 	int x, y;
 	(void)st;
-	ROK(sg_node_set_scale(scene, parent, sc));
-	ROK(sg_node_set_rotate(scene, parent, (float)M_PI / 4, axis));
-	child = ru_node(scene, parent, 0, 0, 2); /* z = 2 in the parent: 1 after its scale */
-	ROK(sg_node_add_prim(scene, child, box));
+	OK(sg_node_set_scale(scene, parent, sc));
+	OK(sg_node_set_rotate(scene, parent, (float)M_PI / 4, axis));
+	child = sgt_node_at(scene, parent, 0, 0, 2); /* z = 2 in the parent: 1 after its scale */
+	OK(sg_node_add_prim(scene, child, box));
 	/* Its front face lies at z = 1 + 0.25; centre (0, 1.5). */
 	project(0, 1.5f, 1.25f, &x, &y);
-	ROK(sg_pipe_pick(p, root, x, y, &h));
+	OK(sg_pipe_pick(p, root, x, y, &h));
 	assert_int_equal(h.node.id, child.id);
 	assert_true(fabsf(h.point[2] - 1.25f) < 1e-3f);
 	assert_true(fabsf(h.point[1] - 1.5f) < 0.05f);
 	/* Switched off: not hit; masked into the 2D pass: not hit. */
-	ROK(sg_node_set_switch(scene, parent, -1));
+	OK(sg_node_set_switch(scene, parent, -1));
 	assert_int_equal(sg_pipe_pick(p, root, x, y, &h), SG_ENOENT);
-	ROK(sg_node_set_group(scene, parent));
-	ROK(sg_node_set_mask(scene, child, SG_PASS_2D | SG_CHANNEL_BOTH));
+	OK(sg_node_set_group(scene, parent));
+	OK(sg_node_set_mask(scene, child, SG_PASS_2D | SG_CHANNEL_BOTH));
 	assert_int_equal(sg_pipe_pick(p, root, x, y, &h), SG_ENOENT);
-	ROK(sg_node_set_mask(scene, child, SG_MASK_DEFAULT));
-	ROK(sg_pipe_pick(p, root, x, y, &h));
-	ROK(sg_node_destroy(scene, child));
-	ROK(sg_node_destroy(scene, parent));
-	ROK(sg_pipe_destroy(p));
+	OK(sg_node_set_mask(scene, child, SG_MASK_DEFAULT));
+	OK(sg_pipe_pick(p, root, x, y, &h));
+	OK(sg_node_destroy(scene, child));
+	OK(sg_node_destroy(scene, parent));
+	OK(sg_pipe_destroy(p));
 }
 
 static void test_tile_of_a_wall(void **st)
@@ -147,7 +139,7 @@ static void test_tile_of_a_wall(void **st)
 	c.display_height = H;
 	c.tile_x = W / 2; /* the top-right tile */
 	c.tile_y = 0;
-	ROK(sg_pipe_create(scene, &c, &tile));
+	OK(sg_pipe_create(scene, &c, &tile));
 	for (y = 0; y < H / 2; y += 7)
 		for (x = W / 2; x < W; x += 9) {
 			sg_pick_hit a, b;
@@ -162,11 +154,11 @@ static void test_tile_of_a_wall(void **st)
 	project(1.6f, 0.4f, 0.5f, &x, &y);
 	{
 		sg_pick_hit h;
-		ROK(sg_pipe_pick(tile, root, x - W / 2, y, &h));
+		OK(sg_pipe_pick(tile, root, x - W / 2, y, &h));
 		assert_int_equal(h.node.id, boxn[2].id);
 	}
-	ROK(sg_pipe_destroy(tile));
-	ROK(sg_pipe_destroy(whole));
+	OK(sg_pipe_destroy(tile));
+	OK(sg_pipe_destroy(whole));
 }
 
 struct other { sg_pipe *p; sg_status st; };
@@ -196,10 +188,10 @@ static void test_refusals(void **st)
 	assert_int_equal(pthread_create(&th, NULL, other_thread, &o), 0);
 	pthread_join(th, NULL);
 	assert_int_equal(o.st, SG_ETHREAD);
-	ROK(sg_pipe_frame_begin(p, root));
+	OK(sg_pipe_frame_begin(p, root));
 	assert_int_equal(sg_pipe_pick(p, root, 1, 1, &h), SG_ESTATE);
-	ROK(sg_pipe_wait(p));
-	ROK(sg_pipe_destroy(p));
+	OK(sg_pipe_wait(p));
+	OK(sg_pipe_destroy(p));
 }
 
 /* A writer moves the middle box up and back, in transactions; every pick
@@ -244,10 +236,10 @@ static void test_while_writers_edit(void **st)
 	}
 	atomic_store(&stop, 1);
 	pthread_join(th, NULL);
-	ROK(sg_node_set_translate(scene, boxn[1], t0));
+	OK(sg_node_set_translate(scene, boxn[1], t0));
 	printf("picks while moving: %d hits, %d misses\n", hits, misses);
 	assert_true(hits > 0);
-	ROK(sg_pipe_destroy(p));
+	OK(sg_pipe_destroy(p));
 }
 
 int main(void)
@@ -260,5 +252,5 @@ int main(void)
 		cmocka_unit_test(test_refusals),
 		cmocka_unit_test(test_while_writers_edit),
 	};
-	return cmocka_run_group_tests(tests, setup, teardown);
+	return cmocka_run_group_tests(tests, setup, sgt_group_teardown);
 }

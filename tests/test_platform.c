@@ -13,12 +13,11 @@
 
 #include "render/platform.h"
 #include "render/render.h"
-#include "render_util.h"
+#include "sgt_render.h"
 
 #define W 160
 #define H 120
 
-static sg_scene *scene;
 static sg_node root;
 
 /* Lit boxes, a textured quad and a transparent box in front. */
@@ -29,7 +28,7 @@ static sg_node build(void)
 	float axis[3] = {1, 1, 0};
 	sg_texture_params tp = {SG_FILTER_NEAREST, SG_FILTER_NEAREST, SG_WRAP_CLAMP, SG_WRAP_CLAMP, 0};
 	sg_node r, n;
-	sg_prim box = ru_box(scene, NULL), q = ru_quad(scene, 0.6f);
+	sg_prim box = sgt_box_prim(scene, NULL), q = sgt_quad_prim(scene, 0.6f);
 	sg_texture t;
 	int i;
 	for (i = 0; i < T * T; i++) {
@@ -37,39 +36,32 @@ static sg_node build(void)
 		tex[4 * i + 1] = tex[4 * i + 2] = (i + i / T) & 1 ? 255 : 0;
 		tex[4 * i + 3] = 255;
 	}
-	ROK(sg_node_create(scene, &r));
-	ru_camera(scene, r, 0, 0, 6);
+	OK(sg_node_create(scene, &r));
+	sgt_camera(scene, r, 0, 0, 6);
 	for (i = 0; i < 3; i++) {
-		n = ru_node(scene, r, (float)(i - 1) * 1.6f, 0.8f, 0);
-		ROK(sg_node_set_rotate(scene, n, 0.6f, axis));
-		ru_diffuse(scene, n, i == 0, i == 1, i == 2, 1);
-		ROK(sg_node_add_prim(scene, n, box));
+		n = sgt_node_at(scene, r, (float)(i - 1) * 1.6f, 0.8f, 0);
+		OK(sg_node_set_rotate(scene, n, 0.6f, axis));
+		sgt_diffuse(scene, n, i == 0, i == 1, i == 2, 1);
+		OK(sg_node_add_prim(scene, n, box));
 	}
-	n = ru_node(scene, r, -1, -1, 0);
-	ROK(sg_texture_create(scene, T, T, tex, SG_COPY, NULL, NULL, &t));
-	ROK(sg_texture_set_params(scene, t, &tp));
-	ROK(sg_prim_set_texture(scene, q, t));
-	ROK(sg_node_add_prim(scene, n, q));
-	n = ru_node(scene, r, 0.8f, -0.8f, 1);
-	ru_diffuse(scene, n, 1, 1, 0, 0.5f);
-	ROK(sg_node_add_prim(scene, n, box));
+	n = sgt_node_at(scene, r, -1, -1, 0);
+	OK(sg_texture_create(scene, T, T, tex, SG_COPY, NULL, NULL, &t));
+	OK(sg_texture_set_params(scene, t, &tp));
+	OK(sg_prim_set_texture(scene, q, t));
+	OK(sg_node_add_prim(scene, n, q));
+	n = sgt_node_at(scene, r, 0.8f, -0.8f, 1);
+	sgt_diffuse(scene, n, 1, 1, 0, 0.5f);
+	OK(sg_node_add_prim(scene, n, box));
 	return r;
 }
 
 static int setup(void **st)
 {
-	(void)st;
 	unsetenv("SG_PLATFORM");
-	if (sg_scene_create(NULL, &scene) != SG_OK)
+	if (sgt_group_setup(st))
 		return -1;
 	root = build();
 	return 0;
-}
-
-static int teardown(void **st)
-{
-	(void)st;
-	return sg_scene_destroy(scene) == SG_OK ? 0 : -1;
 }
 
 /* The platforms this build and machine have, as configurations. */
@@ -98,12 +90,12 @@ static sg_image render_eye(const sg_pipe_config *c, int eye)
 {
 	sg_pipe *p;
 	sg_image im = {0};
-	ROK(sg_pipe_create(scene, c, &p));
+	OK(sg_pipe_create(scene, c, &p));
 	assert_int_equal(sg_pipe_platform(p), c->platform);
-	ROK(sg_pipe_frame(p, root));
-	ROK(sg_pipe_flush(p));
-	ROK(sg_pipe_read_image(p, eye, &im));
-	ROK(sg_pipe_destroy(p));
+	OK(sg_pipe_frame(p, root));
+	OK(sg_pipe_flush(p));
+	OK(sg_pipe_read_image(p, eye, &im));
+	OK(sg_pipe_destroy(p));
 	return im;
 }
 
@@ -152,7 +144,7 @@ static void test_same_images(void **st)
 				ref = im;
 				continue;
 			}
-			ROK(sg_image_compare(&im, &ref, 0, &nd, &md));
+			OK(sg_image_compare(&im, &ref, 0, &nd, &md));
 			if (getenv("SG_PLATFORM_DIFF"))
 				printf("variant %d %s/%d: %ld pixels, max %d\n", v, sg_platform_name(pl[i]), dev[i], nd, md);
 			if (md > 1 || nd > (long)W * H / 100 ||
@@ -190,20 +182,20 @@ static void test_turns_in_one_thread(void **st)
 	for (i = 0; i < n; i++) {
 		sg_pipe_config c;
 		cfg_at(&c, pl[i], dev[i]);
-		ROK(sg_pipe_create(scene, &c, &p[i]));
+		OK(sg_pipe_create(scene, &c, &p[i]));
 	}
 	for (f = 0; f < 3; f++)
 		for (i = 0; i < n; i++) {
 			long nd = 0;
 			int md = 0;
-			ROK(sg_pipe_frame(p[i], root));
-			ROK(sg_pipe_read_image(p[i], 0, &im));
-			ROK(sg_image_compare(&im, &alone[i], 0, &nd, &md));
+			OK(sg_pipe_frame(p[i], root));
+			OK(sg_pipe_read_image(p[i], 0, &im));
+			OK(sg_image_compare(&im, &alone[i], 0, &nd, &md));
 			assert_int_equal(nd, 0);
 			sg_image_free(&im);
 		}
 	for (i = 0; i < n; i++) {
-		ROK(sg_pipe_destroy(p[i]));
+		OK(sg_pipe_destroy(p[i]));
 		sg_image_free(&alone[i]);
 	}
 }
@@ -218,28 +210,28 @@ static void test_selection(void **st)
 		hw |= !sg_plat_egl_device_is_software(d);
 	/* Automatic: a hardware device, else EGL on llvmpipe, else OSMesa. */
 	cfg_at(&c, SG_PLATFORM_AUTO, -1);
-	ROK(sg_pipe_create(scene, &c, &p));
+	OK(sg_pipe_create(scene, &c, &p));
 	assert_int_equal(sg_pipe_platform(p),
 	                 hw ? SG_PLATFORM_EGL_DEVICE
 	                    : sg_plat_egl && sg_plat_egl_surfaceless() ? SG_PLATFORM_EGL_SURFACELESS : SG_PLATFORM_OSMESA);
-	ROK(sg_pipe_destroy(p));
+	OK(sg_pipe_destroy(p));
 	if (!sg_plat_egl)
 		goto refusals; /* an OSMesa-only build: the EGL forms are refused below */
 	/* The environment overrides the configuration, for every form. */
 	cfg_at(&c, SG_PLATFORM_AUTO, -1);
 	setenv("SG_PLATFORM", "egl-device", 1);
-	ROK(sg_pipe_create(scene, &c, &p));
+	OK(sg_pipe_create(scene, &c, &p));
 	assert_int_equal(sg_pipe_platform(p), SG_PLATFORM_EGL_DEVICE);
-	ROK(sg_pipe_destroy(p));
+	OK(sg_pipe_destroy(p));
 	setenv("SG_PLATFORM", "egl-device:0", 1);
-	ROK(sg_pipe_create(scene, &c, &p));
+	OK(sg_pipe_create(scene, &c, &p));
 	assert_int_equal(sg_pipe_platform(p), SG_PLATFORM_EGL_DEVICE);
-	ROK(sg_pipe_destroy(p));
+	OK(sg_pipe_destroy(p));
 	setenv("SG_PLATFORM", "egl", 1);
 	c.platform = SG_PLATFORM_OSMESA;
-	ROK(sg_pipe_create(scene, &c, &p));
+	OK(sg_pipe_create(scene, &c, &p));
 	assert_int_equal(sg_pipe_platform(p), SG_PLATFORM_EGL_SURFACELESS);
-	ROK(sg_pipe_destroy(p));
+	OK(sg_pipe_destroy(p));
 refusals:
 	/* Refusals create nothing and leave out alone. */
 	p = NULL;
@@ -262,9 +254,9 @@ refusals:
 	/* OSMesa: there, or refused as a platform the build lacks. */
 	cfg_at(&c, SG_PLATFORM_OSMESA, -1);
 	if (sg_plat_osmesa) {
-		ROK(sg_pipe_create(scene, &c, &p));
+		OK(sg_pipe_create(scene, &c, &p));
 		assert_int_equal(sg_pipe_platform(p), SG_PLATFORM_OSMESA);
-		ROK(sg_pipe_destroy(p));
+		OK(sg_pipe_destroy(p));
 		p = NULL;
 	} else {
 		assert_int_equal(sg_pipe_create(scene, &c, &p), SG_EGL);
@@ -329,8 +321,8 @@ static void test_threads(void **st)
 		long nd = 0;
 		int md = 0;
 		pthread_join(id[i], NULL);
-		ROK(t[i].st);
-		ROK(sg_image_compare(&t[i].im, t[i].pl == SG_PLATFORM_OSMESA ? &ref_osmesa : &ref, 0, &nd, &md));
+		OK(t[i].st);
+		OK(sg_image_compare(&t[i].im, t[i].pl == SG_PLATFORM_OSMESA ? &ref_osmesa : &ref, 0, &nd, &md));
 		assert_int_equal(nd, 0);
 		sg_image_free(&t[i].im);
 	}
@@ -356,9 +348,9 @@ static void test_nothing_left(void **st)
 			sg_pipe_stats s;
 			cfg_at(&c, pl[i], dev[i]);
 			c.retained = r ? SG_RETAINED_BUFFERS : SG_RETAINED_DISPLAY_LISTS;
-			ROK(sg_pipe_create(scene, &c, &p));
-			ROK(sg_pipe_frame(p, root));
-			ROK(sg_pipe_stats_get(p, &s));
+			OK(sg_pipe_create(scene, &c, &p));
+			OK(sg_pipe_frame(p, root));
+			OK(sg_pipe_stats_get(p, &s));
 			assert_true(s.gl_alive >= 2); /* the box and the quad, and the texture */
 			sg_make_current(p);
 			/* Buffers: a name per array (positions, normals, texcoords). */
@@ -366,7 +358,7 @@ static void test_nothing_left(void **st)
 				assert_true(sg_gl_names_alive(p) >= s.gl_alive);
 			else
 				assert_int_equal(sg_gl_names_alive(p), s.gl_alive);
-			ROK(sg_pipe_destroy(p));
+			OK(sg_pipe_destroy(p));
 		}
 	assert_int_equal(sg_plat_names_left(), 0);
 	assert_int_equal(sg_plat_contexts_alive(), 0);
@@ -382,5 +374,5 @@ int main(void)
 		cmocka_unit_test(test_threads),
 		cmocka_unit_test(test_nothing_left),
 	};
-	return cmocka_run_group_tests(tests, setup, teardown);
+	return cmocka_run_group_tests(tests, setup, sgt_group_teardown);
 }

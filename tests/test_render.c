@@ -5,24 +5,11 @@
  * both retained paths drawing the same image, properties carried packed or
  * merged drawing the same image).
  */
-#include "render_util.h"
+#include "sgt_render.h"
 
 #define W 320
 #define H 240
 
-static sg_scene *scene;
-
-static int setup(void **st)
-{
-	(void)st;
-	return sg_scene_create(NULL, &scene) == SG_OK ? 0 : -1;
-}
-
-static int teardown(void **st)
-{
-	(void)st;
-	return sg_scene_destroy(scene) == SG_OK ? 0 : -1;
-}
 
 static sg_node lit_scene(void)
 {
@@ -30,14 +17,14 @@ static sg_node lit_scene(void)
 	sg_prim box;
 	float axis[3] = {1, 1, 0};
 	int i;
-	ROK(sg_node_create(scene, &root));
-	ru_camera(scene, root, 0, 0, 6);
-	box = ru_box(scene, NULL);
+	OK(sg_node_create(scene, &root));
+	sgt_camera(scene, root, 0, 0, 6);
+	box = sgt_box_prim(scene, NULL);
 	for (i = 0; i < 3; i++) {
-		n = ru_node(scene, root, (float)(i - 1) * 1.6f, 0, 0);
-		ROK(sg_node_set_rotate(scene, n, 0.6f, axis));
-		ru_diffuse(scene, n, i == 0, i == 1, i == 2, 1);
-		ROK(sg_node_add_prim(scene, n, box));
+		n = sgt_node_at(scene, root, (float)(i - 1) * 1.6f, 0, 0);
+		OK(sg_node_set_rotate(scene, n, 0.6f, axis));
+		sgt_diffuse(scene, n, i == 0, i == 1, i == 2, 1);
+		OK(sg_node_add_prim(scene, n, box));
 	}
 	return root;
 }
@@ -55,18 +42,18 @@ static void test_lit_golden(void **st)
 	const unsigned char *px;
 	(void)st;
 	cfg_init(&c, SG_MODE_MULTISTAGE);
-	im = ru_render(scene, lit_scene(), &c);
+	im = sgt_render(scene, lit_scene(), &c);
 	/* The left box is red, the middle green, the right blue. */
-	px = ru_px(&im, 160 - 82, 120);
+	px = sgt_px(&im, 160 - 82, 120);
 	assert_true(px[0] > 100 && px[1] < 40 && px[2] < 40);
-	px = ru_px(&im, 160, 120);
+	px = sgt_px(&im, 160, 120);
 	assert_true(px[1] > 100 && px[0] < 40 && px[2] < 40);
-	px = ru_px(&im, 160 + 82, 120);
+	px = sgt_px(&im, 160 + 82, 120);
 	assert_true(px[2] > 100 && px[0] < 40 && px[1] < 40);
 	/* Background in the corner. */
-	px = ru_px(&im, 2, 2);
+	px = sgt_px(&im, 2, 2);
 	assert_true(px[0] == 0 && px[1] == 0 && px[2] == 0 && px[3] == 255);
-	ru_golden(&im, "lit");
+	sgt_golden(&im, "lit");
 	sg_image_free(&im);
 }
 
@@ -81,8 +68,8 @@ static void expect_every_mode(const sg_image *ref, sg_node root)
 		for (r = 0; r < 2; r++) {
 			cfg_init(&c, (sg_mode)m);
 			c.retained = r ? SG_RETAINED_BUFFERS : SG_RETAINED_DISPLAY_LISTS;
-			im = ru_render(scene, root, &c);
-			ROK(sg_image_compare(ref, &im, 0, &nd, &md));
+			im = sgt_render(scene, root, &c);
+			OK(sg_image_compare(ref, &im, 0, &nd, &md));
 			if (nd)
 				fail_msg("mode %d retained %d: %ld pixels differ (by up to %d)", m, r, nd, md);
 			sg_image_free(&im);
@@ -96,7 +83,7 @@ static void test_modes_and_retained_agree(void **st)
 	sg_node root = lit_scene();
 	(void)st;
 	cfg_init(&c, SG_MODE_MULTISTAGE);
-	ref = ru_render(scene, root, &c);
+	ref = sgt_render(scene, root, &c);
 	expect_every_mode(&ref, root);
 	sg_image_free(&ref);
 }
@@ -147,30 +134,30 @@ static sg_node props_scene(int merged, int none)
 	                   {SG_PROP_EMISSION | SG_PROP_OPACITY, .emission = {0.1f, 0.1f, 0.6f, 1}, .opacity = 0.6f}};
 	float axis[3] = {0, 1, 1};
 	sg_node root, grp, leaf;
-	sg_prim box = ru_box(scene, NULL);
+	sg_prim box = sgt_box_prim(scene, NULL);
 	int i;
-	ROK(sg_node_create(scene, &root));
-	ru_camera(scene, root, 0, 0, 6);
-	grp = ru_node(scene, root, 0, 0, 0);
+	OK(sg_node_create(scene, &root));
+	sgt_camera(scene, root, 0, 0, 6);
+	grp = sgt_node_at(scene, root, 0, 0, 0);
 	if (!merged && !none)
-		ROK(sg_node_set_props(scene, grp, &g));
+		OK(sg_node_set_props(scene, grp, &g));
 	/* The first leaf sets nothing (it draws the group's packed props), the
 	 * second sets its own over the group's, the third is turned (visit()
 	 * rather than the leaf path) and transparent. */
 	for (i = 0; i < 3; i++) {
 		sg_props m, gm;
-		leaf = ru_node(scene, grp, (float)(i - 1) * 1.6f, 0.2f * (float)i, 0);
+		leaf = sgt_node_at(scene, grp, (float)(i - 1) * 1.6f, 0.2f * (float)i, 0);
 		if (i == 2)
-			ROK(sg_node_set_rotate(scene, leaf, 0.5f, axis));
+			OK(sg_node_set_rotate(scene, leaf, 0.5f, axis));
 		props_over(&gm, &dflt, &g);
 		props_over(&m, &gm, &own[i]);
 		if (none)
 			;
 		else if (merged)
-			ROK(sg_node_set_props(scene, leaf, &m));
+			OK(sg_node_set_props(scene, leaf, &m));
 		else if (own[i].set)
-			ROK(sg_node_set_props(scene, leaf, &own[i]));
-		ROK(sg_node_add_prim(scene, leaf, box));
+			OK(sg_node_set_props(scene, leaf, &own[i]));
+		OK(sg_node_add_prim(scene, leaf, box));
 	}
 	return root;
 }
@@ -184,9 +171,9 @@ static void test_props_carried_as_merged(void **st)
 	int md;
 	(void)st;
 	cfg_init(&c, SG_MODE_MULTISTAGE);
-	ref = ru_render(scene, merged, &c);
-	bare = ru_render(scene, none, &c);
-	ROK(sg_image_compare(&ref, &bare, 0, &nd, &md));
+	ref = sgt_render(scene, merged, &c);
+	bare = sgt_render(scene, none, &c);
+	OK(sg_image_compare(&ref, &bare, 0, &nd, &md));
 	if (nd < 1000)
 		fail_msg("properties changed only %ld pixels", nd);
 	expect_every_mode(&ref, packed);
@@ -215,24 +202,24 @@ static void test_texture(void **st)
 			p[1] = p[2] = odd ? 255 : 0;
 			p[3] = 255;
 		}
-	ROK(sg_node_create(scene, &root));
-	ru_camera(scene, root, 0, 0, 2.5f);
-	n = ru_node(scene, root, 0, 0, 0);
+	OK(sg_node_create(scene, &root));
+	sgt_camera(scene, root, 0, 0, 2.5f);
+	n = sgt_node_at(scene, root, 0, 0, 0);
 	memset(&pr, 0, sizeof pr);
 	pr.set = SG_PROP_LIGHTING | SG_PROP_DIFFUSE;
 	pr.lighting = 0;
 	pr.diffuse[0] = pr.diffuse[1] = pr.diffuse[2] = pr.diffuse[3] = 1;
-	ROK(sg_node_set_props(scene, n, &pr));
-	q = ru_quad(scene, 1);
-	ROK(sg_texture_create(scene, T, T, tex, SG_COPY, NULL, NULL, &t));
-	ROK(sg_texture_set_params(scene, t, &tp));
-	ROK(sg_prim_set_texture(scene, q, t));
-	ROK(sg_node_add_prim(scene, n, q));
+	OK(sg_node_set_props(scene, n, &pr));
+	q = sgt_quad_prim(scene, 1);
+	OK(sg_texture_create(scene, T, T, tex, SG_COPY, NULL, NULL, &t));
+	OK(sg_texture_set_params(scene, t, &tp));
+	OK(sg_prim_set_texture(scene, q, t));
+	OK(sg_node_add_prim(scene, n, q));
 	cfg_init(&c, SG_MODE_MULTISTAGE);
-	im = ru_render(scene, root, &c);
+	im = sgt_render(scene, root, &c);
 	for (y = 40; y < 200; y++)
 		for (x = 80; x < 240; x++) {
-			const unsigned char *p = ru_px(&im, x, y);
+			const unsigned char *p = sgt_px(&im, x, y);
 			red += p[0] > 200 && p[1] < 30 && p[2] < 30;
 			white += p[0] > 200 && p[1] > 200 && p[2] > 200;
 		}
@@ -240,40 +227,40 @@ static void test_texture(void **st)
 	assert_true(red > 10000 && white > 10000);
 	assert_true(red + white > 160 * 160 * 95 / 100);
 	assert_true(abs(red - white) < (red + white) / 10);
-	ru_golden(&im, "textured");
+	sgt_golden(&im, "textured");
 	sg_image_free(&im);
 }
 
 static void test_transparency_back_to_front(void **st)
 {
 	sg_node root, near_, far_;
-	sg_prim q = ru_quad(scene, 3);
+	sg_prim q = sgt_quad_prim(scene, 3);
 	sg_props pr;
 	sg_pipe_config c;
 	sg_image im;
 	const unsigned char *px;
 	(void)st;
-	ROK(sg_node_create(scene, &root));
-	ru_camera(scene, root, 0, 0, 5);
+	OK(sg_node_create(scene, &root));
+	sgt_camera(scene, root, 0, 0, 5);
 	memset(&pr, 0, sizeof pr);
 	pr.set = SG_PROP_LIGHTING;
 	pr.lighting = 0;
-	ROK(sg_node_set_props(scene, root, &pr));
+	OK(sg_node_set_props(scene, root, &pr));
 	/* Graph order near first: only sorting draws the far one first. */
-	near_ = ru_node(scene, root, 0, 0, 1);
-	far_ = ru_node(scene, root, 0, 0, 0);
-	ru_diffuse(scene, near_, 0, 0, 1, 0.5f);
-	ru_diffuse(scene, far_, 1, 0, 0, 0.5f);
-	ROK(sg_node_add_prim(scene, near_, q));
-	ROK(sg_node_add_prim(scene, far_, q));
+	near_ = sgt_node_at(scene, root, 0, 0, 1);
+	far_ = sgt_node_at(scene, root, 0, 0, 0);
+	sgt_diffuse(scene, near_, 0, 0, 1, 0.5f);
+	sgt_diffuse(scene, far_, 1, 0, 0, 0.5f);
+	OK(sg_node_add_prim(scene, near_, q));
+	OK(sg_node_add_prim(scene, far_, q));
 	cfg_init(&c, SG_MODE_MULTISTAGE);
-	im = ru_render(scene, root, &c);
+	im = sgt_render(scene, root, &c);
 	/* red over black = (0.5,0,0); blue over that = (0.25,0,0.5). */
-	px = ru_px(&im, W / 2, H / 2);
+	px = sgt_px(&im, W / 2, H / 2);
 	if (!(px[0] >= 56 && px[0] <= 72 && px[2] >= 120 && px[2] <= 136 && px[1] < 8))
 		fail_msg("blend order wrong: got %d %d %d, want about 64 0 128", px[0], px[1], px[2]);
 	assert_int_equal(px[3], 255);
-	ru_golden(&im, "transparent");
+	sgt_golden(&im, "transparent");
 	sg_image_free(&im);
 }
 
@@ -281,17 +268,17 @@ static void lod_scene(sg_node *root, sg_node *cam)
 {
 	sg_node lod, fine, coarse;
 	float t[2] = {5, 20};
-	ROK(sg_node_create(scene, root));
+	OK(sg_node_create(scene, root));
 	*cam = *root;
-	ROK(sg_node_create(scene, &lod));
-	ROK(sg_node_add_child(scene, *root, lod));
-	fine = ru_node(scene, lod, 0, 0, 0);
-	coarse = ru_node(scene, lod, 0, 0, 0);
-	ru_diffuse(scene, fine, 1, 0, 0, 1);
-	ru_diffuse(scene, coarse, 0, 1, 0, 1);
-	ROK(sg_node_add_prim(scene, fine, ru_box(scene, NULL)));
-	ROK(sg_node_add_prim(scene, coarse, ru_box(scene, NULL)));
-	ROK(sg_node_set_lod(scene, lod, SG_LOD_DISTANCE, t, 2));
+	OK(sg_node_create(scene, &lod));
+	OK(sg_node_add_child(scene, *root, lod));
+	fine = sgt_node_at(scene, lod, 0, 0, 0);
+	coarse = sgt_node_at(scene, lod, 0, 0, 0);
+	sgt_diffuse(scene, fine, 1, 0, 0, 1);
+	sgt_diffuse(scene, coarse, 0, 1, 0, 1);
+	OK(sg_node_add_prim(scene, fine, sgt_box_prim(scene, NULL)));
+	OK(sg_node_add_prim(scene, coarse, sgt_box_prim(scene, NULL)));
+	OK(sg_node_set_lod(scene, lod, SG_LOD_DISTANCE, t, 2));
 }
 
 static void test_lod_by_distance(void **st)
@@ -305,13 +292,13 @@ static void test_lod_by_distance(void **st)
 	(void)st;
 	lod_scene(&root, &cam);
 	cfg_init(&c, SG_MODE_MULTISTAGE);
-	ROK(sg_pipe_create(scene, &c, &p));
+	OK(sg_pipe_create(scene, &c, &p));
 	for (i = 0; i < 3; i++) {
 		const unsigned char *px;
-		ru_camera(scene, cam, 0, 0.3f, dist[i]);
-		ROK(sg_pipe_frame(p, root));
-		ROK(sg_pipe_read_image(p, 0, &im));
-		px = ru_px(&im, W / 2, H / 2);
+		sgt_camera(scene, cam, 0, 0.3f, dist[i]);
+		OK(sg_pipe_frame(p, root));
+		OK(sg_pipe_read_image(p, 0, &im));
+		px = sgt_px(&im, W / 2, H / 2);
 		if (i == 0)
 			assert_true(px[0] > 80 && px[1] < 20); /* near: the fine (red) child */
 		else if (i == 1)
@@ -320,7 +307,7 @@ static void test_lod_by_distance(void **st)
 			assert_true(px[0] == 0 && px[1] == 0 && px[2] == 0); /* beyond: nothing */
 		sg_image_free(&im);
 	}
-	ROK(sg_pipe_destroy(p));
+	OK(sg_pipe_destroy(p));
 }
 
 static void test_overlay_2d(void **st)
@@ -333,19 +320,19 @@ static void test_overlay_2d(void **st)
 	const unsigned char *px;
 	(void)st;
 	root = lit_scene();
-	ov = ru_node(scene, root, 0.5f, 0.5f, 0);
-	ROK(sg_node_set_mask(scene, ov, SG_PASS_2D | SG_CHANNEL_BOTH));
+	ov = sgt_node_at(scene, root, 0.5f, 0.5f, 0);
+	OK(sg_node_set_mask(scene, ov, SG_PASS_2D | SG_CHANNEL_BOTH));
 	memset(&pr, 0, sizeof pr);
 	pr.set = SG_PROP_LIGHTING | SG_PROP_DIFFUSE;
 	pr.diffuse[0] = pr.diffuse[1] = pr.diffuse[3] = 1;
-	ROK(sg_node_set_props(scene, ov, &pr));
-	q = ru_quad(scene, 0.03f); /* [0.47, 0.53]^2 of the unit square */
-	ROK(sg_node_add_prim(scene, ov, q));
+	OK(sg_node_set_props(scene, ov, &pr));
+	q = sgt_quad_prim(scene, 0.03f); /* [0.47, 0.53]^2 of the unit square */
+	OK(sg_node_add_prim(scene, ov, q));
 	cfg_init(&c, SG_MODE_MULTISTAGE);
-	im = ru_render(scene, root, &c);
-	px = ru_px(&im, W / 2, H / 2); /* over the green box: yellow wins */
+	im = sgt_render(scene, root, &c);
+	px = sgt_px(&im, W / 2, H / 2); /* over the green box: yellow wins */
 	assert_true(px[0] > 240 && px[1] > 240 && px[2] < 10);
-	px = ru_px(&im, W / 2, H / 2 + 15); /* below the square: green box */
+	px = sgt_px(&im, W / 2, H / 2 + 15); /* below the square: green box */
 	assert_true(px[1] > 80 && px[0] < 40);
 	sg_image_free(&im);
 }
@@ -354,16 +341,16 @@ static void test_overlay_2d(void **st)
 static sg_node stereo_scene(void)
 {
 	sg_node root, n;
-	sg_prim box = ru_box(scene, NULL);
+	sg_prim box = sgt_box_prim(scene, NULL);
 	float axis[3] = {0, 1, 0};
-	ROK(sg_node_create(scene, &root));
-	ru_camera(scene, root, 0, 0, 6);
-	n = ru_node(scene, root, -1.2f, 0, -3);
-	ROK(sg_node_set_rotate(scene, n, 0.5f, axis));
-	ROK(sg_node_add_prim(scene, n, box));
-	n = ru_node(scene, root, 1.0f, 0, 2);
-	ROK(sg_node_set_rotate(scene, n, -0.5f, axis));
-	ROK(sg_node_add_prim(scene, n, box));
+	OK(sg_node_create(scene, &root));
+	sgt_camera(scene, root, 0, 0, 6);
+	n = sgt_node_at(scene, root, -1.2f, 0, -3);
+	OK(sg_node_set_rotate(scene, n, 0.5f, axis));
+	OK(sg_node_add_prim(scene, n, box));
+	n = sgt_node_at(scene, root, 1.0f, 0, 2);
+	OK(sg_node_set_rotate(scene, n, -0.5f, axis));
+	OK(sg_node_add_prim(scene, n, box));
 	return root;
 }
 
@@ -378,13 +365,13 @@ static void test_stereo(void **st)
 	(void)st;
 	cfg_init(&c, SG_MODE_MULTISTAGE);
 	c.stereo = SG_STEREO_ANAGLYPH;
-	ana = ru_render(scene, root, &c);
+	ana = sgt_render(scene, root, &c);
 	c.stereo = SG_STEREO_PAIR;
-	ROK(sg_pipe_create(scene, &c, &p));
-	ROK(sg_pipe_frame(p, root));
-	ROK(sg_pipe_read_image(p, 0, &left));
-	ROK(sg_pipe_read_image(p, 1, &right));
-	ROK(sg_pipe_destroy(p));
+	OK(sg_pipe_create(scene, &c, &p));
+	OK(sg_pipe_frame(p, root));
+	OK(sg_pipe_read_image(p, 0, &left));
+	OK(sg_pipe_read_image(p, 1, &right));
+	OK(sg_pipe_destroy(p));
 	/* The anaglyph is the left eye in red and the right eye in blue-green. */
 	for (i = 0; i < (size_t)W * H; i++) {
 		const unsigned char *a = ana.rgba + 4 * i, *l = left.rgba + 4 * i, *r = right.rgba + 4 * i;
@@ -393,7 +380,7 @@ static void test_stereo(void **st)
 		diff += memcmp(l, r, 3) != 0;
 	}
 	assert_true(diff > 1000); /* the eyes see different images */
-	ru_golden(&ana, "anaglyph");
+	sgt_golden(&ana, "anaglyph");
 	sg_image_free(&ana);
 	sg_image_free(&left);
 	sg_image_free(&right);
@@ -408,8 +395,8 @@ static void test_wall_2x2_equals_one_pipe(void **st)
 	int md, tx, ty;
 	(void)st;
 	cfg_init(&c, SG_MODE_MULTISTAGE);
-	whole = ru_render(scene, root, &c);
-	ROK(sg_image_alloc(&wall, W, H));
+	whole = sgt_render(scene, root, &c);
+	OK(sg_image_alloc(&wall, W, H));
 	for (ty = 0; ty < 2; ty++)
 		for (tx = 0; tx < 2; tx++) {
 			sg_pipe_config_default(&c, W / 2, H / 2);
@@ -417,13 +404,13 @@ static void test_wall_2x2_equals_one_pipe(void **st)
 			c.display_height = H;
 			c.tile_x = tx * W / 2;
 			c.tile_y = ty * H / 2;
-			tile = ru_render(scene, root, &c);
-			ROK(sg_image_blit(&wall, c.tile_x, c.tile_y, &tile));
+			tile = sgt_render(scene, root, &c);
+			OK(sg_image_blit(&wall, c.tile_x, c.tile_y, &tile));
 			sg_image_free(&tile);
 		}
 	/* Sub-frusta rasterize the same triangles; allow float noise on a few
 	 * edge pixels (channel diff > 2 on at most 0.2% of pixels). */
-	ROK(sg_image_compare(&whole, &wall, 2, &nd, &md));
+	OK(sg_image_compare(&whole, &wall, 2, &nd, &md));
 	if (nd > W * H / 500)
 		fail_msg("wall differs from one pipe in %ld pixels (max %d)", nd, md);
 	sg_image_free(&whole);
@@ -443,5 +430,5 @@ int main(void)
 		cmocka_unit_test(test_stereo),
 		cmocka_unit_test(test_wall_2x2_equals_one_pipe),
 	};
-	return cmocka_run_group_tests(tests, setup, teardown);
+	return cmocka_run_group_tests(tests, sgt_group_setup, sgt_group_teardown);
 }

@@ -9,26 +9,13 @@
 #include "fault.h"
 #include <math.h>
 
-#include "render_util.h"
+#include "sgt_render.h"
 
 #define W 160
 #define H 120
 
-static sg_scene *scene;
 
-static int setup(void **st)
-{
-	(void)st;
-	return sg_scene_create(NULL, &scene) == SG_OK ? 0 : -1;
-}
-
-static int teardown(void **st)
-{
-	(void)st;
-	return sg_scene_destroy(scene) == SG_OK ? 0 : -1;
-}
-
-static void stats(sg_pipe *p, sg_pipe_stats *s) { ROK(sg_pipe_stats_get(p, s)); }
+static void stats(sg_pipe *p, sg_pipe_stats *s) { OK(sg_pipe_stats_get(p, s)); }
 
 /* Three coloured boxes side by side, each its own primitive. */
 static sg_node boxes(sg_prim prim[3])
@@ -36,12 +23,12 @@ static sg_node boxes(sg_prim prim[3])
 	static const float col[3][4] = {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}};
 	sg_node root, n;
 	int i;
-	ROK(sg_node_create(scene, &root));
-	ru_camera(scene, root, 0, 0, 6);
+	OK(sg_node_create(scene, &root));
+	sgt_camera(scene, root, 0, 0, 6);
 	for (i = 0; i < 3; i++) {
-		n = ru_node(scene, root, (float)(i - 1) * 1.6f, 0, 0);
-		prim[i] = ru_box(scene, col[i]);
-		ROK(sg_node_add_prim(scene, n, prim[i]));
+		n = sgt_node_at(scene, root, (float)(i - 1) * 1.6f, 0, 0);
+		prim[i] = sgt_box_prim(scene, col[i]);
+		OK(sg_node_add_prim(scene, n, prim[i]));
 	}
 	return root;
 }
@@ -56,7 +43,7 @@ static void set_colour(sg_prim p, float r, float g, float b)
 		col[4 * i + 2] = b;
 		col[4 * i + 3] = 1;
 	}
-	ROK(sg_prim_set_array(scene, p, SG_ATTR_COLOR, col, 36, SG_COPY, NULL, NULL));
+	OK(sg_prim_set_array(scene, p, SG_ATTR_COLOR, col, 36, SG_COPY, NULL, NULL));
 }
 
 static void test_key_change_rebuilds_once_per_pipe(void **st)
@@ -71,8 +58,8 @@ static void test_key_change_rebuilds_once_per_pipe(void **st)
 	for (i = 0; i < 2; i++) {
 		sg_pipe_config_default(&c, W, H);
 		c.retained = i ? SG_RETAINED_BUFFERS : SG_RETAINED_DISPLAY_LISTS;
-		ROK(sg_pipe_create(scene, &c, &p[i]));
-		ROK(sg_pipe_frame(p[i], root));
+		OK(sg_pipe_create(scene, &c, &p[i]));
+		OK(sg_pipe_frame(p[i], root));
 		stats(p[i], &s0[i]);
 		assert_int_equal(s0[i].rebuilds, 3);
 		assert_int_equal(s0[i].gl_alive, 3);
@@ -80,7 +67,7 @@ static void test_key_change_rebuilds_once_per_pipe(void **st)
 	set_colour(prim[1], 1, 1, 0); /* the middle box turns yellow */
 	for (f = 0; f < 3; f++)
 		for (i = 0; i < 2; i++)
-			ROK(sg_pipe_frame(p[i], root));
+			OK(sg_pipe_frame(p[i], root));
 	for (i = 0; i < 2; i++) {
 		sg_image im = {0};
 		const unsigned char *px;
@@ -88,11 +75,11 @@ static void test_key_change_rebuilds_once_per_pipe(void **st)
 		assert_int_equal(s1[i].rebuilds - s0[i].rebuilds, 1); /* exactly once, per pipe */
 		assert_int_equal(s1[i].cache_hits - s0[i].cache_hits, 3 * 3 - 1);
 		assert_int_equal(s1[i].gl_alive, 3);
-		ROK(sg_pipe_read_image(p[i], 0, &im));
-		px = ru_px(&im, W / 2, H / 2);
+		OK(sg_pipe_read_image(p[i], 0, &im));
+		px = sgt_px(&im, W / 2, H / 2);
 		assert_true(px[0] > 60 && px[1] > 60 && px[2] < 20);
 		sg_image_free(&im);
-		ROK(sg_pipe_destroy(p[i]));
+		OK(sg_pipe_destroy(p[i]));
 	}
 }
 
@@ -110,41 +97,41 @@ static void test_deferred_deletion(void **st)
 		sg_pipe_config_default(&c, W, H);
 		c.mode = i ? SG_MODE_MULTISTAGE_PARALLEL : SG_MODE_MULTISTAGE;
 		c.delete_budget = 1; /* one per frame: the queue drains over frames */
-		ROK(sg_pipe_create(scene, &c, &p[i]));
-		ROK(sg_pipe_frame(p[i], root));
-		ROK(sg_pipe_flush(p[i]));
+		OK(sg_pipe_create(scene, &c, &p[i]));
+		OK(sg_pipe_frame(p[i], root));
+		OK(sg_pipe_flush(p[i]));
 		stats(p[i], &s);
 		assert_int_equal(s.gl_alive, 3);
 	}
-	ROK(sg_node_get_children(scene, root, kids, 8, &n));
+	OK(sg_node_get_children(scene, root, kids, 8, &n));
 	for (i = 0; i < n; i++)
-		ROK(sg_node_destroy(scene, kids[i]));
+		OK(sg_node_destroy(scene, kids[i]));
 	for (i = 0; i < 3; i++)
-		ROK(sg_prim_destroy(scene, prim[i]));
-	ROK(sg_scene_quiesce(scene));
+		OK(sg_prim_destroy(scene, prim[i]));
+	OK(sg_scene_quiesce(scene));
 	/* Frames in flight pinned what they drew; render until both pipes have
 	 * let go and been told, then drained at one deletion per frame. */
 	for (f = 0; f < 8; f++)
 		for (i = 0; i < 2; i++) {
-			ROK(sg_pipe_frame(p[i], root));
+			OK(sg_pipe_frame(p[i], root));
 			if (f == 2)
-				ROK(sg_scene_quiesce(scene));
+				OK(sg_scene_quiesce(scene));
 		}
 	for (i = 0; i < 2; i++) {
-		ROK(sg_pipe_flush(p[i]));
+		OK(sg_pipe_flush(p[i]));
 		stats(p[i], &s);
 		assert_int_equal(s.gl_alive, 0);
 		assert_int_equal(s.deletions, 3);
-		ROK(sg_pipe_destroy(p[i]));
+		OK(sg_pipe_destroy(p[i]));
 	}
-	ROK(sg_node_destroy(scene, root));
+	OK(sg_node_destroy(scene, root));
 }
 
 static void test_texture_keys(void **st)
 {
 	unsigned char red[4] = {255, 0, 0, 255}, green[4] = {0, 255, 0, 255};
 	sg_node root, n;
-	sg_prim q = ru_quad(scene, 3);
+	sg_prim q = sgt_quad_prim(scene, 3);
 	sg_texture t;
 	sg_props pr;
 	sg_pipe *p;
@@ -153,66 +140,66 @@ static void test_texture_keys(void **st)
 	sg_image im = {0};
 	uint64_t id0, d0, id1, d1;
 	(void)st;
-	ROK(sg_node_create(scene, &root));
-	ru_camera(scene, root, 0, 0, 4);
-	n = ru_node(scene, root, 0, 0, 0);
+	OK(sg_node_create(scene, &root));
+	sgt_camera(scene, root, 0, 0, 4);
+	n = sgt_node_at(scene, root, 0, 0, 0);
 	memset(&pr, 0, sizeof pr);
 	pr.set = SG_PROP_LIGHTING | SG_PROP_DIFFUSE;
 	pr.diffuse[0] = pr.diffuse[1] = pr.diffuse[2] = pr.diffuse[3] = 1;
-	ROK(sg_node_set_props(scene, n, &pr));
-	ROK(sg_texture_create(scene, 1, 1, red, SG_COPY, NULL, NULL, &t));
-	ROK(sg_prim_set_texture(scene, q, t));
-	ROK(sg_node_add_prim(scene, n, q));
+	OK(sg_node_set_props(scene, n, &pr));
+	OK(sg_texture_create(scene, 1, 1, red, SG_COPY, NULL, NULL, &t));
+	OK(sg_prim_set_texture(scene, q, t));
+	OK(sg_node_add_prim(scene, n, q));
 	sg_pipe_config_default(&c, W, H);
-	ROK(sg_pipe_create(scene, &c, &p));
-	ROK(sg_pipe_frame(p, root));
-	ROK(sg_pipe_read_image(p, 0, &im));
-	assert_true(ru_px(&im, W / 2, H / 2)[0] > 200 && ru_px(&im, W / 2, H / 2)[1] < 20);
+	OK(sg_pipe_create(scene, &c, &p));
+	OK(sg_pipe_frame(p, root));
+	OK(sg_pipe_read_image(p, 0, &im));
+	assert_true(sgt_px(&im, W / 2, H / 2)[0] > 200 && sgt_px(&im, W / 2, H / 2)[1] < 20);
 	sg_image_free(&im);
 	stats(p, &a);
-	ROK(sg_texture_get_keys(scene, t, &id0, &d0));
-	ROK(sg_texture_set_image(scene, t, 1, 1, green, SG_COPY, NULL, NULL));
-	ROK(sg_texture_get_keys(scene, t, &id1, &d1));
+	OK(sg_texture_get_keys(scene, t, &id0, &d0));
+	OK(sg_texture_set_image(scene, t, 1, 1, green, SG_COPY, NULL, NULL));
+	OK(sg_texture_get_keys(scene, t, &id1, &d1));
 	assert_true(id1 == id0 && d1 > d0); /* same texture object, new texels */
-	ROK(sg_pipe_frame(p, root));
-	ROK(sg_pipe_read_image(p, 0, &im));
-	assert_true(ru_px(&im, W / 2, H / 2)[1] > 200 && ru_px(&im, W / 2, H / 2)[0] < 20);
+	OK(sg_pipe_frame(p, root));
+	OK(sg_pipe_read_image(p, 0, &im));
+	assert_true(sgt_px(&im, W / 2, H / 2)[1] > 200 && sgt_px(&im, W / 2, H / 2)[0] < 20);
 	sg_image_free(&im);
 	stats(p, &b);
 	assert_int_equal(b.rebuilds - a.rebuilds, 1); /* a re-upload, the primitive untouched */
 	assert_int_equal(b.gl_alive, a.gl_alive);
-	ROK(sg_pipe_destroy(p));
+	OK(sg_pipe_destroy(p));
 }
 
 static void test_malformed_prim_skipped(void **st)
 {
 	sg_node root, n;
-	sg_prim good = ru_box(scene, NULL), bad;
+	sg_prim good = sgt_box_prim(scene, NULL), bad;
 	float pos[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0}, nrm[6] = {0, 0, 1, 0, 0, 1};
 	uint32_t idx[3] = {0, 1, 7};
 	sg_pipe *p;
 	sg_pipe_config c;
 	sg_pipe_stats s;
 	(void)st;
-	ROK(sg_node_create(scene, &root));
-	ru_camera(scene, root, 0, 0, 6);
-	n = ru_node(scene, root, 0, 0, 0);
-	ROK(sg_node_add_prim(scene, n, good));
-	ROK(sg_prim_create(scene, SG_TRIANGLES, &bad)); /* 3 positions, 2 normals */
-	ROK(sg_prim_set_array(scene, bad, SG_ATTR_POSITION, pos, 3, SG_COPY, NULL, NULL));
-	ROK(sg_prim_set_array(scene, bad, SG_ATTR_NORMAL, nrm, 2, SG_COPY, NULL, NULL));
-	ROK(sg_node_add_prim(scene, n, bad));
-	ROK(sg_prim_create(scene, SG_INDEXED_TRIANGLES, &bad)); /* index out of range */
-	ROK(sg_prim_set_array(scene, bad, SG_ATTR_POSITION, pos, 3, SG_COPY, NULL, NULL));
-	ROK(sg_prim_set_array(scene, bad, SG_ATTR_INDEX, idx, 3, SG_COPY, NULL, NULL));
-	ROK(sg_node_add_prim(scene, n, bad));
+	OK(sg_node_create(scene, &root));
+	sgt_camera(scene, root, 0, 0, 6);
+	n = sgt_node_at(scene, root, 0, 0, 0);
+	OK(sg_node_add_prim(scene, n, good));
+	OK(sg_prim_create(scene, SG_TRIANGLES, &bad)); /* 3 positions, 2 normals */
+	OK(sg_prim_set_array(scene, bad, SG_ATTR_POSITION, pos, 3, SG_COPY, NULL, NULL));
+	OK(sg_prim_set_array(scene, bad, SG_ATTR_NORMAL, nrm, 2, SG_COPY, NULL, NULL));
+	OK(sg_node_add_prim(scene, n, bad));
+	OK(sg_prim_create(scene, SG_INDEXED_TRIANGLES, &bad)); /* index out of range */
+	OK(sg_prim_set_array(scene, bad, SG_ATTR_POSITION, pos, 3, SG_COPY, NULL, NULL));
+	OK(sg_prim_set_array(scene, bad, SG_ATTR_INDEX, idx, 3, SG_COPY, NULL, NULL));
+	OK(sg_node_add_prim(scene, n, bad));
 	sg_pipe_config_default(&c, W, H);
-	ROK(sg_pipe_create(scene, &c, &p));
-	ROK(sg_pipe_frame(p, root));
+	OK(sg_pipe_create(scene, &c, &p));
+	OK(sg_pipe_frame(p, root));
 	stats(p, &s);
 	assert_int_equal(s.errors, 2);
 	assert_int_equal(s.gl_alive, 1); /* the good box was drawn */
-	ROK(sg_pipe_destroy(p));
+	OK(sg_pipe_destroy(p));
 }
 
 struct other { sg_pipe *p; sg_node root; sg_status frame, destroy; };
@@ -233,7 +220,7 @@ static void test_pipe_refusals(void **st)
 	struct other o;
 	pthread_t th;
 	(void)st;
-	ROK(sg_node_create(scene, &root));
+	OK(sg_node_create(scene, &root));
 	sg_pipe_config_default(&c, W, H);
 	assert_int_equal(sg_pipe_create(NULL, &c, &p), SG_EINVAL);
 	assert_int_equal(sg_pipe_create(scene, NULL, &p), SG_EINVAL);
@@ -256,18 +243,18 @@ static void test_pipe_refusals(void **st)
 	assert_int_equal(sg_pipe_create(scene, &c, &p), SG_EGL);
 	unsetenv("GALLIUM_DRIVER");
 
-	ROK(sg_pipe_create(scene, &c, &p));
+	OK(sg_pipe_create(scene, &c, &p));
 	assert_int_equal(sg_pipe_read_image(p, 0, &im), SG_ENOENT);
 	assert_int_equal(sg_pipe_wait(p), SG_ESTATE);
 	assert_int_equal(sg_pipe_frame(p, (sg_node){12345}), SG_ESTALE);
-	ROK(sg_pipe_frame_begin(p, root));
+	OK(sg_pipe_frame_begin(p, root));
 	assert_int_equal(sg_pipe_frame_begin(p, root), SG_ESTATE);
-	ROK(sg_pipe_wait(p));
+	OK(sg_pipe_wait(p));
 	assert_int_equal(sg_pipe_read_image(p, 1, &im), SG_EINVAL); /* mono has no right eye */
 	assert_int_equal(sg_scene_destroy(scene), SG_EBUSY);
-	ROK(sg_txn_begin(scene));
+	OK(sg_txn_begin(scene));
 	assert_int_equal(sg_pipe_frame(p, root), SG_ESTATE); /* would deadlock the baseline */
-	ROK(sg_txn_abort(scene));
+	OK(sg_txn_abort(scene));
 	/* GL contexts are not to be shared between threads. */
 	o.p = p;
 	o.root = root;
@@ -275,9 +262,9 @@ static void test_pipe_refusals(void **st)
 	pthread_join(th, NULL);
 	assert_int_equal(o.frame, SG_ETHREAD);
 	assert_int_equal(o.destroy, SG_ETHREAD);
-	ROK(sg_pipe_destroy(p));
-	ROK(sg_pipe_destroy(NULL));
-	ROK(sg_node_destroy(scene, root));
+	OK(sg_pipe_destroy(p));
+	OK(sg_pipe_destroy(NULL));
+	OK(sg_node_destroy(scene, root));
 }
 
 static void test_pipe_create_oom(void **st)
@@ -295,17 +282,17 @@ static void test_pipe_create_oom(void **st)
 		s = sg_pipe_create(scene, &c, &p);
 		if (sg_fault_hits() == 0) {
 			sg_fault_fail_after(-1);
-			ROK(s);
+			OK(s);
 			done = 1;
 		} else {
 			sg_fault_fail_after(-1);
 			if (s == SG_OK)
-				ROK(sg_pipe_destroy(p)); /* a tolerated failure (e.g. listener queue) */
+				OK(sg_pipe_destroy(p)); /* a tolerated failure (e.g. listener queue) */
 			else
 				assert_int_equal(s, SG_ENOMEM);
 			continue;
 		}
-		ROK(sg_pipe_destroy(p));
+		OK(sg_pipe_destroy(p));
 	}
 	assert_true(done);
 }
@@ -324,8 +311,8 @@ static void test_frame_alloc_failures(void **st)
 	long n;
 	int done = 0, mode;
 	(void)st;
-	ROK(sg_texture_create(scene, 2, 2, texels, SG_COPY, NULL, NULL, &t));
-	ROK(sg_prim_set_texture(scene, prim[0], t));
+	OK(sg_texture_create(scene, 2, 2, texels, SG_COPY, NULL, NULL, &t));
+	OK(sg_prim_set_texture(scene, prim[0], t));
 	for (mode = 0; mode < SG_MODE_COUNT; mode++) {
 		sg_pipe *p;
 		sg_image ref = {0}, im = {0};
@@ -333,10 +320,10 @@ static void test_frame_alloc_failures(void **st)
 		int md;
 		sg_pipe_config_default(&c, W, H);
 		c.mode = (sg_mode)mode;
-		ROK(sg_pipe_create(scene, &c, &p));
-		ROK(sg_pipe_frame(p, root));
-		ROK(sg_pipe_flush(p));
-		ROK(sg_pipe_read_image(p, 0, &ref));
+		OK(sg_pipe_create(scene, &c, &p));
+		OK(sg_pipe_frame(p, root));
+		OK(sg_pipe_flush(p));
+		OK(sg_pipe_read_image(p, 0, &ref));
 		for (n = 0, done = 0; n < 400 && !done; n++) {
 			sg_status s;
 			set_colour(prim[1], (float)(n % 7) / 7.0f, 1, 0); /* a rebuild in every frame */
@@ -350,18 +337,18 @@ static void test_frame_alloc_failures(void **st)
 		assert_true(done);
 		/* Whatever failed, the pipe recovers: the same scene, the same image. */
 		set_colour(prim[1], 0, 1, 0);
-		ROK(sg_pipe_frame(p, root));
-		ROK(sg_pipe_frame(p, root));
-		ROK(sg_pipe_flush(p));
-		ROK(sg_pipe_read_image(p, 0, &im));
-		ROK(sg_image_compare(&ref, &im, 0, &nd, &md));
+		OK(sg_pipe_frame(p, root));
+		OK(sg_pipe_frame(p, root));
+		OK(sg_pipe_flush(p));
+		OK(sg_pipe_read_image(p, 0, &im));
+		OK(sg_image_compare(&ref, &im, 0, &nd, &md));
 		assert_int_equal(nd, 0);
 		sg_image_free(&ref);
 		sg_image_free(&im);
-		ROK(sg_pipe_destroy(p));
+		OK(sg_pipe_destroy(p));
 	}
-	ROK(sg_prim_set_texture(scene, prim[0], SG_NULL_TEXTURE));
-	ROK(sg_texture_destroy(scene, t));
+	OK(sg_prim_set_texture(scene, prim[0], SG_NULL_TEXTURE));
+	OK(sg_texture_destroy(scene, t));
 }
 
 int main(void)
@@ -375,5 +362,5 @@ int main(void)
 		cmocka_unit_test(test_pipe_refusals),
 		cmocka_unit_test(test_pipe_create_oom),
 	};
-	return cmocka_run_group_tests(tests, setup, teardown);
+	return cmocka_run_group_tests(tests, sgt_group_setup, sgt_group_teardown);
 }

@@ -9,28 +9,21 @@
 #include <time.h>
 
 #include "internal.h"
-#include "render_util.h"
+#include "sgt_render.h"
 
-static sg_scene *scene;
 
-static double now(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
-}
 
 /* A balanced tree of depth `depth` and fan-out `fan` below a new root. */
 static sg_node tree(int depth, int fan, sg_node *all, int *n)
 {
 	sg_node r;
 	int i;
-	ROK(sg_node_create(scene, &r));
+	OK(sg_node_create(scene, &r));
 	if (all)
 		all[(*n)++] = r;
 	if (depth > 0)
 		for (i = 0; i < fan; i++)
-			ROK(sg_node_add_child(scene, r, tree(depth - 1, fan, all, n)));
+			OK(sg_node_add_child(scene, r, tree(depth - 1, fan, all, n)));
 	return r;
 }
 
@@ -38,7 +31,7 @@ static sg_node child(sg_node n, int i)
 {
 	sg_node kids[16];
 	size_t c;
-	ROK(sg_node_get_children(scene, n, kids, 16, &c));
+	OK(sg_node_get_children(scene, n, kids, 16, &c));
 	assert_true((size_t)i < c);
 	return kids[i];
 }
@@ -93,7 +86,7 @@ static void *other(void *arg)
 		sg_node_unlock(scene, j->b);
 		break;
 	}
-	j->at = now();
+	j->at = sgt_now();
 	return NULL;
 }
 
@@ -112,20 +105,20 @@ static void test_what_is_excluded(void **st)
 	sg_prim prim;
 	char buf[64];
 	(void)st;
-	ROK(sg_scene_create(NULL, &scene));
+	OK(sg_scene_create(NULL, &scene));
 	top = tree(3, 3, NULL, NULL);
 	r = child(top, 0);
 	inside = child(child(r, 1), 2);
 	outside = child(child(top, 1), 0);
 	/* A node with one parent inside r and one outside: inside both. */
-	ROK(sg_node_create(scene, &shared));
-	ROK(sg_node_add_child(scene, inside, shared));
-	ROK(sg_node_add_child(scene, outside, shared));
-	prim = ru_box(scene, NULL);
-	ROK(sg_node_add_prim(scene, inside, prim));
-	ROK(sg_node_create(scene, &loose));
+	OK(sg_node_create(scene, &shared));
+	OK(sg_node_add_child(scene, inside, shared));
+	OK(sg_node_add_child(scene, outside, shared));
+	prim = sgt_box_prim(scene, NULL);
+	OK(sg_node_add_prim(scene, inside, prim));
+	OK(sg_node_create(scene, &loose));
 
-	ROK(sg_subtree_lock(scene, r));
+	OK(sg_subtree_lock(scene, r));
 	assert_int_equal(run_other(J_EDIT_TXN, inside, SG_NULL_NODE, SG_NULL_PRIM), SG_EBUSY);
 	assert_int_equal(run_other(J_EDIT_TXN, r, SG_NULL_NODE, SG_NULL_PRIM), SG_EBUSY);
 	assert_int_equal(run_other(J_EDIT_TXN, shared, SG_NULL_NODE, SG_NULL_PRIM), SG_EBUSY);
@@ -144,23 +137,23 @@ static void test_what_is_excluded(void **st)
 	assert_int_equal(run_other(J_NODE_TRYLOCK, inside, SG_NULL_NODE, SG_NULL_PRIM), SG_EBUSY);
 	assert_int_equal(run_other(J_NODE_TRYLOCK, outside, SG_NULL_NODE, SG_NULL_PRIM), SG_OK);
 	/* The owner goes on; the lock is recursive; readers read. */
-	ROK(sg_node_set_name(scene, inside, "mine"));
-	ROK(sg_subtree_lock(scene, r));
-	ROK(sg_subtree_unlock(scene, r));
-	ROK(sg_read_begin(scene));
-	ROK(sg_node_get_name(scene, inside, buf, sizeof buf));
-	ROK(sg_read_end(scene));
+	OK(sg_node_set_name(scene, inside, "mine"));
+	OK(sg_subtree_lock(scene, r));
+	OK(sg_subtree_unlock(scene, r));
+	OK(sg_read_begin(scene));
+	OK(sg_node_get_name(scene, inside, buf, sizeof buf));
+	OK(sg_read_end(scene));
 	assert_string_equal(buf, "mine");
 	assert_int_equal(sg_node_destroy(scene, r), SG_EBUSY); /* holding its lock */
-	ROK(sg_subtree_unlock(scene, r));
+	OK(sg_subtree_unlock(scene, r));
 	assert_int_equal(sg_subtree_unlock(scene, r), SG_ESTATE);
 	assert_int_equal(run_other(J_EDIT_TXN, inside, SG_NULL_NODE, SG_NULL_PRIM), SG_OK);
 
 	/* A node lock inside blocks a subtree lock over it, and the reverse. */
-	ROK(sg_node_lock(scene, inside));
+	OK(sg_node_lock(scene, inside));
 	assert_int_equal(run_other(J_TRYLOCK, r, SG_NULL_NODE, SG_NULL_PRIM), SG_EBUSY);
-	ROK(sg_node_unlock(scene, inside));
-	ROK(sg_scene_destroy(scene));
+	OK(sg_node_unlock(scene, inside));
+	OK(sg_scene_destroy(scene));
 }
 
 struct waiter { sg_node n; double returned; sg_status st; };
@@ -169,7 +162,7 @@ static void *wait_edit(void *a)
 	struct waiter *w = a;
 	float t[3] = {5, 5, 5};
 	w->st = sg_node_set_translate(scene, w->n, t);
-	w->returned = now();
+	w->returned = sgt_now();
 	return NULL;
 }
 
@@ -181,25 +174,25 @@ static void test_waits_and_no_hold_and_wait(void **st)
 	double unlocked;
 	struct timespec ts = {0, 200000000};
 	(void)st;
-	ROK(sg_scene_create(NULL, &scene));
+	OK(sg_scene_create(NULL, &scene));
 	top = tree(2, 2, NULL, NULL);
 	r = child(top, 0);
 	inside = child(r, 1);
 	mine = child(top, 1);
-	ROK(sg_subtree_lock(scene, r));
+	OK(sg_subtree_lock(scene, r));
 	w.n = inside;
 	assert_int_equal(pthread_create(&th, NULL, wait_edit, &w), 0);
 	nanosleep(&ts, NULL);
-	unlocked = now();
-	ROK(sg_subtree_unlock(scene, r));
+	unlocked = sgt_now();
+	OK(sg_subtree_unlock(scene, r));
 	pthread_join(th, NULL);
-	ROK(w.st);
+	OK(w.st);
 	assert_true(w.returned >= unlocked); /* it waited for the unlock */
 	/* A thread holding a lock of its own is told SG_EBUSY, not made to wait. */
-	ROK(sg_subtree_lock(scene, r));
+	OK(sg_subtree_lock(scene, r));
 	assert_int_equal(run_other(J_HOLD_THEN_EDIT, inside, mine, SG_NULL_PRIM), SG_EBUSY);
-	ROK(sg_subtree_unlock(scene, r));
-	ROK(sg_scene_destroy(scene));
+	OK(sg_subtree_unlock(scene, r));
+	OK(sg_scene_destroy(scene));
 }
 
 static atomic_int hold_release, hold_ready;
@@ -225,14 +218,14 @@ static void test_cost_is_not_the_subtree_size(void **st)
 	pthread_t th;
 	int n = 0;
 	(void)st;
-	ROK(sg_scene_create(NULL, &scene));
-	ROK(sg_node_create(scene, &top));
+	OK(sg_scene_create(NULL, &scene));
+	OK(sg_node_create(scene, &top));
 	big = tree(6, 7, NULL, &n); /* 137,257 nodes */
-	ROK(sg_node_add_child(scene, top, big));
+	OK(sg_node_add_child(scene, top, big));
 	small = tree(1, 2, NULL, &n);
-	ROK(sg_node_add_child(scene, top, small));
+	OK(sg_node_add_child(scene, top, small));
 	third = tree(1, 2, NULL, &n);
-	ROK(sg_node_add_child(scene, top, third));
+	OK(sg_node_add_child(scene, top, third));
 	/* Another thread holds a subtree lock elsewhere, so that every check
 	 * really runs: the upward walk from the root being locked, and the walk
 	 * up from the other thread's lock. */
@@ -245,13 +238,13 @@ static void test_cost_is_not_the_subtree_size(void **st)
 	}
 	assert_int_equal(atomic_load(&hold_ready), 1);
 	v0 = scene->lock_visits;
-	ROK(sg_subtree_lock(scene, big));
+	OK(sg_subtree_lock(scene, big));
 	big_cost = scene->lock_visits - v0;
-	ROK(sg_subtree_unlock(scene, big));
+	OK(sg_subtree_unlock(scene, big));
 	v0 = scene->lock_visits;
-	ROK(sg_subtree_lock(scene, small));
+	OK(sg_subtree_lock(scene, small));
 	small_cost = scene->lock_visits - v0;
-	ROK(sg_subtree_unlock(scene, small));
+	OK(sg_subtree_unlock(scene, small));
 	atomic_store(&hold_release, 1);
 	pthread_join(th, NULL);
 	printf("nodes visited locking a 137k-node subtree: %lu, a 3-node one: %lu\n", (unsigned long)big_cost,
@@ -259,7 +252,7 @@ static void test_cost_is_not_the_subtree_size(void **st)
 	/* Both are the ancestors of the two roots involved: a handful. */
 	assert_true(big_cost > 0 && big_cost <= 8 && small_cost > 0 && small_cost <= 8);
 	assert_int_equal(big_cost, small_cost);
-	ROK(sg_scene_destroy(scene));
+	OK(sg_scene_destroy(scene));
 }
 
 /* Many threads, random overlapping subtrees, seconds; while a thread holds
@@ -285,8 +278,8 @@ static void *locker(void *a)
 {
 	uint64_t token = (uint64_t)(intptr_t)a;
 	unsigned seed = (unsigned)token * 7919u;
-	double end = now() + 1.5 * (getenv("SG_STRESS_SCALE") ? atof(getenv("SG_STRESS_SCALE")) : 1.0);
-	while (now() < end) {
+	double end = sgt_now() + 1.5 * (getenv("SG_STRESS_SCALE") ? atof(getenv("SG_STRESS_SCALE")) : 1.0);
+	while (sgt_now() < end) {
 		sg_node r = nodes[rand_r(&seed) % (unsigned)nnodes], sub[200];
 		int k, i;
 		if (sg_subtree_lock(scene, r) != SG_OK) {
@@ -325,7 +318,7 @@ static void test_random_overlapping_no_deadlock(void **st)
 	pthread_t th[NT];
 	int i;
 	(void)st;
-	ROK(sg_scene_create(NULL, &scene));
+	OK(sg_scene_create(NULL, &scene));
 	nnodes = 0;
 	tree(3, 4, nodes, &nnodes); /* 85 nodes */
 	for (i = 0; i < NT; i++)
@@ -336,7 +329,7 @@ static void test_random_overlapping_no_deadlock(void **st)
 	       atomic_load(&busy), atomic_load(&violations));
 	assert_int_equal(atomic_load(&violations), 0);
 	assert_true(atomic_load(&acquisitions) > NT);
-	ROK(sg_scene_destroy(scene));
+	OK(sg_scene_destroy(scene));
 }
 
 int main(void)

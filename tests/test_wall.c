@@ -3,7 +3,7 @@
  * the image its tiles' pipes draw one by one, every tile of a frame shows
  * the same snapshot while a writer commits, and bad use is refused.
  */
-#include "render_util.h"
+#include "sgt_render.h"
 
 #include <pthread.h>
 #include <stdatomic.h>
@@ -11,14 +11,14 @@
 
 static sg_node build(sg_scene *s)
 {
-	sg_node root = ru_node(s, (sg_node){0}, 0, 0, 0), n;
+	sg_node root = sgt_node_at(s, (sg_node){0}, 0, 0, 0), n;
 	int x, y;
-	ru_camera(s, root, 0, 0, 12);
+	sgt_camera(s, root, 0, 0, 12);
 	for (y = -2; y <= 2; y++)
 		for (x = -3; x <= 3; x++) {
 			float c[4] = {(x + 3) / 6.0f, (y + 2) / 4.0f, 0.5f, 1};
-			n = ru_node(s, root, x * 1.6f, y * 1.6f, 0);
-			ROK(sg_node_add_prim(s, n, ru_box(s, c)));
+			n = sgt_node_at(s, root, x * 1.6f, y * 1.6f, 0);
+			OK(sg_node_add_prim(s, n, sgt_box_prim(s, c)));
 		}
 	return root;
 }
@@ -34,9 +34,9 @@ static void test_wall_is_its_tiles(void **state)
 	sg_image wall = {0}, ref = {0}, tile;
 	int t, mode;
 	(void)state;
-	ROK(sg_scene_create(NULL, &s));
+	OK(sg_scene_create(NULL, &s));
 	root = build(s);
-	ROK(sg_image_alloc(&ref, 2 * TW, 2 * TH));
+	OK(sg_image_alloc(&ref, 2 * TW, 2 * TH));
 	for (t = 0; t < 4; t++) {
 		sg_pipe_config c;
 		sg_pipe_config_default(&c, TW, TH);
@@ -44,33 +44,33 @@ static void test_wall_is_its_tiles(void **state)
 		c.display_height = 2 * TH;
 		c.tile_x = (t % 2) * TW;
 		c.tile_y = (t / 2) * TH;
-		tile = ru_render(s, root, &c);
-		ROK(sg_image_blit(&ref, c.tile_x, c.tile_y, &tile));
+		tile = sgt_render(s, root, &c);
+		OK(sg_image_blit(&ref, c.tile_x, c.tile_y, &tile));
 		sg_image_free(&tile);
 	}
 	for (mode = SG_MODE_SERIAL; mode <= SG_MODE_MULTISTAGE; mode++) {
 		sg_wall_config_default(&wc, 2, 2, TW, TH);
 		wc.pipe.mode = (sg_mode)mode;
-		ROK(sg_wall_create(s, &wc, &w));
+		OK(sg_wall_create(s, &wc, &w));
 		assert_int_equal(sg_wall_read_image(w, &wall), SG_ENOENT);
-		ROK(sg_wall_frame(w, root));
-		ROK(sg_wall_read_image(w, &wall));
+		OK(sg_wall_frame(w, root));
+		OK(sg_wall_read_image(w, &wall));
 		assert_int_equal(wall.width, 2 * TW);
 		{
 			long nd = -1;
 			int md = -1;
-			ROK(sg_image_compare(&wall, &ref, 0, &nd, &md));
+			OK(sg_image_compare(&wall, &ref, 0, &nd, &md));
 			assert_int_equal(nd, 0); /* pixel-identical */
 		}
-		ROK(sg_wall_stats_get(w, &st));
+		OK(sg_wall_stats_get(w, &st));
 		assert_int_equal(st.frames, 1);
 		assert_int_equal(st.local_tiles, 4);
 		assert_int_equal(st.seq, sg_read_seq(s));
 		sg_image_free(&wall);
-		ROK(sg_wall_destroy(w));
+		OK(sg_wall_destroy(w));
 	}
 	sg_image_free(&ref);
-	ROK(sg_scene_destroy(s));
+	OK(sg_scene_destroy(s));
 }
 
 struct writer { sg_scene *s; sg_node root; atomic_int stop; long commits; };
@@ -108,37 +108,37 @@ static void test_wall_frame_accurate(void **state)
 	int f, mode, t;
 	long distinct = 0;
 	(void)state;
-	ROK(sg_scene_create(NULL, &s));
+	OK(sg_scene_create(NULL, &s));
 	wr.s = s;
 	wr.root = build(s);
 	for (mode = SG_MODE_SERIAL; mode < SG_MODE_COUNT; mode++) {
 		unsigned char last[4] = {0};
 		sg_wall_config_default(&wc, 2, 2, 48, 32);
 		wc.pipe.mode = (sg_mode)mode;
-		ROK(sg_wall_create(s, &wc, &w));
+		OK(sg_wall_create(s, &wc, &w));
 		atomic_store(&wr.stop, 0);
 		pthread_create(&th, NULL, writer_main, &wr);
 		for (f = 0; f < 30; f++) {
-			ROK(sg_wall_frame(w, wr.root));
+			OK(sg_wall_frame(w, wr.root));
 			if (sg_wall_read_image(w, &im) != SG_OK)
 				continue;
 			for (t = 1; t < 4; t++) {
 				/* each tile's outer corner: background, never a box */
-				const unsigned char *a = ru_px(&im, 0, 0), *b = ru_px(&im, (t % 2) * 95, (t / 2) * 63);
+				const unsigned char *a = sgt_px(&im, 0, 0), *b = sgt_px(&im, (t % 2) * 95, (t / 2) * 63);
 				if (memcmp(a, b, 3))
 					fail_msg("mode %d frame %d: tile %d shows another version (%u,%u,%u vs %u,%u,%u)",
 					         mode, f, t, a[0], a[1], a[2], b[0], b[1], b[2]);
 			}
-			distinct += memcmp(last, ru_px(&im, 0, 0), 3) != 0;
-			memcpy(last, ru_px(&im, 0, 0), 3);
+			distinct += memcmp(last, sgt_px(&im, 0, 0), 3) != 0;
+			memcpy(last, sgt_px(&im, 0, 0), 3);
 			sg_image_free(&im);
 		}
 		atomic_store(&wr.stop, 1);
 		pthread_join(th, NULL);
-		ROK(sg_wall_destroy(w));
+		OK(sg_wall_destroy(w));
 	}
 	assert_true(distinct > 10); /* the writer really overlapped the frames */
-	ROK(sg_scene_destroy(s));
+	OK(sg_scene_destroy(s));
 }
 
 static void *destroy_elsewhere(void *w) { return (void *)(intptr_t)sg_wall_destroy(w); }
@@ -152,7 +152,7 @@ static void test_wall_bad_use(void **state)
 	pthread_t th;
 	void *ret;
 	(void)state;
-	ROK(sg_scene_create(NULL, &s));
+	OK(sg_scene_create(NULL, &s));
 	root = build(s);
 	sg_wall_config_default(&wc, 0, 2, 32, 32);
 	assert_int_equal(sg_wall_create(s, &wc, &w), SG_EINVAL);
@@ -161,17 +161,17 @@ static void test_wall_bad_use(void **state)
 	wc.pipe.stereo = SG_STEREO_PAIR;
 	assert_int_equal(sg_wall_create(s, &wc, &w), SG_EINVAL);
 	wc.pipe.stereo = SG_STEREO_MONO;
-	ROK(sg_wall_create(s, &wc, &w));
+	OK(sg_wall_create(s, &wc, &w));
 	pthread_create(&th, NULL, destroy_elsewhere, w);
 	pthread_join(th, &ret);
 	assert_int_equal((intptr_t)ret, SG_ETHREAD);
-	ROK(sg_txn_begin(s));
+	OK(sg_txn_begin(s));
 	assert_int_equal(sg_wall_frame(w, root), SG_ESTATE);
-	ROK(sg_txn_abort(s));
+	OK(sg_txn_abort(s));
 	assert_int_equal(sg_wall_frame(w, (sg_node){12345}), SG_ESTALE);
-	ROK(sg_wall_destroy(w));
-	ROK(sg_wall_destroy(NULL));
-	ROK(sg_scene_destroy(s));
+	OK(sg_wall_destroy(w));
+	OK(sg_wall_destroy(NULL));
+	OK(sg_scene_destroy(s));
 }
 
 /* Sizes that overflowed int (cols * rows: 65536 x 65536 was a wall of 0
@@ -189,7 +189,7 @@ static void test_wall_sizes_checked(void **state)
 	sg_wall *w = NULL;
 	size_t i;
 	(void)state;
-	ROK(sg_scene_create(NULL, &s));
+	OK(sg_scene_create(NULL, &s));
 	for (i = 0; i < sizeof g / sizeof g[0]; i++) {
 		sg_wall_config_default(&wc, g[i][0], g[i][1], g[i][2], g[i][3]);
 		if (sg_wall_create(s, &wc, &w) != SG_EINVAL)
@@ -198,9 +198,9 @@ static void test_wall_sizes_checked(void **state)
 		assert_null(w);
 	}
 	sg_wall_config_default(&wc, 1, 2, 8192, 32); /* as wide as a tile may be */
-	ROK(sg_wall_create(s, &wc, &w));
-	ROK(sg_wall_destroy(w));
-	ROK(sg_scene_destroy(s));
+	OK(sg_wall_create(s, &wc, &w));
+	OK(sg_wall_destroy(w));
+	OK(sg_scene_destroy(s));
 }
 
 /* Errors raised in the tiles' threads carry their message to the caller
@@ -216,19 +216,19 @@ static void test_wall_tile_errors_have_messages(void **state)
 	sg_node bad[3];
 	int i;
 	(void)state;
-	ROK(sg_scene_create(NULL, &s));
-	ROK(sg_scene_create(NULL, &other));
+	OK(sg_scene_create(NULL, &s));
+	OK(sg_scene_create(NULL, &other));
 	root = build(s);
-	ROK(sg_node_create(other, &foreign));
-	ROK(sg_node_create(s, &gone));
-	ROK(sg_node_destroy(s, gone));
+	OK(sg_node_create(other, &foreign));
+	OK(sg_node_create(s, &gone));
+	OK(sg_node_destroy(s, gone));
 	sg_wall_config_default(&wc, 2, 1, 32, 32);
 	wc.pipe.mode = (sg_mode)42;
 	assert_int_equal(sg_wall_create(NULL, &wc, &w), SG_EINVAL); /* "NULL argument" */
 	assert_int_equal(sg_wall_create(s, &wc, &w), SG_EINVAL);
 	assert_non_null(strstr(sg_errmsg(), "sg_pipe_create"));
 	wc.pipe.mode = SG_MODE_MULTISTAGE;
-	ROK(sg_wall_create(s, &wc, &w));
+	OK(sg_wall_create(s, &wc, &w));
 	bad[0] = SG_NULL_NODE;
 	bad[1] = gone;
 	bad[2] = foreign;
@@ -238,10 +238,10 @@ static void test_wall_tile_errors_have_messages(void **state)
 		if (!strstr(sg_errmsg(), "root"))
 			fail_msg("root %d: message '%s'", i, sg_errmsg());
 	}
-	ROK(sg_wall_frame(w, root));
-	ROK(sg_wall_destroy(w));
-	ROK(sg_scene_destroy(other));
-	ROK(sg_scene_destroy(s));
+	OK(sg_wall_frame(w, root));
+	OK(sg_wall_destroy(w));
+	OK(sg_scene_destroy(other));
+	OK(sg_scene_destroy(s));
 }
 
 /* In the latency modes a pipe's frame call completes the previous frame's
@@ -258,7 +258,7 @@ static void test_wall_latency_modes_seq(void **state)
 	sg_node root;
 	size_t m;
 	(void)state;
-	ROK(sg_scene_create(NULL, &s));
+	OK(sg_scene_create(NULL, &s));
 	root = build(s);
 	for (m = 0; m < sizeof modes / sizeof modes[0]; m++) {
 		sg_wall_config wc;
@@ -272,39 +272,39 @@ static void test_wall_latency_modes_seq(void **state)
 		for (tiles = 1; tiles <= 2; tiles++) { /* one tile runs in the caller's thread */
 			sg_wall_config_default(&wc, tiles, 1, 48, 32);
 			wc.pipe.mode = modes[m];
-			ROK(sg_wall_create(s, &wc, &w));
-			ROK(sg_pipe_create(s, &wc.pipe, &p));
-			ROK(sg_node_set_background(s, root, red));
+			OK(sg_wall_create(s, &wc, &w));
+			OK(sg_pipe_create(s, &wc.pipe, &p));
+			OK(sg_node_set_background(s, root, red));
 			seq_red = sg_read_seq(s);
-			ROK(sg_wall_frame(w, root));
-			ROK(sg_pipe_frame(p, root));
+			OK(sg_wall_frame(w, root));
+			OK(sg_pipe_frame(p, root));
 			assert_int_equal(sg_wall_read_image(w, &im), SG_ENOENT);
 			assert_int_equal(sg_pipe_read_image(p, 0, &im), SG_ENOENT);
-			ROK(sg_node_set_background(s, root, blue));
+			OK(sg_node_set_background(s, root, blue));
 			seq_blue = sg_read_seq(s);
-			ROK(sg_wall_frame(w, root));
-			ROK(sg_pipe_frame(p, root));
-			ROK(sg_wall_stats_get(w, &st));
-			ROK(sg_pipe_stats_get(p, &ps));
+			OK(sg_wall_frame(w, root));
+			OK(sg_pipe_frame(p, root));
+			OK(sg_wall_stats_get(w, &st));
+			OK(sg_pipe_stats_get(p, &ps));
 			assert_int_equal(ps.seq, seq_red);
 			assert_int_equal(st.seq, seq_red); /* as the pipe: the image's */
-			ROK(sg_wall_read_image(w, &im));
-			assert_true(ru_px(&im, 0, 0)[0] > 200 && ru_px(&im, 0, 0)[2] < 50);
+			OK(sg_wall_read_image(w, &im));
+			assert_true(sgt_px(&im, 0, 0)[0] > 200 && sgt_px(&im, 0, 0)[2] < 50);
 			sg_image_free(&im);
-			ROK(sg_wall_flush(w));
-			ROK(sg_wall_stats_get(w, &st));
+			OK(sg_wall_flush(w));
+			OK(sg_wall_stats_get(w, &st));
 			assert_int_equal(st.seq, seq_blue);
-			ROK(sg_wall_read_image(w, &im));
-			assert_true(ru_px(&im, 0, 0)[2] > 200 && ru_px(&im, 0, 0)[0] < 50);
+			OK(sg_wall_read_image(w, &im));
+			assert_true(sgt_px(&im, 0, 0)[2] > 200 && sgt_px(&im, 0, 0)[0] < 50);
 			sg_image_free(&im);
-			ROK(sg_wall_flush(w)); /* nothing left: the same image */
-			ROK(sg_wall_stats_get(w, &st));
+			OK(sg_wall_flush(w)); /* nothing left: the same image */
+			OK(sg_wall_stats_get(w, &st));
 			assert_int_equal(st.seq, seq_blue);
-			ROK(sg_pipe_destroy(p));
-			ROK(sg_wall_destroy(w));
+			OK(sg_pipe_destroy(p));
+			OK(sg_wall_destroy(w));
 		}
 	}
-	ROK(sg_scene_destroy(s));
+	OK(sg_scene_destroy(s));
 }
 
 int main(void)

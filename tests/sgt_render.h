@@ -1,30 +1,37 @@
 /*
- * render_util.h — scene builders and image checks shared by the renderer
- * tests (header-only).
+ * sgt_render.h — the renderer tests' add-on to sgt.h (header-only): the
+ * same asserts, clock and status names, plus scene builders, one group
+ * set-up for the test program's scene, and image checks.
+ *
+ *   scene, sgt_group_setup/teardown   the program's one scene, made and
+ *                                     destroyed around the group;
+ *   sgt_box_prim, sgt_quad_prim,      builders (a prim, a translated node,
+ *   sgt_node_at, sgt_diffuse,         a material, a camera);
+ *   sgt_camera
+ *   sgt_render, sgt_px, sgt_golden    one frame, a pixel, a golden image.
  */
-#ifndef RENDER_UTIL_H
-#define RENDER_UTIL_H
+#ifndef SGT_RENDER_H
+#define SGT_RENDER_H
 
-#include <setjmp.h>
-#include <stdarg.h>
-#include <stddef.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
+#include "sgt.h"
 
-#include <cmocka.h>
+/* The scene a render test program draws: made by sgt_group_setup. */
+static sg_scene *scene __attribute__((unused));
 
-#include "sg/sg.h"
+static inline int sgt_group_setup(void **st)
+{
+	(void)st;
+	return sg_scene_create(NULL, &scene) == SG_OK ? 0 : -1;
+}
 
-#define ROK(call)                                                                            \
-	do {                                                                                 \
-		sg_status st__ = (call);                                                     \
-		if (st__ != SG_OK)                                                           \
-			fail_msg("%s -> %s (%s)", #call, sg_strerror(st__), sg_errmsg());    \
-	} while (0)
+static inline int sgt_group_teardown(void **st)
+{
+	(void)st;
+	return sg_scene_destroy(scene) == SG_OK ? 0 : -1;
+}
 
 /* A unit box, 12 triangles with flat normals; colours if rgba != NULL. */
-static inline sg_prim ru_box(sg_scene *s, const float *rgba)
+static inline sg_prim sgt_box_prim(sg_scene *s, const float *rgba)
 {
 	static const float P[8][3] = {{-.5f, -.5f, -.5f}, {.5f, -.5f, -.5f}, {.5f, .5f, -.5f}, {-.5f, .5f, -.5f},
 	                              {-.5f, -.5f, .5f},  {.5f, -.5f, .5f},  {.5f, .5f, .5f},  {-.5f, .5f, .5f}};
@@ -43,40 +50,40 @@ static inline sg_prim ru_box(sg_scene *s, const float *rgba)
 	for (k = 0; k < 36; k++)
 		for (c = 0; c < 4; c++)
 			col[k * 4 + c] = rgba ? rgba[c] : 1;
-	ROK(sg_prim_create(s, SG_TRIANGLES, &p));
-	ROK(sg_prim_set_array(s, p, SG_ATTR_POSITION, pos, 36, SG_COPY, NULL, NULL));
-	ROK(sg_prim_set_array(s, p, SG_ATTR_NORMAL, nrm, 36, SG_COPY, NULL, NULL));
+	OK(sg_prim_create(s, SG_TRIANGLES, &p));
+	OK(sg_prim_set_array(s, p, SG_ATTR_POSITION, pos, 36, SG_COPY, NULL, NULL));
+	OK(sg_prim_set_array(s, p, SG_ATTR_NORMAL, nrm, 36, SG_COPY, NULL, NULL));
 	if (rgba)
-		ROK(sg_prim_set_array(s, p, SG_ATTR_COLOR, col, 36, SG_COPY, NULL, NULL));
+		OK(sg_prim_set_array(s, p, SG_ATTR_COLOR, col, 36, SG_COPY, NULL, NULL));
 	return p;
 }
 
 /* A quad in the z = 0 plane, [-h,h]^2, facing +z, with texture coordinates. */
-static inline sg_prim ru_quad(sg_scene *s, float h)
+static inline sg_prim sgt_quad_prim(sg_scene *s, float h)
 {
 	float pos[12] = {-h, -h, 0, h, -h, 0, h, h, 0, -h, h, 0};
 	float nrm[12] = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
 	float tex[8] = {0, 0, 1, 0, 1, 1, 0, 1};
 	sg_prim p;
-	ROK(sg_prim_create(s, SG_QUADS, &p));
-	ROK(sg_prim_set_array(s, p, SG_ATTR_POSITION, pos, 4, SG_COPY, NULL, NULL));
-	ROK(sg_prim_set_array(s, p, SG_ATTR_NORMAL, nrm, 4, SG_COPY, NULL, NULL));
-	ROK(sg_prim_set_array(s, p, SG_ATTR_TEXCOORD, tex, 4, SG_COPY, NULL, NULL));
+	OK(sg_prim_create(s, SG_QUADS, &p));
+	OK(sg_prim_set_array(s, p, SG_ATTR_POSITION, pos, 4, SG_COPY, NULL, NULL));
+	OK(sg_prim_set_array(s, p, SG_ATTR_NORMAL, nrm, 4, SG_COPY, NULL, NULL));
+	OK(sg_prim_set_array(s, p, SG_ATTR_TEXCOORD, tex, 4, SG_COPY, NULL, NULL));
 	return p;
 }
 
-static inline sg_node ru_node(sg_scene *s, sg_node parent, float x, float y, float z)
+static inline sg_node sgt_node_at(sg_scene *s, sg_node parent, float x, float y, float z)
 {
 	sg_node n;
 	float t[3] = {x, y, z};
-	ROK(sg_node_create(s, &n));
-	ROK(sg_node_set_translate(s, n, t));
+	OK(sg_node_create(s, &n));
+	OK(sg_node_set_translate(s, n, t));
 	if (parent.id)
-		ROK(sg_node_add_child(s, parent, n));
+		OK(sg_node_add_child(s, parent, n));
 	return n;
 }
 
-static inline void ru_diffuse(sg_scene *s, sg_node n, float r, float g, float b, float opacity)
+static inline void sgt_diffuse(sg_scene *s, sg_node n, float r, float g, float b, float opacity)
 {
 	sg_props pr;
 	memset(&pr, 0, sizeof pr);
@@ -86,10 +93,10 @@ static inline void ru_diffuse(sg_scene *s, sg_node n, float r, float g, float b,
 	pr.diffuse[2] = b;
 	pr.diffuse[3] = 1;
 	pr.opacity = opacity;
-	ROK(sg_node_set_props(s, n, &pr));
+	OK(sg_node_set_props(s, n, &pr));
 }
 
-static inline void ru_camera(sg_scene *s, sg_node n, float ex, float ey, float ez)
+static inline void sgt_camera(sg_scene *s, sg_node n, float ex, float ey, float ez)
 {
 	sg_camera3d c;
 	memset(&c, 0, sizeof c);
@@ -102,23 +109,23 @@ static inline void ru_camera(sg_scene *s, sg_node n, float ex, float ey, float e
 	c.zfar = 1000;
 	c.eye_sep = 0.3f;
 	c.focal = ez;
-	ROK(sg_node_set_camera3d(s, n, &c));
+	OK(sg_node_set_camera3d(s, n, &c));
 }
 
-static inline const unsigned char *ru_px(const sg_image *im, int x, int y)
+static inline const unsigned char *sgt_px(const sg_image *im, int x, int y)
 {
 	return im->rgba + 4 * ((size_t)y * im->width + x);
 }
 
-static inline sg_image ru_render(sg_scene *s, sg_node root, const sg_pipe_config *cfg)
+static inline sg_image sgt_render(sg_scene *s, sg_node root, const sg_pipe_config *cfg)
 {
 	sg_pipe *p;
 	sg_image im = {0};
-	ROK(sg_pipe_create(s, cfg, &p));
-	ROK(sg_pipe_frame(p, root));
-	ROK(sg_pipe_flush(p));
-	ROK(sg_pipe_read_image(p, 0, &im));
-	ROK(sg_pipe_destroy(p));
+	OK(sg_pipe_create(s, cfg, &p));
+	OK(sg_pipe_frame(p, root));
+	OK(sg_pipe_flush(p));
+	OK(sg_pipe_read_image(p, 0, &im));
+	OK(sg_pipe_destroy(p));
 	return im;
 }
 
@@ -130,7 +137,7 @@ static inline sg_image ru_render(sg_scene *s, sg_node root, const sg_pipe_config
  * (llvmpipe is bit-identical across runs and thread counts on one CPU; the
  * allowance covers other CPU feature sets, see shared notes on OSMesa.)
  */
-static inline void ru_golden(const sg_image *im, const char *name)
+static inline void sgt_golden(const sg_image *im, const char *name)
 {
 	char path[512];
 	sg_image g = {0};
@@ -138,12 +145,12 @@ static inline void ru_golden(const sg_image *im, const char *name)
 	int md = 0;
 	snprintf(path, sizeof path, "%s/%s.png", SG_GOLDEN_DIR, name);
 	if (getenv("SG_UPDATE_GOLDEN")) {
-		ROK(sg_image_write_png(im, path));
+		OK(sg_image_write_png(im, path));
 		return;
 	}
 	if (sg_image_read_png(&g, path) != SG_OK)
 		fail_msg("golden %s missing: run with SG_UPDATE_GOLDEN=1 to make it", path);
-	ROK(sg_image_compare(im, &g, 2, &nd, &md));
+	OK(sg_image_compare(im, &g, 2, &nd, &md));
 	if (getenv("SG_GOLDEN_DIFF_DIR")) {
 		char out[512];
 		snprintf(out, sizeof out, "%s/%s.png", getenv("SG_GOLDEN_DIFF_DIR"), name);
