@@ -1,8 +1,98 @@
 #!/usr/bin/env python3
 """report.py - turns scripts/compare's raw JSON lines into docs/bench/results.md
 and gnuplot plots.  Standard library only.  Medians over repetitions; ratios
-are taken to the baseline (mutex) measured in the same run."""
-import argparse, collections, json, os, platform, statistics, subprocess, glob
+are taken to the baseline (mutex) measured in the same run.
+
+    report.py --raw FILE --lat DIR --out DIR [--mode M] [--seconds S]   scripts/compare's report
+    report.py scaleout RAW RESULTS_MD MODE LATENCY    scripts/compare-mpi's section, appended
+    report.py floor-sum P DIR                         P floor processes' JSON files as one line"""
+import argparse, collections, json, os, platform, statistics, subprocess, glob, sys
+
+
+def floor_sum(p, d):
+    """The floor's P processes of one point as one record: their JSON files in d."""
+    p = int(p)
+    runs = [json.load(open(f)) for f in sorted(glob.glob(d + "/*.json"))]
+    print(json.dumps({"program": "floor", "backend": "floor", "how": "processes", "pipes": p,
+                      "fps_aggregate": sum(r["fps_aggregate"] for r in runs),
+                      "cpu_cores": sum(r["cpu_cores"] for r in runs),
+                      "frame_ms_p50": sorted(r["frame_ms_p50"] for r in runs)[len(runs) // 2]}))
+
+
+def scaleout(raw, md, mode, lat):
+    """scripts/compare-mpi's section of results.md, from its scaleout.jsonl."""
+    st = statistics
+    rows = [json.loads(l) for l in open(raw)]
+    def med(sel, key):
+        v = [r[key] for r in rows if key in r and all(r.get(k) == x for k, x in sel.items())]
+        return st.median(v) if v else float("nan")
+    backs = sorted({r["backend"] for r in rows if r["backend"] != "floor"})
+    out = ["", "## Scale-out: pipes as threads, as MPI ranks, and as independent processes", "",
+           f"`scripts/compare-mpi --{mode}` (part of `scripts/compare`): a wall of P tiles of the 800x600 display, "
+           "the benchmark scene, no writers; aggregate tile frames per second, median of the repetitions, "
+           "threads, ranks and floor back to back for each backend, the order rotated by repetition. **floor** is P "
+           "hand-written OSMesa processes sharing nothing, each drawing its tile culled to it, timed over one common "
+           "window of the wall clock: the limit. ranks / floor is the median of the ratios of runs made side by side. "
+           "Cores busy: CPU time of all the processes (every thread) over the timed window, divided by it (2 = the "
+           f"machine); in brackets, what the ranks' frame waits spent polling (they yield for 2 ms, then sleep). **ranks, latency {lat}**: "
+           f"the wall's collectives {lat} frames behind (sg_wall_config.latency; the image trails {lat} frames, ranks may drift "
+           f"{lat} frames apart instead of waiting in lockstep). The ranks' frame, on rank 0: agreement, tiles drawn, swap-barrier wait, gather (ms).", "",
+           f"| P | backend | threads fps | ranks fps | ranks, latency {lat}, fps | floor processes fps | ranks / threads | ranks / floor, pair by pair: median (range) | ranks latency {lat} / floor | cores busy: ranks (polling) / floor | ranks' frame: agree / draw / swap / gather ms |",
+           "|---|---|---|---|---|---|---|---|---|---|---|"]
+    def pairs(p, b, how="ranks"):
+        """ranks / floor, each rep's ranks run against the floor run beside it."""
+        fl = {r["rep"]: r["fps_aggregate"] for r in rows
+              if r.get("set") == f"pipes-{p}" and r["backend"] == "floor" and r.get("beside") == b}
+        q = [r["fps_aggregate"] / fl[r["rep"]] for r in rows if r.get("set") == f"pipes-{p}"
+             and r["backend"] == b and r.get("how") == how and fl.get(r["rep"])]
+        return q
+    def pair_cell(q):
+        return f"{st.median(q):.2f} ({min(q):.2f}-{max(q):.2f})" if q else "-"
+    for p in (2, 4):
+        for b in backs:
+            fl = med({"set": f"pipes-{p}", "backend": "floor", "beside": b}, "fps_aggregate")
+            t = med({"set": f"pipes-{p}", "backend": b, "how": "threads"}, "fps_aggregate")
+            r = med({"set": f"pipes-{p}", "backend": b, "how": "ranks"}, "fps_aggregate")
+            rf = pair_cell(pairs(p, b))
+            rl = med({"set": f"pipes-{p}", "backend": b, "how": "ranks-latency"}, "fps_aggregate")
+            rlf = pair_cell(pairs(p, b, "ranks-latency"))
+            rc = med({"set": f"pipes-{p}", "backend": b, "how": "ranks"}, "cpu_cores")
+            rp = med({"set": f"pipes-{p}", "backend": b, "how": "ranks"}, "poll_cores")
+            fc = med({"set": f"pipes-{p}", "backend": "floor", "beside": b}, "cpu_cores")
+            cores = f"{rc:.2f} ({rp:.2f}) / {fc:.2f}"
+            parts = [med({"set": f"pipes-{p}", "backend": b, "how": "ranks"}, k)
+                     for k in ("sync_ms_mean", "render_ms_mean", "swap_ms_mean", "gather_ms_mean")]
+            out.append(f"| {p} | {b} | {t:.1f} | {r:.1f} | {rl:.1f} | {fl:.1f} | {r / t:.2f} | {rf} | {rlf} | {cores} | "
+                       + " / ".join(f"{x:.2f}" for x in parts) + " |")
+    out += ["", "With P writer threads spread over the ranks (250 transactions/s each, moving leaves):", "",
+            "| P | backend | how | fps | writes/s | replication latency mean / max ms | change-set bytes per frame | swap-barrier wait ms | snapshot agreement ms |",
+            "|---|---|---|---|---|---|---|---|---|"]
+    for p in (2, 4):
+        for b in backs:
+            for how in ("threads", "ranks"):
+                r = [x for x in rows if x.get("set") == f"writers-{p}" and x["backend"] == b and x["how"] == how]
+                if not r:
+                    continue
+                r = r[0]
+                lat = (f"{r['repl_latency_ms_mean']:.2f} / {r['repl_latency_ms_max']:.2f}" if how == "ranks" else "-")
+                cs = f"{r['cs_bytes_per_frame']:.0f}" if how == "ranks" else "-"
+                out.append(f"| {p} | {b} | {how} | {r['fps_aggregate']:.1f} | {r['writes_per_s']:.0f} | {lat} | {cs} | "
+                           f"{r['swap_ms_mean']:.2f} | {r['sync_ms_mean']:.2f} |")
+    try:
+        old = open(md).read()
+    except FileNotFoundError:
+        old = ""
+    head = "\n## Scale-out: pipes as threads"
+    if head in old: # run on its own again: replace the section (it is the last)
+        old = old[:old.index(head)]
+    open(md, "w").write(old.rstrip("\n") + "\n" + "\n".join(out) + "\n")
+    print(f"compare-mpi: appended the scale-out section to {md}")
+
+
+# Subcommands of scripts/compare-mpi; without one, scripts/compare's report.
+if len(sys.argv) > 1 and sys.argv[1] in ("scaleout", "floor-sum"):
+    cmd, args = sys.argv[1], sys.argv[2:]
+    sys.exit(scaleout(*args) if cmd == "scaleout" else floor_sum(*args))
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--raw", required=True)
