@@ -17,6 +17,7 @@
 #include <time.h>
 
 #include "edits.h"
+#include "json.h"
 
 static double now_s(void)
 {
@@ -54,8 +55,9 @@ static sg_status quad(sg_scene *s, sg_prim *p)
 	return st ? st : sg_prim_set_array(s, *p, SG_ATTR_POSITION, pos, 4, SG_COPY, NULL, NULL);
 }
 
-static int one_k(long k, int reps)
+static int one_k(long k, int reps, const char *const *tags, int ntags)
 {
+	struct bj j;
 	sg_scene *s = NULL;
 	sg_node g, *kid = calloc((size_t)k, sizeof *kid), *x = calloc((size_t)reps, sizeof *x);
 	sg_prim q, p;
@@ -135,11 +137,19 @@ static int one_k(long k, int reps)
 		tc[i] = now_s() - a;
 	}
 	m[5] = median_us(tc, reps);
-	printf("{\"backend\":\"%s\",\"scenario\":\"edits\",\"k\":%ld,\"reps\":%d,\"build_s\":%.4f,"
-	       "\"add_child_us\":%.3f,\"remove_child_us\":%.3f,\"add_prim_us\":%.3f,\"remove_prim_us\":%.3f,"
-	       "\"txn_child_us\":%.3f,\"txn_child_hot_us\":%.3f}\n",
-	       sg_backend_name(), k, reps, build, m[0], m[1], m[2], m[3], m[4], m[5]);
-	fflush(stdout);
+	bj_begin(&j, stdout, tags, ntags);
+	bj_str(&j, "backend", sg_backend_name());
+	bj_str(&j, "scenario", "edits");
+	bj_int(&j, "k", k);
+	bj_int(&j, "reps", reps);
+	bj_num(&j, "build_s", build);
+	bj_num(&j, "add_child_us", m[0]);
+	bj_num(&j, "remove_child_us", m[1]);
+	bj_num(&j, "add_prim_us", m[2]);
+	bj_num(&j, "remove_prim_us", m[3]);
+	bj_num(&j, "txn_child_us", m[4]);
+	bj_num(&j, "txn_child_hot_us", m[5]);
+	bj_end(&j);
 	r = 0;
 fail:
 	if (s)
@@ -154,11 +164,11 @@ fail:
 	return r;
 }
 
-int edits_run(long kmin, long kmax, int reps)
+int edits_run(long kmin, long kmax, int reps, const char *const *tags, int ntags)
 {
 	long k;
 	for (k = kmin; k <= kmax; k *= 10)
-		if (one_k(k, reps))
+		if (one_k(k, reps, tags, ntags))
 			return 1;
 	return 0;
 }

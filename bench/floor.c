@@ -128,6 +128,7 @@
 #define GL_GLEXT_PROTOTYPES 1
 
 #include <errno.h>
+#include <getopt.h>
 #include <limits.h>
 #include <math.h>
 #include <pthread.h>
@@ -137,6 +138,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "json.h"
 #include "render/platform.h"
 #include "malloc_tune.h"
 #include "sg/image.h"
@@ -168,6 +170,8 @@ struct options {
 	double seconds;  /* --seconds: time this long (frames: at most) */
 	sg_platform platform; /* --platform (SG_PLATFORM overrides it) */
 	int device;
+	const char *tags[BJ_MAX_TAGS]; /* --tag KEY=VALUE: leading fields of the record (json.h) */
+	int ntags;
 };
 
 /* The visible half of the scene, shared read-only by all threads. */
@@ -540,7 +544,7 @@ static void usage(FILE *f)
 		"usage: floor --leaves N --threads T --frames F --mode dl|vbo\n"
 		"             [--width 800] [--height 600] [--png PATH] "
 		"[--verbose]\n"
-		"             [--tile C R I] [--start-at EPOCH_S --seconds S]\n"
+		"             [--tile C R I] [--start-at EPOCH_S --seconds S] [--tag KEY=VALUE]...\n"
 		"Renders the benchmark scene's visible half (ceil(N/2) unit "
 		"boxes)\nwith plain OSMesa in T threads, one context each, and "
 		"prints one JSON line.\n");
@@ -568,22 +572,33 @@ static int parse_args(int argc, char **argv, struct options *o)
 			      .mode = MODE_DL, .width = 800, .height = 600,
 			      .tile_cols = 1, .tile_rows = 1,
 			      .platform = SG_PLATFORM_OSMESA, .device = -1};
-	for (int i = 1; i < argc; i++) {
-		const char *a = argv[i];
-		if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+	static const struct option longs[] = {
+		{"help", no_argument, NULL, 'h'},           {"verbose", no_argument, NULL, 'v'},
+		{"leaves", required_argument, NULL, 0},     {"threads", required_argument, NULL, 0},
+		{"frames", required_argument, NULL, 0},     {"width", required_argument, NULL, 0},
+		{"height", required_argument, NULL, 0},     {"mode", required_argument, NULL, 0},
+		{"colour", required_argument, NULL, 0},     {"platform", required_argument, NULL, 0},
+		{"png", required_argument, NULL, 0},        {"start-at", required_argument, NULL, 0},
+		{"seconds", required_argument, NULL, 0},    {"tile", required_argument, NULL, 0},
+		{"tag", required_argument, NULL, 0},        {NULL, 0, NULL, 0},
+	};
+	int c, li, i;
+	char a[32];
+	/* "+": no permutation, so that --tile can take its other values. */
+	while ((c = getopt_long(argc, argv, "+hv", longs, &li)) != -1) {
+		if (c == 'h') {
 			usage(stdout);
 			exit(0);
 		}
-		if (strcmp(a, "--verbose") == 0 || strcmp(a, "-v") == 0) {
+		if (c == 'v') {
 			o->verbose = 1;
 			continue;
 		}
-		if (i + 1 >= argc) {
-			fprintf(stderr, "floor: unknown option or missing "
-					"value: %s\n", a);
-			return -1;
-		}
-		const char *v = argv[++i];
+		if (c != 0)
+			return -1; /* getopt_long said why */
+		snprintf(a, sizeof a, "--%s", longs[li].name);
+		const char *v = optarg;
+		i = optind - 1; /* argv[i] is v: --tile reads on from there */
 		long x;
 		if (strcmp(a, "--leaves") == 0) {
 			if (parse_long(a, v, 1, 100000000L, &x))
@@ -658,11 +673,17 @@ static int parse_args(int argc, char **argv, struct options *o)
 				fprintf(stderr, "floor: --tile COLS ROWS INDEX, INDEX < COLS*ROWS\n");
 				return -1;
 			}
-			i += 2;
-		} else {
-			fprintf(stderr, "floor: unknown option %s\n", a);
-			return -1;
+			optind += 2;
+		} else if (strcmp(a, "--tag") == 0) {
+			if (bj_tag_add(o->tags, &o->ntags, v)) {
+				fprintf(stderr, "floor: --tag KEY=VALUE, at most %d\n", BJ_MAX_TAGS);
+				return -1;
+			}
 		}
+	}
+	if (optind < argc) {
+		fprintf(stderr, "floor: unexpected argument %s\n", argv[optind]);
+		return -1;
 	}
 	return 0;
 }
@@ -689,6 +710,7 @@ static int cmp_double(const void *a, const void *b)
 int main(int argc, char **argv)
 {
 	struct options opt;
+	struct bj j;
 	if (parse_args(argc, argv, &opt) != 0) {
 		usage(stderr);
 		return 2;
@@ -800,12 +822,19 @@ int main(int argc, char **argv)
 				"drawn, grid %ldx%ld, eye (%.3f, %.3f, %.3f)\n",
 			w[0].renderer, scene.n_visible, scene.n_leaves,
 			scene.side, scene.side, scene.cx, scene.cy, scene.d);
-	printf("{\"program\":\"floor\",\"platform\":\"%s\",\"leaves\":%ld,\"threads\":%d,"
-	       "\"mode\":\"%s\",\"width\":%d,\"height\":%d,\"frames\":%d,"
-	       "\"frame_ms_p50\":%.3f,\"fps_aggregate\":%.2f,\"cpu_cores\":%.3f}\n",
-	       sg_platform_name(w[0].plat_kind), opt.leaves, opt.threads, opt.mode == MODE_DL ? "dl" : "vbo",
-	       opt.width, opt.height, (int)(n / nt), p50, fps,
-	       (w[0].cpu_end - w[0].cpu_start) / ((w[0].t_end - w[0].t_start) * 1e-3));
+	bj_begin(&j, stdout, opt.tags, opt.ntags);
+	bj_str(&j, "program", "floor");
+	bj_str(&j, "platform", sg_platform_name(w[0].plat_kind));
+	bj_int(&j, "leaves", opt.leaves);
+	bj_int(&j, "threads", opt.threads);
+	bj_str(&j, "mode", opt.mode == MODE_DL ? "dl" : "vbo");
+	bj_int(&j, "width", opt.width);
+	bj_int(&j, "height", opt.height);
+	bj_int(&j, "frames", (int)(n / nt));
+	bj_num(&j, "frame_ms_p50", p50);
+	bj_num(&j, "fps_aggregate", fps);
+	bj_num(&j, "cpu_cores", (w[0].cpu_end - w[0].cpu_start) / ((w[0].t_end - w[0].t_start) * 1e-3));
+	bj_end(&j);
 	if (fflush(stdout) != 0) {
 		fprintf(stderr, "floor: writing stdout: %s\n", strerror(errno));
 		goto out;

@@ -28,6 +28,7 @@
  *   poll_cores        the part of it the frames' waits spent polling.
  * It measures; it asserts nothing about speed.
  */
+#include <getopt.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdatomic.h>
@@ -39,6 +40,7 @@
 
 #include <mpi.h>
 
+#include "json.h"
 #include "scene_boxes.h"
 #include "sg/cluster.h"
 #include "sg/sg.h"
@@ -67,6 +69,8 @@ struct opts {
 	int idle_us; /* sg_cluster_config.idle_us (0: the default) */
 	int latency; /* sg_wall_config.latency */
 	int gather;  /* sg_wall_config.gather */
+	const char *tags[BJ_MAX_TAGS]; /* --tag KEY=VALUE: leading fields of the record (json.h) */
+	int ntags;
 };
 
 struct writer {
@@ -109,45 +113,90 @@ static int cmp_d(const void *a, const void *b)
 	return x < y ? -1 : x > y;
 }
 
+/* A whole number in [lo, hi]; 0, or -1 when v is not one. */
+static int whole(const char *v, long lo, long hi, long *out)
+{
+	char *end;
+	long x = strtol(v, &end, 10);
+	if (!*v || *end || x < lo || x > hi)
+		return -1;
+	*out = x;
+	return 0;
+}
+
 static int parse(int argc, char **argv, struct opts *o)
 {
-	int i;
-	*o = (struct opts){0, 2, 1, 400, 300, 60, 0, 10000, 200, NULL, 0, 0, 0, 1};
-	for (i = 1; i < argc; i++) {
-		const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-		if (!strcmp(a, "--how") && v) {
-			o->ranks_mode = !strcmp(v, "ranks");
-			if (!o->ranks_mode && strcmp(v, "threads"))
+	enum { O_HOW = 256, O_TILES, O_SIZE, O_LEAVES, O_FRAMES, O_WRITERS, O_RATE, O_PNG, O_SPIN, O_IDLE,
+	       O_GATHER, O_LATENCY, O_TAG };
+	static const struct option longs[] = {
+		{"how", required_argument, NULL, O_HOW},        {"tiles", required_argument, NULL, O_TILES},
+		{"size", required_argument, NULL, O_SIZE},      {"leaves", required_argument, NULL, O_LEAVES},
+		{"frames", required_argument, NULL, O_FRAMES},  {"writers", required_argument, NULL, O_WRITERS},
+		{"rate", required_argument, NULL, O_RATE},      {"png", required_argument, NULL, O_PNG},
+		{"spin-us", required_argument, NULL, O_SPIN},   {"idle-us", required_argument, NULL, O_IDLE},
+		{"gather", required_argument, NULL, O_GATHER},  {"latency", required_argument, NULL, O_LATENCY},
+		{"tag", required_argument, NULL, O_TAG},        {NULL, 0, NULL, 0},
+	};
+	int c;
+	long x;
+	char *end;
+	*o = (struct opts){0, 2, 1, 400, 300, 60, 0, 10000, 200, NULL, 0, 0, 0, 1, {0}, 0};
+	/* "+": no permutation, so that --tiles can take its second value. */
+	while ((c = getopt_long(argc, argv, "+", longs, NULL)) != -1) {
+		switch (c) {
+		case O_HOW:
+			o->ranks_mode = !strcmp(optarg, "ranks");
+			if (!o->ranks_mode && strcmp(optarg, "threads"))
 				return -1;
-			i++;
-		} else if (!strcmp(a, "--tiles") && v && i + 2 < argc) {
-			o->cols = atoi(v);
-			o->rows = atoi(argv[i + 2]);
-			i += 2;
-		} else if (!strcmp(a, "--size") && v && sscanf(v, "%dx%d", &o->w, &o->h) == 2)
-			i++;
-		else if (!strcmp(a, "--leaves") && v)
-			o->leaves = atol(argv[++i]);
-		else if (!strcmp(a, "--frames") && v)
-			o->frames = atoi(argv[++i]);
-		else if (!strcmp(a, "--writers") && v)
-			o->writers = atoi(argv[++i]);
-		else if (!strcmp(a, "--rate") && v)
-			o->rate = atof(argv[++i]);
-		else if (!strcmp(a, "--png") && v)
-			o->png = argv[++i];
-		else if (!strcmp(a, "--spin-us") && v)
-			o->spin_us = atoi(argv[++i]);
-		else if (!strcmp(a, "--idle-us") && v)
-			o->idle_us = atoi(argv[++i]);
-		else if (!strcmp(a, "--gather") && v)
-			o->gather = atoi(argv[++i]);
-		else if (!strcmp(a, "--latency") && v)
-			o->latency = atoi(argv[++i]);
-		else
+			break;
+		case O_TILES: /* --tiles C R */
+			if (whole(optarg, 1, 64, &x) || optind >= argc)
+				return -1;
+			o->cols = (int)x;
+			if (whole(argv[optind++], 1, 64, &x))
+				return -1;
+			o->rows = (int)x;
+			break;
+		case O_SIZE:
+			if (sscanf(optarg, "%dx%d", &o->w, &o->h) != 2 || o->w < 1 || o->h < 1)
+				return -1;
+			break;
+		case O_LEAVES:
+			if (whole(optarg, 1, 10000000, &o->leaves))
+				return -1;
+			break;
+		case O_RATE:
+			o->rate = strtod(optarg, &end);
+			if (*end || !(o->rate > 0))
+				return -1;
+			break;
+		case O_PNG:
+			o->png = optarg;
+			break;
+		case O_TAG:
+			if (bj_tag_add(o->tags, &o->ntags, optarg))
+				return -1;
+			break;
+		case O_FRAMES:
+		case O_WRITERS:
+		case O_SPIN:
+		case O_IDLE:
+		case O_GATHER:
+		case O_LATENCY:
+			if (whole(optarg, c == O_FRAMES ? 1 : 0, 1000000, &x))
+				return -1;
+			*(c == O_FRAMES    ? &o->frames
+			  : c == O_WRITERS ? &o->writers
+			  : c == O_SPIN    ? &o->spin_us
+			  : c == O_IDLE    ? &o->idle_us
+			  : c == O_GATHER  ? &o->gather
+			                   : &o->latency) = (int)x;
+			break;
+		default:
 			return -1;
+		}
 	}
-	return o->cols < 1 || o->rows < 1 || o->frames < 1 || o->leaves < 1 || o->rate <= 0 ? -1 : 0;
+	return optind < argc ? -1 : 0;
 }
 
 #define TRY(x)                                                                                  \
@@ -164,6 +213,7 @@ static int parse(int argc, char **argv, struct opts *o)
 int main(int argc, char **argv)
 {
 	struct opts o;
+	struct bj j;
 	sg_cluster *cl = NULL;
 	sg_scene *s;
 	struct boxes b;
@@ -179,7 +229,7 @@ int main(int argc, char **argv)
 
 	if (parse(argc, argv, &o)) {
 		fprintf(stderr, "usage: mpibench --how threads|ranks --tiles C R [--size WxH] [--leaves N] "
-		                "[--frames F] [--writers K] [--rate OPS] [--png PATH] [--spin-us US] [--idle-us US] [--latency L] [--gather 0|1]\n");
+		                "[--frames F] [--writers K] [--rate OPS] [--png PATH] [--spin-us US] [--idle-us US] [--latency L] [--gather 0|1] [--tag KEY=VALUE]...\n");
 		return 2;
 	}
 	setenv("MESA_SHADER_CACHE_DISABLE", "true", 0);
@@ -301,19 +351,31 @@ int main(int argc, char **argv)
 		}
 		if (rank == 0) {
 			qsort(ms, (size_t)o.frames, sizeof *ms, cmp_d);
-			printf("{\"program\":\"mpibench\",\"backend\":\"%s\",\"how\":\"%s\",\"pipes\":%d,\"ranks\":%d,"
-			       "\"leaves\":%ld,\"width\":%d,\"height\":%d,\"frames\":%d,\"seconds\":%.3f,"
-			       "\"fps_aggregate\":%.2f,\"frame_ms_p50\":%.3f,\"swap_ms_mean\":%.4f,\"sync_ms_mean\":%.4f,"
-			       "\"render_ms_mean\":%.4f,\"gather_ms_mean\":%.4f,"
-			       "\"writers\":%d,\"writes_per_s\":%.1f,\"repl_latency_ms_mean\":%.4f,"
-			       "\"repl_latency_ms_max\":%.4f,\"cs_bytes_per_frame\":%.1f,\"cpu_cores\":%.3f,\"poll_cores\":%.3f}\n",
-			       sg_backend_name(), o.ranks_mode ? "ranks" : "threads", o.cols * o.rows, size, o.leaves, o.w,
-			       o.h, o.frames, secs, o.cols * o.rows * o.frames / secs, ms[o.frames / 2],
-			       ws.swap_ns_total / 1e6 / o.frames, ws.sync_ns_total / 1e6 / o.frames,
-			       render_ns / 1e6 / o.frames, gather_ns / 1e6 / o.frames, o.writers,
-			       all_commits / secs, applied ? lat_sum / applied / 1e6 : 0, lat_max / 1e6,
-			       bytes / o.frames, cpu / secs, poll / secs);
-			fflush(stdout);
+			bj_begin(&j, stdout, o.tags, o.ntags);
+			bj_str(&j, "program", "mpibench");
+			bj_str(&j, "backend", sg_backend_name());
+			bj_str(&j, "how", o.ranks_mode ? "ranks" : "threads");
+			bj_int(&j, "pipes", o.cols * o.rows);
+			bj_int(&j, "ranks", size);
+			bj_int(&j, "leaves", o.leaves);
+			bj_int(&j, "width", o.w);
+			bj_int(&j, "height", o.h);
+			bj_int(&j, "frames", o.frames);
+			bj_num(&j, "seconds", secs);
+			bj_num(&j, "fps_aggregate", o.cols * o.rows * o.frames / secs);
+			bj_num(&j, "frame_ms_p50", ms[o.frames / 2]);
+			bj_num(&j, "swap_ms_mean", ws.swap_ns_total / 1e6 / o.frames);
+			bj_num(&j, "sync_ms_mean", ws.sync_ns_total / 1e6 / o.frames);
+			bj_num(&j, "render_ms_mean", render_ns / 1e6 / o.frames);
+			bj_num(&j, "gather_ms_mean", gather_ns / 1e6 / o.frames);
+			bj_int(&j, "writers", o.writers);
+			bj_num(&j, "writes_per_s", all_commits / secs);
+			bj_num(&j, "repl_latency_ms_mean", applied ? lat_sum / applied / 1e6 : 0);
+			bj_num(&j, "repl_latency_ms_max", lat_max / 1e6);
+			bj_num(&j, "cs_bytes_per_frame", bytes / o.frames);
+			bj_num(&j, "cpu_cores", cpu / secs);
+			bj_num(&j, "poll_cores", poll / secs);
+			bj_end(&j);
 		}
 	}
 	free(ms);

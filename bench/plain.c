@@ -9,12 +9,14 @@
  *
  * Prints one JSON object (the fields the report reads from sgbench's).
  */
+#include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
 #include <time.h>
 
+#include "json.h"
 #include "scene_boxes.h"
 #include "sg/sg.h"
 
@@ -74,29 +76,39 @@ int main(int argc, char **argv)
 	sg_pipe *p;
 	sg_pipe_config c;
 	struct boxes b;
+	struct bj j;
+	const char *tags[BJ_MAX_TAGS];
+	int ntags = 0, li = 0;
+	static const struct option longs[] = {
+		{"leaves", required_argument, NULL, 'l'}, {"seconds", required_argument, NULL, 's'},
+		{"warmup", required_argument, NULL, 'w'}, {"frames", required_argument, NULL, 'f'},
+		{"size", required_argument, NULL, 'z'},   {"tag", required_argument, NULL, 't'},
+		{NULL, 0, NULL, 0},
+	};
 
-	for (i = 1; i < argc; i++) {
-		const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+	while ((i = getopt_long(argc, argv, "", longs, &li)) != -1) {
 		int bad;
-		if (!strcmp(a, "--leaves"))
-			bad = num(v, 1, 1e7, &leaves);
-		else if (!strcmp(a, "--seconds"))
-			bad = num(v, 0, 1e4, &seconds);
-		else if (!strcmp(a, "--warmup"))
-			bad = num(v, 0, 1e4, &warmup);
-		else if (!strcmp(a, "--frames"))
-			bad = num(v, 0, 1e7, &frames);
-		else if (!strcmp(a, "--size"))
-			bad = !v || sscanf(v, "%dx%d", &w, &h) != 2 || w < 1 || h < 1 || w > 8192 || h > 8192;
-		else {
-			fprintf(stderr, "usage: plain [--leaves N] [--size WxH] [--seconds S] [--warmup S] [--frames F]\n");
+		const char *v = optarg;
+		switch (i) {
+		case 'l': bad = num(v, 1, 1e7, &leaves); break;
+		case 's': bad = num(v, 0, 1e4, &seconds); break;
+		case 'w': bad = num(v, 0, 1e4, &warmup); break;
+		case 'f': bad = num(v, 0, 1e7, &frames); break;
+		case 'z': bad = sscanf(v, "%dx%d", &w, &h) != 2 || w < 1 || h < 1 || w > 8192 || h > 8192; break;
+		case 't': bad = bj_tag_add(tags, &ntags, v); break;
+		default:
+			fprintf(stderr, "usage: plain [--leaves N] [--size WxH] [--seconds S] [--warmup S] [--frames F] "
+			                "[--tag KEY=VALUE]...\n");
 			return 2;
 		}
 		if (bad) {
-			fprintf(stderr, "plain: bad value for %s\n", a);
+			fprintf(stderr, "plain: bad value for --%s\n", longs[li].name);
 			return 2;
 		}
-		i++;
+	}
+	if (optind < argc) {
+		fprintf(stderr, "plain: unexpected argument %s\n", argv[optind]);
+		return 2;
 	}
 	if (sg_scene_create(NULL, &s) || boxes_build(s, &b, (long)leaves, w, h)) {
 		fprintf(stderr, "plain: cannot build the scene: %s\n", sg_errmsg());
@@ -122,10 +134,17 @@ int main(int argc, char **argv)
 	}
 	t = now() - t0;
 	qsort(ms, (size_t)n, sizeof *ms, cmp_double);
-	printf("{\"backend\":\"%s\",\"scenario\":\"plain\",\"leaves\":%ld,\"frames\":%ld,\"fps\":%.2f,"
-	       "\"frame_ms_p50\":%.3f,\"frame_ms_p99\":%.3f,\"faults_per_frame\":%.0f,\"rss_mb\":%.1f}\n",
-	       sg_backend_name(), (long)leaves, n, n / t, n ? ms[n / 2] : 0, n ? ms[(long)(n * 0.99)] : 0,
-	       n ? (double)(minflt() - f0) / n : 0, hwm_mb());
+	bj_begin(&j, stdout, tags, ntags);
+	bj_str(&j, "backend", sg_backend_name());
+	bj_str(&j, "scenario", "plain");
+	bj_int(&j, "leaves", (long)leaves);
+	bj_int(&j, "frames", n);
+	bj_num(&j, "fps", n / t);
+	bj_num(&j, "frame_ms_p50", n ? ms[n / 2] : 0);
+	bj_num(&j, "frame_ms_p99", n ? ms[(long)(n * 0.99)] : 0);
+	bj_num(&j, "faults_per_frame", n ? (double)(minflt() - f0) / n : 0);
+	bj_num(&j, "rss_mb", hwm_mb());
+	bj_end(&j);
 	free(ms);
 	sg_pipe_destroy(p);
 	boxes_free(&b);

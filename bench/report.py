@@ -5,15 +5,20 @@ are taken to the baseline (mutex) measured in the same run.
 
     report.py --raw FILE --lat DIR --out DIR [--mode M] [--seconds S]   scripts/compare's report
     report.py scaleout RAW RESULTS_MD MODE LATENCY    scripts/compare-mpi's section, appended
-    report.py floor-sum P DIR                         P floor processes' JSON files as one line"""
+    report.py floor-sum P DIR [KEY=VALUE]...          P floor processes' JSON files as one line"""
 import argparse, collections, json, os, platform, statistics, subprocess, glob, sys
 
 
-def floor_sum(p, d):
-    """The floor's P processes of one point as one record: their JSON files in d."""
+def floor_sum(p, d, *tags):
+    """The floor's P processes of one point as one record: their JSON files in
+    d; tags (KEY=VALUE, a whole number as a number) come first."""
     p = int(p)
+    head = {}
+    for t in tags:
+        k, v = t.split("=", 1)
+        head[k] = int(v) if v.isdigit() else v
     runs = [json.load(open(f)) for f in sorted(glob.glob(d + "/*.json"))]
-    print(json.dumps({"program": "floor", "backend": "floor", "how": "processes", "pipes": p,
+    print(json.dumps({**head, "program": "floor", "backend": "floor", "how": "processes", "pipes": p,
                       "fps_aggregate": sum(r["fps_aggregate"] for r in runs),
                       "cpu_cores": sum(r["cpu_cores"] for r in runs),
                       "frame_ms_p50": sorted(r["frame_ms_p50"] for r in runs)[len(runs) // 2]}))

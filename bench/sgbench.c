@@ -29,6 +29,7 @@
  * Pipes: P pipes, each in its own thread, tiles of one display (2: 2x1,
  * 4: 2x2).  Warm-up seconds are not counted.
  */
+#include <getopt.h>
 #include <malloc.h>
 #include <math.h>
 #include <pthread.h>
@@ -38,6 +39,8 @@
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
+
+#include "json.h"
 
 #include "edits.h"
 #include "scene_boxes.h"
@@ -70,6 +73,8 @@ struct opts {
 	int lock_bench; /* --lock-bench: time subtree lock+unlock of the root and a leaf */
 	long kmin, kmax; /* --kmin, --kmax: the edits scenario's K range */
 	int reps;       /* --reps: the edits scenario's calls per figure */
+	const char *tags[BJ_MAX_TAGS]; /* --tag KEY=VALUE: leading fields of the record (json.h) */
+	int ntags;
 };
 
 /*
@@ -583,19 +588,19 @@ static void usage(void)
 	        "               [--plain] [--layout wall|same] [--png PATH] [--lat-out PATH]\n"
 	        "               [--platform osmesa|egl|egl-device[:N]|auto]\n"
 	        "               [--model FILE [--lods 1-4]] [--samples FILE] [--lock-bench]\n"
-	        "               [--kmin K] [--kmax K] [--reps N]\n"
+	        "               [--kmin K] [--kmax K] [--reps N] [--tag KEY=VALUE]...\n"
 	        "  --scenario edits: edit costs against list length K = 100 .. --kmax (edits.c)\n"
 	        "  --model: each visible leaf draws the model (OBJ, PLY, STL, glTF...) instead\n"
 	        "           of its box, with --lods levels of detail (default 3)\n"
 	        "  --layout same: every pipe draws the whole view (default wall: tiles)\n"
 	        "  --lat-out: writes the writer-latency distribution (percentile, us) for plots\n"
+	        "  --tag: a field put first in the JSON record, in place of one of that name\n"
 	        "  --plain: the box scene alone (no probes, counters or dynamic leaves; implies\n"
 	        "           --no-check), for comparing with the hand-written floor program\n");
 }
 
 static int parse(int argc, char **argv)
 {
-	int i;
 	O.scenario = "custom";
 	O.leaves = 1000;
 	O.width = 800;
@@ -613,35 +618,54 @@ static int parse(int argc, char **argv)
 	O.kmin = 100;
 	O.kmax = 100000;
 	O.reps = 1000;
-	for (i = 1; i < argc; i++) {
-		const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+	enum { O_SCENARIO = 256, O_LEAVES, O_SIZE, O_PIPES, O_MODE, O_PLATFORM, O_RETAINED, O_STEREO, O_WRITERS,
+	       O_OPS, O_RATE, O_SECONDS, O_WARMUP, O_FRAMES, O_NO_CHECK, O_PLAIN, O_BROKEN, O_PNG, O_LOCK_BENCH,
+	       O_KMIN, O_KMAX, O_REPS, O_SAMPLES, O_MODEL, O_LODS, O_LAT_OUT, O_LAYOUT, O_TAG };
+	static const struct option longs[] = {
+		{"scenario", required_argument, NULL, O_SCENARIO}, {"leaves", required_argument, NULL, O_LEAVES},
+		{"size", required_argument, NULL, O_SIZE},         {"pipes", required_argument, NULL, O_PIPES},
+		{"mode", required_argument, NULL, O_MODE},         {"platform", required_argument, NULL, O_PLATFORM},
+		{"retained", required_argument, NULL, O_RETAINED}, {"stereo", required_argument, NULL, O_STEREO},
+		{"writers", required_argument, NULL, O_WRITERS},   {"ops", required_argument, NULL, O_OPS},
+		{"rate", required_argument, NULL, O_RATE},         {"seconds", required_argument, NULL, O_SECONDS},
+		{"warmup", required_argument, NULL, O_WARMUP},     {"frames", required_argument, NULL, O_FRAMES},
+		{"no-check", no_argument, NULL, O_NO_CHECK},       {"plain", no_argument, NULL, O_PLAIN},
+		{"broken", no_argument, NULL, O_BROKEN},           {"png", required_argument, NULL, O_PNG},
+		{"lock-bench", no_argument, NULL, O_LOCK_BENCH},   {"kmin", required_argument, NULL, O_KMIN},
+		{"kmax", required_argument, NULL, O_KMAX},         {"reps", required_argument, NULL, O_REPS},
+		{"samples", required_argument, NULL, O_SAMPLES},   {"model", required_argument, NULL, O_MODEL},
+		{"lods", required_argument, NULL, O_LODS},         {"lat-out", required_argument, NULL, O_LAT_OUT},
+		{"layout", required_argument, NULL, O_LAYOUT},     {"tag", required_argument, NULL, O_TAG},
+		{"help", no_argument, NULL, 'h'},                  {NULL, 0, NULL, 0},
+	};
+	int c, li;
+	while ((c = getopt_long(argc, argv, "h", longs, &li)) != -1) {
+		const char *v = optarg;
 		char *end = NULL;
-#define NEED                                                                    \
-	if (!v) {                                                               \
-		fprintf(stderr, "sgbench: %s needs a value\n", a);              \
-		return -1;                                                      \
-	}                                                                       \
-	i++
-		if (!strcmp(a, "--scenario")) {
-			NEED;
+		switch (c) {
+		case O_SCENARIO: {
 			O.scenario = v;
-		} else if (!strcmp(a, "--leaves")) {
-			NEED;
+			break;
+		}
+		case O_LEAVES: {
 			O.leaves = strtol(v, &end, 10);
 			if (*end || O.leaves < 1 || O.leaves > 2000000)
 				goto bad;
-		} else if (!strcmp(a, "--size")) {
-			NEED;
+			break;
+		}
+		case O_SIZE: {
 			if (sscanf(v, "%dx%d", &O.width, &O.height) != 2 || O.width < 8 || O.height < 8 ||
 			    O.width > 4096 || O.height > 4096)
 				goto bad;
-		} else if (!strcmp(a, "--pipes")) {
-			NEED;
+			break;
+		}
+		case O_PIPES: {
 			O.pipes = atoi(v);
 			if (O.pipes != 1 && O.pipes != 2 && O.pipes != 4)
 				goto bad;
-		} else if (!strcmp(a, "--mode")) {
-			NEED;
+			break;
+		}
+		case O_MODE: {
 			if (!strcmp(v, "serial"))
 				O.mode = SG_MODE_SERIAL;
 			else if (!strcmp(v, "multistage"))
@@ -652,8 +676,9 @@ static int parse(int argc, char **argv)
 				O.mode = SG_MODE_VIEW_PARALLEL;
 			else
 				goto bad;
-		} else if (!strcmp(a, "--platform")) {
-			NEED;
+			break;
+		}
+		case O_PLATFORM: {
 			O.device = -1;
 			if (!strcmp(v, "osmesa"))
 				O.platform = SG_PLATFORM_OSMESA;
@@ -667,30 +692,34 @@ static int parse(int argc, char **argv)
 				O.platform = SG_PLATFORM_AUTO;
 			else
 				goto bad;
-		} else if (!strcmp(a, "--retained")) {
-			NEED;
+			break;
+		}
+		case O_RETAINED: {
 			if (!strcmp(v, "dl"))
 				O.retained = SG_RETAINED_DISPLAY_LISTS;
 			else if (!strcmp(v, "vbo"))
 				O.retained = SG_RETAINED_BUFFERS;
 			else
 				goto bad;
-		} else if (!strcmp(a, "--stereo")) {
-			NEED;
+			break;
+		}
+		case O_STEREO: {
 			if (!strcmp(v, "mono"))
 				O.stereo = SG_STEREO_MONO;
 			else if (!strcmp(v, "anaglyph"))
 				O.stereo = SG_STEREO_ANAGLYPH;
 			else
 				goto bad;
-		} else if (!strcmp(a, "--writers")) {
-			NEED;
+			break;
+		}
+		case O_WRITERS: {
 			O.writers = (int)strtol(v, &end, 10);
 			if (*end || O.writers < 0 || O.writers > 64)
 				goto bad;
-		} else if (!strcmp(a, "--ops")) {
+			break;
+		}
+		case O_OPS: {
 			char buf[256], *tok, *save;
-			NEED;
 			snprintf(buf, sizeof buf, "%s", v);
 			O.ops = 0;
 			for (tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
@@ -707,86 +736,117 @@ static int parse(int argc, char **argv)
 				else
 					goto bad;
 			}
-		} else if (!strcmp(a, "--rate")) {
-			NEED;
+			break;
+		}
+		case O_RATE: {
 			O.rate = strtod(v, &end);
 			if (*end || O.rate < 0)
 				goto bad;
-		} else if (!strcmp(a, "--seconds")) {
-			NEED;
+			break;
+		}
+		case O_SECONDS: {
 			O.seconds = strtod(v, &end);
 			if (*end || O.seconds <= 0 || O.seconds > 3600)
 				goto bad;
-		} else if (!strcmp(a, "--warmup")) {
-			NEED;
+			break;
+		}
+		case O_WARMUP: {
 			O.warmup = strtod(v, &end);
 			if (*end || O.warmup < 0 || O.warmup > 600)
 				goto bad;
-		} else if (!strcmp(a, "--frames")) {
-			NEED;
+			break;
+		}
+		case O_FRAMES: {
 			O.frames = strtol(v, &end, 10);
 			if (*end || O.frames < 1)
 				goto bad;
-		} else if (!strcmp(a, "--no-check")) {
+			break;
+		}
+		case O_NO_CHECK: {
 			O.check = 0;
-		} else if (!strcmp(a, "--plain")) {
+			break;
+		}
+		case O_PLAIN: {
 			O.plain = 1;
 			O.check = 0;
-		} else if (!strcmp(a, "--broken")) {
+			break;
+		}
+		case O_BROKEN: {
 			O.broken = 1;
-		} else if (!strcmp(a, "--png")) {
-			NEED;
+			break;
+		}
+		case O_PNG: {
 			O.png = v;
-		} else if (!strcmp(a, "--lock-bench")) {
+			break;
+		}
+		case O_LOCK_BENCH: {
 			O.lock_bench = 1;
-		} else if (!strcmp(a, "--kmin")) {
-			NEED;
+			break;
+		}
+		case O_KMIN: {
 			O.kmin = strtol(v, &end, 10);
 			if (*end || O.kmin < 1)
 				goto bad;
-		} else if (!strcmp(a, "--kmax")) {
-			NEED;
+			break;
+		}
+		case O_KMAX: {
 			O.kmax = strtol(v, &end, 10);
 			if (*end || O.kmax < 1)
 				goto bad;
-		} else if (!strcmp(a, "--reps")) {
-			NEED;
+			break;
+		}
+		case O_REPS: {
 			O.reps = (int)strtol(v, &end, 10);
 			if (*end || O.reps < 1)
 				goto bad;
-		} else if (!strcmp(a, "--samples")) {
-			NEED;
+			break;
+		}
+		case O_SAMPLES: {
 			O.samples = v;
-		} else if (!strcmp(a, "--model")) {
-			NEED;
+			break;
+		}
+		case O_MODEL: {
 			O.model = v;
-		} else if (!strcmp(a, "--lods")) {
-			NEED;
+			break;
+		}
+		case O_LODS: {
 			O.lods = (int)strtol(v, &end, 10);
 			if (*end || O.lods < 1 || O.lods > SG_MODEL_MAX_LODS)
 				goto bad;
-		} else if (!strcmp(a, "--lat-out")) {
-			NEED;
+			break;
+		}
+		case O_LAT_OUT: {
 			O.lat_out = v;
-		} else if (!strcmp(a, "--layout")) {
-			NEED;
+			break;
+		}
+		case O_LAYOUT: {
 			if (!strcmp(v, "wall"))
 				O.same = 0;
 			else if (!strcmp(v, "same"))
 				O.same = 1;
 			else
 				goto bad;
-		} else if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
+			break;
+		}
+		case O_TAG:
+			if (bj_tag_add(O.tags, &O.ntags, v))
+				goto bad;
+			break;
+		case 'h':
 			usage();
 			exit(0);
-		} else {
-			fprintf(stderr, "sgbench: unknown option %s\n", a);
+		default:
 			usage();
 			return -1;
 		}
 		continue;
 	bad:
-		fprintf(stderr, "sgbench: bad value for %s: %s\n", a, v);
+		fprintf(stderr, "sgbench: bad value for --%s: %s\n", longs[li].name, v);
+		return -1;
+	}
+	if (optind < argc) {
+		fprintf(stderr, "sgbench: unexpected argument %s\n", argv[optind]);
+		usage();
 		return -1;
 	}
 	return 0;
@@ -806,11 +866,12 @@ int main(int argc, char **argv)
 	double next_sample = 0, heap0, build_s, node_bytes;
 	static const char *const mode_name[] = {"serial", "multistage", "parallel", "viewparallel"};
 	sg_scene_stats ss;
+	struct bj j;
 
 	if (parse(argc, argv))
 		return 2;
 	if (!strcmp(O.scenario, "edits"))
-		return edits_run(O.kmin, O.kmax, O.reps);
+		return edits_run(O.kmin, O.kmax, O.reps, O.tags, O.ntags);
 	heap0 = heap_mb();
 	build_s = now();
 	if (sg_scene_create(NULL, &S) != SG_OK || build_world()) {
@@ -951,21 +1012,47 @@ int main(int argc, char **argv)
 		free(wr[i].lat.v);
 	sg_scene_stats_get(S, &ss);
 
-	printf("{\"backend\":\"%s\",\"platform\":\"%s\",\"scenario\":\"%s\",\"leaves\":%ld,\"visible\":%ld,\"width\":%d,\"height\":%d,"
-	       "\"pipes\":%d,\"layout\":\"%s\",\"writers\":%d,\"mode\":\"%s\",\"retained\":\"%s\",\"stereo\":\"%s\",\"rate\":%g,"
-	       "\"seconds\":%.3f,\"frames\":%ld,\"fps\":%.3f,\"fps_aggregate\":%.3f,"
-	       "\"frame_ms_p50\":%.4f,\"frame_ms_p99\":%.4f,\"view_ms_p50\":%.4f,\"render_ms_p50\":%.4f,"
-	       "\"view_ns_per_leaf_p50\":%.2f,\"write_us_p50\":%.3f,\"write_us_p99\":%.3f,\"write_us_max\":%.3f,"
-	       "\"writes_per_s\":%.1f,\"torn_frames\":%ld,\"checked_frames\":%ld,\"lost_updates\":%lld,"
-	       "\"lock_root_us_p50\":%.3f,\"lock_leaf_us_p50\":%.3f,\"model\":\"%s\",\"rss_mb\":%.1f,\"versions_live\":%llu,"
-	       "\"build_s\":%.4f,\"nodes\":%llu,\"heap_bytes_per_node\":%.1f,\"failures\":%ld}\n",
-	       sg_backend_name(), sg_platform_name((sg_platform)atomic_load(&platform_used)), O.scenario, O.leaves, B.visible, O.width, O.height, O.pipes, O.same ? "same" : "wall", O.writers,
-	       mode_name[O.mode], O.retained ? "vbo" : "dl", O.stereo ? "anaglyph" : "mono", O.rate, elapsed, frames,
-	       (double)frames / O.pipes / elapsed, (double)frames / elapsed, pct(&fm, 0.5), pct(&fm, 0.99),
-	       pct(&vm, 0.5), pct(&rm, 0.5), pct(&vl, 0.5), pct(&wl, 0.5), pct(&wl, 0.99), pct(&wl, 1.0),
-	       (double)wops / elapsed, tornf, checkedf, (long long)atomic_load(&increments) - (long long)total,
-	       pct(&lock_root, 0.5), pct(&lock_leaf, 0.5), O.model ? O.model : "", rss_mb(), (unsigned long long)ss.versions_live,
-	       build_s, (unsigned long long)ss.nodes, node_bytes, (long)atomic_load(&failures));
+	bj_begin(&j, stdout, O.tags, O.ntags);
+	bj_str(&j, "backend", sg_backend_name());
+	bj_str(&j, "platform", sg_platform_name((sg_platform)atomic_load(&platform_used)));
+	bj_str(&j, "scenario", O.scenario);
+	bj_int(&j, "leaves", O.leaves);
+	bj_int(&j, "visible", B.visible);
+	bj_int(&j, "width", O.width);
+	bj_int(&j, "height", O.height);
+	bj_int(&j, "pipes", O.pipes);
+	bj_str(&j, "layout", O.same ? "same" : "wall");
+	bj_int(&j, "writers", O.writers);
+	bj_str(&j, "mode", mode_name[O.mode]);
+	bj_str(&j, "retained", O.retained ? "vbo" : "dl");
+	bj_str(&j, "stereo", O.stereo ? "anaglyph" : "mono");
+	bj_num(&j, "rate", O.rate);
+	bj_num(&j, "seconds", elapsed);
+	bj_int(&j, "frames", frames);
+	bj_num(&j, "fps", (double)frames / O.pipes / elapsed);
+	bj_num(&j, "fps_aggregate", (double)frames / elapsed);
+	bj_num(&j, "frame_ms_p50", pct(&fm, 0.5));
+	bj_num(&j, "frame_ms_p99", pct(&fm, 0.99));
+	bj_num(&j, "view_ms_p50", pct(&vm, 0.5));
+	bj_num(&j, "render_ms_p50", pct(&rm, 0.5));
+	bj_num(&j, "view_ns_per_leaf_p50", pct(&vl, 0.5));
+	bj_num(&j, "write_us_p50", pct(&wl, 0.5));
+	bj_num(&j, "write_us_p99", pct(&wl, 0.99));
+	bj_num(&j, "write_us_max", pct(&wl, 1.0));
+	bj_num(&j, "writes_per_s", (double)wops / elapsed);
+	bj_int(&j, "torn_frames", tornf);
+	bj_int(&j, "checked_frames", checkedf);
+	bj_int(&j, "lost_updates", (long long)atomic_load(&increments) - (long long)total);
+	bj_num(&j, "lock_root_us_p50", pct(&lock_root, 0.5));
+	bj_num(&j, "lock_leaf_us_p50", pct(&lock_leaf, 0.5));
+	bj_str(&j, "model", O.model ? O.model : "");
+	bj_num(&j, "rss_mb", rss_mb());
+	bj_int(&j, "versions_live", (long long)ss.versions_live);
+	bj_num(&j, "build_s", build_s);
+	bj_int(&j, "nodes", (long long)ss.nodes);
+	bj_num(&j, "heap_bytes_per_node", node_bytes);
+	bj_int(&j, "failures", (long)atomic_load(&failures));
+	bj_end(&j);
 	boxes_free(&B);
 	sg_scene_destroy(S);
 	free(wr);

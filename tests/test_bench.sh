@@ -84,6 +84,18 @@ done
 rc=$?
 if [[ $rc == 1 ]] && grep -q "cannot write" "$tmp/err"; then ok "unwritable PNG path"; else bad "unwritable PNG path: rc=$rc"; fi
 
+# --tag (bench/json.h): tags come first, replace a field of the same name,
+# are numbers when they read as one, and are escaped; a bad tag exits 2.
+if "$sgb" --scenario tagged "${short[@]}" --tag rep=3 --tag 'scenario=say "hi"\' --tag slot=x1 >"$tmp/tag.json" 2>"$tmp/tag.err" &&
+	python3 -c 'import json,sys; l=open(sys.argv[1]).read(); d=json.loads(l); assert l.startswith("{\"rep\":3,") and d["scenario"] == "say \"hi\"\\" and d["slot"] == "x1" and l.count("\"scenario\"") == 1, l' "$tmp/tag.json" 2>>"$tmp/tag.err"; then
+	ok "--tag"
+else
+	bad "--tag: $(cat "$tmp/tag.err" "$tmp/tag.json")"
+fi
+"$sgb" --tag novalue >/dev/null 2>"$tmp/err"
+rc=$?
+if [[ $rc == 2 && -s $tmp/err ]]; then ok "bad --tag"; else bad "bad --tag: rc=$rc"; fi
+
 # The user's program (bench/plain): JSON with its fields; bad arguments exit 2.
 pl=$build/bench/plain
 if "$pl" --leaves 200 --frames 3 --warmup 0 >"$tmp/plain.json" 2>"$tmp/plain.err" &&
