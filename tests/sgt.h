@@ -1,6 +1,6 @@
 /*
- * sgt.h — helpers shared by the core test suite (header-only, one copy per
- * test program).
+ * sgt.h — helpers shared by the test suite (header-only, one copy per test
+ * program); the renderer's tests include sgt_render.h, which adds to it.
  *
  *   OK(call), EXPECT(code, call)   cmocka assertions that print the status
  *                                  name and sg_errmsg() when they fail;
