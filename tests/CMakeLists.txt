@@ -1,18 +1,7 @@
 # One suite, compiled and run against whichever backend this build has.
 
-# What that backend promises (SG_BACKEND_CAPS in its backend.cmake), as
-# SGT_CAP_<NAME> definitions: a test that applies to one kind of backend
-# selects itself by them (sgt.h), not by the backend's name.
-function(sg_backend_caps out)
-  include(${PROJECT_SOURCE_DIR}/variants/${SG_SYNC}/backend.cmake)
-  set(defs "")
-  foreach(c ${SG_BACKEND_CAPS})
-    string(TOUPPER "${c}" c)
-    list(APPEND defs SGT_CAP_${c}=1)
-  endforeach()
-  set(${out} "${defs}" PARENT_SCOPE)
-endfunction()
-sg_backend_caps(sg_test_caps)
+# A test that applies to one kind of backend selects itself by what the
+# backend promises (sg_backend_caps(), through sgt.h), not by its name.
 
 # sg_test(name [LABELS ...] [TIMEOUT s] [RUN program] [ARGS ...]): builds name.c
 # and runs it; with RUN, runs that test's program instead (with ARGS), and an
@@ -26,7 +15,6 @@ function(sg_test name)
     add_executable(${name} ${name}.c)
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
     target_link_libraries(${name} PRIVATE sg PkgConfig::CMOCKA)
-    target_compile_definitions(${name} PRIVATE ${sg_test_caps})
     add_test(NAME ${name} COMMAND ${name} ${T_ARGS})
   endif()
   if(NOT T_TIMEOUT)

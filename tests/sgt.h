@@ -9,7 +9,7 @@
  *                                  run there): failures are counted and the
  *                                  test asserts the count after joining;
  *   sgt_writers_overlap_readers    what the backend under test promises
- *                                  (its backend.cmake's SG_BACKEND_CAPS):
+ *                                  (sg_backend_caps(), sg/scene.h):
  *                                  tests for one kind of backend skip()
  *                                  by it, never by the backend's name;
  *   sgt_now, sgt_seconds           deadlines for stress tests: every stress
@@ -53,14 +53,10 @@
 
 /* ------------------------------------------------------- capabilities */
 /* A writer never waits for an open reader section (rcu, epoch); without
- * it writers wait for readers (mutex, the paper's policy): sg/txn.h. */
+ * it writers wait for readers (mutex, the paper's policy): sg/scene.h. */
 static inline int sgt_writers_overlap_readers(void)
 {
-#ifdef SGT_CAP_WRITERS_OVERLAP_READERS
-	return 1;
-#else
-	return 0;
-#endif
+	return (sg_backend_caps() & SG_CAP_WRITERS_OVERLAP_READERS) != 0;
 }
 
 /* ------------------------------------------------------------ asserts */

@@ -118,6 +118,16 @@ static void test_backend_name(void **state)
 	print_message("backend: %s\n", b);
 }
 
+/* The one place a backend's name may be compared: to check that what it
+ * promises is what each backend is documented to promise (sg/scene.h). */
+static void test_backend_caps(void **state)
+{
+	unsigned c = sg_backend_caps();
+	(void)state;
+	assert_int_equal(c & ~(unsigned)SG_CAP_WRITERS_OVERLAP_READERS, 0);
+	assert_int_equal(!!(c & SG_CAP_WRITERS_OVERLAP_READERS), strcmp(sg_backend_name(), "mutex") != 0);
+}
+
 static void test_quiesce(void **state)
 {
 	sg_scene *s = *state;
@@ -812,6 +822,7 @@ int main(void)
 		cmocka_unit_test(test_config_default),
 		cmocka_unit_test(test_create_destroy),
 		cmocka_unit_test(test_create_bad_config),
+		cmocka_unit_test(test_backend_caps),
 		cmocka_unit_test(test_destroy_refusals),
 		cmocka_unit_test(test_backend_name),
 		cmocka_unit_test_setup_teardown(test_quiesce, sgt_setup_scene, sgt_teardown_scene),

@@ -15,6 +15,10 @@ void sg_scene_config_default(sg_scene_config *cfg)
 
 const char *sg_backend_name(void) { return sg_sync_name(); }
 
+/* The one promise backends differ in today: the renderer asks the same
+ * question (pipe.c) before it renders a frame. */
+unsigned sg_backend_caps(void) { return sg_sync_frame_exclusive() ? 0u : SG_CAP_WRITERS_OVERLAP_READERS; }
+
 static sg_status check_pool(const sg_pool_config *p, const char *what)
 {
 	if (p->max == 0 || p->initial > p->max ||

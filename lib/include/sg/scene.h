@@ -107,6 +107,24 @@ sg_status sg_scene_destroy(sg_scene *scene);
  */
 const char *sg_backend_name(void);
 
+/** What a backend promises: bits of sg_backend_caps(). */
+enum sg_backend_cap {
+	/** A writer never waits for a pipe's frame or an open reader
+	 * section, nor a frame for a writer: both go on at once and each frame
+	 * renders one committed version (rcu, epoch).  Without it (mutex, the
+	 * paper's policy) a commit waits for the frames in progress and a
+	 * frame for the writer holding the write lock (sg/txn.h). */
+	SG_CAP_WRITERS_OVERLAP_READERS = 1u << 0,
+};
+
+/**
+ * The promises of the backend this library was built with: SG_CAP_* bits,
+ * so that a program (or a test that applies to one kind of backend) asks
+ * what it may rely on rather than comparing sg_backend_name()'s string.
+ * Any thread, any time.
+ */
+unsigned sg_backend_caps(void);
+
 /**
  * Blocks until everything retired before the call (superseded versions,
  * destroyed objects) has been reclaimed, which needs every frame and
