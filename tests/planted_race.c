@@ -45,7 +45,7 @@ int main(void)
 		/* The planted bug: an in-place write to a published version. */
 		struct sg_node_ver *v = (struct sg_node_ver *)atomic_load(
 			sg_pool_head(&s->pools[SG_K_NODE], sg_handle_idx(n.id)));
-		v->name[0] = (char)('a' + i % 26);
+		v->ext->name[0] = (char)('a' + i % 26); /* set: the name is set */
 	}
 	atomic_store(&stop, 1);
 	pthread_join(th, NULL);

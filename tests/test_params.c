@@ -33,14 +33,14 @@ static struct seen peek(sg_scene *s, sg_node n)
 		r.has_params = 1;
 		r.p = *v->params;
 	}
-	r.view_pre = v->view_pre;
-	r.view_post = v->view_post;
-	r.view_user = v->view_user;
-	r.render_pre = v->render_pre;
-	r.render_post = v->render_post;
-	r.render_user = v->render_user;
-	r.switch_cb = v->switch_cb;
-	r.switch_user = v->switch_user;
+	r.view_pre = sg_node_ext(v)->view_pre;
+	r.view_post = sg_node_ext(v)->view_post;
+	r.view_user = sg_node_ext(v)->view_user;
+	r.render_pre = sg_node_ext(v)->render_pre;
+	r.render_post = sg_node_ext(v)->render_post;
+	r.render_user = sg_node_ext(v)->render_user;
+	r.switch_cb = sg_node_ext(v)->switch_cb;
+	r.switch_user = sg_node_ext(v)->switch_user;
 	sg_core_read_end(s);
 	return r;
 }

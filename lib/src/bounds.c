@@ -95,15 +95,16 @@ void sg_node_compose_local(struct sg_node_ver *n)
 	mat4 t, r, m;
 	versor q;
 	mat4 s = GLM_MAT4_IDENTITY_INIT;
+	const struct sg_node_ext *x = sg_node_ext(n);
 	glm_translate_make(t, n->t);
-	glm_vec4_copy(n->r, q);
+	glm_vec4_copy((float *)x->r, q);
 	glm_quat_mat4(q, r);
 	glm_mat4_mul(t, r, t); /* a unit rotation and a translation: no overflow */
-	s[0][0] = n->sc[0];
-	s[1][1] = n->sc[1];
-	s[2][2] = n->sc[2];
+	s[0][0] = x->sc[0];
+	s[1][1] = x->sc[1];
+	s[2][2] = x->sc[2];
 	sg_mat4_mul_sat((float *)t, (float *)s, (float *)t);
-	memcpy(m, n->m, sizeof m);
+	memcpy(m, x->m, sizeof m);
 	sg_mat4_mul_sat((float *)t, (float *)m, (float *)t);
 	memcpy(n->local, t, sizeof t);
 	{

@@ -220,22 +220,52 @@ struct sg_node_ver {
 	float opacity;           /* props.opacity, if props set it */
 	uint32_t props_len;      /* bytes of pprops used */
 	struct sg_props_packed pprops; /* props, packed */
-	/* colder: switch and LOD nodes, callbacks, bounds */
+	/* colder: bounds, what most nodes set */
 	struct sg_box box;       /* bounds, node frame */
-	sg_view_cb_t view_pre, view_post;
-	sg_render_cb_t render_pre, render_post;
-	sg_switch_cb_t switch_cb;
-	int32_t switch_index;
-	float lod[SG_LOD_MAX];
-	void *view_user, *render_user, *switch_user;
+	struct sg_node_ext *ext; /* the rest; NULL: all defaults (sg_node_ext) */
 	/* cold */
 	sg_props props;          /* as set (sg_node_set_props) */
 	struct sg_ids *parents;
-	float t[3], r[4], sc[3]; /* translate, rotate (quaternion xyzw), scale */
-	float m[16];             /* explicit matrix */
-	char name[SG_NAME_MAX];
-	uint64_t user;
+	float t[3];              /* translate */
 };
+
+/*
+ * What few nodes set — callbacks, switch and LOD parameters, rotation,
+ * scale, explicit matrix, name, user value — lives out of line, so that a
+ * plain leaf's version is 448 bytes, not 704 (docs/design.md, "Memory per
+ * node").  Versions share it as they share id lists: a clone takes a
+ * reference, and a setter writes through sg_node_ext_mut.
+ *
+ * Reclamation invariant: a block is immutable once a published version
+ * holds it.  sg_node_ext_mut writes one in place only when the writable
+ * version is its only holder (refs == 1, read with acquire after every
+ * other holder's release), and a published version holding it would count;
+ * otherwise it copies.  A block is freed with its last holder, so a reader
+ * that reached a version reaches its block until that version's grace
+ * period ends.
+ */
+struct sg_node_ext {
+	_Atomic uint32_t refs;
+	int32_t switch_index;
+	sg_view_cb_t view_pre, view_post;
+	sg_render_cb_t render_pre, render_post;
+	sg_switch_cb_t switch_cb;
+	void *view_user, *render_user, *switch_user;
+	float lod[SG_LOD_MAX];
+	float r[4], sc[3];       /* rotate (quaternion xyzw), scale */
+	float m[16];             /* explicit matrix */
+	uint64_t user;
+	char name[SG_NAME_MAX];
+};
+extern const struct sg_node_ext sg_node_ext_none; /* the defaults (ver.c) */
+static inline const struct sg_node_ext *sg_node_ext(const struct sg_node_ver *n)
+{
+	return n->ext ? n->ext : &sg_node_ext_none;
+}
+/* W: n's block, writable (a private copy if shared); NULL when out of
+ * memory, n unchanged.  Call before changing anything (write.h). */
+struct sg_node_ext *sg_node_ext_mut(struct sg_node_ver *n);
+void sg_node_ext_unref(struct sg_node_ext *x);
 
 
 /* What the view and render stages read (type, texture, key, positions)
@@ -269,7 +299,8 @@ static inline void sg_node_seal(struct sg_node_ver *n)
 {
 	uint32_t c = sg_ids_count(n->prims);
 	n->empty = (uint8_t)(n->box.empty != 0);
-	n->has_cb = n->view_pre || n->view_post || n->render_pre || n->render_post || n->switch_cb;
+	const struct sg_node_ext *x = sg_node_ext(n);
+	n->has_cb = x->view_pre || x->view_post || x->render_pre || x->render_post || x->switch_cb;
 	n->nprim = c <= 1 ? (uint8_t)c : SG_NODE_PRIMS_OUT;
 	n->prim0 = c ? sg_ids_at(n->prims, 0) : UINT32_MAX;
 	n->opacity = n->props.opacity;

@@ -387,11 +387,12 @@ sg_status sg_node_get_name(sg_scene *s, sg_node n, char *buf, size_t cap)
 	if (!buf || !cap)
 		return sg_err(SG_EINVAL, "sg_node_get_name: no buffer");
 	SG_READER(s, n, "sg_node_get_name", {
-		size_t len = strlen(nv->name);
+		const char *name = sg_node_ext(nv)->name;
+		size_t len = strlen(name);
 		if (len >= cap)
 			st_ = sg_err(SG_EINVAL, "sg_node_get_name: buffer too small");
 		else
-			memcpy(buf, nv->name, len + 1);
+			memcpy(buf, name, len + 1);
 	});
 }
 
@@ -433,7 +434,7 @@ sg_status sg_node_get_user(sg_scene *s, sg_node n, uint64_t *value)
 {
 	if (!value)
 		return sg_err(SG_EINVAL, "sg_node_get_user: value is NULL");
-	SG_READER(s, n, "sg_node_get_user", *value = nv->user);
+	SG_READER(s, n, "sg_node_get_user", *value = sg_node_ext(nv)->user);
 }
 
 /* ------------------------------------------------------------- setters */
@@ -448,13 +449,27 @@ sg_status sg_node_get_user(sg_scene *s, sg_node n, uint64_t *value)
 			sg_w_flag(tx, SG_K_NODE, idx_, (ch));               \
 		}                                                           \
 	})
+/* The same for the out-of-line fields (x: the writable sg_node_ext). */
+#define EXT_SETTER(s, n, fn, ch, ...)                                       \
+	SG_WRITER_BODY(s, {                                                 \
+		uint32_t idx_;                                              \
+		struct sg_node_ver *e;                                      \
+		struct sg_node_ext *x = NULL;                               \
+		st_ = edit_node(tx, (n), (fn), &idx_, &e);                  \
+		if (!st_ && !(x = sg_node_ext_mut(e)))                      \
+			st_ = sg_err(SG_ENOMEM, "%s", fn);                  \
+		if (!st_) {                                                 \
+			__VA_ARGS__;                                        \
+			sg_w_flag(tx, SG_K_NODE, idx_, (ch));               \
+		}                                                           \
+	})
 
 sg_status sg_node_set_name(sg_scene *s, sg_node n, const char *name)
 {
 	size_t len;
 	if (!name || (len = strlen(name)) >= SG_NAME_MAX)
 		return sg_err(SG_EINVAL, "sg_node_set_name: name is NULL or longer than %d bytes", SG_NAME_MAX - 1);
-	NODE_SETTER(s, n, "sg_node_set_name", 0, memcpy(e->name, name, len + 1));
+	EXT_SETTER(s, n, "sg_node_set_name", 0, memcpy(x->name, name, len + 1));
 }
 
 static int finite_n(const float *v, int n)
@@ -470,8 +485,8 @@ sg_status sg_node_set_matrix(sg_scene *s, sg_node n, const float m[16])
 {
 	if (!m || !finite_n(m, 16))
 		return sg_err(SG_EINVAL, "sg_node_set_matrix: matrix is NULL or not finite");
-	NODE_SETTER(s, n, "sg_node_set_matrix", SG_CH_XFORM, {
-		memcpy(e->m, m, sizeof e->m);
+	EXT_SETTER(s, n, "sg_node_set_matrix", SG_CH_XFORM, {
+		memcpy(x->m, m, sizeof x->m);
 		sg_node_compose_local(e);
 	});
 }
@@ -491,10 +506,10 @@ sg_status sg_node_set_rotate_quat(sg_scene *s, sg_node n, const float q[4])
 	float len;
 	if (!q || !finite_n(q, 4) || (len = sqrtf(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])) < 1e-8f)
 		return sg_err(SG_EINVAL, "sg_node_set_rotate_quat: quaternion is NULL, zero or not finite");
-	NODE_SETTER(s, n, "sg_node_set_rotate_quat", SG_CH_XFORM, {
+	EXT_SETTER(s, n, "sg_node_set_rotate_quat", SG_CH_XFORM, {
 		int i;
 		for (i = 0; i < 4; i++)
-			e->r[i] = q[i] / len;
+			x->r[i] = q[i] / len;
 		sg_node_compose_local(e);
 	});
 }
@@ -517,8 +532,8 @@ sg_status sg_node_set_scale(sg_scene *s, sg_node n, const float sc[3])
 {
 	if (!sc || !finite_n(sc, 3))
 		return sg_err(SG_EINVAL, "sg_node_set_scale: vector is NULL or not finite");
-	NODE_SETTER(s, n, "sg_node_set_scale", SG_CH_XFORM, {
-		memcpy(e->sc, sc, sizeof e->sc);
+	EXT_SETTER(s, n, "sg_node_set_scale", SG_CH_XFORM, {
+		memcpy(x->sc, sc, sizeof x->sc);
 		sg_node_compose_local(e);
 	});
 }
@@ -534,9 +549,9 @@ sg_status sg_node_set_switch(sg_scene *s, sg_node n, int index)
 {
 	if (index < -1)
 		return sg_err(SG_EINVAL, "sg_node_set_switch: index %d < -1", index);
-	NODE_SETTER(s, n, "sg_node_set_switch", 0, {
+	EXT_SETTER(s, n, "sg_node_set_switch", 0, {
 		e->kind = SG_NODE_SWITCH;
-		e->switch_index = index;
+		x->switch_index = index;
 	});
 }
 
@@ -551,11 +566,11 @@ sg_status sg_node_set_lod(sg_scene *s, sg_node n, sg_lod_mode mode, const float 
 			return sg_err(SG_EINVAL, "sg_node_set_lod: thresholds must be > 0 and strictly %s",
 			              mode == SG_LOD_DISTANCE ? "increasing" : "decreasing");
 	}
-	NODE_SETTER(s, n, "sg_node_set_lod", 0, {
+	EXT_SETTER(s, n, "sg_node_set_lod", 0, {
 		e->kind = SG_NODE_LOD;
 		e->lod_mode = (uint8_t)mode;
 		e->lod_count = (uint8_t)count;
-		memcpy(e->lod, t, (size_t)count * sizeof *t);
+		memcpy(x->lod, t, (size_t)count * sizeof *t);
 	});
 }
 
@@ -566,5 +581,5 @@ sg_status sg_node_set_group(sg_scene *s, sg_node n)
 
 sg_status sg_node_set_user(sg_scene *s, sg_node n, uint64_t value)
 {
-	NODE_SETTER(s, n, "sg_node_set_user", 0, e->user = value);
+	EXT_SETTER(s, n, "sg_node_set_user", 0, x->user = value);
 }

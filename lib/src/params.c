@@ -275,9 +275,11 @@ sg_status sg_node_get_props(sg_scene *s, sg_node n, sg_props *out)
 	SG_WRITER_BODY(s, {                                                 \
 		uint32_t idx_;                                              \
 		struct sg_node_ver *e;                                      \
+		struct sg_node_ext *x;                                      \
 		if (!(st_ = sg_w_check(tx, SG_K_NODE, (n).id, fn, &idx_)) && \
 		    !(st_ = sg_w_lockcheck(tx, idx_, fn))) {                \
-			if (!(e = NODE(sg_w_edit(tx, SG_K_NODE, idx_))))   \
+			if (!(e = NODE(sg_w_edit(tx, SG_K_NODE, idx_))) ||  \
+			    !(x = sg_node_ext_mut(e)))                      \
 				st_ = sg_err(SG_ENOMEM, "%s", fn);          \
 			else {                                              \
 				__VA_ARGS__;                                \
@@ -288,9 +290,9 @@ sg_status sg_node_get_props(sg_scene *s, sg_node n, sg_props *out)
 sg_status sg_node_set_view_callbacks(sg_scene *s, sg_node n, sg_view_cb_t pre, sg_view_cb_t post, void *user)
 {
 	CB_SETTER(s, n, "sg_node_set_view_callbacks", {
-		e->view_pre = pre;
-		e->view_post = post;
-		e->view_user = user;
+		x->view_pre = pre;
+		x->view_post = post;
+		x->view_user = user;
 	});
 }
 
@@ -298,16 +300,16 @@ sg_status sg_node_set_render_callbacks(sg_scene *s, sg_node n, sg_render_cb_t pr
                                        void *user)
 {
 	CB_SETTER(s, n, "sg_node_set_render_callbacks", {
-		e->render_pre = pre;
-		e->render_post = post;
-		e->render_user = user;
+		x->render_pre = pre;
+		x->render_post = post;
+		x->render_user = user;
 	});
 }
 
 sg_status sg_node_set_switch_callback(sg_scene *s, sg_node n, sg_switch_cb_t cb, void *user)
 {
 	CB_SETTER(s, n, "sg_node_set_switch_callback", {
-		e->switch_cb = cb;
-		e->switch_user = user;
+		x->switch_cb = cb;
+		x->switch_user = user;
 	});
 }

@@ -143,6 +143,14 @@ static int put_body(struct sg_cs *cs, const struct sg_ver *v, const struct sg_ve
 			r |= put_u8(cs, REF_SAME);
 		else
 			r |= put_u8(cs, REF_INLINE) | put(cs, n->params, sizeof *n->params);
+		/* The out-of-line fields the same way (callbacks are each
+		 * process's own: get_body keeps the replica's). */
+		if (!n->ext)
+			r |= put_u8(cs, REF_NONE);
+		else if (c && n->ext == c->ext)
+			r |= put_u8(cs, REF_SAME);
+		else
+			r |= put_u8(cs, REF_INLINE) | put(cs, n->ext, sizeof *n->ext);
 		break;
 	}
 	case SG_K_PRIM: {
@@ -379,6 +387,43 @@ static int get_params(struct rd *r, struct sg_params **out, struct sg_params *cu
 	return 0;
 }
 
+/* The out-of-line node fields (put_body), with the replica's callbacks:
+ * those of cur, its current version's block (NULL: none). */
+static int get_ext(struct rd *r, struct sg_node_ext **out, struct sg_node_ext *cur)
+{
+	uint8_t code = get_u8(r);
+	const struct sg_node_ext *own = cur ? cur : &sg_node_ext_none;
+	const void *data;
+	struct sg_node_ext *x;
+	*out = NULL;
+	if (code == REF_NONE) {
+		if (!own->view_pre && !own->view_post && !own->render_pre && !own->render_post && !own->switch_cb)
+			return r->bad ? -1 : 0;
+		data = &sg_node_ext_none; /* defaults, and this process's callbacks */
+	} else if (code == REF_SAME) {
+		if (!cur)
+			return -1;
+		atomic_fetch_add_explicit(&cur->refs, 1, memory_order_relaxed);
+		*out = cur;
+		return 0;
+	} else if (code != REF_INLINE || !(data = get(r, sizeof *x)))
+		return -1;
+	if (!(x = sg_malloc(sizeof *x)))
+		return -2;
+	memcpy(x, data, sizeof *x);
+	atomic_init(&x->refs, 1);
+	x->view_pre = own->view_pre;
+	x->view_post = own->view_post;
+	x->render_pre = own->render_pre;
+	x->render_post = own->render_post;
+	x->switch_cb = own->switch_cb;
+	x->view_user = own->view_user;
+	x->render_user = own->render_user;
+	x->switch_user = own->switch_user;
+	*out = x;
+	return 0;
+}
+
 /* A version from its bytes; every pointer either decoded or the replica's
  * own (callbacks).  On failure *out is NULL and nothing is left behind. */
 static int get_body(struct rd *r, int kind, const struct sg_ver *cur, struct sg_ver **out)
@@ -401,18 +446,12 @@ static int get_body(struct rd *r, int kind, const struct sg_ver *cur, struct sg_
 		const struct sg_node_ver *c = cur ? CNODE(cur) : NULL;
 		n->children = n->prims = n->parents = NULL;
 		n->params = NULL;
-		n->view_pre = c ? c->view_pre : NULL;
-		n->view_post = c ? c->view_post : NULL;
-		n->render_pre = c ? c->render_pre : NULL;
-		n->render_post = c ? c->render_post : NULL;
-		n->switch_cb = c ? c->switch_cb : NULL;
-		n->view_user = c ? c->view_user : NULL;
-		n->render_user = c ? c->render_user : NULL;
-		n->switch_user = c ? c->switch_user : NULL;
+		n->ext = NULL;
 		if ((e = get_ids(r, &n->children, c ? c->children : NULL, 1)) ||
 		    (e = get_ids(r, &n->prims, c ? c->prims : NULL, 0)) ||
 		    (e = get_ids(r, &n->parents, c ? c->parents : NULL, 0)) ||
-		    (e = get_params(r, &n->params, c ? c->params : NULL)))
+		    (e = get_params(r, &n->params, c ? c->params : NULL)) ||
+		    (e = get_ext(r, &n->ext, c ? c->ext : NULL)))
 			break;
 		break;
 	}
@@ -489,6 +528,11 @@ static int skip_body(struct rd *r, int kind)
 	if (kind == SG_K_NODE) {
 		uint8_t code = get_u8(r);
 		if (code == REF_INLINE && !get(r, sizeof(struct sg_params)))
+			return -1;
+		if (code > REF_INLINE)
+			return -1;
+		code = get_u8(r);
+		if (code == REF_INLINE && !get(r, sizeof(struct sg_node_ext)))
 			return -1;
 		if (code > REF_INLINE)
 			return -1;
@@ -642,15 +686,15 @@ static void mix_ver(struct fnv *f, const struct sg_ver *v)
 		MIX(f, n->radius);
 		MIX(f, n->local);
 		MIX(f, n->box);
-		MIX(f, n->switch_index);
+		MIX(f, sg_node_ext(n)->switch_index);
 		MIX(f, n->props);
-		MIX(f, n->lod);
+		MIX(f, sg_node_ext(n)->lod);
 		MIX(f, n->t);
-		MIX(f, n->r);
-		MIX(f, n->sc);
-		MIX(f, n->m);
-		MIX(f, n->name);
-		MIX(f, n->user);
+		MIX(f, sg_node_ext(n)->r);
+		MIX(f, sg_node_ext(n)->sc);
+		MIX(f, sg_node_ext(n)->m);
+		MIX(f, sg_node_ext(n)->name);
+		MIX(f, sg_node_ext(n)->user);
 		break;
 	}
 	case SG_K_PRIM: {

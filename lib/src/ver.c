@@ -27,15 +27,41 @@ void sg_params_unref(struct sg_params *p)
 		sg_free(p);
 }
 
+const struct sg_node_ext sg_node_ext_none = {
+	.switch_index = -1,
+	.r = {0, 0, 0, 1},
+	.sc = {1, 1, 1},
+	.m = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1},
+};
+
+void sg_node_ext_unref(struct sg_node_ext *x)
+{
+	/* acq_rel: the last holder sees every other holder's reads done. */
+	if (x && atomic_fetch_sub_explicit(&x->refs, 1, memory_order_acq_rel) == 1)
+		sg_free(x);
+}
+
+struct sg_node_ext *sg_node_ext_mut(struct sg_node_ver *n)
+{
+	struct sg_node_ext *x;
+	/* Acquire: pairs with the release of the holders that let go, so no
+	 * reader of theirs still reads what we are about to write. */
+	if (n->ext && atomic_load_explicit(&n->ext->refs, memory_order_acquire) == 1)
+		return n->ext;
+	if (!(x = sg_malloc(sizeof *x)))
+		return NULL;
+	memcpy(x, sg_node_ext(n), sizeof *x);
+	atomic_init(&x->refs, 1);
+	sg_node_ext_unref(n->ext);
+	n->ext = x;
+	return x;
+}
+
 static void node_defaults(struct sg_node_ver *n)
 {
 	static const float ident[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
 	n->kind = SG_NODE_GROUP;
-	n->switch_index = -1;
 	n->mask = SG_MASK_DEFAULT;
-	n->r[3] = 1.0f;
-	n->sc[0] = n->sc[1] = n->sc[2] = 1.0f;
-	memcpy(n->m, ident, sizeof ident);
 	memcpy(n->local, ident, sizeof ident);
 	n->identity = 1;
 	sg_box_empty(&n->box);
@@ -70,6 +96,8 @@ struct sg_ver *sg_ver_clone(const struct sg_ver *src)
 		sg_ids_ref(n->parents);
 		sg_ids_ref(n->prims);
 		params_ref(n->params);
+		if (n->ext) /* relaxed: the original holds a reference */
+			atomic_fetch_add_explicit(&n->ext->refs, 1, memory_order_relaxed);
 		break;
 	}
 	case SG_K_PRIM: {
@@ -101,6 +129,7 @@ void sg_ver_free(struct sg_ver *v)
 		sg_ids_unref(n->parents);
 		sg_ids_unref(n->prims);
 		sg_params_unref(n->params);
+		sg_node_ext_unref(n->ext);
 		break;
 	}
 	case SG_K_PRIM: {

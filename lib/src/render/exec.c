@@ -513,10 +513,10 @@ uint32_t sg_exec_entry(struct sg_pipe *p, struct sg_dlist *d, const struct sg_dl
 	case OP_CALLBACK: {
 		const struct sg_node_ver *n = e->data;
 		sg_node h = {sg_handle_make(e->value, n->v.gen)};
-		if (e->aux)
-			n->render_post(h, n->render_user);
+		if (e->aux) /* has_cb: n->ext is set */
+			n->ext->render_post(h, n->ext->render_user);
 		else
-			n->render_pre(h, n->render_user);
+			n->ext->render_pre(h, n->ext->render_user);
 		break;
 	}
 	}

@@ -439,13 +439,14 @@ static void emit_prim(struct vctx *v, struct level *lv, uint32_t slot, const str
 /* Child to draw of a switch or LOD node; -1 for none, -2 for all. */
 static int choose(struct vctx *v, const struct sg_node_ver *n, uint32_t idx, struct level *lv)
 {
+	const struct sg_node_ext *x = sg_node_ext(n); /* switch and LOD nodes only */
 	if (n->kind == SG_NODE_SWITCH) {
-		if (n->switch_cb) {
+		if (x->switch_cb) {
 			sg_view_info info = {(const float *)lv->mv, lv->cam ? (const float *)lv->cam->proj : NULL, v->chan,
 			                     v->d->frame};
-			return n->switch_cb((sg_node){sg_handle_make(idx, n->v.gen)}, &info, n->switch_user);
+			return x->switch_cb((sg_node){sg_handle_make(idx, n->v.gen)}, &info, x->switch_user);
 		}
-		return n->switch_index;
+		return x->switch_index;
 	}
 	if (n->kind == SG_NODE_LOD && lv->cam) {
 		vec4 c = {n->center[0], n->center[1], n->center[2], 1}, w;
@@ -455,7 +456,7 @@ static int choose(struct vctx *v, const struct sg_node_ver *n, uint32_t idx, str
 		d = glm_vec3_distance(w, (float *)lv->cam->eye);
 		if (n->lod_mode == SG_LOD_DISTANCE) {
 			for (i = 0; i < n->lod_count; i++)
-				if (d < n->lod[i])
+				if (d < x->lod[i])
 					return i;
 			return -1;
 		}
@@ -463,7 +464,7 @@ static int choose(struct vctx *v, const struct sg_node_ver *n, uint32_t idx, str
 		       : d > 0        ? r / (d * lv->cam->tan_half) * (float)v->p->cfg.display_height
 		                      : 1e30f;
 		for (i = 0; i < n->lod_count; i++)
-			if (size >= n->lod[i])
+			if (size >= x->lod[i])
 				return i;
 		return -1;
 	}
@@ -767,7 +768,9 @@ static void visit(struct vctx *v, uint32_t idx, struct level *parent, int depth)
 	info.projection = lv.cam ? (const float *)lv.cam->proj : NULL;
 	info.channel = v->chan;
 	info.frame = v->d->frame;
-	if (n->has_cb && n->view_pre && n->view_pre((sg_node){sg_handle_make(idx, n->v.gen)}, &info, n->view_user) == SG_CB_PRUNE)
+	/* has_cb: n->ext is set (sg_node_seal). */
+	if (n->has_cb && n->ext->view_pre &&
+	    n->ext->view_pre((sg_node){sg_handle_make(idx, n->v.gen)}, &info, n->ext->view_user) == SG_CB_PRUNE)
 		return;
 
 	if (n->pprops.set) {
@@ -794,7 +797,7 @@ static void visit(struct vctx *v, uint32_t idx, struct level *parent, int depth)
 			clip = 1;
 		}
 	}
-	if (n->has_cb && n->render_pre && !v->pick)
+	if (n->has_cb && n->ext->render_pre && !v->pick)
 		emit(v, overlay ? &v->ch->overlay : &v->ch->opaque, OP_CALLBACK, idx, n, NULL);
 
 	prims = sg_node_prims(n, &c, &more);
@@ -804,7 +807,7 @@ static void visit(struct vctx *v, uint32_t idx, struct level *parent, int depth)
 		visit_prim(v, &lv, n, idx, overlay, prims[i]);
 	visit_children(v, n, idx, &lv, depth);
 
-	if (n->has_cb && n->render_post && !v->pick)
+	if (n->has_cb && n->ext->render_post && !v->pick)
 		emit(v, overlay ? &v->ch->overlay : &v->ch->opaque, OP_CALLBACK, idx, n, (const void *)1);
 	/* Lights, fog and clip planes end with the subtree. */
 	if (lit) {
@@ -819,8 +822,8 @@ static void visit(struct vctx *v, uint32_t idx, struct level *parent, int depth)
 		emit(v, &v->ch->opaque, OP_FOG, 0, NULL, NULL);
 	if (clip)
 		emit(v, &v->ch->opaque, OP_CLIP, 0, NULL, NULL);
-	if (n->has_cb && n->view_post)
-		n->view_post((sg_node){sg_handle_make(idx, n->v.gen)}, &info, n->view_user);
+	if (n->has_cb && n->ext->view_post)
+		n->ext->view_post((sg_node){sg_handle_make(idx, n->v.gen)}, &info, n->ext->view_user);
 	(void)parent;
 }
 
