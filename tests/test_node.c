@@ -805,6 +805,59 @@ static void test_derived_state_stays_finite(void **state)
 	OK(sg_prim_destroy(s, p));
 }
 
+/* The out-of-line block (internal.h, sg_node_ext): a node gets one on its
+ * first rare setter; its translation, kept in the local matrix until then,
+ * must move in, and a transaction's private copy must not leak into the
+ * published version when it aborts. */
+static void test_ext_block(void **state)
+{
+	sg_scene *s = *state;
+	sg_node n;
+	float l[16], e[16], t[3] = {3, -1, 7}, sc[3] = {2, 4, 8};
+	float id[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+	char name[SG_NAME_MAX];
+	uint64_t user = 1;
+	sg_props p, out;
+	OK(sg_node_create(s, &n));
+	OK(sg_node_set_translate(s, n, t)); /* no block yet */
+	OK(sg_node_set_scale(s, n, sc));    /* the block, with t moved in */
+	OK(sg_node_get_local_matrix(s, n, l));
+	expect_local(t, (float[4]){0, 0, 0, 1}, sc, id, e);
+	assert_true(sgt_mat_close(l, e, 1e-6f));
+	OK(sg_node_set_name(s, n, "kept"));
+	OK(sg_node_set_user(s, n, 5));
+	/* Edits in a transaction write a private copy of the shared block. */
+	OK(sg_txn_begin(s));
+	OK(sg_node_set_name(s, n, "dropped"));
+	OK(sg_node_set_scale(s, n, (float[3]){1, 1, 1}));
+	OK(sg_node_set_user(s, n, 9));
+	OK(sg_node_get_name(s, n, name, sizeof name));
+	assert_string_equal(name, "dropped");
+	OK(sg_txn_abort(s));
+	OK(sg_node_get_name(s, n, name, sizeof name));
+	assert_string_equal(name, "kept");
+	OK(sg_node_get_user(s, n, &user));
+	assert_int_equal(user, 5);
+	OK(sg_node_get_local_matrix(s, n, l));
+	assert_true(sgt_mat_close(l, e, 1e-6f));
+	/* Translation with a block lands in the block. */
+	OK(sg_node_set_translate(s, n, (float[3]){0, 0, 0}));
+	OK(sg_node_get_local_matrix(s, n, l));
+	expect_local((float[3]){0, 0, 0}, (float[4]){0, 0, 0, 1}, sc, id, e);
+	assert_true(sgt_mat_close(l, e, 1e-6f));
+	/* Props live packed: the fields set come back, the others read 0. */
+	memset(&p, 0, sizeof p);
+	p.set = SG_PROP_EMISSION | SG_PROP_POINT_SIZE;
+	p.emission[2] = 0.75f;
+	p.point_size = 3;
+	p.diffuse[0] = 0.5f; /* not set: not kept */
+	OK(sg_node_set_props(s, n, &p));
+	OK(sg_node_get_props(s, n, &out));
+	p.diffuse[0] = 0;
+	assert_memory_equal(&out, &p, sizeof p);
+	OK(sg_node_destroy(s, n));
+}
+
 int main(void)
 {
 #define T(f) cmocka_unit_test_setup_teardown(f, sgt_setup_scene, sgt_teardown_scene)
@@ -812,6 +865,7 @@ int main(void)
 		T(test_create_destroy), T(test_names),       T(test_children),   T(test_cycles),
 		T(test_prims),          T(test_destroy_detaches), T(test_merge), T(test_transforms),
 		T(test_mask_kind_user), T(test_bounds),      T(test_bounds_deep), T(test_derived_state_stays_finite),
+		T(test_ext_block),
 	};
 	return cmocka_run_group_tests_name("node", tests, NULL, NULL);
 }

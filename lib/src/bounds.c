@@ -96,7 +96,11 @@ void sg_node_compose_local(struct sg_node_ver *n)
 	versor q;
 	mat4 s = GLM_MAT4_IDENTITY_INIT;
 	const struct sg_node_ext *x = sg_node_ext(n);
-	glm_translate_make(t, n->t);
+	vec3 tr;
+	/* No block: every other factor is the identity, so local is T alone
+	 * and its last column is the translation (internal.h). */
+	memcpy(tr, n->ext ? x->t : n->local + 12, sizeof tr);
+	glm_translate_make(t, tr);
 	glm_vec4_copy((float *)x->r, q);
 	glm_quat_mat4(q, r);
 	glm_mat4_mul(t, r, t); /* a unit rotation and a translation: no overflow */

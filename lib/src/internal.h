@@ -217,23 +217,23 @@ struct sg_node_ver {
 	uint32_t prim0;          /* prims' first id when nprim == 1 */
 	float center[3], radius; /* bounding sphere, node frame */
 	float local[16];         /* T*R*S*M, kept current */
-	float opacity;           /* props.opacity, if props set it */
+	/* The props as set, packed by sg_node_set_props: the only copy
+	 * (sg_node_get_props unpacks it; a field not set reads as 0). */
+	float opacity;           /* props' opacity, if they set it */
 	uint32_t props_len;      /* bytes of pprops used */
-	struct sg_props_packed pprops; /* props, packed */
+	struct sg_props_packed pprops;
 	/* colder: bounds, what most nodes set */
 	struct sg_box box;       /* bounds, node frame */
 	struct sg_node_ext *ext; /* the rest; NULL: all defaults (sg_node_ext) */
 	/* cold */
-	sg_props props;          /* as set (sg_node_set_props) */
 	struct sg_ids *parents;
-	float t[3];              /* translate */
 };
 
 /*
  * What few nodes set — callbacks, switch and LOD parameters, rotation,
  * scale, explicit matrix, name, user value — lives out of line, so that a
- * plain leaf's version is 448 bytes, not 704 (docs/design.md, "Memory per
- * node").  Versions share it as they share id lists: a clone takes a
+ * plain leaf's version is 320 bytes, not 704 (docs/design.md, "Memory per
+ * node"); so does the translation of a node that has such a block.  Versions share it as they share id lists: a clone takes a
  * reference, and a setter writes through sg_node_ext_mut.
  *
  * Reclamation invariant: a block is immutable once a published version
@@ -252,6 +252,9 @@ struct sg_node_ext {
 	sg_switch_cb_t switch_cb;
 	void *view_user, *render_user, *switch_user;
 	float lod[SG_LOD_MAX];
+	/* Translate: with no block, local[12..14] instead (local is then the
+	 * translation alone, see sg_node_compose_local). */
+	float t[3];
 	float r[4], sc[3];       /* rotate (quaternion xyzw), scale */
 	float m[16];             /* explicit matrix */
 	uint64_t user;
@@ -303,8 +306,6 @@ static inline void sg_node_seal(struct sg_node_ver *n)
 	n->has_cb = x->view_pre || x->view_post || x->render_pre || x->render_post || x->switch_cb;
 	n->nprim = c <= 1 ? (uint8_t)c : SG_NODE_PRIMS_OUT;
 	n->prim0 = c ? sg_ids_at(n->prims, 0) : UINT32_MAX;
-	n->opacity = n->props.opacity;
-	n->props_len = sg_props_pack(&n->pprops, &n->props);
 	n->xlate = 1;
 	for (int i = 0; i < 16; i++)
 		if (i < 12 || i == 15)

@@ -495,9 +495,19 @@ sg_status sg_node_set_translate(sg_scene *s, sg_node n, const float t[3])
 {
 	if (!t || !finite_n(t, 3))
 		return sg_err(SG_EINVAL, "sg_node_set_translate: vector is NULL or not finite");
-	NODE_SETTER(s, n, "sg_node_set_translate", SG_CH_XFORM, {
-		memcpy(e->t, t, sizeof e->t);
-		sg_node_compose_local(e);
+	SG_WRITER_BODY(s, {
+		uint32_t idx_;
+		struct sg_node_ver *e;
+		struct sg_node_ext *x = NULL;
+		st_ = edit_node(tx, n, "sg_node_set_translate", &idx_, &e);
+		/* A node with no block keeps its translation in local (internal.h). */
+		if (!st_ && e->ext && !(x = sg_node_ext_mut(e)))
+			st_ = sg_err(SG_ENOMEM, "sg_node_set_translate");
+		if (!st_) {
+			memcpy(x ? x->t : e->local + 12, t, sizeof x->t);
+			sg_node_compose_local(e);
+			sg_w_flag(tx, SG_K_NODE, idx_, SG_CH_XFORM);
+		}
 	});
 }
 

@@ -245,12 +245,17 @@ sg_status sg_node_set_props(sg_scene *s, sg_node n, const sg_props *pr)
 		struct sg_node_ver *e;
 		if (!(st_ = sg_w_check(tx, SG_K_NODE, n.id, "sg_node_set_props", &idx)) &&
 		    !(st_ = sg_w_lockcheck(tx, idx, "sg_node_set_props"))) {
-			if (!(e = NODE(sg_w_edit(tx, SG_K_NODE, idx))))
+			sg_props none;
+			memset(&none, 0, sizeof none);
+			if (!pr)
+				pr = &none;
+			if (!(e = NODE(sg_w_edit(tx, SG_K_NODE, idx)))) {
 				st_ = sg_err(SG_ENOMEM, "sg_node_set_props");
-			else if (pr)
-				e->props = *pr;
-			else
-				memset(&e->props, 0, sizeof e->props);
+			} else {
+				/* Packed at once: the packing is the only copy. */
+				e->props_len = sg_props_pack(&e->pprops, pr);
+				e->opacity = (pr->set & SG_PROP_OPACITY) ? pr->opacity : 0;
+			}
 		}
 	});
 }
@@ -264,8 +269,12 @@ sg_status sg_node_get_props(sg_scene *s, sg_node n, sg_props *out)
 		return sg_err(SG_EINVAL, "sg_node_get_props: out is NULL");
 	if ((st = sg_r_enter(s, "sg_node_get_props", &rd)))
 		return st;
-	if (!(st = sg_r_get(&rd, SG_K_NODE, n.id, "sg_node_get_props", &v)))
-		*out = CNODE(v)->props;
+	if (!(st = sg_r_get(&rd, SG_K_NODE, n.id, "sg_node_get_props", &v))) {
+		sg_props none;
+		memset(&none, 0, sizeof none);
+		sg_props_unpack(out, &none, (const unsigned char *)&CNODE(v)->pprops);
+		out->set = CNODE(v)->pprops.set; /* unpack keeps base's */
+	}
 	sg_r_leave(&rd);
 	return st;
 }

@@ -687,9 +687,9 @@ static void mix_ver(struct fnv *f, const struct sg_ver *v)
 		MIX(f, n->local);
 		MIX(f, n->box);
 		MIX(f, sg_node_ext(n)->switch_index);
-		MIX(f, n->props);
+		MIX(f, n->pprops);
 		MIX(f, sg_node_ext(n)->lod);
-		MIX(f, n->t);
+		mix(f, n->ext ? n->ext->t : n->local + 12, sizeof n->ext->t);
 		MIX(f, sg_node_ext(n)->r);
 		MIX(f, sg_node_ext(n)->sc);
 		MIX(f, sg_node_ext(n)->m);

@@ -52,6 +52,8 @@ struct sg_node_ext *sg_node_ext_mut(struct sg_node_ver *n)
 		return NULL;
 	memcpy(x, sg_node_ext(n), sizeof *x);
 	atomic_init(&x->refs, 1);
+	if (!n->ext) /* the translation moves in with the rest */
+		memcpy(x->t, n->local + 12, sizeof x->t);
 	sg_node_ext_unref(n->ext);
 	n->ext = x;
 	return x;
@@ -63,6 +65,7 @@ static void node_defaults(struct sg_node_ver *n)
 	n->kind = SG_NODE_GROUP;
 	n->mask = SG_MASK_DEFAULT;
 	memcpy(n->local, ident, sizeof ident);
+	n->props_len = 4; /* sg_props_pack of none: the mask alone */
 	n->identity = 1;
 	sg_box_empty(&n->box);
 }

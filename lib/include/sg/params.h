@@ -156,8 +156,8 @@ typedef struct sg_props {
  * Writer call.  Errors: SG_EINVAL (an unknown bit in set, a set field out
  * of range, a colour not finite). */
 sg_status sg_node_set_props(sg_scene *s, sg_node n, const sg_props *props);
-/** The properties the node itself sets (not the inherited ones).  Getter.
- * Errors: SG_EINVAL (out NULL). */
+/** The properties the node itself sets (not the inherited ones); a field
+ * not in `set` reads as 0.  Getter.  Errors: SG_EINVAL (out NULL). */
 sg_status sg_node_get_props(sg_scene *s, sg_node n, sg_props *out);
 
 /*
