@@ -38,6 +38,7 @@
  * Counts are atomic because the reclaimer drops references while writers
  * take them (as for blobs).
  */
+#include <stddef.h>
 #include <stdlib.h>
 
 #include "internal.h"
@@ -47,15 +48,19 @@
 
 struct ebox { float min[3], max[3]; }; /* an entry's box; min > max: empty */
 
-static size_t leaf_keys_off(uint32_t n) { return ((size_t)n * 4 + 7) & ~(size_t)7; }
+/* Offsets from data (byte 12 of a node, which malloc aligns to 16). */
+#define IDS_HDR offsetof(struct sg_ids, data)
+static size_t leaf_keys_off(uint32_t n) { return ((IDS_HDR + (size_t)n * 4 + 7) & ~(size_t)7) - IDS_HDR; }
+#define IDS_KIDS_OFF (((IDS_HDR + 7) & ~(size_t)7) - IDS_HDR)
 
 static uint64_t *keys(struct sg_ids *t)
 {
-	return (uint64_t *)(t->data + (t->level ? (size_t)t->n * sizeof(struct sg_ids *) : leaf_keys_off(t->n)));
+	return (uint64_t *)(t->data + (t->level ? IDS_KIDS_OFF + (size_t)t->n * sizeof(struct sg_ids *)
+	                                        : leaf_keys_off(t->n)));
 }
 static const uint64_t *ckeys(const struct sg_ids *t) { return keys((struct sg_ids *)t); }
 static uint32_t *ids(struct sg_ids *t) { return (uint32_t *)t->data; }
-static struct sg_ids **kids(const struct sg_ids *t) { return (struct sg_ids **)t->data; }
+static struct sg_ids **kids(const struct sg_ids *t) { return (struct sg_ids **)(t->data + IDS_KIDS_OFF); }
 /*
  * Boxed nodes (children lists) have, after the keys, the union of their
  * entries' boxes, then each entry's box — a leaf's child, an inner node's
@@ -80,8 +85,8 @@ static uint64_t all_bits(uint32_t n) { return n < 64 ? ((uint64_t)1 << n) - 1 : 
 
 static struct sg_ids *node_new(uint8_t level, uint32_t n, uint8_t box)
 {
-	size_t bytes = sizeof(struct sg_ids) + (level ? (size_t)n * (sizeof(struct sg_ids *) + 8)
-	                                              : leaf_keys_off(n) + (size_t)n * 8);
+	size_t bytes = IDS_HDR + (level ? IDS_KIDS_OFF + (size_t)n * (sizeof(struct sg_ids *) + 8)
+	                                : leaf_keys_off(n) + (size_t)n * 8);
 	struct sg_ids *t;
 	if (box)
 		bytes += sizeof(struct sg_box);

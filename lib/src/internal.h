@@ -88,10 +88,13 @@ struct sg_ids {
 	                      open transaction made); SG_IDS_BOXED: sums boxes */
 	uint16_t n;        /* entries here: ids (leaf) or subtrees */
 	uint32_t total;    /* ids in this subtree */
-	/* A leaf's uint32 ids[n], then (8-aligned) uint64 keys[n]; an inner
-	 * node's subtree pointers[n], then their largest keys[n].  Then, in a
-	 * children list, the boxes (ids.c). */
-	_Alignas(8) unsigned char data[];
+	/* A leaf's uint32 ids[n] right after the 12-byte header, then
+	 * (8-aligned) uint64 keys[n]; an inner node's subtree pointers[n] from
+	 * byte 16, then their largest keys[n].  Then, in a children list, the
+	 * boxes (ids.c).  No padding before the ids: a one-entry leaf — a
+	 * node's parent or primitive, most lists — is 24 bytes, a 32-byte
+	 * malloc chunk instead of 48. */
+	_Alignas(4) unsigned char data[];
 };
 enum { SG_IDS_STALE = 1, SG_IDS_BOXED = 2 };
 
