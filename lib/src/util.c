@@ -1,11 +1,21 @@
 /*
- * util.c — allocation, error messages, per-thread state, blobs.
+ * util.c — allocation, error messages, the fatal-error helper, per-thread
+ * state, blobs.
  */
 #include <stdio.h>
 #include <stdlib.h>
 
 #include "internal.h"
 #include "fault.h"
+#include "fatal.h"
+
+_Noreturn void sg_fatal(const char *what)
+{
+	fputs("sg: ", stderr);
+	fputs(what, stderr);
+	fputc('\n', stderr);
+	abort();
+}
 
 /* ---------------------------------------------------------- allocation */
 /*

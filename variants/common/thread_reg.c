@@ -4,9 +4,9 @@
  */
 #include <pthread.h>
 #include <stdatomic.h>
-#include <stdio.h>
 #include <stdlib.h>
 
+#include "fatal.h"
 #include "thread_reg.h"
 
 static pthread_key_t reg_key;
@@ -24,10 +24,8 @@ static void reg_init(void)
 {
 	/* Without the key no thread could ever be unregistered; the
 	 * library's reader sections cannot fail, so stop here. */
-	if (pthread_key_create(&reg_key, reg_exit) != 0) {
-		fputs("sg: pthread_key_create failed (thread registration)\n", stderr);
-		abort();
-	}
+	if (pthread_key_create(&reg_key, reg_exit) != 0)
+		sg_fatal("pthread_key_create failed (thread registration)");
 }
 
 void *sg_thread_reg_self(void)

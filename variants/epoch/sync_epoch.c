@@ -97,11 +97,11 @@
 #include <ck_epoch.h>
 #include <pthread.h>
 #include <sched.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
 
 #include "../common/thread_reg.h"
+#include "fatal.h"
 #include "sync.h"
 #include "tsan.h"
 
@@ -131,8 +131,7 @@ void *sg_backend_thread_register(void)
 	if (posix_memalign(&p, CK_MD_CACHELINE, sizeof *r) != 0) {
 		/* A reader section cannot fail; this is ~256 bytes once per
 		 * thread that ever reads while no freed record is available. */
-		fputs("sg: epoch backend: out of memory for a thread's epoch record\n", stderr);
-		abort();
+		sg_fatal("epoch backend: out of memory for a thread's epoch record");
 	}
 	r = p;
 	ck_epoch_register(&epoch_global, r, NULL);
