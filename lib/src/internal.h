@@ -23,6 +23,7 @@
 #include <string.h>
 
 #include "sg/sg.h"
+#include "cache_key.h"
 #include "sync.h"
 
 /* ---------------------------------------------------------- allocation */
@@ -245,7 +246,7 @@ struct sg_prim_ver {
 	uint8_t type;
 	uint32_t tex;                     /* texture slot + 1, 0 for none */
 	uint32_t tex_gen;
-	uint64_t key;                     /* context cache key */
+	sg_cache_key key;                 /* context cache key (cache_key.h) */
 	struct sg_blob *a[SG_ATTR_COUNT]; /* arrays, NULL when absent */
 	struct sg_ids *owners;            /* nodes holding it */
 	struct sg_box box;
@@ -256,7 +257,7 @@ struct sg_tex_ver {
 	int width, height;
 	struct sg_blob *texels;
 	sg_texture_params params;
-	uint64_t key_id, key_data;
+	sg_cache_key key_id, key_data; /* context cache keys (cache_key.h) */
 	struct sg_blob *owners; /* ids of prims using it (bounds-free, for destroy) */
 };
 

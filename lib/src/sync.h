@@ -81,13 +81,6 @@ void sg_sync_read_unlock(struct sg_sync *y);
 void sg_sync_grace_period(struct sg_sync *y);
 
 /*
- * Context cache keys (paper 4.3): unique for the life of the process,
- * increasing.  Called by writers (under the write lock) and by nobody else,
- * but must be unique across scenes too.
- */
-uint64_t sg_sync_key_next(struct sg_sync *y);
-
-/*
  * The reader/writer policy for frames.  1: a whole frame, from its begin to
  * its last stage, is one reader section (the paper's policy: updates and
  * rendering do not overlap; the pipe holds the section in the caller's

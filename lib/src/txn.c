@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <time.h>
 
+#include "cache_key.h"
 #include "write.h"
 
 static const char *const kind_name[SG_K_COUNT] = {"node", "primitive", "texture"};
@@ -590,14 +591,8 @@ static sg_status commit(struct sg_txn *tx)
 		v->older = old;
 		if (kind == SG_K_NODE && !v->dead)
 			sg_node_seal(NODE(v));
-		if (kind == SG_K_PRIM && (flags & SG_CH_DATA) && !v->dead)
-			PRIM(v)->key = sg_sync_key_next(s->sync);
-		if (kind == SG_K_TEX && !v->dead) {
-			if (flags & SG_CH_TEXID)
-				TEX(v)->key_id = sg_sync_key_next(s->sync);
-			if (flags & SG_CH_DATA)
-				TEX(v)->key_data = sg_sync_key_next(s->sync);
-		}
+		if (!v->dead)
+			sg_cache_key_assign(kind, v, flags);
 		/* Release: a reader that loads this head sees the version's
 		 * contents and its older link (sync.h). */
 		atomic_store_explicit(sg_pool_head(p, idx), v, memory_order_release);

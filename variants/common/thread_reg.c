@@ -1,9 +1,8 @@
 /*
- * thread_reg.c — lazy per-thread registration and the key counter, shared
+ * thread_reg.c — lazy per-thread registration, shared
  * by the rcu and epoch backends (see thread_reg.h).
  */
 #include <pthread.h>
-#include <stdatomic.h>
 #include <stdlib.h>
 
 #include "fatal.h"
@@ -11,7 +10,6 @@
 
 static pthread_key_t reg_key;
 static pthread_once_t reg_once = PTHREAD_ONCE_INIT;
-static _Atomic uint64_t key_counter;
 
 /* Thread exit: glibc has already set the key to NULL before calling us. */
 static void reg_exit(void *token)
@@ -50,10 +48,4 @@ void sg_thread_reg_offline(void)
 		return;
 	pthread_setspecific(reg_key, NULL);
 	sg_backend_thread_unregister(token);
-}
-
-uint64_t sg_key_counter_next(void)
-{
-	/* Relaxed: see thread_reg.h. */
-	return atomic_fetch_add_explicit(&key_counter, 1, memory_order_relaxed) + 1;
 }

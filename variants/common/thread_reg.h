@@ -1,9 +1,9 @@
 /*
  * thread_reg.h — what the backends built on a reclamation library (rcu,
- * epoch) share: lazy per-thread registration undone at thread exit, and
- * the lock-free key counter.  Compiled into the library by the backend.cmake
- * of each backend that uses it (at most one backend is linked, so the
- * helper's one pthread key belongs to that backend).
+ * epoch) share: lazy per-thread registration undone at thread exit.
+ * Compiled into the library by the backend.cmake of each backend that uses
+ * it (at most one backend is linked, so the helper's one pthread key
+ * belongs to that backend).
  *
  * Registration.  Such libraries need every reader thread registered before
  * its first section (liburcu's rcu_register_thread, ck_epoch's records),
@@ -19,8 +19,6 @@
 #ifndef SG_THREAD_REG_H
 #define SG_THREAD_REG_H
 
-#include <stdint.h>
-
 /*
  * Defined by the backend.  register: registers the calling thread, returns
  * its token (never NULL: the key holds NULL for "not registered").
@@ -34,13 +32,5 @@ void *sg_thread_reg_self(void);
 
 /* Unregisters the calling thread now if it is registered. */
 void sg_thread_reg_offline(void);
-
-/*
- * Context cache keys (sync.h: sg_sync_key_next): unique for the life of the
- * process, increasing, across scenes.  A relaxed fetch_add is unique
- * without a lock; no other order is needed, because a key reaches readers
- * only inside a version, whose store-release publishes it.
- */
-uint64_t sg_key_counter_next(void);
 
 #endif

@@ -3,7 +3,7 @@
  * serialize on one mutex and nothing else (rcu, epoch): their readers
  * never take it, so it orders writers among themselves only.  Also what
  * follows from that for every such backend: frames are not exclusive, and
- * thread registration and keys are the shared helpers' (thread_reg.h).
+ * thread registration is the shared helper's (thread_reg.h).
  * Compiled in by each such backend's backend.cmake.
  */
 #include <pthread.h>
@@ -48,10 +48,4 @@ void sg_sync_thread_offline(struct sg_sync *y)
 {
 	(void)y;
 	sg_thread_reg_offline();
-}
-
-uint64_t sg_sync_key_next(struct sg_sync *y)
-{
-	(void)y;
-	return sg_key_counter_next();
 }

@@ -91,8 +91,6 @@
  *     ck_epoch_unregister and acquired after ck_epoch_recycle, so TSan sees
  *     that hand-off of the record's memory (its allocation counts as a
  *     write by the first thread) and nothing else.
- *
- *   - Keys: the shared atomic counter (thread_reg.c).
  */
 #include <ck_epoch.h>
 #include <pthread.h>

@@ -40,8 +40,6 @@
  *     renders — the paper's policy, enforced instead of left to the
  *     application.  A writer's wait is therefore bounded by the longest
  *     frame in progress, and a thread inside a frame cannot write.
- *
- *   - Keys: a counter under its own mutex, as in the paper (4.3).
  */
 #include <pthread.h>
 #include <stdlib.h>
@@ -51,9 +49,6 @@
 struct sg_sync {
 	pthread_rwlock_t rw;
 };
-
-static pthread_mutex_t key_mtx = PTHREAD_MUTEX_INITIALIZER;
-static uint64_t key_counter; /* guarded by key_mtx */
 
 const char *sg_sync_name(void) { return "mutex"; }
 
@@ -95,13 +90,3 @@ void sg_sync_grace_period(struct sg_sync *y)
 }
 int sg_sync_frame_exclusive(void) { return 1; }
 void sg_sync_thread_offline(struct sg_sync *y) { (void)y; }
-
-uint64_t sg_sync_key_next(struct sg_sync *y)
-{
-	uint64_t k;
-	(void)y;
-	pthread_mutex_lock(&key_mtx);
-	k = ++key_counter;
-	pthread_mutex_unlock(&key_mtx);
-	return k;
-}

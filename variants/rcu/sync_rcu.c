@@ -27,10 +27,6 @@
  *     thread may read without ceremony (variants/common/thread_reg.c, shared
  *     with the epoch backend).
  *
- *   - Keys: an atomic counter (thread_reg.c); fetch_add is unique without a
- *     lock.  Relaxed order suffices: a key is published inside a version,
- *     whose store-release orders it.
- *
  * Flavour: memb (membarrier-based) — readers pay no fence, threads need no
  * quiescent-state calls (qsbr would force the application to announce
  * them), and bp's per-section registration check is dearer.  The
