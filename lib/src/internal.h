@@ -24,6 +24,7 @@
 
 #include "sg/sg.h"
 #include "cache_key.h"
+#include "render/props_pack.h" /* the format of a field (pprops) only */
 #include "sync.h"
 
 /* ---------------------------------------------------------- allocation */
@@ -177,22 +178,6 @@ struct sg_params { /* scene parameters, shared between versions */
 enum { SG_HAS_CAM3D = 1, SG_HAS_CAM2D = 2, SG_HAS_LIGHTS = 4, SG_HAS_BG = 8, SG_HAS_FOG = 16,
        SG_HAS_CLIP = 32 };
 
-/* A node's render properties packed as the view stage copies them into a
- * draw list: the set mask, then the values of the fields set, in sg_props
- * order (four colours of 16 bytes, then six 4-byte scalars).  The room past
- * the largest packing (92 bytes) lets the copy move whole draw-list entries
- * (render/view.c). */
-#define SG_PROPS_PACKED_BYTES 112
-struct sg_props_packed {
-	uint32_t set;
-	unsigned char v[SG_PROPS_PACKED_BYTES - 4];
-};
-/* Packs pr; returns the bytes used, the mask's 4 included. */
-uint32_t sg_props_pack(struct sg_props_packed *dst, const sg_props *pr);
-/* out = base with the fields packed at src over it (src: a packing's
- * bytes, wherever they were copied to); returns the bytes read. */
-uint32_t sg_props_unpack(sg_props *out, const sg_props *base, const unsigned char *src);
-
 /*
  * Hot fields first: versions start on a cache line (sg_malloc_lines) and
  * all the view stage reads of an ordinary node — a leaf with its own
@@ -264,22 +249,6 @@ struct sg_tex_ver {
 /* Downcasts from a version to its kind's struct. */
 #define SG_NODE_PRIMS_OUT 0xff
 
-/* Fills the sealed fields from the rest: every version a reader can see
- * went through here (txn.c's commit, before the publishing store). */
-static inline void sg_node_seal(struct sg_node_ver *n)
-{
-	uint32_t c = sg_ids_count(n->prims);
-	n->empty = (uint8_t)(n->box.empty != 0);
-	n->has_cb = n->view_pre || n->view_post || n->render_pre || n->render_post || n->switch_cb;
-	n->nprim = c <= 1 ? (uint8_t)c : SG_NODE_PRIMS_OUT;
-	n->prim0 = c ? sg_ids_at(n->prims, 0) : UINT32_MAX;
-	n->opacity = n->props.opacity;
-	n->props_len = sg_props_pack(&n->pprops, &n->props);
-	n->xlate = 1;
-	for (int i = 0; i < 16; i++)
-		if (i < 12 || i == 15)
-			n->xlate &= n->local[i] == (i % 5 == 0 ? 1.0f : 0.0f);
-}
 /* The node's prim ids: the sealed copy when there is one (a leaf's single
  * primitive costs no extra cache line), else the list's first leaf; *more
  * is the rest (sg_ids_it) when the list has more than one leaf. */

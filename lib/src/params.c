@@ -175,60 +175,6 @@ sg_status sg_node_set_clip_plane(sg_scene *s, sg_node n, int index, const float 
 }
 
 /* ---------------------------------------------------------- properties */
-/* sg_props' fields in packing order: four colours, then six scalars. */
-static const uint16_t prop_off[] = {
-	offsetof(sg_props, ambient),    offsetof(sg_props, diffuse),    offsetof(sg_props, specular),
-	offsetof(sg_props, emission),   offsetof(sg_props, shininess),  offsetof(sg_props, opacity),
-	offsetof(sg_props, line_width), offsetof(sg_props, point_size), offsetof(sg_props, shading),
-	offsetof(sg_props, lighting),
-};
-#define NCOLOUR 4
-#define NFIELD 10
-_Static_assert(SG_PROP_ALL == (1u << NFIELD) - 1, "every property has its place in the packing");
-_Static_assert(sizeof(sg_shading) == 4 && sizeof(int) == 4 && sizeof(float) == 4, "4-byte scalars");
-_Static_assert(4 + NCOLOUR * 16 + (NFIELD - NCOLOUR) * 4 <= SG_PROPS_PACKED_BYTES, "room for every field");
-
-uint32_t sg_props_pack(struct sg_props_packed *dst, const sg_props *pr)
-{
-	unsigned char *o = dst->v;
-	int i;
-	dst->set = pr->set;
-	/* Constant sizes, so that each copy is a move, not a call. */
-	for (i = 0; i < NCOLOUR; i++)
-		if (pr->set & (1u << i)) {
-			memcpy(o, (const char *)pr + prop_off[i], 16);
-			o += 16;
-		}
-	for (; i < NFIELD; i++)
-		if (pr->set & (1u << i)) {
-			memcpy(o, (const char *)pr + prop_off[i], 4);
-			o += 4;
-		}
-	memset(o, 0, (size_t)(dst->v + sizeof dst->v - o)); /* copied whole, never read */
-	return (uint32_t)(4 + (o - dst->v));
-}
-
-uint32_t sg_props_unpack(sg_props *out, const sg_props *base, const unsigned char *src)
-{
-	const unsigned char *in = src + 4;
-	uint32_t set;
-	int i;
-	memcpy(&set, src, sizeof set);
-	*out = *base;
-	for (i = 0; i < NCOLOUR; i++)
-		if (set & (1u << i)) {
-			memcpy((char *)out + prop_off[i], in, 16);
-			in += 16;
-		}
-	if (set >> NCOLOUR)
-		for (; i < NFIELD; i++)
-			if (set & (1u << i)) {
-				memcpy((char *)out + prop_off[i], in, 4);
-				in += 4;
-			}
-	return (uint32_t)(in - src);
-}
-
 sg_status sg_node_set_props(sg_scene *s, sg_node n, const sg_props *pr)
 {
 	uint32_t idx;

@@ -8,6 +8,7 @@
 #include <time.h>
 
 #include "cache_key.h"
+#include "seal.h"
 #include "write.h"
 
 static const char *const kind_name[SG_K_COUNT] = {"node", "primitive", "texture"};
