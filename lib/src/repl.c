@@ -19,17 +19,12 @@
  */
 #include <stdlib.h>
 
+#include "kind.h"
 #include "write.h"
 
 #define CS_MAGIC 0x53474353u /* "SGCS" */
 
 enum { REF_NONE = 0, REF_SAME = 1, REF_INLINE = 2, REF_DIFF = 3 };
-
-static const size_t ver_bytes[SG_K_COUNT] = {
-	[SG_K_NODE] = sizeof(struct sg_node_ver),
-	[SG_K_PRIM] = sizeof(struct sg_prim_ver),
-	[SG_K_TEX] = sizeof(struct sg_tex_ver),
-};
 
 sg_status sg_repl_attach(sg_scene *s, const struct sg_repl_ops *ops, void *arg, uint8_t tag)
 {
@@ -128,36 +123,29 @@ static int put_ids(struct sg_cs *cs, const struct sg_ids *t, const struct sg_ids
 	return 0;
 }
 
+static int put_params(struct sg_cs *cs, const struct sg_params *p, const struct sg_params *cur)
+{
+	if (!p)
+		return put_u8(cs, REF_NONE);
+	if (p == cur)
+		return put_u8(cs, REF_SAME);
+	return put_u8(cs, REF_INLINE) | put(cs, p, sizeof *p);
+}
+
+/* The version's bytes, then each reference in its kind's order (kind.h). */
 static int put_body(struct sg_cs *cs, const struct sg_ver *v, const struct sg_ver *cur)
 {
-	int r = put(cs, v, ver_bytes[v->kind]), i;
-	switch (v->kind) {
-	case SG_K_NODE: {
-		const struct sg_node_ver *n = CNODE(v), *c = cur ? CNODE(cur) : NULL;
-		r |= put_ids(cs, n->children, c ? c->children : NULL);
-		r |= put_ids(cs, n->prims, c ? c->prims : NULL);
-		r |= put_ids(cs, n->parents, c ? c->parents : NULL);
-		if (!n->params)
-			r |= put_u8(cs, REF_NONE);
-		else if (c && n->params == c->params)
-			r |= put_u8(cs, REF_SAME);
+	const struct sg_kind_desc *d = &sg_kinds[v->kind];
+	int r = put(cs, v, d->size), i;
+	for (i = 0; i < d->nrefs; i++) {
+		const struct sg_ref_field *f = &d->refs[i];
+		const void *x = sg_ref_get(v, f), *c = cur ? sg_ref_get(cur, f) : NULL;
+		if (f->type == SG_REF_BLOB)
+			r |= put_blob(cs, x, c);
+		else if (f->type == SG_REF_PARAMS)
+			r |= put_params(cs, x, c);
 		else
-			r |= put_u8(cs, REF_INLINE) | put(cs, n->params, sizeof *n->params);
-		break;
-	}
-	case SG_K_PRIM: {
-		const struct sg_prim_ver *p = CPRIM(v), *c = cur ? CPRIM(cur) : NULL;
-		for (i = 0; i < SG_ATTR_COUNT; i++)
-			r |= put_blob(cs, p->a[i], c ? c->a[i] : NULL);
-		r |= put_ids(cs, p->owners, c ? c->owners : NULL);
-		break;
-	}
-	case SG_K_TEX: {
-		const struct sg_tex_ver *t = CTEX(v), *c = cur ? CTEX(cur) : NULL;
-		r |= put_blob(cs, t->texels, c ? c->texels : NULL);
-		r |= put_blob(cs, t->owners, c ? c->owners : NULL);
-		break;
-	}
+			r |= put_ids(cs, x, c);
 	}
 	return r;
 }
@@ -379,64 +367,46 @@ static int get_params(struct rd *r, struct sg_params **out, struct sg_params *cu
 	return 0;
 }
 
+static int get_ref(struct rd *r, const struct sg_ref_field *f, void **out, void *cur)
+{
+	if (f->type == SG_REF_BLOB)
+		return get_blob(r, (struct sg_blob **)out, cur);
+	if (f->type == SG_REF_PARAMS)
+		return get_params(r, (struct sg_params **)out, cur);
+	return get_ids(r, (struct sg_ids **)out, cur, f->type == SG_REF_IDS_BOXED);
+}
+
+_Static_assert(sizeof(void *) == sizeof(sg_view_cb_t) && sizeof(void *) == sizeof(sg_render_cb_t) &&
+                       sizeof(void *) == sizeof(sg_switch_cb_t),
+               "per-process fields are pointer-sized (kind.h)");
+
 /* A version from its bytes; every pointer either decoded or the replica's
  * own (callbacks).  On failure *out is NULL and nothing is left behind. */
 static int get_body(struct rd *r, int kind, const struct sg_ver *cur, struct sg_ver **out)
 {
-	const unsigned char *raw = get(r, ver_bytes[kind]);
+	const struct sg_kind_desc *d = &sg_kinds[kind];
+	const unsigned char *raw = get(r, d->size);
 	struct sg_ver *v;
 	int e = 0, i;
 	*out = NULL;
 	/* Bytes in a message are not aligned: read the kind as a byte. */
 	if (!raw || raw[offsetof(struct sg_ver, kind)] != kind)
 		return -1;
-	if (!(v = sg_malloc_lines(ver_bytes[kind])))
+	if (!(v = sg_malloc_lines(d->size)))
 		return -2;
-	memcpy(v, raw, ver_bytes[kind]);
+	memcpy(v, raw, d->size);
 	v->older = NULL;
 	v->dead = 0; /* tombstones travel as records, never as bodies */
-	switch (kind) {
-	case SG_K_NODE: {
-		struct sg_node_ver *n = NODE(v);
-		const struct sg_node_ver *c = cur ? CNODE(cur) : NULL;
-		n->children = n->prims = n->parents = NULL;
-		n->params = NULL;
-		n->view_pre = c ? c->view_pre : NULL;
-		n->view_post = c ? c->view_post : NULL;
-		n->render_pre = c ? c->render_pre : NULL;
-		n->render_post = c ? c->render_post : NULL;
-		n->switch_cb = c ? c->switch_cb : NULL;
-		n->view_user = c ? c->view_user : NULL;
-		n->render_user = c ? c->render_user : NULL;
-		n->switch_user = c ? c->switch_user : NULL;
-		if ((e = get_ids(r, &n->children, c ? c->children : NULL, 1)) ||
-		    (e = get_ids(r, &n->prims, c ? c->prims : NULL, 0)) ||
-		    (e = get_ids(r, &n->parents, c ? c->parents : NULL, 0)) ||
-		    (e = get_params(r, &n->params, c ? c->params : NULL)))
-			break;
-		break;
+	for (i = 0; i < d->nrefs; i++)
+		*sg_ref_at(v, &d->refs[i]) = NULL;
+	for (i = 0; i < d->nlocal; i++) {
+		if (cur)
+			memcpy((char *)v + d->local[i], (const char *)cur + d->local[i], sizeof(void *));
+		else
+			memset((char *)v + d->local[i], 0, sizeof(void *));
 	}
-	case SG_K_PRIM: {
-		struct sg_prim_ver *p = PRIM(v);
-		const struct sg_prim_ver *c = cur ? CPRIM(cur) : NULL;
-		for (i = 0; i < SG_ATTR_COUNT; i++)
-			p->a[i] = NULL;
-		p->owners = NULL;
-		for (i = 0; i < SG_ATTR_COUNT && !e; i++)
-			e = get_blob(r, &p->a[i], c ? c->a[i] : NULL);
-		if (!e)
-			e = get_ids(r, &p->owners, c ? c->owners : NULL, 0);
-		break;
-	}
-	case SG_K_TEX: {
-		struct sg_tex_ver *t = TEX(v);
-		const struct sg_tex_ver *c = cur ? CTEX(cur) : NULL;
-		t->texels = t->owners = NULL;
-		if (!(e = get_blob(r, &t->texels, c ? c->texels : NULL)))
-			e = get_blob(r, &t->owners, c ? c->owners : NULL);
-		break;
-	}
-	}
+	for (i = 0; i < d->nrefs && !e; i++)
+		e = get_ref(r, &d->refs[i], sg_ref_at(v, &d->refs[i]), cur ? sg_ref_get(cur, &d->refs[i]) : NULL);
 	if (e) {
 		sg_ver_free(v);
 		return e;
@@ -459,40 +429,45 @@ static int get_rec(struct rd *r, struct rec *x)
 	return r->bad || x->kind >= SG_K_COUNT || x->created > 1 || x->dead > 1 ? -1 : 0;
 }
 
-/* Skips a record's body without building it (the availability scan). */
-static int skip_body(struct rd *r, int kind)
+/* Skips one reference of a body (skip_body). */
+static int skip_ref(struct rd *r, int type)
 {
-	int i, nref = kind == SG_K_NODE ? 3 : kind == SG_K_PRIM ? SG_ATTR_COUNT + 1 : 2;
-	if (!get(r, ver_bytes[kind]))
-		return -1;
-	for (i = 0; i < nref; i++) {
-		int list = kind == SG_K_NODE || (kind == SG_K_PRIM && i == SG_ATTR_COUNT);
-		uint8_t code = get_u8(r);
-		if (list) {
-			uint32_t n;
-			if (code == REF_DIFF) {
-				n = get_u32(r);
-				if ((uint64_t)n * 8 > (uint64_t)(r->end - r->p) || !get(r, (size_t)n * 8))
-					return -1;
-				n = get_u32(r);
-				if ((uint64_t)n * 12 > (uint64_t)(r->end - r->p) || !get(r, (size_t)n * 12))
-					return -1;
-			} else if (code > REF_SAME)
+	uint8_t code = get_u8(r);
+	if (type == SG_REF_IDS || type == SG_REF_IDS_BOXED) {
+		uint32_t n;
+		if (code == REF_DIFF) {
+			n = get_u32(r);
+			if ((uint64_t)n * 8 > (uint64_t)(r->end - r->p) || !get(r, (size_t)n * 8))
 				return -1;
-		} else if (code == REF_INLINE) {
-			uint32_t count = get_u32(r), elem = get_u32(r);
-			if ((uint64_t)count * elem > (uint64_t)(r->end - r->p) || !get(r, (size_t)count * elem))
+			n = get_u32(r);
+			if ((uint64_t)n * 12 > (uint64_t)(r->end - r->p) || !get(r, (size_t)n * 12))
 				return -1;
-		} else if (code > REF_INLINE)
+		} else if (code > REF_SAME)
 			return -1;
-	}
-	if (kind == SG_K_NODE) {
-		uint8_t code = get_u8(r);
+	} else if (type == SG_REF_PARAMS) {
 		if (code == REF_INLINE && !get(r, sizeof(struct sg_params)))
 			return -1;
 		if (code > REF_INLINE)
 			return -1;
-	}
+	} else if (code == REF_INLINE) {
+		uint32_t count = get_u32(r), elem = get_u32(r);
+		if ((uint64_t)count * elem > (uint64_t)(r->end - r->p) || !get(r, (size_t)count * elem))
+			return -1;
+	} else if (code > REF_INLINE)
+		return -1;
+	return 0;
+}
+
+/* Skips a record's body without building it (the availability scan). */
+static int skip_body(struct rd *r, int kind)
+{
+	const struct sg_kind_desc *d = &sg_kinds[kind];
+	int i;
+	if (!get(r, d->size))
+		return -1;
+	for (i = 0; i < d->nrefs; i++)
+		if (skip_ref(r, d->refs[i].type))
+			return -1;
 	return r->bad ? -1 : 0;
 }
 
@@ -622,59 +597,25 @@ static void mix_blob(struct fnv *f, const struct sg_blob *b)
 		mix(f, b->data, (size_t)b->count * b->elem);
 }
 
+/* The generation, the kind's digest fields, then every reference
+ * (kind.h); a parameter block from its first field, past the count. */
 static void mix_ver(struct fnv *f, const struct sg_ver *v)
 {
+	const struct sg_kind_desc *d = &sg_kinds[v->kind];
 	int i;
 	MIX(f, v->gen);
-	switch (v->kind) {
-	case SG_K_NODE: {
-		const struct sg_node_ver *n = CNODE(v);
-		MIX(f, n->mask);
-		MIX(f, n->kind);
-		MIX(f, n->lod_mode);
-		MIX(f, n->lod_count);
-		mix_ids(f, n->children);
-		mix_ids(f, n->prims);
-		mix_ids(f, n->parents);
-		if (n->params)
-			mix(f, &n->params->has, sizeof *n->params - offsetof(struct sg_params, has));
-		MIX(f, n->center);
-		MIX(f, n->radius);
-		MIX(f, n->local);
-		MIX(f, n->box);
-		MIX(f, n->switch_index);
-		MIX(f, n->props);
-		MIX(f, n->lod);
-		MIX(f, n->t);
-		MIX(f, n->r);
-		MIX(f, n->sc);
-		MIX(f, n->m);
-		MIX(f, n->name);
-		MIX(f, n->user);
-		break;
-	}
-	case SG_K_PRIM: {
-		const struct sg_prim_ver *p = CPRIM(v);
-		MIX(f, p->type);
-		for (i = 0; i < SG_ATTR_COUNT; i++)
-			mix_blob(f, p->a[i]);
-		MIX(f, p->tex);
-		MIX(f, p->tex_gen);
-		mix_ids(f, p->owners);
-		MIX(f, p->box);
-		/* Not the key: keys name cache entries of this process's pipes and
-		 * are unique across its scenes, so replicas draw their own. */
-		break;
-	}
-	case SG_K_TEX: {
-		const struct sg_tex_ver *t = CTEX(v);
-		MIX(f, t->width);
-		MIX(f, t->height);
-		mix_blob(f, t->texels);
-		MIX(f, t->params);
-		mix_blob(f, t->owners);
-		break;
-	}
+	for (i = 0; i < d->ndigest; i++)
+		mix(f, (const char *)v + d->digest[i].off, d->digest[i].size);
+	for (i = 0; i < d->nrefs; i++) {
+		const void *x = sg_ref_get(v, &d->refs[i]);
+		if (d->refs[i].type == SG_REF_BLOB)
+			mix_blob(f, x);
+		else if (d->refs[i].type == SG_REF_PARAMS) {
+			const struct sg_params *p = x;
+			if (p)
+				mix(f, &p->has, sizeof *p - offsetof(struct sg_params, has));
+		} else
+			mix_ids(f, x);
 	}
 }
 

@@ -1,5 +1,6 @@
 /*
- * ver.c — versions: creation with defaults, copy-on-write clones, freeing.
+ * ver.c — versions: creation with defaults, copy-on-write clones, freeing,
+ * all driven by the kind's descriptor (kind.h).
  *
  * A clone shares every blob and parameter block with its original (taking
  * references), so a transform edit copies a few hundred bytes, never a
@@ -7,13 +8,7 @@
  */
 #include <stdlib.h>
 
-#include "internal.h"
-
-static const size_t ver_size[SG_K_COUNT] = {
-	[SG_K_NODE] = sizeof(struct sg_node_ver),
-	[SG_K_PRIM] = sizeof(struct sg_prim_ver),
-	[SG_K_TEX] = sizeof(struct sg_tex_ver),
-};
+#include "kind.h"
 
 static void params_ref(struct sg_params *p)
 {
@@ -27,95 +22,61 @@ void sg_params_unref(struct sg_params *p)
 		sg_free(p);
 }
 
-static void node_defaults(struct sg_node_ver *n)
+void sg_ref_take(int type, void *p)
 {
-	static const float ident[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
-	n->kind = SG_NODE_GROUP;
-	n->switch_index = -1;
-	n->mask = SG_MASK_DEFAULT;
-	n->r[3] = 1.0f;
-	n->sc[0] = n->sc[1] = n->sc[2] = 1.0f;
-	memcpy(n->m, ident, sizeof ident);
-	memcpy(n->local, ident, sizeof ident);
-	n->identity = 1;
-	sg_box_empty(&n->box);
+	if (type == SG_REF_BLOB)
+		sg_blob_ref(p);
+	else if (type == SG_REF_PARAMS)
+		params_ref(p);
+	else
+		sg_ids_ref(p);
+}
+
+void sg_ref_drop(int type, void *p)
+{
+	if (type == SG_REF_BLOB)
+		sg_blob_unref(p);
+	else if (type == SG_REF_PARAMS)
+		sg_params_unref(p);
+	else
+		sg_ids_unref(p);
 }
 
 struct sg_ver *sg_ver_new(int kind)
 {
-	struct sg_ver *v = sg_malloc_lines(ver_size[kind]);
+	const struct sg_kind_desc *d = &sg_kinds[kind];
+	struct sg_ver *v = sg_malloc_lines(d->size);
 	if (!v)
 		return NULL;
-	memset(v, 0, ver_size[kind]);
+	memset(v, 0, d->size);
 	v->kind = (uint8_t)kind;
-	if (kind == SG_K_NODE)
-		node_defaults((struct sg_node_ver *)v);
-	else if (kind == SG_K_PRIM)
-		sg_box_empty(&((struct sg_prim_ver *)v)->box);
+	if (d->init)
+		d->init(v);
 	return v;
 }
 
 struct sg_ver *sg_ver_clone(const struct sg_ver *src)
 {
-	struct sg_ver *v = sg_malloc_lines(ver_size[src->kind]);
+	const struct sg_kind_desc *d = &sg_kinds[src->kind];
+	struct sg_ver *v = sg_malloc_lines(d->size);
 	int i;
 	if (!v)
 		return NULL;
-	memcpy(v, src, ver_size[src->kind]);
+	memcpy(v, src, d->size);
 	v->older = NULL;
-	switch (src->kind) {
-	case SG_K_NODE: {
-		struct sg_node_ver *n = (struct sg_node_ver *)v;
-		sg_ids_ref(n->children);
-		sg_ids_ref(n->parents);
-		sg_ids_ref(n->prims);
-		params_ref(n->params);
-		break;
-	}
-	case SG_K_PRIM: {
-		struct sg_prim_ver *p = (struct sg_prim_ver *)v;
-		for (i = 0; i < SG_ATTR_COUNT; i++)
-			sg_blob_ref(p->a[i]);
-		sg_ids_ref(p->owners);
-		break;
-	}
-	case SG_K_TEX: {
-		struct sg_tex_ver *t = (struct sg_tex_ver *)v;
-		sg_blob_ref(t->texels);
-		sg_blob_ref(t->owners);
-		break;
-	}
-	}
+	for (i = 0; i < d->nrefs; i++)
+		sg_ref_take(d->refs[i].type, sg_ref_get(v, &d->refs[i]));
 	return v;
 }
 
 void sg_ver_free(struct sg_ver *v)
 {
+	const struct sg_kind_desc *d;
 	int i;
 	if (!v)
 		return;
-	switch (v->kind) {
-	case SG_K_NODE: {
-		struct sg_node_ver *n = (struct sg_node_ver *)v;
-		sg_ids_unref(n->children);
-		sg_ids_unref(n->parents);
-		sg_ids_unref(n->prims);
-		sg_params_unref(n->params);
-		break;
-	}
-	case SG_K_PRIM: {
-		struct sg_prim_ver *p = (struct sg_prim_ver *)v;
-		for (i = 0; i < SG_ATTR_COUNT; i++)
-			sg_blob_unref(p->a[i]);
-		sg_ids_unref(p->owners);
-		break;
-	}
-	case SG_K_TEX: {
-		struct sg_tex_ver *t = (struct sg_tex_ver *)v;
-		sg_blob_unref(t->texels);
-		sg_blob_unref(t->owners);
-		break;
-	}
-	}
+	d = &sg_kinds[v->kind];
+	for (i = 0; i < d->nrefs; i++)
+		sg_ref_drop(d->refs[i].type, sg_ref_get(v, &d->refs[i]));
 	sg_free(v);
 }
