@@ -24,6 +24,7 @@
 
 #include "sg/sg.h"
 #include "cache_key.h"
+#include "handle.h"
 #include "render/props_pack.h" /* the format of a field (pprops) only */
 #include "sync.h"
 
@@ -340,14 +341,6 @@ static inline _Atomic(struct sg_ver *) *sg_pool_head(struct sg_pool *p, uint32_t
 	struct sg_block *b = atomic_load_explicit(&p->blocks[idx / SG_SLOT_BLOCK], memory_order_acquire);
 	return &b->head[idx % SG_SLOT_BLOCK];
 }
-
-/* Handle encoding: low 32 bits slot+1, high 32 bits generation. */
-static inline uint64_t sg_handle_make(uint32_t idx, uint32_t gen)
-{
-	return ((uint64_t)gen << 32) | (uint64_t)(idx + 1);
-}
-static inline uint32_t sg_handle_idx(uint64_t h) { return (uint32_t)h - 1; }
-static inline uint32_t sg_handle_gen(uint64_t h) { return (uint32_t)(h >> 32); }
 
 /* ----------------------------------------------------------- reclaim */
 #define SG_MAX_PINS 256

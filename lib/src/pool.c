@@ -177,14 +177,8 @@ sg_status sg_pool_alloc(struct sg_pool *p, uint32_t *out)
 			idx = p->used++;
 	}
 	sl = sg_pool_slot(p, idx);
-	/* A generation is the scene's tag (high 8 bits, never 0) and a reuse
-	 * count (low 24): a handle from another scene answers SG_ESTALE instead
-	 * of reaching this scene's object in the same slot (unless 256 scenes
-	 * apart), and generation 0 — the all-zero handle — never exists. */
-	{
-		uint32_t g = (atomic_load_explicit(&sl->gen, memory_order_relaxed) + 1) & 0xFFFFFFu;
-		atomic_store_explicit(&sl->gen, (uint32_t)p->tag << 24 | g, memory_order_relaxed);
-	}
+	atomic_store_explicit(&sl->gen, sg_handle_next_gen(atomic_load_explicit(&sl->gen, memory_order_relaxed), p->tag),
+	                      memory_order_relaxed);
 	take(p, idx);
 	*out = idx;
 	return SG_OK;

@@ -3,7 +3,8 @@
  *
  * Writer calls follow one shape, so that a refused call changes nothing:
  *
- *   1. validate every handle and argument (sg_w_check, sg_w_lockcheck);
+ *   1. validate every handle and argument (sg_w_check in handle.c,
+ *      sg_w_lockcheck in lock.c);
  *   2. get writable versions (sg_w_edit: a copy-on-write clone, identical
  *      to what readers see until changed) and allocate everything else;
  *   3. only then change the writable versions; nothing can fail here.
@@ -15,6 +16,7 @@
 #define SG_WRITE_H
 
 #include "internal.h"
+#include "read.h"
 #include "repl.h"
 
 /* Internal status: the call waited for a node lock and must start over. */
@@ -51,7 +53,6 @@ sg_status sg_w_leave(struct sg_txn *tx, sg_status st);
 	} while (0)
 #define SG_WRITER(s, call) SG_WRITER_BODY(s, st_ = (call))
 
-sg_status sg_w_check(struct sg_txn *tx, int kind, uint64_t h, const char *fn, uint32_t *idx);
 const struct sg_ver *sg_w_peek(struct sg_txn *tx, int kind, uint32_t idx);
 struct sg_ver *sg_w_edit(struct sg_txn *tx, int kind, uint32_t idx);
 sg_status sg_w_create(struct sg_txn *tx, int kind, uint32_t *idx, struct sg_ver **v);
@@ -74,7 +75,6 @@ sg_status sg_w_subcheck(struct sg_txn *tx, uint32_t idx, const char *fn);
  */
 sg_status sg_w_wait(struct sg_txn *tx, _Atomic uint64_t *field, uint64_t value, struct sg_life *owner,
                     const char *fn, const char *what);
-uint64_t sg_w_handle(struct sg_txn *tx, int kind, uint32_t idx);
 /* A key for a new relation: above every key any list holds (ids.c). */
 static inline uint64_t sg_w_key(struct sg_txn *tx) { return ++tx->s->keys; }
 
@@ -85,15 +85,5 @@ sg_status sg_w_replay_open(sg_scene *s, struct sg_txn **out);
 sg_status sg_w_install(struct sg_txn *tx, int kind, uint32_t idx, int created, uint32_t gen, uint32_t flags,
                        struct sg_ver *v);
 sg_status sg_w_replay_end(struct sg_txn *tx, int commit);
-
-/* Getter side: reads the caller's own transaction if open, its reader
- * section's snapshot if open, else a fresh snapshot. */
-struct sg_rd { sg_scene *s; struct sg_txn *tx; uint64_t snap; int opened; };
-sg_status sg_r_enter(sg_scene *s, const char *fn, struct sg_rd *rd);
-void sg_r_leave(struct sg_rd *rd);
-sg_status sg_r_get(struct sg_rd *rd, int kind, uint64_t h, const char *fn, const struct sg_ver **out);
-const struct sg_ver *sg_r_idx(struct sg_rd *rd, int kind, uint32_t idx);
-uint64_t sg_r_handle(struct sg_rd *rd, int kind, uint32_t idx);
-
 
 #endif
