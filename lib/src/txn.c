@@ -507,11 +507,103 @@ out:
 	return st;
 }
 
+/* Every retire record that publishing will take, allocated now so that
+ * publishing cannot fail; -1 when out of memory (*spare holds what was
+ * allocated). */
+static int reserve_retired(struct sg_txn *tx, struct sg_retired **spare)
+{
+	uint64_t need = 0;
+	size_t i;
+	for (i = 0; i < tx->n; i++) {
+		struct sg_slot *sl = slot(tx, tx->t[i].kind, tx->t[i].idx);
+		if (!sl->pending || (sl->created && sl->pending->dead))
+			continue;
+		need += head(tx, tx->t[i].kind, tx->t[i].idx) != NULL;
+		need += sl->pending->dead;
+	}
+	for (; need; need--) {
+		struct sg_retired *e = sg_malloc(sizeof *e);
+		if (!e)
+			return -1;
+		e->next = *spare;
+		*spare = e;
+	}
+	return 0;
+}
+
+/* Moves a reserved record onto the front of *list, for v at seq. */
+static struct sg_retired *retire(struct sg_retired **spare, struct sg_retired **list, int op, uint64_t seq,
+                                 struct sg_ver *v)
+{
+	struct sg_retired *e = *spare;
+	*spare = e->next;
+	e->op = (uint8_t)op;
+	e->seq = seq;
+	e->ver = v;
+	e->next = *list;
+	*list = e;
+	return e;
+}
+
+/* Publishes the transaction's entry i as commit seq: seals it, gives it its
+ * keys, stores the head.  Answers how many records it retired. */
+static uint64_t publish(struct sg_txn *tx, size_t i, uint64_t seq, struct sg_retired **spare,
+                        struct sg_retired **list)
+{
+	int kind = tx->t[i].kind;
+	uint32_t idx = tx->t[i].idx;
+	struct sg_pool *p = &tx->s->pools[kind];
+	struct sg_slot *sl = sg_pool_slot(p, idx);
+	struct sg_ver *v = sl->pending, *old;
+	uint32_t gen = atomic_load_explicit(&sl->gen, memory_order_relaxed);
+	uint32_t flags = sl->flags;
+	uint64_t nret = 0;
+	sl->pending = NULL;
+	sl->touched = 0;
+	sl->flags = 0;
+	if (!v)
+		return 0;
+	if (sl->created && v->dead) { /* born and died unseen */
+		sl->created = 0;
+		sg_ver_free(v);
+		sg_pool_unalloc(p, idx);
+		return 0;
+	}
+	sl->created = 0;
+	old = head(tx, kind, idx);
+	v->seq = seq;
+	v->gen = gen;
+	v->older = old;
+	if (!v->dead) {
+		if (kind == SG_K_NODE)
+			sg_node_seal(NODE(v));
+		sg_cache_key_assign(kind, v, flags);
+	}
+	/* Release: a reader that loads this head sees the version's
+	 * contents and its older link (sync.h). */
+	atomic_store_explicit(sg_pool_head(p, idx), v, memory_order_release);
+	atomic_fetch_add_explicit(&tx->s->versions_live, 1, memory_order_relaxed);
+	if (old) {
+		retire(spare, list, SG_RT_VER, seq, old);
+		nret++;
+	}
+	if (v->dead) {
+		struct sg_retired *e = retire(spare, list, SG_RT_UNLINK, seq, v);
+		e->kind = (uint8_t)kind;
+		e->idx = idx;
+		e->gen = gen;
+		nret++;
+		sl->freed = seq;
+		sg_pool_release(p, idx);
+	}
+	return nret;
+}
+
 static sg_status commit(struct sg_txn *tx)
 {
 	sg_scene *s = tx->s;
 	struct sg_retired *list = NULL, *spare = NULL, *e;
-	uint64_t seq, nret = 0, need = 0;
+	uint64_t seq, nret = 0;
 	size_t i;
 	sg_status st;
 
@@ -524,82 +616,13 @@ static sg_status commit(struct sg_txn *tx)
 	}
 	if ((st = propagate_bounds(tx)) != SG_OK)
 		goto abort;
-	/* Allocate every retire record now, so that publishing cannot fail. */
-	for (i = 0; i < tx->n; i++) {
-		struct sg_slot *sl = slot(tx, tx->t[i].kind, tx->t[i].idx);
-		if (!sl->pending || (sl->created && sl->pending->dead))
-			continue;
-		need += head(tx, tx->t[i].kind, tx->t[i].idx) != NULL;
-		need += sl->pending->dead;
+	if (reserve_retired(tx, &spare) != 0) {
+		st = sg_err(SG_ENOMEM, "sg_txn_commit: no memory; transaction aborted");
+		goto abort;
 	}
-	for (; need; need--) {
-		if (!(e = sg_malloc(sizeof *e))) {
-			st = sg_err(SG_ENOMEM, "sg_txn_commit: no memory; transaction aborted");
-			goto abort;
-		}
-		e->next = spare;
-		spare = e;
-	}
-
 	seq = atomic_load_explicit(&s->seq, memory_order_relaxed) + 1;
-	for (i = 0; i < tx->n; i++) {
-		int kind = tx->t[i].kind;
-		uint32_t idx = tx->t[i].idx;
-		struct sg_pool *p = &s->pools[kind];
-		struct sg_slot *sl = sg_pool_slot(p, idx);
-		struct sg_ver *v = sl->pending, *old;
-		uint32_t gen = atomic_load_explicit(&sl->gen, memory_order_relaxed);
-		uint32_t flags = sl->flags;
-		sl->pending = NULL;
-		sl->touched = 0;
-		sl->flags = 0;
-		if (!v)
-			continue;
-		if (sl->created && v->dead) { /* born and died unseen */
-			sl->created = 0;
-			sg_ver_free(v);
-			sg_pool_unalloc(p, idx);
-			continue;
-		}
-		sl->created = 0;
-		old = head(tx, kind, idx);
-		v->seq = seq;
-		v->gen = gen;
-		v->older = old;
-		if (kind == SG_K_NODE && !v->dead)
-			sg_node_seal(NODE(v));
-		if (!v->dead)
-			sg_cache_key_assign(kind, v, flags);
-		/* Release: a reader that loads this head sees the version's
-		 * contents and its older link (sync.h). */
-		atomic_store_explicit(sg_pool_head(p, idx), v, memory_order_release);
-		atomic_fetch_add_explicit(&s->versions_live, 1, memory_order_relaxed);
-		if (old) {
-			e = spare;
-			spare = e->next;
-			e->op = SG_RT_VER;
-			e->seq = seq;
-			e->ver = old;
-			e->next = list;
-			list = e;
-			nret++;
-		}
-		if (v->dead) {
-			e = spare;
-			spare = e->next;
-			e->op = SG_RT_UNLINK;
-			e->seq = seq;
-			e->ver = v;
-			e->kind = (uint8_t)kind;
-			e->idx = idx;
-			e->gen = gen;
-			e->next = list;
-			list = e;
-			nret++;
-			sl->freed = seq;
-			sg_pool_release(p, idx);
-		}
-	}
+	for (i = 0; i < tx->n; i++)
+		nret += publish(tx, i, seq, &spare, &list);
 	/* Release: a reader that takes this snapshot sees every head above. */
 	atomic_store_explicit(&s->seq, seq, memory_order_release);
 	s->commits++;
