@@ -385,7 +385,7 @@ struct sg_scene {
 	_Atomic uint64_t seq;   /* last committed version number */
 	uint64_t commits;       /* W */
 	uint64_t stamp;         /* W: graph-walk stamps */
-	uint64_t keys;          /* W: last relation key handed out (ids.c) */
+	uint64_t keys;          /* W: last relation key handed out (sg_w_key) */
 	_Atomic uint64_t versions_live;
 	struct sg_reclaim rc;
 	pthread_mutex_t lock_mtx; /* node-lock waits */

@@ -1,6 +1,7 @@
 /*
- * lock.c — node locks and subtree locks (sg/node.h, sg/lock.h), and the
- * checks every writer call makes against them.
+ * lock.c — node locks and subtree locks (sg/node.h, sg/lock.h), the
+ * checks every writer call makes against them, the waits for them, and
+ * the liveness of their owners' threads.
  *
  * Invariants and why they hold:
  *
@@ -42,10 +43,61 @@
  *     order suffices, the mutexes order everything else.
  */
 #include <stdlib.h>
+#include <time.h>
 
 #include "write.h"
 
+/* ------------------------------------------------ owners' liveness */
+static pthread_key_t life_key;
+static pthread_once_t life_once = PTHREAD_ONCE_INIT;
+static _Thread_local struct sg_life *my_life;
+
+/* The thread is ending: its locks' next lockers may take them. */
+static void life_end(void *p)
+{
+	struct sg_life *l = p;
+	atomic_store_explicit(&l->alive, 0, memory_order_release);
+	sg_life_unref(l);
+}
+
+static void life_init(void) { pthread_key_create(&life_key, life_end); }
+
+struct sg_life *sg_self_life(void)
+{
+	struct sg_life *l;
+	if (my_life)
+		return my_life;
+	pthread_once(&life_once, life_init);
+	if (!(l = sg_malloc(sizeof *l)))
+		return NULL;
+	atomic_init(&l->alive, 1);
+	atomic_init(&l->refs, 1); /* the thread's own */
+	if (pthread_setspecific(life_key, l) != 0) {
+		sg_free(l);
+		return NULL;
+	}
+	return my_life = l;
+}
+
+void sg_life_ref(struct sg_life *l) { atomic_fetch_add_explicit(&l->refs, 1, memory_order_relaxed); }
+
+void sg_life_unref(struct sg_life *l)
+{
+	/* acq_rel: the last one out sees every other's use before freeing. */
+	if (l && atomic_fetch_sub_explicit(&l->refs, 1, memory_order_acq_rel) == 1)
+		sg_free(l);
+}
+
+/* ---------------------------------------------------------- the locks */
 static struct sg_slot *nslot(sg_scene *s, uint32_t idx) { return sg_pool_slot(&s->pools[SG_K_NODE], idx); }
+
+int sg_w_holds_lock(struct sg_txn *tx, uint32_t idx)
+{
+	uint64_t me = sg_self()->tid;
+	struct sg_slot *sl = nslot(tx->s, idx);
+	return atomic_load_explicit(&sl->lock_owner, memory_order_relaxed) == me ||
+	       atomic_load_explicit(&sl->sub_owner, memory_order_relaxed) == me;
+}
 
 static struct sg_held *held_find(sg_scene *s, uint32_t idx, int subtree)
 {
@@ -156,6 +208,40 @@ sg_status sg_w_lockcheck(struct sg_txn *tx, uint32_t idx, const char *fn)
 }
 
 /* ------------------------------------------------------- the held table */
+sg_status sg_w_wait(struct sg_txn *tx, _Atomic uint64_t *field, uint64_t value, struct sg_life *owner,
+                    const char *fn, const char *what)
+{
+	sg_scene *s = tx->s;
+	if (!tx->implicit || tx->n)
+		return sg_err(SG_EBUSY, "%s: %s by another thread", fn, what);
+	if (sg_self()->locks_held)
+		return sg_err(SG_EBUSY, "%s: %s by another thread, and the caller holds a lock (waiting could deadlock)",
+		              fn, what);
+	/* Implicit and nothing touched yet: give the write lock back, wait for
+	 * the owner's unlock, and have the caller start over.  lock_mtx is
+	 * taken before the write lock is released, and the unlocker broadcasts
+	 * under it after clearing the owner, so no wakeup is lost. */
+	pthread_mutex_lock(&s->lock_mtx);
+	if (owner) /* the entry may go while we wait: our own reference */
+		sg_life_ref(owner);
+	sg_w_close(tx);
+	/* An owner whose thread ends never unlocks, and nothing broadcasts
+	 * then: the wait wakes every 20 ms to look (above). */
+	while (atomic_load_explicit(field, memory_order_relaxed) == value && !sg_life_dead(owner)) {
+		struct timespec ts;
+		clock_gettime(CLOCK_REALTIME, &ts);
+		ts.tv_nsec += 20000000;
+		if (ts.tv_nsec >= 1000000000) {
+			ts.tv_sec++;
+			ts.tv_nsec -= 1000000000;
+		}
+		pthread_cond_timedwait(&s->lock_cond, &s->lock_mtx, &ts);
+	}
+	pthread_mutex_unlock(&s->lock_mtx);
+	sg_life_unref(owner);
+	return SG__RETRY;
+}
+
 static sg_status held_add(sg_scene *s, uint32_t idx, int subtree, uint64_t me, struct sg_life *life)
 {
 	if (s->nheld == s->capheld) {

@@ -287,10 +287,7 @@ static sg_status do_node_destroy(struct sg_txn *tx, sg_node n)
 	sg_status st;
 	if ((st = sg_w_check(tx, SG_K_NODE, n.id, fn, &idx)))
 		return st;
-	if (atomic_load_explicit(&sg_pool_slot(&tx->s->pools[SG_K_NODE], idx)->lock_owner,
-	                         memory_order_relaxed) == sg_self()->tid ||
-	    atomic_load_explicit(&sg_pool_slot(&tx->s->pools[SG_K_NODE], idx)->sub_owner,
-	                         memory_order_relaxed) == sg_self()->tid)
+	if (sg_w_holds_lock(tx, idx))
 		return sg_err(SG_EBUSY, "%s: the calling thread holds the node's lock; unlock it first", fn);
 	if ((st = sg_w_lockcheck(tx, idx, fn)))
 		return st;

@@ -4,7 +4,6 @@
  */
 #include <math.h>
 #include <stdlib.h>
-#include <time.h>
 
 #include "cache_key.h"
 #include "seal.h"
@@ -34,7 +33,7 @@ static sg_status txn_open(sg_scene *s, int implicit, int replay, struct sg_txn *
 	return SG_OK;
 }
 
-static void txn_close(struct sg_txn *tx)
+void sg_w_close(struct sg_txn *tx)
 {
 	sg_scene *s = tx->s;
 	sg_self()->txn = NULL;
@@ -93,7 +92,7 @@ sg_status sg_w_leave(struct sg_txn *tx, sg_status st)
 		st = commit(tx);
 	else
 		txn_abort(tx);
-	txn_close(tx);
+	sg_w_close(tx);
 	return st;
 }
 
@@ -131,7 +130,7 @@ sg_status sg_txn_commit(sg_scene *s)
 	if (!tx)
 		return st;
 	st = commit(tx);
-	txn_close(tx);
+	sg_w_close(tx);
 	return st;
 }
 
@@ -142,7 +141,7 @@ sg_status sg_txn_abort(sg_scene *s)
 	if (!tx)
 		return st;
 	txn_abort(tx);
-	txn_close(tx);
+	sg_w_close(tx);
 	return SG_OK;
 }
 
@@ -304,42 +303,8 @@ sg_status sg_w_replay_end(struct sg_txn *tx, int do_commit)
 		st = commit(tx);
 	else
 		txn_abort(tx);
-	txn_close(tx);
+	sg_w_close(tx);
 	return st;
-}
-
-sg_status sg_w_wait(struct sg_txn *tx, _Atomic uint64_t *field, uint64_t value, struct sg_life *owner,
-                    const char *fn, const char *what)
-{
-	sg_scene *s = tx->s;
-	if (!tx->implicit || tx->n)
-		return sg_err(SG_EBUSY, "%s: %s by another thread", fn, what);
-	if (sg_self()->locks_held)
-		return sg_err(SG_EBUSY, "%s: %s by another thread, and the caller holds a lock (waiting could deadlock)",
-		              fn, what);
-	/* Implicit and nothing touched yet: give the write lock back, wait for
-	 * the owner's unlock, and have the caller start over.  lock_mtx is
-	 * taken before the write lock is released, and the unlocker broadcasts
-	 * under it after clearing the owner, so no wakeup is lost. */
-	pthread_mutex_lock(&s->lock_mtx);
-	if (owner) /* the entry may go while we wait: our own reference */
-		sg_life_ref(owner);
-	txn_close(tx);
-	/* An owner whose thread ends never unlocks, and nothing broadcasts
-	 * then: the wait wakes every 20 ms to look (lock.c). */
-	while (atomic_load_explicit(field, memory_order_relaxed) == value && !sg_life_dead(owner)) {
-		struct timespec ts;
-		clock_gettime(CLOCK_REALTIME, &ts);
-		ts.tv_nsec += 20000000;
-		if (ts.tv_nsec >= 1000000000) {
-			ts.tv_sec++;
-			ts.tv_nsec -= 1000000000;
-		}
-		pthread_cond_timedwait(&s->lock_cond, &s->lock_mtx, &ts);
-	}
-	pthread_mutex_unlock(&s->lock_mtx);
-	sg_life_unref(owner);
-	return SG__RETRY;
 }
 
 /* -------------------------------------------------------------- commit */

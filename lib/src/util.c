@@ -109,46 +109,6 @@ sg_status sg_err(sg_status code, const char *fmt, ...)
 }
 
 /* -------------------------------------------------------------- threads */
-static pthread_key_t life_key;
-static pthread_once_t life_once = PTHREAD_ONCE_INIT;
-static _Thread_local struct sg_life *my_life;
-
-/* The thread is ending: its locks' next lockers may take them. */
-static void life_end(void *p)
-{
-	struct sg_life *l = p;
-	atomic_store_explicit(&l->alive, 0, memory_order_release);
-	sg_life_unref(l);
-}
-
-static void life_init(void) { pthread_key_create(&life_key, life_end); }
-
-struct sg_life *sg_self_life(void)
-{
-	struct sg_life *l;
-	if (my_life)
-		return my_life;
-	pthread_once(&life_once, life_init);
-	if (!(l = sg_malloc(sizeof *l)))
-		return NULL;
-	atomic_init(&l->alive, 1);
-	atomic_init(&l->refs, 1); /* the thread's own */
-	if (pthread_setspecific(life_key, l) != 0) {
-		sg_free(l);
-		return NULL;
-	}
-	return my_life = l;
-}
-
-void sg_life_ref(struct sg_life *l) { atomic_fetch_add_explicit(&l->refs, 1, memory_order_relaxed); }
-
-void sg_life_unref(struct sg_life *l)
-{
-	/* acq_rel: the last one out sees every other's use before freeing. */
-	if (l && atomic_fetch_sub_explicit(&l->refs, 1, memory_order_acq_rel) == 1)
-		sg_free(l);
-}
-
 static _Atomic uint64_t next_tid = 1;
 static _Thread_local struct sg_thread self;
 

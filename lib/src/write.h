@@ -35,6 +35,10 @@ struct sg_txn {
 
 sg_status sg_w_enter(sg_scene *s, const char *fn, struct sg_txn **out);
 sg_status sg_w_leave(struct sg_txn *tx, sg_status st);
+/* Ends the transaction without committing (after a commit or an abort, or
+ * an implicit one that touched nothing: sg_w_wait) and gives the write
+ * lock back. */
+void sg_w_close(struct sg_txn *tx);
 
 /* Runs one writer call, as its own transaction unless one is open, and
  * starts it over if it had to wait for a node lock.  The body (variadic so
@@ -66,8 +70,10 @@ sg_status sg_w_lockcheck(struct sg_txn *tx, uint32_t idx, const char *fn);
 /* The subtree part alone: no other thread's subtree lock covers node idx
  * (any ancestor-or-self).  Primitive edits check it for every owner. */
 sg_status sg_w_subcheck(struct sg_txn *tx, uint32_t idx, const char *fn);
+/* Whether the calling thread holds node idx's lock or a subtree lock on it. */
+int sg_w_holds_lock(struct sg_txn *tx, uint32_t idx);
 /*
- * A conflict with another thread's lock whose owner field is *field (now
+ * (lock.c) A conflict with another thread's lock whose owner field is *field (now
  * `value`).  Waits for it to change, or for its owner's thread to end
  * (`owner`, may be NULL), and answers SG__RETRY — only in an
  * implicit transaction that has touched nothing, by a thread that holds no
