@@ -1,0 +1,189 @@
+/*
+ * cs_encode.c — a transaction as a change set (the format: changeset.h).
+ * txn.c calls it at commit and abort; it calls nothing of the writer API.
+ */
+#include <stdlib.h>
+
+#include "changeset.h"
+#include "kind.h"
+#include "write.h"
+
+static int put(struct sg_cs *cs, const void *p, size_t n)
+{
+	if (cs->failed)
+		return -1;
+	if (cs->len + n > cs->cap) {
+		size_t nc = cs->cap ? cs->cap : 256;
+		unsigned char *nb;
+		while (nc < cs->len + n)
+			nc *= 2;
+		if (!(nb = sg_realloc(cs->buf, nc))) {
+			cs->failed = 1;
+			return -1;
+		}
+		cs->buf = nb;
+		cs->cap = nc;
+	}
+	if (n)
+		memcpy(cs->buf + cs->len, p, n);
+	cs->len += n;
+	return 0;
+}
+
+static int put_u32(struct sg_cs *cs, uint32_t v) { return put(cs, &v, sizeof v); }
+static int put_u8(struct sg_cs *cs, uint8_t v) { return put(cs, &v, 1); }
+
+static int put_blob(struct sg_cs *cs, const struct sg_blob *b, const struct sg_blob *cur)
+{
+	if (!b)
+		return put_u8(cs, REF_NONE);
+	if (b == cur)
+		return put_u8(cs, REF_SAME);
+	return put_u8(cs, REF_INLINE) | put_u32(cs, b->count) | put_u32(cs, b->elem) |
+	       put(cs, b->data, (size_t)b->count * b->elem);
+}
+
+/* An id list travels as what changed (ids.c's diff: the leaves both
+ * versions share are skipped), so adding a child to a group of 100k sends
+ * one entry, not the list. */
+struct diffw { struct sg_cs *cs; uint32_t n; int pass; };
+static int diff_rm(void *arg, uint64_t key)
+{
+	struct diffw *d = arg;
+	if (d->pass)
+		return 0;
+	d->n++;
+	return put(d->cs, &key, sizeof key);
+}
+static int diff_add(void *arg, uint32_t id, uint64_t key)
+{
+	struct diffw *d = arg;
+	if (!d->pass)
+		return 0;
+	d->n++;
+	return put_u32(d->cs, id) | put(d->cs, &key, sizeof key);
+}
+
+static int put_ids(struct sg_cs *cs, const struct sg_ids *t, const struct sg_ids *cur)
+{
+	int pass;
+	if (!t)
+		return put_u8(cs, REF_NONE);
+	if (t == cur)
+		return put_u8(cs, REF_SAME);
+	if (put_u8(cs, REF_DIFF))
+		return -1;
+	/* Removed keys, then appended entries: two walks, one count each. */
+	for (pass = 0; pass < 2; pass++) {
+		struct diffw d = {cs, 0, pass};
+		size_t at = cs->len;
+		if (put_u32(cs, 0) || sg_ids_diff(cur, t, diff_rm, diff_add, &d) || cs->failed)
+			return -1;
+		memcpy(cs->buf + at, &d.n, sizeof d.n);
+	}
+	return 0;
+}
+
+static int put_params(struct sg_cs *cs, const struct sg_params *p, const struct sg_params *cur)
+{
+	if (!p)
+		return put_u8(cs, REF_NONE);
+	if (p == cur)
+		return put_u8(cs, REF_SAME);
+	return put_u8(cs, REF_INLINE) | put(cs, p, sizeof *p);
+}
+
+/* The version's bytes, then each reference in its kind's order (kind.h). */
+static int put_body(struct sg_cs *cs, const struct sg_ver *v, const struct sg_ver *cur)
+{
+	const struct sg_kind_desc *d = &sg_kinds[v->kind];
+	int r = put(cs, v, d->size), i;
+	for (i = 0; i < d->nrefs; i++) {
+		const struct sg_ref_field *f = &d->refs[i];
+		const void *x = sg_ref_get(v, f), *c = cur ? sg_ref_get(cur, f) : NULL;
+		if (f->type == SG_REF_BLOB)
+			r |= put_blob(cs, x, c);
+		else if (f->type == SG_REF_PARAMS)
+			r |= put_params(cs, x, c);
+		else
+			r |= put_ids(cs, x, c);
+	}
+	return r;
+}
+
+static void cs_begin(struct sg_cs *cs, int committed)
+{
+	sg_cs_free(cs);
+	cs->committed = committed;
+	put_u32(cs, CS_MAGIC);
+	put_u32(cs, (uint32_t)committed);
+	put_u32(cs, 0);
+}
+
+static void cs_count(struct sg_cs *cs, uint32_t n)
+{
+	if (!cs->failed)
+		memcpy(cs->buf + 8, &n, sizeof n);
+}
+
+int sg_cs_encode_commit(struct sg_txn *tx, struct sg_cs *cs)
+{
+	uint32_t n = 0;
+	size_t i;
+	cs_begin(cs, 1);
+	for (i = 0; i < tx->n; i++) {
+		struct sg_slot *sl = sg_pool_slot(&tx->s->pools[tx->t[i].kind], tx->t[i].idx);
+		const struct sg_ver *v = sl->pending;
+		const struct sg_ver *cur =
+			sl->created ? NULL
+			            : atomic_load_explicit(sg_pool_head(&tx->s->pools[tx->t[i].kind], tx->t[i].idx),
+			                                   memory_order_relaxed);
+		if (!v)
+			continue;
+		put_u8(cs, tx->t[i].kind);
+		put_u8(cs, sl->created);
+		put_u8(cs, v->dead);
+		put_u8(cs, 0);
+		put_u32(cs, tx->t[i].idx);
+		put_u32(cs, atomic_load_explicit(&sl->gen, memory_order_relaxed));
+		put_u32(cs, sl->flags);
+		if (!v->dead)
+			put_body(cs, v, cur);
+		n++;
+	}
+	cs_count(cs, n);
+	return cs->failed ? -1 : 0;
+}
+
+/* An aborted transaction changed one thing other processes must know: the
+ * generations of the slots it created and gave back.  Burnt generations
+ * keep a handle from an aborted transaction stale on every replica. */
+void sg_cs_encode_abort(struct sg_txn *tx, struct sg_cs *cs)
+{
+	uint32_t n = 0;
+	size_t i;
+	cs_begin(cs, 0);
+	for (i = 0; i < tx->n; i++) {
+		struct sg_slot *sl = sg_pool_slot(&tx->s->pools[tx->t[i].kind], tx->t[i].idx);
+		if (!sl->created)
+			continue;
+		put_u8(cs, tx->t[i].kind);
+		put_u8(cs, 1);
+		put_u8(cs, 1);
+		put_u8(cs, 0);
+		put_u32(cs, tx->t[i].idx);
+		put_u32(cs, atomic_load_explicit(&sl->gen, memory_order_relaxed));
+		put_u32(cs, 0);
+		n++;
+	}
+	cs_count(cs, n);
+	if (!n)
+		sg_cs_free(cs);
+}
+
+void sg_cs_free(struct sg_cs *cs)
+{
+	sg_free(cs->buf);
+	memset(cs, 0, sizeof *cs);
+}
+
