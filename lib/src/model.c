@@ -30,18 +30,6 @@ void sg_model_options_default(sg_model_options *o)
 	o->size = 1;
 }
 
-void meshes_free(struct mesh *m, unsigned n)
-{
-	unsigned i, k;
-	for (i = 0; m && i < n; i++) {
-		sg_free(m[i].pos);
-		sg_free(m[i].nrm);
-		for (k = 0; k < SG_MODEL_MAX_LODS; k++)
-			sg_free(m[i].idx[k]);
-	}
-	sg_free(m);
-}
-
 /*
  * Checks the meshes the importer sent (finite values, indices in range),
  * takes their bounds and makes the coarser levels.  A mesh left with no

@@ -295,3 +295,17 @@ sg_status mio_import(struct mio *io, const char *path, unsigned flags, struct me
 	}
 	return st;
 }
+
+/* Meshes are made here (the child's output); model.c frees them with this
+ * too. */
+void meshes_free(struct mesh *m, unsigned n)
+{
+	unsigned i, k;
+	for (i = 0; m && i < n; i++) {
+		sg_free(m[i].pos);
+		sg_free(m[i].nrm);
+		for (k = 0; k < SG_MODEL_MAX_LODS; k++)
+			sg_free(m[i].idx[k]);
+	}
+	sg_free(m);
+}

@@ -30,7 +30,7 @@ struct mesh { /* one triangle mesh, as Assimp gave it, then with its levels */
 	float colour[4];
 };
 
-void meshes_free(struct mesh *m, unsigned n);
+void meshes_free(struct mesh *m, unsigned n); /* model_import.c */
 
 struct mio_file { /* one file read whole */
 	char *name;
