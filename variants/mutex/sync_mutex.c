@@ -40,6 +40,10 @@
  *     renders — the paper's policy, enforced instead of left to the
  *     application.  A writer's wait is therefore bounded by the longest
  *     frame in progress, and a thread inside a frame cannot write.
+ *
+ *   - Keys (paper 4.3) are not a backend's: the paper's mutex-protected
+ *     counter gave way to one atomic shared by every backend
+ *     (lib/src/cache_key.c says why).
  */
 #include <pthread.h>
 #include <stdlib.h>
