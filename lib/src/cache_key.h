@@ -38,9 +38,9 @@ struct sg_ver;
 void sg_cache_key_assign(int kind, struct sg_ver *v, uint32_t flags);
 
 /* A cache entry made for (key, gen) still describes the version with
- * (vkey, vgen): the same key, and the same object (a slot's next tenant
- * may carry a key an older tenant's entry never saw, but the check costs
- * nothing and keeps an entry's meaning plain). */
+ * (vkey, vgen): the same key of the same object.  Keys alone are unique,
+ * so the generation only guards an entry against a slot's next tenant if
+ * keys were ever reused; the render stage has always compared both. */
 static inline int sg_cache_key_matches(sg_cache_key key, uint32_t gen, sg_cache_key vkey, uint32_t vgen)
 {
 	return key && key == vkey && gen == vgen;
