@@ -1,6 +1,12 @@
 /*
- * pick.c — ray picking against primitives (sg_pipe_pick), on the view
- * stage's traversal (sg_view_pick in view.c).
+ * pick.c — ray picking against primitives (sg_pipe_pick): a sink of the
+ * view stage (view.h).
+ *
+ * Picking is the view stage's own traversal — the same camera, culling,
+ * masks, switch and LOD choices — with each primitive it would draw in the
+ * 3D passes tested against the pixel's ray instead of listed.  It runs on a
+ * scratch list (the pipe's lists may belong to a frame in flight) in the
+ * caller's thread, inside one reader section.
  */
 #include <cglm/cglm.h>
 #include <float.h>
@@ -47,17 +53,47 @@ static void add_hit(struct sg_pick *pk, const sg_pick_hit *h)
 	pk->hits[pk->n++] = *h;
 }
 
-void sg_pick_prim(struct sg_pick *pk, const float ray_o[3], const float ray_d[3], const float model[16],
-                  const float proj_view[16], uint32_t node_slot, uint32_t node_gen, uint32_t prim_slot,
-                  const struct sg_prim_ver *pv)
+/* The pixel's centre, unprojected at the near and far planes of the camera
+ * pv (proj * view): the ray in the camera frame.  Kept while the camera is. */
+static void pick_ray(struct sg_pick *pk, const float *proj_view)
 {
+	const sg_pipe_config *cf = &pk->p->cfg;
+	mat4 pv, inv;
+	vec4 a = {((float)pk->x + 0.5f) / (float)cf->width * 2 - 1, 1 - ((float)pk->y + 0.5f) / (float)cf->height * 2,
+	          -1, 1},
+	     b, pa, pb;
+	if (pk->have_ray && !memcmp(pk->pv, proj_view, sizeof pk->pv))
+		return;
+	memcpy(pv, proj_view, sizeof pv);
+	glm_vec4_copy(a, b);
+	b[2] = 1;
+	glm_mat4_inv(pv, inv);
+	glm_mat4_mulv(inv, a, pa);
+	glm_mat4_mulv(inv, b, pb);
+	for (int k = 0; k < 3; k++) {
+		pk->ray_o[k] = pa[k] / pa[3];
+		pk->ray_d[k] = pb[k] / pb[3] - pk->ray_o[k];
+	}
+	memcpy(pk->pv, proj_view, sizeof pk->pv);
+	pk->have_ray = 1;
+}
+
+/* The triangles of vp's primitive against the ray (the sink's prim hook). */
+static void pick_prim(struct sg_view_sink *k, const struct sg_view_prim *vp)
+{
+	struct sg_pick *pk = (struct sg_pick *)k;
+	const struct sg_prim_ver *pv = vp->pv;
+	const float *model = vp->model, *ray_o = pk->ray_o, *ray_d = pk->ray_d;
 	const struct sg_blob *pos = pv->a[SG_ATTR_POSITION], *ix = pv->a[SG_ATTR_INDEX];
 	const float *P;
 	mat4 m, inv;
-	vec4 o4 = {ray_o[0], ray_o[1], ray_o[2], 1}, d4 = {ray_d[0], ray_d[1], ray_d[2], 0}, lo, ld;
+	vec4 o4, d4, lo, ld;
 	uint32_t ntri, i, nv;
 	if (!pos)
 		return;
+	pick_ray(pk, vp->proj_view);
+	glm_vec4_copy((vec4){ray_o[0], ray_o[1], ray_o[2], 1}, o4);
+	glm_vec4_copy((vec4){ray_d[0], ray_d[1], ray_d[2], 0}, d4);
 	P = pos->data;
 	nv = pos->count;
 	switch (pv->type) {
@@ -93,10 +129,10 @@ void sg_pick_prim(struct sg_pick *pk, const float ray_o[3], const float ray_d[3]
 			sg_pick_hit h;
 			vec4 w = {ray_o[0] + t * ray_d[0], ray_o[1] + t * ray_d[1], ray_o[2] + t * ray_d[2], 1}, clip;
 			mat4 pvm;
-			memcpy(pvm, proj_view, sizeof pvm);
+			memcpy(pvm, vp->proj_view, sizeof pvm);
 			glm_mat4_mulv(pvm, w, clip);
-			h.node.id = sg_handle_make(node_slot, node_gen);
-			h.prim.id = sg_handle_make(prim_slot, pv->v.gen);
+			h.node.id = sg_handle_make(vp->node_slot, vp->node_gen);
+			h.prim.id = sg_handle_make(vp->prim_slot, pv->v.gen);
 			h.triangle = i;
 			h.depth = 0.5f * (clip[2] / clip[3]) + 0.5f;
 			h.distance = t * glm_vec3_norm((float *)ray_d);
@@ -114,6 +150,7 @@ static int by_distance(const void *a, const void *b)
 
 static sg_status pick(sg_pipe *p, sg_node root, int x, int y, struct sg_pick *pk, const char *fn)
 {
+	struct sg_dlist d;
 	sg_status st;
 	memset(pk, 0, sizeof *pk); /* the callers free pk->hits on every path */
 	if (!p)
@@ -127,9 +164,21 @@ static sg_status pick(sg_pipe *p, sg_node root, int x, int y, struct sg_pick *pk
 	if (x < 0 || y < 0 || x >= p->cfg.width || y >= p->cfg.height)
 		return sg_err(SG_EINVAL, "%s: pixel (%d, %d) outside the pipe's %dx%d image", fn, x, y, p->cfg.width,
 		              p->cfg.height);
+	pk->sink.prim = pick_prim;
+	pk->sink.mono = 1;
+	pk->p = p;
 	pk->x = x;
 	pk->y = y;
-	sg_view_pick(p, root, pk, &st);
+	memset(&d, 0, sizeof d);
+	d.pin = -1; /* the reader section keeps what it reads alive: no frame outlives it */
+	sg_view_stage(p, &d, root, &pk->sink);
+	if (d.status == SG_ESTALE)
+		st = sg_err(SG_ESTALE, "%s: root node is stale or invalid", fn);
+	else if (d.status != SG_OK || pk->oom)
+		st = sg_err(SG_ENOMEM, "%s: out of memory", fn);
+	else
+		st = SG_OK;
+	sg_dlist_free(&d);
 	if (st == SG_OK && pk->n > 1)
 		qsort(pk->hits, pk->n, sizeof *pk->hits, by_distance);
 	return st;

@@ -24,13 +24,6 @@
 #include "platform.h"
 #include "render.h"
 
-uint64_t sg_now_ns(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
-}
-
 void sg_pipe_config_default(sg_pipe_config *c, int width, int height)
 {
 	if (!c)
@@ -190,34 +183,6 @@ static void on_slot_free(void *arg, int kind, uint32_t idx, uint32_t gen)
 }
 
 /* -------------------------------------------------------------- frames */
-/*
- * The finished buffer becomes the published image and the image's old
- * buffer the next target: no copy per frame on OSMesa (llvmpipe writes the
- * whole buffer at every finish, and never reads it: shared notes on
- * OSMesa); on EGL the frame is read back into it from the FBO.
- * Readers copy the image out under img_mtx.
- */
-void sg_publish_image(struct sg_pipe *p, int eye)
-{
-	sg_image *im = &p->img[eye];
-	unsigned char *next;
-	sg_plat_read_image(p->plat, p->buf); /* waits for the frame */
-	pthread_mutex_lock(&p->img_mtx);
-	next = im->rgba;
-	if (!next && !(next = sg_malloc((size_t)p->cfg.width * p->cfg.height * 4))) {
-		pthread_mutex_unlock(&p->img_mtx);
-		p->rstats.errors++;
-		return;
-	}
-	im->rgba = p->buf;
-	im->width = p->cfg.width;
-	im->height = p->cfg.height;
-	p->buf = next;
-	p->have_img |= 1 << eye;
-	pthread_mutex_unlock(&p->img_mtx);
-	sg_plat_retarget(p->plat, p->buf);
-}
-
 static void frame_done(struct sg_pipe *p, struct sg_dlist *d, uint64_t render_ns)
 {
 	sg_pin_clear(p->s, d->pin); /* everything this list referenced may go */
@@ -262,7 +227,7 @@ static void render_list(struct sg_pipe *p, struct sg_dlist *d)
 
 static void job_view(struct sg_pipe *p, void *a)
 {
-	sg_view_stage(p, a, p->root);
+	sg_view_stage(p, a, p->root, &sg_dl_builder);
 }
 
 static void job_render(struct sg_pipe *p, void *a) { render_list(p, a); }
@@ -310,6 +275,7 @@ sg_status sg_pipe_frame_begin(sg_pipe *p, sg_node root)
 {
 	sg_status st;
 	struct sg_dlist *d;
+	struct sg_serial_sink serial;
 	if ((st = check_owner(p, "sg_pipe_frame_begin")))
 		return st;
 	if (p->in_frame)
@@ -326,9 +292,10 @@ sg_status sg_pipe_frame_begin(sg_pipe *p, sg_node root)
 	switch (p->cfg.mode) {
 	case SG_MODE_SERIAL:
 		/* Draws as it goes; a stereo pair's eyes are published by the
-		 * traversal after each channel. */
+		 * serial executor after each channel (stage.c). */
 		sg_make_current(p);
-		sg_view_stage_ex(p, d, root, 1);
+		sg_serial_sink_init(&serial, p);
+		sg_view_stage(p, d, root, &serial.sink);
 		if (d->status != SG_ESTALE) {
 			if (p->cfg.stereo != SG_STEREO_PAIR)
 				sg_publish_image(p, 0);
@@ -340,7 +307,7 @@ sg_status sg_pipe_frame_begin(sg_pipe *p, sg_node root)
 		p->frame_status = list_status(d, "sg_pipe_frame");
 		break;
 	case SG_MODE_MULTISTAGE:
-		sg_view_stage(p, d, root);
+		sg_view_stage(p, d, root, &sg_dl_builder);
 		render_list(p, d);
 		p->frame_status = list_status(d, "sg_pipe_frame");
 		break;

@@ -1,6 +1,7 @@
 /*
  * view.c — the view stage (paper 5): traverses the graph from a root with
- * the pipe's camera and emits draw lists.  No GL call is made here.
+ * the pipe's camera and emits what it finds visible into a sink (view.h):
+ * draw lists, the serial executor or the picker.  No GL call is made here.
  *
  * Per node: accumulate the transform, cull the bounding sphere against
  * the frustum (a subtree found wholly inside is not tested again; one found
@@ -10,6 +11,10 @@
  * current stereo channel.  The whole traversal runs inside one reader
  * section and sees one snapshot; the list's pin keeps that snapshot's
  * versions alive after the section ends.
+ *
+ * The sink's hooks are looked up once: per emitted entry the traversal
+ * tests a flag (exec) and lists it inline; only the serial executor's
+ * entries and the picker's primitives take an indirect call.
  */
 #include <cglm/cglm.h>
 #include <float.h>
@@ -36,8 +41,7 @@ struct camera {
 	float tan_half, ortho_h; /* for LOD by pixels */
 	int ortho;
 	uint32_t proj_idx;
-	mat4 pv;        /* proj * view (picking: window depth of hits) */
-	float ray_o[3], ray_d[3]; /* picking: the pixel's ray, camera frame */
+	mat4 pv;        /* proj * view (picking) */
 };
 
 struct vctx {
@@ -51,10 +55,11 @@ struct vctx {
 	uint32_t last_props[2];   /* last props emitted to opaque / overlay */
 	const struct sg_node_ver *last_pend[2]; /* and whose were set over them */
 	uint32_t last_mat[2];
-	int immediate;            /* serial mode: execute opaque entries at once */
+	struct sg_view_sink *sink;
+	int exec;                 /* sink->entry: opaque entries go to it, not the list */
+	int picking;              /* sink->prim: primitives go to it, nothing is drawn */
 	const struct sg_params *lights; /* lights in effect (NULL: default) */
 	uint32_t lights_mat;
-	struct sg_pick *pick;     /* picking: collect hits instead of drawing */
 	int oom;
 };
 
@@ -125,67 +130,42 @@ static const sg_props default_props = {
 };
 
 /* ------------------------------------------------------------- arenas */
-static int grow(void **ptr, uint32_t *cap, uint32_t need, size_t elem)
+static inline uint32_t add_matrix(struct vctx *v, const float *m)
 {
-	uint32_t nc;
-	void *np;
-	if (need <= *cap)
-		return 0;
-	nc = *cap ? *cap : 64;
-	while (nc < need)
-		nc *= 2;
-	if (!(np = sg_realloc(*ptr, (size_t)nc * elem)))
-		return -1;
-	*ptr = np;
-	*cap = nc;
-	return 0;
-}
-
-static uint32_t add_matrix(struct vctx *v, const float *m)
-{
-	struct sg_dlist *d = v->d;
-	if (d->nmat == d->capmat && (d->nmat >= SG_DL_SCALES - 1 ||
-	                             grow((void **)&d->mat, &d->capmat, d->nmat + 1, sizeof *d->mat))) {
+	uint32_t i = sg_dl_add_matrix(v->d, m);
+	if (i == UINT32_MAX)
 		v->oom = 1;
-		return UINT32_MAX;
-	}
-	memcpy(d->mat[d->nmat], m, sizeof d->mat[0]);
-	return d->nmat++;
+	return i;
 }
 
 static uint32_t add_props(struct vctx *v, const sg_props *pr)
 {
-	struct sg_dlist *d = v->d;
-	if (grow((void **)&d->props, &d->capprops, d->nprops + 1, sizeof *d->props)) {
+	uint32_t i = sg_dl_new_props(v->d);
+	if (i == UINT32_MAX)
 		v->oom = 1;
-		return UINT32_MAX;
-	}
-	d->props[d->nprops] = *pr;
-	return d->nprops++;
+	else
+		v->d->props[i] = *pr;
+	return i;
 }
 
 /* Where the next k entries of l go: the list, or tmp (room for k) in
- * serial mode's opaque pass (done() executes them there); NULL without
+ * the serial executor's opaque pass (done() hands them to it); NULL without
  * memory. */
 static inline struct sg_dl_entry *entry_slots(struct vctx *v, struct sg_dl_vec *l, uint32_t k,
                                               struct sg_dl_entry *tmp)
 {
 	struct sg_dl_entry *e;
-	if (v->immediate && l == &v->ch->opaque)
+	if (v->exec && l == &v->ch->opaque)
 		return tmp;
-	if (l->n + k > l->cap && grow((void **)&l->e, &l->cap, l->n + k, sizeof *l->e)) {
+	if (!(e = sg_dl_push(l, k)))
 		v->oom = 1;
-		return NULL;
-	}
-	e = &l->e[l->n];
-	l->n += k;
 	return e;
 }
 
 static inline void done(struct vctx *v, struct sg_dl_entry *e, struct sg_dl_entry *tmp)
 {
 	if (e == tmp)
-		sg_exec_entry(v->p, v->d, tmp);
+		v->sink->entry(v->sink, v->d, tmp);
 }
 
 static inline void emit(struct vctx *v, struct sg_dl_vec *l, uint32_t op, uint32_t value, const void *data,
@@ -262,22 +242,6 @@ static void setup_camera(struct vctx *v, const sg_camera3d *c, struct camera *ca
 		cam->pw[k / 4][k % 4] = inb ? cam->planes[k][3] : FLT_MAX;
 	}
 	glm_mat4_copy(pv, cam->pv);
-	if (v->pick) {
-		/* The pixel's centre, unprojected at the near and far planes. */
-		mat4 inv;
-		vec4 a = {((float)v->pick->x + 0.5f) / (float)cf->width * 2 - 1,
-		          1 - ((float)v->pick->y + 0.5f) / (float)cf->height * 2, -1, 1},
-		     b, pa, pb;
-		glm_vec4_copy(a, b);
-		b[2] = 1;
-		glm_mat4_inv(pv, inv);
-		glm_mat4_mulv(inv, a, pa);
-		glm_mat4_mulv(inv, b, pb);
-		for (int k = 0; k < 3; k++) {
-			cam->ray_o[k] = pa[k] / pa[3];
-			cam->ray_d[k] = pb[k] / pb[3] - cam->ray_o[k];
-		}
-	}
 	{
 		/* The eye in the camera frame (for LOD distances): the inverse view's
 		 * translation. */
@@ -300,14 +264,15 @@ static void setup_camera(struct vctx *v, const sg_camera3d *c, struct camera *ca
 static uint32_t level_props(struct vctx *v, struct level *lv)
 {
 	struct sg_dlist *d = v->d;
+	uint32_t i;
 	if (!lv->pend)
 		return lv->props;
-	if (d->nprops == d->capprops && grow((void **)&d->props, &d->capprops, d->nprops + 1, sizeof *d->props)) {
+	if ((i = sg_dl_new_props(d)) == UINT32_MAX) {
 		v->oom = 1;
 		return UINT32_MAX;
 	}
-	sg_props_unpack(&d->props[d->nprops], &d->props[lv->props], (const unsigned char *)&lv->pend->pprops);
-	lv->props = d->nprops++;
+	sg_props_unpack(&d->props[i], &d->props[lv->props], (const unsigned char *)&lv->pend->pprops);
+	lv->props = i;
 	lv->pend = NULL;
 	return lv->props;
 }
@@ -397,7 +362,7 @@ static void emit_prim(struct vctx *v, struct level *lv, uint32_t slot, const str
 		struct sg_dl_chan *ch = v->ch;
 		struct sg_dl_sorted *t;
 		vec4 c = {0, 0, 0, 1}, e;
-		if (grow((void **)&ch->trans, &ch->captrans, ch->ntrans + 1, sizeof *ch->trans)) {
+		if (sg_dl_grow((void **)&ch->trans, &ch->captrans, ch->ntrans + 1, sizeof *ch->trans)) {
 			v->oom = 1;
 			return;
 		}
@@ -559,7 +524,7 @@ static int visit_leaf(struct vctx *v, uint32_t idx, struct level *parent, int de
 	const struct sg_prim_ver *pv;
 	uint32_t mask, passes, props, m;
 	vec4 t, col;
-	if (!ver || ver->dead || depth >= SG_VIEW_MAX_DEPTH || v->pick || parent->overlay)
+	if (!ver || ver->dead || depth >= SG_VIEW_MAX_DEPTH || v->picking || parent->overlay)
 		return 0;
 	n = CNODE(ver);
 	if (!n->xlate || n->nprim != 1 || n->params || n->has_cb || sg_ids_count(n->children))
@@ -611,11 +576,13 @@ static void visit_prim(struct vctx *v, struct level *lv, const struct sg_node_ve
 	const struct sg_ver *pv = sg_read_ver(v->s, SG_K_PRIM, pi, v->snap);
 	if (!pv || pv->dead)
 		return;
-	if (!v->pick)
+	if (!v->picking) {
 		emit_prim(v, lv, pi, CPRIM(pv), overlay);
-	else if (lv->cam && !overlay)
-		sg_pick_prim(v->pick, lv->cam->ray_o, lv->cam->ray_d, (const float *)lv->model,
-		             (const float *)lv->cam->pv, idx, n->v.gen, pi, CPRIM(pv));
+	} else if (lv->cam && !overlay) {
+		struct sg_view_prim vp = {(const float *)lv->model, (const float *)lv->cam->pv, idx, n->v.gen, pi,
+		                          CPRIM(pv)};
+		v->sink->prim(v->sink, &vp);
+	}
 }
 
 /* A node of more than 32 primitives: its list leaf by leaf. */
@@ -669,6 +636,122 @@ static void visit_children(struct vctx *v, const struct sg_node_ver *n, uint32_t
 		visit_runs(v, t, lv, depth);
 }
 
+/* A level's transform: its camera's, the parent's, or the parent's with the
+ * node's local transform (a translation: only the last column). */
+static inline void level_transform(struct vctx *v, const struct sg_node_ver *n, struct level *parent,
+                                   struct level *lv, struct camera *cam)
+{
+	int overlay = lv->overlay;
+	if (n->params && (n->params->has & SG_HAS_CAM3D) && !overlay) {
+		setup_camera(v, &n->params->cam3d, cam);
+		lv->cam = cam;
+		lv->has_cam = 1;
+		lv->inside = 0;
+		memcpy(lv->model, n->local, sizeof lv->model);
+		emit(v, &v->ch->opaque, OP_PROJECTION, cam->proj_idx, NULL, NULL);
+		v->ch->proj = cam->proj_idx;
+		v->last_mat[0] = UINT32_MAX;
+	} else if (n->identity) {
+		memcpy(lv->model, parent->model, sizeof lv->model);
+		memcpy(lv->mv, parent->mv, sizeof lv->mv);
+		lv->scale = parent->scale;
+		lv->rigid = parent->rigid;
+		lv->mat = parent->overlay == overlay ? parent->mat : UINT32_MAX;
+		lv->xlate = parent->xlate && parent->overlay == overlay;
+		lv->up = parent->up;
+	} else if (n->xlate) {
+		/* A translation (most leaves): only the last column changes, and
+		 * lengths are the parent's.  The column is local[12..15] (xlate
+		 * means local[15] is 1), copied whole: built from three floats and
+		 * a 1, t was two 8-byte stores read back as one 16-byte load, which
+		 * store forwarding cannot serve (a stall perf put at 11% of visit;
+		 * the misses on the children's versions hide most of it). */
+		vec4 t;
+		memcpy(t, &n->local[12], sizeof t);
+		memcpy(lv->model, parent->model, sizeof lv->model);
+		memcpy(lv->mv, parent->mv, sizeof lv->mv);
+		mulv_sat(parent->model, t, lv->model[3]);
+		mulv_sat(parent->mv, t, lv->mv[3]);
+		lv->scale = parent->scale;
+		lv->rigid = parent->rigid;
+		lv->xlate = parent->overlay == overlay;
+		lv->up = parent;
+	} else {
+		/* mv = view * model = parent's mv * local. */
+		mat4 local;
+		memcpy(local, n->local, sizeof local);
+		mul_sat(parent->model, local, lv->model);
+		mul_sat(parent->mv, local, lv->mv);
+		lv->scale = max_scale(lv->model, &lv->rigid);
+	}
+	if (lv->has_cam) {
+		mul_sat(lv->cam->view, lv->model, lv->mv);
+		lv->scale = max_scale(lv->model, &lv->rigid);
+	}
+}
+
+/* Hierarchical culling on the bounding sphere, in the camera frame: 0 if
+ * the subtree is outside (counted), else 1, lv->inside set. */
+static inline int level_cull(struct vctx *v, const struct sg_node_ver *n, struct level *lv)
+{
+	if (lv->cam && !lv->inside && !lv->overlay && !n->empty) {
+		vec4 c4 = {n->center[0], n->center[1], n->center[2], 1}, w;
+		float r = n->radius * lv->scale;
+		int in;
+		glm_mat4_mulv(lv->model, c4, w);
+		if ((in = sphere_test(lv->cam, w, r)) < 0) {
+			v->d->culled++;
+			return 0;
+		}
+		lv->inside = in;
+	}
+	return 1;
+}
+
+/* What a node's parameters set for its subtree: lights, fog, clip planes. */
+enum { SET_LIGHTS = 1, SET_FOG = 2, SET_CLIP = 4 };
+
+static int params_begin(struct vctx *v, const struct sg_node_ver *n, struct level *lv)
+{
+	const struct sg_params *pa = n->params;
+	int set = 0;
+	if (!pa || lv->overlay)
+		return 0;
+	if (pa->has & SG_HAS_LIGHTS) {
+		v->lights = pa;
+		v->lights_mat = level_matrix(v, lv, 0);
+		emit(v, &v->ch->opaque, OP_LIGHTS, v->lights_mat, pa, NULL);
+		set |= SET_LIGHTS;
+	}
+	if (pa->has & SG_HAS_FOG) {
+		emit(v, &v->ch->opaque, OP_FOG, 0, pa, NULL);
+		set |= SET_FOG;
+	}
+	if (pa->has & SG_HAS_CLIP) {
+		emit(v, &v->ch->opaque, OP_CLIP, level_matrix(v, lv, 0), pa, NULL);
+		set |= SET_CLIP;
+	}
+	return set;
+}
+
+/* Lights, fog and clip planes end with the subtree: back to what was in
+ * effect above it. */
+static void params_end(struct vctx *v, int set, const struct sg_params *lights, uint32_t lights_mat)
+{
+	if (set & SET_LIGHTS) {
+		v->lights = lights;
+		v->lights_mat = lights_mat;
+		if (lights)
+			emit(v, &v->ch->opaque, OP_LIGHTS, lights_mat, lights, NULL);
+		else
+			emit(v, &v->ch->opaque, OP_LIGHTS_OFF, 0, NULL, NULL);
+	}
+	if (set & SET_FOG)
+		emit(v, &v->ch->opaque, OP_FOG, 0, NULL, NULL);
+	if (set & SET_CLIP)
+		emit(v, &v->ch->opaque, OP_CLIP, 0, NULL, NULL);
+}
+
 static void visit(struct vctx *v, uint32_t idx, struct level *parent, int depth)
 {
 	const struct sg_ver *ver = sg_read_ver(v->s, SG_K_NODE, idx, v->snap);
@@ -677,7 +760,7 @@ static void visit(struct vctx *v, uint32_t idx, struct level *parent, int depth)
 	struct camera cam;
 	uint32_t passes, i, c;
 	const uint32_t *prims;
-	int overlay, lit = 0, fog = 0, clip = 0, more;
+	int overlay, set, more;
 	const struct sg_params *saved_lights = v->lights;
 	uint32_t saved_lights_mat = v->lights_mat;
 	sg_view_info info;
@@ -702,66 +785,9 @@ static void visit(struct vctx *v, uint32_t idx, struct level *parent, int depth)
 	lv.mat = UINT32_MAX;
 	lv.xlate = 0;
 	lv.up = NULL;
-
-	if (n->params && (n->params->has & SG_HAS_CAM3D) && !overlay) {
-		setup_camera(v, &n->params->cam3d, &cam);
-		lv.cam = &cam;
-		lv.has_cam = 1;
-		lv.inside = 0;
-		memcpy(lv.model, n->local, sizeof lv.model);
-		emit(v, &v->ch->opaque, OP_PROJECTION, cam.proj_idx, NULL, NULL);
-		v->ch->proj = cam.proj_idx;
-		v->last_mat[0] = UINT32_MAX;
-	} else if (n->identity) {
-		memcpy(lv.model, parent->model, sizeof lv.model);
-		memcpy(lv.mv, parent->mv, sizeof lv.mv);
-		lv.scale = parent->scale;
-		lv.rigid = parent->rigid;
-		lv.mat = parent->overlay == overlay ? parent->mat : UINT32_MAX;
-		lv.xlate = parent->xlate && parent->overlay == overlay;
-		lv.up = parent->up;
-	} else if (n->xlate) {
-		/* A translation (most leaves): only the last column changes, and
-		 * lengths are the parent's.  The column is local[12..15] (xlate
-		 * means local[15] is 1), copied whole: built from three floats and
-		 * a 1, t was two 8-byte stores read back as one 16-byte load, which
-		 * store forwarding cannot serve (a stall perf put at 11% of visit;
-		 * the misses on the children's versions hide most of it). */
-		vec4 t;
-		memcpy(t, &n->local[12], sizeof t);
-		memcpy(lv.model, parent->model, sizeof lv.model);
-		memcpy(lv.mv, parent->mv, sizeof lv.mv);
-		mulv_sat(parent->model, t, lv.model[3]);
-		mulv_sat(parent->mv, t, lv.mv[3]);
-		lv.scale = parent->scale;
-		lv.rigid = parent->rigid;
-		lv.xlate = parent->overlay == overlay;
-		lv.up = parent;
-	} else {
-		/* mv = view * model = parent's mv * local. */
-		mat4 local;
-		memcpy(local, n->local, sizeof local);
-		mul_sat(parent->model, local, lv.model);
-		mul_sat(parent->mv, local, lv.mv);
-		lv.scale = max_scale(lv.model, &lv.rigid);
-	}
-	if (lv.has_cam) {
-		mul_sat(lv.cam->view, lv.model, lv.mv);
-		lv.scale = max_scale(lv.model, &lv.rigid);
-	}
-
-	/* Hierarchical culling on the bounding sphere, in the camera frame. */
-	if (lv.cam && !lv.inside && !overlay && !n->empty) {
-		vec4 c4 = {n->center[0], n->center[1], n->center[2], 1}, w;
-		float r = n->radius * lv.scale;
-		int in;
-		glm_mat4_mulv(lv.model, c4, w);
-		if ((in = sphere_test(lv.cam, w, r)) < 0) {
-			v->d->culled++;
-			return;
-		}
-		lv.inside = in;
-	}
+	level_transform(v, n, parent, &lv, &cam);
+	if (!level_cull(v, n, &lv))
+		return;
 
 	info.modelview = (const float *)lv.mv;
 	info.projection = lv.cam ? (const float *)lv.cam->proj : NULL;
@@ -777,24 +803,8 @@ static void visit(struct vctx *v, uint32_t idx, struct level *parent, int depth)
 			return;
 		lv.pend = n;
 	}
-	if (n->params && !overlay) {
-		const struct sg_params *pa = n->params;
-		if (pa->has & SG_HAS_LIGHTS) {
-			v->lights = pa;
-			v->lights_mat = level_matrix(v, &lv, 0);
-			emit(v, &v->ch->opaque, OP_LIGHTS, v->lights_mat, pa, NULL);
-			lit = 1;
-		}
-		if (pa->has & SG_HAS_FOG) {
-			emit(v, &v->ch->opaque, OP_FOG, 0, pa, NULL);
-			fog = 1;
-		}
-		if (pa->has & SG_HAS_CLIP) {
-			emit(v, &v->ch->opaque, OP_CLIP, level_matrix(v, &lv, 0), pa, NULL);
-			clip = 1;
-		}
-	}
-	if (n->has_cb && n->render_pre && !v->pick)
+	set = params_begin(v, n, &lv);
+	if (n->has_cb && n->render_pre && !v->picking)
 		emit(v, overlay ? &v->ch->overlay : &v->ch->opaque, OP_CALLBACK, idx, n, NULL);
 
 	prims = sg_node_prims(n, &c, &more);
@@ -804,77 +814,75 @@ static void visit(struct vctx *v, uint32_t idx, struct level *parent, int depth)
 		visit_prim(v, &lv, n, idx, overlay, prims[i]);
 	visit_children(v, n, idx, &lv, depth);
 
-	if (n->has_cb && n->render_post && !v->pick)
+	if (n->has_cb && n->render_post && !v->picking)
 		emit(v, overlay ? &v->ch->overlay : &v->ch->opaque, OP_CALLBACK, idx, n, (const void *)1);
-	/* Lights, fog and clip planes end with the subtree. */
-	if (lit) {
-		v->lights = saved_lights;
-		v->lights_mat = saved_lights_mat;
-		if (saved_lights)
-			emit(v, &v->ch->opaque, OP_LIGHTS, saved_lights_mat, saved_lights, NULL);
-		else
-			emit(v, &v->ch->opaque, OP_LIGHTS_OFF, 0, NULL, NULL);
-	}
-	if (fog)
-		emit(v, &v->ch->opaque, OP_FOG, 0, NULL, NULL);
-	if (clip)
-		emit(v, &v->ch->opaque, OP_CLIP, 0, NULL, NULL);
+	params_end(v, set, saved_lights, saved_lights_mat);
 	if (n->has_cb && n->view_post)
 		n->view_post((sg_node){sg_handle_make(idx, n->v.gen)}, &info, n->view_user);
-	(void)parent;
 }
 
-static int cmp_depth(const void *a, const void *b)
+/* A channel's top level: identity, default mask and props, no camera. */
+static void top_level(struct level *top)
 {
-	float da = ((const struct sg_dl_sorted *)a)->depth, db = ((const struct sg_dl_sorted *)b)->depth;
-	/* Back to front: most negative eye z first. */
-	return da < db ? -1 : da > db;
+	memset(top, 0, sizeof *top);
+	glm_mat4_identity(top->model);
+	glm_mat4_identity(top->mv);
+	top->scale = 1;
+	top->rigid = 1;
+	top->mask = SG_MASK_DEFAULT;
+	top->mat = UINT32_MAX;
 }
 
-void sg_dlist_reset(struct sg_dlist *d)
+/* Channel c's traversal from the root (version rv, slot ridx). */
+static void view_channel(struct vctx *v, const struct sg_ver *rv, uint32_t ridx, int c)
 {
-	int c;
-	for (c = 0; c < 2; c++) {
-		d->ch[c].opaque.n = d->ch[c].overlay.n = 0;
-		d->ch[c].ntrans = 0;
-		d->ch[c].proj = UINT32_MAX;
-	}
-	d->nmat = d->nprops = 0;
-	d->draws = d->culled = d->errors = 0;
-	d->status = SG_OK;
+	struct sg_dlist *d = v->d;
+	struct sg_dl_chan *ch = &d->ch[c];
+	const struct sg_params *pa = CNODE(rv)->params;
+	sg_camera2d c2 = {0, 1, 0, 1};
+	struct level top;
+	mat4 o;
+	v->chan = c;
+	v->ch = ch;
+	v->chan_bit = d->nchan == 1 ? SG_CHANNEL_BOTH : c == 0 ? SG_CHANNEL_LEFT : SG_CHANNEL_RIGHT;
+	v->last_props[0] = v->last_props[1] = UINT32_MAX;
+	v->last_pend[0] = v->last_pend[1] = NULL;
+	v->last_mat[0] = v->last_mat[1] = UINT32_MAX;
+	v->lights = NULL;
+	v->lights_mat = 0;
+	top_level(&top);
+	/* The 2D projection: the root's 2D camera, else the unit square. */
+	if (pa && (pa->has & SG_HAS_CAM2D))
+		c2 = pa->cam2d;
+	glm_ortho(c2.xmin, c2.xmax, c2.ymin, c2.ymax, -1, 1, o);
+	ch->proj2d = add_matrix(v, (float *)o);
+	if (v->sink->channel_begin)
+		v->sink->channel_begin(v->sink, d, c);
+	visit(v, ridx, &top, 0);
+	sg_dl_sort_trans(ch);
+	if (v->sink->channel_end)
+		v->sink->channel_end(v->sink, d, c);
 }
 
-void sg_dlist_free(struct sg_dlist *d)
-{
-	int c;
-	for (c = 0; c < 2; c++) {
-		sg_free(d->ch[c].opaque.e);
-		sg_free(d->ch[c].overlay.e);
-		sg_free(d->ch[c].trans);
-	}
-	sg_free(d->mat);
-	sg_free(d->props);
-	memset(d, 0, sizeof *d);
-}
-
-void sg_view_stage_ex(struct sg_pipe *p, struct sg_dlist *d, sg_node root, int immediate)
+void sg_view_stage(struct sg_pipe *p, struct sg_dlist *d, sg_node root, struct sg_view_sink *k)
 {
 	sg_scene *s = p->s;
 	struct vctx v;
-	struct level top;
 	uint64_t t0 = sg_now_ns();
 	uint32_t ridx = sg_handle_idx(root.id);
 	const struct sg_ver *rv;
 	int c;
 
 	sg_dlist_reset(d);
-	d->nchan = p->cfg.stereo == SG_STEREO_MONO ? 1 : 2;
+	d->nchan = k->mono || p->cfg.stereo == SG_STEREO_MONO ? 1 : 2;
 	memcpy(d->clear, p->cfg.clear, sizeof d->clear);
 	memset(&v, 0, sizeof v);
 	v.p = p;
 	v.d = d;
 	v.s = s;
-	v.immediate = immediate;
+	v.sink = k;
+	v.exec = k->entry != NULL;
+	v.picking = k->prim != NULL;
 	/* Under an exclusive frame section (pipe.c) the caller's thread holds
 	 * the reader section and no writer can commit until the frame ends: take
 	 * its snapshot, not a section of our own (a second shared lock from this
@@ -886,7 +894,8 @@ void sg_view_stage_ex(struct sg_pipe *p, struct sg_dlist *d, sg_node root, int i
 		v.snap = d->want;
 	d->seq = v.snap;
 	/* Inside the section: see reclaim.c for why the reclaimer sees it. */
-	sg_pin_set(s, d->pin, v.snap);
+	if (d->pin >= 0)
+		sg_pin_set(s, d->pin, v.snap);
 
 	if (add_props(&v, &default_props) == UINT32_MAX) /* index 0, which every level starts from */
 		goto out;
@@ -897,103 +906,12 @@ void sg_view_stage_ex(struct sg_pipe *p, struct sg_dlist *d, sg_node root, int i
 	}
 	if (CNODE(rv)->params && (CNODE(rv)->params->has & SG_HAS_BG))
 		memcpy(d->clear, CNODE(rv)->params->background, sizeof d->clear);
-	for (c = 0; c < d->nchan; c++) {
-		struct sg_dl_chan *ch = &d->ch[c];
-		v.chan = c;
-		v.ch = ch;
-		v.chan_bit = d->nchan == 1 ? SG_CHANNEL_BOTH : c == 0 ? SG_CHANNEL_LEFT : SG_CHANNEL_RIGHT;
-		v.last_props[0] = v.last_props[1] = UINT32_MAX;
-		v.last_pend[0] = v.last_pend[1] = NULL;
-		v.last_mat[0] = v.last_mat[1] = UINT32_MAX;
-		v.lights = NULL;
-		v.lights_mat = 0;
-		glm_mat4_identity(top.model);
-		glm_mat4_identity(top.mv);
-		top.scale = 1;
-		top.rigid = 1;
-		top.mask = SG_MASK_DEFAULT;
-		top.props = 0;
-		top.pend = NULL;
-		top.mat = UINT32_MAX;
-		top.xlate = 0;
-		top.up = NULL;
-		top.inside = 0;
-		top.overlay = 0;
-		top.cam = NULL;
-		top.has_cam = 0;
-		{
-			/* The 2D projection: the root's 2D camera, else the unit square. */
-			const struct sg_params *pa = CNODE(rv)->params;
-			sg_camera2d c2 = {0, 1, 0, 1};
-			mat4 o;
-			if (pa && (pa->has & SG_HAS_CAM2D))
-				c2 = pa->cam2d;
-			glm_ortho(c2.xmin, c2.xmax, c2.ymin, c2.ymax, -1, 1, o);
-			ch->proj2d = add_matrix(&v, (float *)o);
-		}
-		if (immediate)
-			sg_exec_begin_channel(p, d, c);
-		visit(&v, ridx, &top, 0);
-		if (ch->ntrans > 1)
-			qsort(ch->trans, ch->ntrans, sizeof *ch->trans, cmp_depth);
-		if (immediate && d->status == SG_OK) {
-			sg_render_rest(p, d, c);
-			if (p->cfg.stereo == SG_STEREO_PAIR)
-				sg_publish_image(p, c);
-		}
-	}
+	for (c = 0; c < d->nchan; c++)
+		view_channel(&v, rv, ridx, c);
 out:
 	if (!p->frame_locked)
 		sg_core_read_end(s);
 	if (v.oom)
 		d->status = SG_ENOMEM;
 	d->view_ns = sg_now_ns() - t0;
-}
-
-void sg_view_stage(struct sg_pipe *p, struct sg_dlist *d, sg_node root) { sg_view_stage_ex(p, d, root, 0); }
-
-/*
- * Picking is the view stage's own traversal — the same camera, culling,
- * masks, switch and LOD choices — with primitives tested against the
- * pixel's ray instead of listed.  It runs on a scratch list (the pipe's
- * lists may belong to a frame in flight) in the caller's thread, inside one
- * reader section.
- */
-void sg_view_pick(struct sg_pipe *p, sg_node root, struct sg_pick *pk, sg_status *st)
-{
-	sg_scene *s = p->s;
-	struct sg_dlist d;
-	struct vctx v;
-	struct level top;
-	const struct sg_ver *rv;
-	memset(&d, 0, sizeof d);
-	memset(&v, 0, sizeof v);
-	sg_dlist_reset(&d);
-	d.nchan = 1;
-	v.p = p;
-	v.d = &d;
-	v.s = s;
-	v.pick = pk;
-	v.snap = sg_core_read_begin(s);
-	rv = sg_read_ver(s, SG_K_NODE, sg_handle_idx(root.id), v.snap);
-	if (add_props(&v, &default_props) == UINT32_MAX) {
-		*st = sg_err(SG_ENOMEM, "sg_pipe_pick");
-	} else if (!root.id || !rv || rv->dead || rv->gen != sg_handle_gen(root.id)) {
-		*st = sg_err(SG_ESTALE, "sg_pipe_pick: root node is stale or invalid");
-	} else {
-		v.ch = &d.ch[0];
-		v.chan_bit = SG_CHANNEL_BOTH;
-		v.last_props[0] = v.last_props[1] = v.last_mat[0] = v.last_mat[1] = UINT32_MAX;
-		memset(&top, 0, sizeof top);
-		glm_mat4_identity(top.model);
-		glm_mat4_identity(top.mv);
-		top.scale = 1;
-		top.rigid = 1;
-		top.mask = SG_MASK_DEFAULT;
-		top.mat = UINT32_MAX;
-		visit(&v, sg_handle_idx(root.id), &top, 0);
-		*st = v.oom || pk->oom ? sg_err(SG_ENOMEM, "sg_pipe_pick") : SG_OK;
-	}
-	sg_core_read_end(s);
-	sg_dlist_free(&d);
 }

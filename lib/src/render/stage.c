@@ -1,33 +1,16 @@
 /*
- * exec.c — the render stage (paper 5) and the context cache (4.1, 4.3).
+ * stage.c — the render stage (paper 5): executes draw lists, with the
+ * pipe's context current, in the one thread that owns it.
  *
- * Runs with the pipe's context current, in the one thread that owns it.
- * It executes draw lists with no scene traversal, and changes GL state only
- * where the state actually changes.  Retained objects live in per-pipe
- * tables indexed by slot: an entry holds the context cache key it was
- * built from; a draw whose primitive carries another key rebuilds it
- * (paper 4.3).  Objects destroyed in the graph are deleted here later, in
- * this context, from the deletion queue the reclaimer fills, a bounded
- * number per frame.  The cache never holds another context's names.
+ * No scene traversal here, and GL state changes only where the state
+ * actually changes.  Retained objects come from the context cache
+ * (ctx_cache.c).  The serial executor at the end is this stage driven by
+ * the view stage as it traverses (a view sink, view.h).
  */
 #include <stdlib.h>
 
 #include "platform.h"
 #include "render.h"
-
-static const GLenum gl_mode[SG_PRIM_TYPE_COUNT] = {
-	[SG_POINTS] = GL_POINTS,
-	[SG_LINES] = GL_LINES,
-	[SG_LINE_STRIP] = GL_LINE_STRIP,
-	[SG_TRIANGLES] = GL_TRIANGLES,
-	[SG_TRIANGLE_STRIP] = GL_TRIANGLE_STRIP,
-	[SG_INDEXED_TRIANGLES] = GL_TRIANGLES,
-	[SG_QUADS] = GL_QUADS,
-};
-
-/* Render-stage counters: touched by the context's thread alone and
- * published under stats_mtx once per frame (pipe.c). */
-#define stat_add(p, field, n) ((p)->rstats.field += (uint64_t)(int64_t)(n))
 
 static void default_light(struct sg_pipe *p)
 {
@@ -184,252 +167,13 @@ static void apply_clip(struct sg_pipe *p, const struct sg_params *pa, const floa
 	p->glf->PopMatrix();
 }
 
-/* ------------------------------------------------------- context cache */
-/* The highest name generated, so that teardown can check that none is
- * left (sg_gl_names_alive); GL hands names out from 1 upwards. */
-static void note_name(struct sg_pipe *p, uint32_t name)
-{
-	if (name > p->max_name)
-		p->max_name = name;
-}
-
-uint32_t sg_gl_names_alive(struct sg_pipe *p)
-{
-	uint32_t n = 0, i;
-	for (i = 1; i <= p->max_name; i++)
-		n += p->glf->IsList(i) + p->glf->IsBuffer(i) + p->glf->IsTexture(i);
-	return n;
-}
-
-static int grow_cache(void **tab, uint32_t *n, uint32_t need, size_t elem)
-{
-	uint32_t nn = *n ? *n : 256;
-	void *nt;
-	if (need < *n)
-		return 0;
-	while (nn <= need)
-		nn *= 2;
-	if (!(nt = sg_realloc(*tab, (size_t)nn * elem)))
-		return -1;
-	memset((char *)nt + (size_t)*n * elem, 0, (size_t)(nn - *n) * elem);
-	*tab = nt;
-	*n = nn;
-	return 0;
-}
-
-static void prim_delete(struct sg_pipe *p, struct sg_cache_prim *c)
-{
-	int i;
-	if (!c->key)
-		return;
-	if (c->list)
-		p->glf->DeleteLists(c->list, 1);
-	for (i = 0; i < SG_ATTR_COUNT; i++)
-		if (c->buf[i])
-			p->glf->DeleteBuffers(1, &c->buf[i]);
-	memset(c, 0, sizeof *c);
-	stat_add(p, deletions, 1);
-	stat_add(p, gl_alive, -1);
-}
-
-static void tex_delete(struct sg_pipe *p, struct sg_cache_tex *c)
-{
-	if (!c->key_id)
-		return;
-	p->glf->DeleteTextures(1, &c->name);
-	if (p->gl.tex_name == c->name)
-		p->gl.tex_name = 0;
-	memset(c, 0, sizeof *c);
-	stat_add(p, deletions, 1);
-	stat_add(p, gl_alive, -1);
-}
-
-/* A primitive drawable as given?  Counts must agree; indices in range. */
-static int prim_valid(const struct sg_prim_ver *pv, uint32_t *count)
-{
-	uint32_t nv = pv->a[SG_ATTR_POSITION]->count, i;
-	for (i = SG_ATTR_NORMAL; i <= SG_ATTR_TEXCOORD; i++)
-		if (pv->a[i] && pv->a[i]->count != nv)
-			return 0;
-	if (pv->type == SG_INDEXED_TRIANGLES) {
-		const struct sg_blob *ix = pv->a[SG_ATTR_INDEX];
-		if (!ix)
-			return 0;
-		for (i = 0; i < ix->count; i++)
-			if (((const uint32_t *)ix->data)[i] >= nv)
-				return 0;
-		*count = ix->count;
-	} else
-		*count = nv;
-	return 1;
-}
-
-static void client_arrays(struct sg_pipe *p, const struct sg_prim_ver *pv, const struct sg_cache_prim *c, int buffers)
-{
-	static const GLint comps[SG_ATTR_COUNT] = {3, 3, 4, 2, 1};
-	int i;
-	for (i = 0; i < SG_ATTR_INDEX; i++) {
-		const void *ptr;
-		if (!pv->a[i]) {
-			switch (i) {
-			case SG_ATTR_NORMAL: p->glf->DisableClientState(GL_NORMAL_ARRAY); break;
-			case SG_ATTR_COLOR: p->glf->DisableClientState(GL_COLOR_ARRAY); break;
-			case SG_ATTR_TEXCOORD: p->glf->DisableClientState(GL_TEXTURE_COORD_ARRAY); break;
-			}
-			continue;
-		}
-		if (buffers)
-			p->glf->BindBuffer(GL_ARRAY_BUFFER, c->buf[i]);
-		ptr = buffers ? NULL : pv->a[i]->data;
-		switch (i) {
-		case SG_ATTR_POSITION:
-			p->glf->EnableClientState(GL_VERTEX_ARRAY);
-			p->glf->VertexPointer(comps[i], GL_FLOAT, 0, ptr);
-			break;
-		case SG_ATTR_NORMAL:
-			p->glf->EnableClientState(GL_NORMAL_ARRAY);
-			p->glf->NormalPointer(GL_FLOAT, 0, ptr);
-			break;
-		case SG_ATTR_COLOR:
-			p->glf->EnableClientState(GL_COLOR_ARRAY);
-			p->glf->ColorPointer(comps[i], GL_FLOAT, 0, ptr);
-			break;
-		case SG_ATTR_TEXCOORD:
-			p->glf->EnableClientState(GL_TEXTURE_COORD_ARRAY);
-			p->glf->TexCoordPointer(comps[i], GL_FLOAT, 0, ptr);
-			break;
-		}
-	}
-	if (buffers)
-		p->glf->BindBuffer(GL_ARRAY_BUFFER, 0);
-}
-
-static void draw_arrays(struct sg_pipe *p, const struct sg_prim_ver *pv, const struct sg_cache_prim *c, int buffers)
-{
-	GLenum mode = gl_mode[pv->type];
-	if (pv->type == SG_INDEXED_TRIANGLES) {
-		if (buffers) {
-			p->glf->BindBuffer(GL_ELEMENT_ARRAY_BUFFER, c->buf[SG_ATTR_INDEX]);
-			p->glf->DrawElements(mode, (GLsizei)c->count, GL_UNSIGNED_INT, NULL);
-			p->glf->BindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
-		} else
-			p->glf->DrawElements(mode, (GLsizei)c->count, GL_UNSIGNED_INT, pv->a[SG_ATTR_INDEX]->data);
-	} else
-		p->glf->DrawArrays(mode, 0, (GLsizei)c->count);
-}
-
-static int prim_build(struct sg_pipe *p, struct sg_cache_prim *c, const struct sg_prim_ver *pv)
-{
-	int buffers = p->cfg.retained == SG_RETAINED_BUFFERS, i;
-	uint32_t count;
-	if (!prim_valid(pv, &count))
-		return -1;
-	memset(c, 0, sizeof *c);
-	c->count = count;
-	c->mode = (uint8_t)p->cfg.retained;
-	for (i = 0; i < SG_ATTR_COUNT; i++)
-		c->has[i] = pv->a[i] != NULL;
-	if (buffers) {
-		for (i = 0; i < SG_ATTR_COUNT; i++) {
-			const struct sg_blob *b = pv->a[i];
-			GLenum target = i == SG_ATTR_INDEX ? GL_ELEMENT_ARRAY_BUFFER : GL_ARRAY_BUFFER;
-			if (!b || (i == SG_ATTR_INDEX && pv->type != SG_INDEXED_TRIANGLES))
-				continue;
-			p->glf->GenBuffers(1, &c->buf[i]);
-			note_name(p, c->buf[i]);
-			p->glf->BindBuffer(target, c->buf[i]);
-			p->glf->BufferData(target, (GLsizeiptr)b->count * b->elem, b->data, GL_STATIC_DRAW);
-			p->glf->BindBuffer(target, 0);
-		}
-	} else {
-		c->list = p->glf->GenLists(1);
-		if (!c->list)
-			return -1;
-		note_name(p, c->list);
-		client_arrays(p, pv, c, 0);
-		p->glf->NewList(c->list, GL_COMPILE);
-		draw_arrays(p, pv, c, 0);
-		p->glf->EndList();
-	}
-	c->key = pv->key;
-	c->gen = pv->v.gen;
-	if (p->glf->GetError() != GL_NO_ERROR) {
-		prim_delete(p, c);
-		return -1;
-	}
-	return 0;
-}
-
-static void bind_texture(struct sg_pipe *p, const struct sg_tex_ver *tv, uint32_t slot)
-{
-	struct sg_cache_tex *c;
-	if (!tv) {
-		if (p->gl.texture) {
-			p->glf->Disable(GL_TEXTURE_2D);
-			p->gl.texture = 0;
-		}
-		return;
-	}
-	if (grow_cache((void **)&p->tc, &p->ntc, slot, sizeof *p->tc)) {
-		stat_add(p, errors, 1);
-		return;
-	}
-	c = &p->tc[slot];
-	if (c->key_id != tv->key_id || c->gen != tv->v.gen) {
-		tex_delete(p, c);
-		p->glf->GenTextures(1, &c->name);
-		note_name(p, c->name);
-		c->key_id = tv->key_id;
-		c->gen = tv->v.gen;
-		c->key_data = 0;
-		stat_add(p, gl_alive, 1);
-	}
-	p->glf->BindTexture(GL_TEXTURE_2D, c->name);
-	p->gl.tex_name = c->name;
-	if (c->key_data != tv->key_data) {
-		/* Same texture object, new texels or parameters. */
-		const sg_texture_params *tp = &tv->params;
-		GLint minf = tp->mipmap ? (tp->min_filter == SG_FILTER_LINEAR ? GL_LINEAR_MIPMAP_LINEAR : GL_NEAREST_MIPMAP_NEAREST)
-		                        : (tp->min_filter == SG_FILTER_LINEAR ? GL_LINEAR : GL_NEAREST);
-		p->glf->TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, tv->width, tv->height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
-		             tv->texels->data);
-		if (tp->mipmap)
-			p->glf->GenerateMipmap(GL_TEXTURE_2D);
-		p->glf->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, minf);
-		p->glf->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, tp->mag_filter == SG_FILTER_LINEAR ? GL_LINEAR : GL_NEAREST);
-		p->glf->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, tp->wrap_s == SG_WRAP_CLAMP ? GL_CLAMP_TO_EDGE : GL_REPEAT);
-		p->glf->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, tp->wrap_t == SG_WRAP_CLAMP ? GL_CLAMP_TO_EDGE : GL_REPEAT);
-		p->glf->TexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
-		c->key_data = tv->key_data;
-		stat_add(p, rebuilds, 1);
-	}
-	if (!p->gl.texture) {
-		p->glf->Enable(GL_TEXTURE_2D);
-		p->gl.texture = 1;
-	}
-}
-
 static void draw(struct sg_pipe *p, uint32_t slot, const struct sg_prim_ver *pv, const struct sg_tex_ver *tv)
 {
-	struct sg_cache_prim *c;
+	const struct sg_cache_prim *c = sg_cache_prim_get(p, slot, pv);
 	int colors = pv->a[SG_ATTR_COLOR] != NULL;
-	if (grow_cache((void **)&p->pc, &p->npc, slot, sizeof *p->pc)) {
-		stat_add(p, errors, 1);
+	if (!c)
 		return;
-	}
-	c = &p->pc[slot];
-	if (c->key != pv->key || c->gen != pv->v.gen || c->mode != p->cfg.retained) {
-		/* Stale (paper 4.3): the object changed since we built it. */
-		prim_delete(p, c);
-		if (prim_build(p, c, pv) != 0) {
-			stat_add(p, errors, 1);
-			return;
-		}
-		stat_add(p, rebuilds, 1);
-		stat_add(p, gl_alive, 1);
-	} else
-		stat_add(p, cache_hits, 1);
-	bind_texture(p, pv->tex ? tv : NULL, pv->tex ? pv->tex - 1 : 0);
+	sg_cache_tex_bind(p, pv->tex ? tv : NULL, pv->tex ? pv->tex - 1 : 0);
 	if (colors != p->gl.color_material) {
 		if (colors)
 			p->glf->Enable(GL_COLOR_MATERIAL);
@@ -437,12 +181,7 @@ static void draw(struct sg_pipe *p, uint32_t slot, const struct sg_prim_ver *pv,
 			p->glf->Disable(GL_COLOR_MATERIAL);
 		p->gl.color_material = colors;
 	}
-	if (c->list)
-		p->glf->CallList(c->list);
-	else {
-		client_arrays(p, pv, c, 1);
-		draw_arrays(p, pv, c, 1);
-	}
+	sg_cache_prim_call(p, c, pv);
 	if (colors) { /* the list left its last vertex colour current */
 		p->gl.props = NULL;
 		p->gl.color_dirty = 1;
@@ -462,7 +201,7 @@ static void set_normalize(struct sg_pipe *p, int on)
 		p->glf->Disable(GL_NORMALIZE);
 }
 
-uint32_t sg_exec_entry(struct sg_pipe *p, struct sg_dlist *d, const struct sg_dl_entry *e)
+static uint32_t exec_entry(struct sg_pipe *p, struct sg_dlist *d, const struct sg_dl_entry *e)
 {
 	switch (e->op) {
 	case OP_PROJECTION:
@@ -523,23 +262,7 @@ uint32_t sg_exec_entry(struct sg_pipe *p, struct sg_dlist *d, const struct sg_dl
 	return 1;
 }
 
-void sg_exec_drain(struct sg_pipe *p)
-{
-	int budget = p->cfg.delete_budget;
-	pthread_mutex_lock(&p->delq_mtx);
-	while (p->ndelq && budget-- > 0) {
-		struct sg_delq_item it = p->delq[--p->ndelq];
-		pthread_mutex_unlock(&p->delq_mtx);
-		if (it.kind == SG_K_PRIM && it.idx < p->npc && p->pc[it.idx].key && p->pc[it.idx].gen == it.gen)
-			prim_delete(p, &p->pc[it.idx]);
-		else if (it.kind == SG_K_TEX && it.idx < p->ntc && p->tc[it.idx].key_id && p->tc[it.idx].gen == it.gen)
-			tex_delete(p, &p->tc[it.idx]);
-		pthread_mutex_lock(&p->delq_mtx);
-	}
-	pthread_mutex_unlock(&p->delq_mtx);
-}
-
-void sg_exec_begin_channel(struct sg_pipe *p, struct sg_dlist *d, int ch)
+static void begin_channel(struct sg_pipe *p, struct sg_dlist *d, int ch)
 {
 	int anaglyph = p->cfg.stereo == SG_STEREO_ANAGLYPH;
 	if (ch == 0)
@@ -571,7 +294,7 @@ void sg_exec_begin_channel(struct sg_pipe *p, struct sg_dlist *d, int ch)
 	p->glf->Disable(GL_NORMALIZE);
 }
 
-void sg_render_rest(struct sg_pipe *p, struct sg_dlist *d, int c)
+static void render_rest(struct sg_pipe *p, struct sg_dlist *d, int c)
 {
 	struct sg_dl_chan *ch = &d->ch[c];
 	uint32_t i;
@@ -614,7 +337,7 @@ void sg_render_rest(struct sg_pipe *p, struct sg_dlist *d, int c)
 		p->glf->LoadMatrixf(d->mat[ch->proj2d]);
 		p->glf->MatrixMode(GL_MODELVIEW);
 		for (i = 0; i < ch->overlay.n;)
-			i += sg_exec_entry(p, d, &ch->overlay.e[i]);
+			i += exec_entry(p, d, &ch->overlay.e[i]);
 		p->glf->Disable(GL_BLEND);
 		p->glf->Enable(GL_DEPTH_TEST);
 	}
@@ -624,22 +347,73 @@ void sg_render_channel(struct sg_pipe *p, struct sg_dlist *d, int c)
 {
 	struct sg_dl_chan *ch = &d->ch[c];
 	uint32_t i;
-	sg_exec_begin_channel(p, d, c);
+	begin_channel(p, d, c);
 	for (i = 0; i < ch->opaque.n;)
-		i += sg_exec_entry(p, d, &ch->opaque.e[i]);
-	sg_render_rest(p, d, c);
+		i += exec_entry(p, d, &ch->opaque.e[i]);
+	render_rest(p, d, c);
 }
 
-void sg_gl_delete_all(struct sg_pipe *p)
+
+/* ------------------------------------------------------------ images */
+/*
+ * The finished buffer becomes the published image and the image's old
+ * buffer the next target: no copy per frame on OSMesa (llvmpipe writes the
+ * whole buffer at every finish, and never reads it: shared notes on
+ * OSMesa); on EGL the frame is read back into it from the FBO.
+ * Readers copy the image out under img_mtx.
+ */
+void sg_publish_image(struct sg_pipe *p, int eye)
 {
-	uint32_t i;
-	for (i = 0; i < p->npc; i++)
-		prim_delete(p, &p->pc[i]);
-	for (i = 0; i < p->ntc; i++)
-		tex_delete(p, &p->tc[i]);
-	sg_free(p->pc);
-	sg_free(p->tc);
-	p->pc = NULL;
-	p->tc = NULL;
-	p->npc = p->ntc = 0;
+	sg_image *im = &p->img[eye];
+	unsigned char *next;
+	sg_plat_read_image(p->plat, p->buf); /* waits for the frame */
+	pthread_mutex_lock(&p->img_mtx);
+	next = im->rgba;
+	if (!next && !(next = sg_malloc((size_t)p->cfg.width * p->cfg.height * 4))) {
+		pthread_mutex_unlock(&p->img_mtx);
+		p->rstats.errors++;
+		return;
+	}
+	im->rgba = p->buf;
+	im->width = p->cfg.width;
+	im->height = p->cfg.height;
+	p->buf = next;
+	p->have_img |= 1 << eye;
+	pthread_mutex_unlock(&p->img_mtx);
+	sg_plat_retarget(p->plat, p->buf);
+}
+
+/* ---------------------------------------------------- serial executor */
+/*
+ * Serial mode (paper Table 2) draws as the view stage traverses: each
+ * opaque entry is executed where it is emitted, and a channel's
+ * transparent and 2D passes when its traversal ends; a stereo pair's eyes
+ * are published after each channel (the other images by the caller).
+ */
+static struct sg_pipe *serial_pipe(struct sg_view_sink *k) { return ((struct sg_serial_sink *)k)->p; }
+
+static uint32_t serial_entry(struct sg_view_sink *k, struct sg_dlist *d, const struct sg_dl_entry *e)
+{
+	return exec_entry(serial_pipe(k), d, e);
+}
+
+static void serial_begin(struct sg_view_sink *k, struct sg_dlist *d, int ch) { begin_channel(serial_pipe(k), d, ch); }
+
+static void serial_end(struct sg_view_sink *k, struct sg_dlist *d, int ch)
+{
+	struct sg_pipe *p = serial_pipe(k);
+	if (d->status != SG_OK)
+		return;
+	render_rest(p, d, ch);
+	if (p->cfg.stereo == SG_STEREO_PAIR)
+		sg_publish_image(p, ch);
+}
+
+void sg_serial_sink_init(struct sg_serial_sink *k, struct sg_pipe *p)
+{
+	memset(k, 0, sizeof *k);
+	k->sink.entry = serial_entry;
+	k->sink.channel_begin = serial_begin;
+	k->sink.channel_end = serial_end;
+	k->p = p;
 }
