@@ -185,13 +185,10 @@ static void stop_tiles(struct sg_wall *w, int started)
 
 static const struct sg_cluster_hooks *hooks(struct sg_wall *w) { return w->cfg.cluster ? w->cfg.cluster->hooks : NULL; }
 
-sg_status sg_wall_create(sg_scene *s, const sg_wall_config *cfg, sg_wall **out)
+/* Bad geometry, latency or stereo, or a cluster that cannot take this
+ * wall: a message and its status; SG_OK otherwise. */
+static sg_status check_wall_config(const sg_wall_config *cfg)
 {
-	struct sg_wall *w;
-	sg_status st = SG_OK;
-	int i, started = 0, id;
-	if (!s || !cfg || !out)
-		return sg_err(SG_EINVAL, "sg_wall_create: NULL argument");
 	/* Without overflow: each factor is bounded before any product (cols *
 	 * rows in int took 65536 x 65536 for 0 tiles).  The wall's pixels per
 	 * side are bounded as a pipe's display is (65536), so its image is at
@@ -210,8 +207,26 @@ sg_status sg_wall_create(sg_scene *s, const sg_wall_config *cfg, sg_wall **out)
 	if (cfg->cluster && (cfg->cluster->pipelined || (cfg->latency > 0 && cfg->cluster->walls > 0)))
 		return sg_err(SG_EBUSY, "sg_wall_create: a wall with latency > 0 must be its cluster's only wall "
 		                        "(its collectives in flight are the cluster's)");
+	return SG_OK;
+}
+
+static void wall_free(struct sg_wall *w)
+{
+	sg_free(w->set_seq);
+	sg_free(w->t);
+	sg_free(w->imgs);
+	sg_free(w->ids);
+	sg_free(w);
+}
+
+/* The wall and its tables for this rank's tiles (no pipe yet); NULL
+ * without memory or a pin. */
+static struct sg_wall *wall_alloc(sg_scene *s, const sg_wall_config *cfg)
+{
+	struct sg_wall *w;
+	int i, id;
 	if (!(w = sg_calloc(1, sizeof *w)))
-		return sg_err(SG_ENOMEM, "sg_wall_create");
+		return NULL;
 	w->s = s;
 	w->cfg = *cfg;
 	w->owner = pthread_self();
@@ -229,12 +244,8 @@ sg_status sg_wall_create(sg_scene *s, const sg_wall_config *cfg, sg_wall **out)
 	w->set_seq = sg_calloc((size_t)w->sets, sizeof *w->set_seq);
 	w->pipelined = cfg->pipe.mode == SG_MODE_MULTISTAGE_PARALLEL || cfg->pipe.mode == SG_MODE_VIEW_PARALLEL;
 	if (!w->t || !w->imgs || !w->ids || !w->set_seq || sg_pin_acquire(s, &w->pin) != SG_OK) {
-		sg_free(w->set_seq);
-		sg_free(w->t);
-		sg_free(w->imgs);
-		sg_free(w->ids);
-		sg_free(w);
-		return sg_err(SG_ENOMEM, "sg_wall_create: no memory or no pin for the wall");
+		wall_free(w);
+		return NULL;
 	}
 	pthread_mutex_init(&w->mtx, NULL);
 	pthread_cond_init(&w->go, NULL);
@@ -244,22 +255,30 @@ sg_status sg_wall_create(sg_scene *s, const sg_wall_config *cfg, sg_wall **out)
 		w->t[i].id = w->ids[i] = w->rank + i * w->ranks;
 		w->t[i].img = &w->imgs[i];
 	}
-	/* Pipes are created one at a time: each waits for the last, so that a
-	 * failure leaves no half-made tile behind. */
+	return w;
+}
+
+/* Opens the tiles' pipes, one at a time: each waits for the last, so that
+ * a failure leaves no half-made tile behind.  *started: how many tiles
+ * run (for stop_tiles). */
+static sg_status open_tiles(struct sg_wall *w, int *started)
+{
+	sg_status st = SG_OK;
+	int i;
+	*started = 0;
 	if (w->n == 1) {
 		w->t[0].inline_ = 1;
 		if ((st = tile_open(&w->t[0])) == SG_OK)
-			started = 1;
+			*started = 1;
+		return st;
 	}
-	for (i = 0; i < w->n && !st && !w->t[0].inline_; i++) {
+	for (i = 0; i < w->n && !st; i++) {
 		pthread_mutex_lock(&w->mtx);
 		w->ndone = 0;
 		pthread_mutex_unlock(&w->mtx);
-		if (pthread_create(&w->t[i].th, NULL, tile_main, &w->t[i]) != 0) {
-			st = sg_err(SG_ENOMEM, "sg_wall_create: no thread for tile %d", w->t[i].id);
-			break;
-		}
-		started++;
+		if (pthread_create(&w->t[i].th, NULL, tile_main, &w->t[i]) != 0)
+			return sg_err(SG_ENOMEM, "sg_wall_create: no thread for tile %d", w->t[i].id);
+		(*started)++;
 		pthread_mutex_lock(&w->mtx);
 		while (w->ndone == 0)
 			pthread_cond_wait(&w->done, &w->mtx);
@@ -268,6 +287,21 @@ sg_status sg_wall_create(sg_scene *s, const sg_wall_config *cfg, sg_wall **out)
 			sg_err_relay(st, w->t[i].msg);
 		pthread_mutex_unlock(&w->mtx);
 	}
+	return st;
+}
+
+sg_status sg_wall_create(sg_scene *s, const sg_wall_config *cfg, sg_wall **out)
+{
+	struct sg_wall *w;
+	sg_status st;
+	int i, started;
+	if (!s || !cfg || !out)
+		return sg_err(SG_EINVAL, "sg_wall_create: NULL argument");
+	if ((st = check_wall_config(cfg)))
+		return st;
+	if (!(w = wall_alloc(s, cfg)))
+		return sg_err(SG_ENOMEM, "sg_wall_create: no memory or no pin for the wall");
+	st = open_tiles(w, &started);
 	if (cfg->cluster) {
 		sg_status bs = hooks(w)->barrier(cfg->cluster, "sg_wall_create");
 		if (!st)
@@ -281,11 +315,7 @@ sg_status sg_wall_create(sg_scene *s, const sg_wall_config *cfg, sg_wall **out)
 		pthread_cond_destroy(&w->done);
 		for (i = 0; i < w->n * w->sets; i++)
 			sg_image_free(&w->imgs[i]);
-		sg_free(w->t);
-		sg_free(w->imgs);
-		sg_free(w->ids);
-		sg_free(w->set_seq);
-		sg_free(w);
+		wall_free(w);
 		return st;
 	}
 	w->st.tiles = cfg->cols * cfg->rows;
