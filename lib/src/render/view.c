@@ -130,7 +130,11 @@ static const sg_props default_props = {
 };
 
 /* ------------------------------------------------------------- arenas */
-static inline uint32_t add_matrix(struct vctx *v, const float *m)
+/* Out of line (a new matrix is about once per group), so that
+ * level_matrix stays small enough to be inlined into the leaf paths: with
+ * this inlined it was not, and the view stage ran 1.2% more instructions
+ * (callgrind, sgbench --plain 10k leaves). */
+static uint32_t add_matrix(struct vctx *v, const float *m)
 {
 	uint32_t i = sg_dl_add_matrix(v->d, m);
 	if (i == UINT32_MAX)
@@ -278,7 +282,7 @@ static uint32_t level_props(struct vctx *v, struct level *lv)
 }
 
 /* ------------------------------------------------------------ emitting */
-static uint32_t level_matrix(struct vctx *v, struct level *lv, int overlay)
+static inline uint32_t level_matrix(struct vctx *v, struct level *lv, int overlay)
 {
 	if (lv->mat == UINT32_MAX)
 		lv->mat = add_matrix(v, overlay ? (float *)lv->model : (float *)lv->mv);
