@@ -1,6 +1,6 @@
 /*
  * test_pick.c — picking (sg_pipe_pick, sg_pipe_pick_all): known objects of
- * a known scene, through transforms, on a tile of a wall, the subtrees a
+ * a known scene, on a stereo pipe, through transforms, on a tile of a wall, the subtrees a
  * frame would not draw, refusals, and picking while writers edit.
  */
 #include <math.h>
@@ -103,6 +103,30 @@ static void test_all_hits_sorted(void **st)
 	assert_int_equal(h[0].node.id, boxn[1].id);
 	ROK(sg_node_destroy(scene, behind));
 	ROK(sg_pipe_destroy(p));
+}
+
+/* A stereo pipe picks through one mono channel: each hit once, where a mono
+ * pipe finds it (the view stage's picker sink asks for one channel). */
+static void test_stereo_pipe_picks_once(void **st)
+{
+	sg_pipe_config c;
+	sg_pipe *mono = pipe_new(), *pair;
+	sg_pick_hit a[16], b[16];
+	size_t na, nb;
+	int x, y;
+	(void)st;
+	sg_pipe_config_default(&c, W, H);
+	c.stereo = SG_STEREO_PAIR;
+	ROK(sg_pipe_create(scene, &c, &pair));
+	project(0, 0, 0.5f, &x, &y);
+	ROK(sg_pipe_pick_all(mono, root, x, y, a, 16, &na));
+	ROK(sg_pipe_pick_all(pair, root, x, y, b, 16, &nb));
+	assert_true(na >= 2); /* the box's front and back */
+	assert_int_equal(nb, na);
+	assert_int_equal(b[0].node.id, a[0].node.id);
+	assert_true(fabsf(b[0].distance - a[0].distance) < 1e-5f);
+	ROK(sg_pipe_destroy(pair));
+	ROK(sg_pipe_destroy(mono));
 }
 
 static void test_through_transforms(void **st)
@@ -255,6 +279,7 @@ int main(void)
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_known_objects),
 		cmocka_unit_test(test_all_hits_sorted),
+		cmocka_unit_test(test_stereo_pipe_picks_once),
 		cmocka_unit_test(test_through_transforms),
 		cmocka_unit_test(test_tile_of_a_wall),
 		cmocka_unit_test(test_refusals),
