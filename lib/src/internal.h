@@ -23,6 +23,9 @@
 #include <string.h>
 
 #include "sg/sg.h"
+#include "cache_key.h"
+#include "handle.h"
+#include "render/props_pack.h" /* the format of a field (pprops) only */
 #include "sync.h"
 
 /* ---------------------------------------------------------- allocation */
@@ -179,22 +182,6 @@ struct sg_params { /* scene parameters, shared between versions */
 enum { SG_HAS_CAM3D = 1, SG_HAS_CAM2D = 2, SG_HAS_LIGHTS = 4, SG_HAS_BG = 8, SG_HAS_FOG = 16,
        SG_HAS_CLIP = 32 };
 
-/* A node's render properties packed as the view stage copies them into a
- * draw list: the set mask, then the values of the fields set, in sg_props
- * order (four colours of 16 bytes, then six 4-byte scalars).  The room past
- * the largest packing (92 bytes) lets the copy move whole draw-list entries
- * (render/view.c). */
-#define SG_PROPS_PACKED_BYTES 112
-struct sg_props_packed {
-	uint32_t set;
-	unsigned char v[SG_PROPS_PACKED_BYTES - 4];
-};
-/* Packs pr; returns the bytes used, the mask's 4 included. */
-uint32_t sg_props_pack(struct sg_props_packed *dst, const sg_props *pr);
-/* out = base with the fields packed at src over it (src: a packing's
- * bytes, wherever they were copied to); returns the bytes read. */
-uint32_t sg_props_unpack(sg_props *out, const sg_props *base, const unsigned char *src);
-
 /*
  * Hot fields first: versions start on a cache line (sg_malloc_lines) and
  * all the view stage reads of an ordinary node — a leaf with its own
@@ -236,8 +223,10 @@ struct sg_node_ver {
  * What few nodes set — callbacks, switch and LOD parameters, rotation,
  * scale, explicit matrix, name, user value — lives out of line, so that a
  * plain leaf's version is 320 bytes, not 704 (docs/design.md, "Memory per
- * node"); so does the translation of a node that has such a block.  Versions share it as they share id lists: a clone takes a
- * reference, and a setter writes through sg_node_ext_mut.
+ * node"); so does the translation of a node that has such a block.
+ * Versions share it as they share id lists (a counted reference of the
+ * node kind's descriptor, kind.c): a clone takes a reference, and a
+ * setter writes through sg_node_ext_mut (ver.c).
  *
  * Reclamation invariant: a block is immutable once a published version
  * holds it.  sg_node_ext_mut writes one in place only when the writable
@@ -263,7 +252,7 @@ struct sg_node_ext {
 	uint64_t user;
 	char name[SG_NAME_MAX];
 };
-extern const struct sg_node_ext sg_node_ext_none; /* the defaults (ver.c) */
+extern const struct sg_node_ext sg_node_ext_none; /* the defaults (kind.c) */
 static inline const struct sg_node_ext *sg_node_ext(const struct sg_node_ver *n)
 {
 	return n->ext ? n->ext : &sg_node_ext_none;
@@ -281,7 +270,7 @@ struct sg_prim_ver {
 	uint8_t type;
 	uint32_t tex;                     /* texture slot + 1, 0 for none */
 	uint32_t tex_gen;
-	uint64_t key;                     /* context cache key */
+	sg_cache_key key;                 /* context cache key (cache_key.h) */
 	struct sg_blob *a[SG_ATTR_COUNT]; /* arrays, NULL when absent */
 	struct sg_ids *owners;            /* nodes holding it */
 	struct sg_box box;
@@ -292,28 +281,13 @@ struct sg_tex_ver {
 	int width, height;
 	struct sg_blob *texels;
 	sg_texture_params params;
-	uint64_t key_id, key_data;
+	sg_cache_key key_id, key_data; /* context cache keys (cache_key.h) */
 	struct sg_blob *owners; /* ids of prims using it (bounds-free, for destroy) */
 };
 
 /* Downcasts from a version to its kind's struct. */
 #define SG_NODE_PRIMS_OUT 0xff
 
-/* Fills the sealed fields from the rest: every version a reader can see
- * went through here (txn.c's commit, before the publishing store). */
-static inline void sg_node_seal(struct sg_node_ver *n)
-{
-	uint32_t c = sg_ids_count(n->prims);
-	n->empty = (uint8_t)(n->box.empty != 0);
-	const struct sg_node_ext *x = sg_node_ext(n);
-	n->has_cb = x->view_pre || x->view_post || x->render_pre || x->render_post || x->switch_cb;
-	n->nprim = c <= 1 ? (uint8_t)c : SG_NODE_PRIMS_OUT;
-	n->prim0 = c ? sg_ids_at(n->prims, 0) : UINT32_MAX;
-	n->xlate = 1;
-	for (int i = 0; i < 16; i++)
-		if (i < 12 || i == 15)
-			n->xlate &= n->local[i] == (i % 5 == 0 ? 1.0f : 0.0f);
-}
 /* The node's prim ids: the sealed copy when there is one (a leaf's single
  * primitive costs no extra cache line), else the list's first leaf; *more
  * is the rest (sg_ids_it) when the list has more than one leaf. */
@@ -406,14 +380,6 @@ static inline _Atomic(struct sg_ver *) *sg_pool_head(struct sg_pool *p, uint32_t
 	return &b->head[idx % SG_SLOT_BLOCK];
 }
 
-/* Handle encoding: low 32 bits slot+1, high 32 bits generation. */
-static inline uint64_t sg_handle_make(uint32_t idx, uint32_t gen)
-{
-	return ((uint64_t)gen << 32) | (uint64_t)(idx + 1);
-}
-static inline uint32_t sg_handle_idx(uint64_t h) { return (uint32_t)h - 1; }
-static inline uint32_t sg_handle_gen(uint64_t h) { return (uint32_t)(h >> 32); }
-
 /* ----------------------------------------------------------- reclaim */
 #define SG_MAX_PINS 256
 struct sg_retired {
@@ -457,7 +423,7 @@ struct sg_scene {
 	_Atomic uint64_t seq;   /* last committed version number */
 	uint64_t commits;       /* W */
 	uint64_t stamp;         /* W: graph-walk stamps */
-	uint64_t keys;          /* W: last relation key handed out (ids.c) */
+	uint64_t keys;          /* W: last relation key handed out (sg_w_key) */
 	_Atomic uint64_t versions_live;
 	struct sg_reclaim rc;
 	pthread_mutex_t lock_mtx; /* node-lock waits */

@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdlib.h>
 
+#include "seal.h"
 #include "write.h"
 
 void sg_params_unref(struct sg_params *p);
@@ -175,60 +176,6 @@ sg_status sg_node_set_clip_plane(sg_scene *s, sg_node n, int index, const float 
 }
 
 /* ---------------------------------------------------------- properties */
-/* sg_props' fields in packing order: four colours, then six scalars. */
-static const uint16_t prop_off[] = {
-	offsetof(sg_props, ambient),    offsetof(sg_props, diffuse),    offsetof(sg_props, specular),
-	offsetof(sg_props, emission),   offsetof(sg_props, shininess),  offsetof(sg_props, opacity),
-	offsetof(sg_props, line_width), offsetof(sg_props, point_size), offsetof(sg_props, shading),
-	offsetof(sg_props, lighting),
-};
-#define NCOLOUR 4
-#define NFIELD 10
-_Static_assert(SG_PROP_ALL == (1u << NFIELD) - 1, "every property has its place in the packing");
-_Static_assert(sizeof(sg_shading) == 4 && sizeof(int) == 4 && sizeof(float) == 4, "4-byte scalars");
-_Static_assert(4 + NCOLOUR * 16 + (NFIELD - NCOLOUR) * 4 <= SG_PROPS_PACKED_BYTES, "room for every field");
-
-uint32_t sg_props_pack(struct sg_props_packed *dst, const sg_props *pr)
-{
-	unsigned char *o = dst->v;
-	int i;
-	dst->set = pr->set;
-	/* Constant sizes, so that each copy is a move, not a call. */
-	for (i = 0; i < NCOLOUR; i++)
-		if (pr->set & (1u << i)) {
-			memcpy(o, (const char *)pr + prop_off[i], 16);
-			o += 16;
-		}
-	for (; i < NFIELD; i++)
-		if (pr->set & (1u << i)) {
-			memcpy(o, (const char *)pr + prop_off[i], 4);
-			o += 4;
-		}
-	memset(o, 0, (size_t)(dst->v + sizeof dst->v - o)); /* copied whole, never read */
-	return (uint32_t)(4 + (o - dst->v));
-}
-
-uint32_t sg_props_unpack(sg_props *out, const sg_props *base, const unsigned char *src)
-{
-	const unsigned char *in = src + 4;
-	uint32_t set;
-	int i;
-	memcpy(&set, src, sizeof set);
-	*out = *base;
-	for (i = 0; i < NCOLOUR; i++)
-		if (set & (1u << i)) {
-			memcpy((char *)out + prop_off[i], in, 16);
-			in += 16;
-		}
-	if (set >> NCOLOUR)
-		for (; i < NFIELD; i++)
-			if (set & (1u << i)) {
-				memcpy((char *)out + prop_off[i], in, 4);
-				in += 4;
-			}
-	return (uint32_t)(in - src);
-}
-
 sg_status sg_node_set_props(sg_scene *s, sg_node n, const sg_props *pr)
 {
 	uint32_t idx;
@@ -252,9 +199,7 @@ sg_status sg_node_set_props(sg_scene *s, sg_node n, const sg_props *pr)
 			if (!(e = NODE(sg_w_edit(tx, SG_K_NODE, idx)))) {
 				st_ = sg_err(SG_ENOMEM, "sg_node_set_props");
 			} else {
-				/* Packed at once: the packing is the only copy. */
-				e->props_len = sg_props_pack(&e->pprops, pr);
-				e->opacity = (pr->set & SG_PROP_OPACITY) ? pr->opacity : 0;
+				sg_node_props_store(e, pr);
 			}
 		}
 	});
@@ -269,12 +214,8 @@ sg_status sg_node_get_props(sg_scene *s, sg_node n, sg_props *out)
 		return sg_err(SG_EINVAL, "sg_node_get_props: out is NULL");
 	if ((st = sg_r_enter(s, "sg_node_get_props", &rd)))
 		return st;
-	if (!(st = sg_r_get(&rd, SG_K_NODE, n.id, "sg_node_get_props", &v))) {
-		sg_props none;
-		memset(&none, 0, sizeof none);
-		sg_props_unpack(out, &none, (const unsigned char *)&CNODE(v)->pprops);
-		out->set = CNODE(v)->pprops.set; /* unpack keeps base's */
-	}
+	if (!(st = sg_r_get(&rd, SG_K_NODE, n.id, "sg_node_get_props", &v)))
+		sg_node_props_load(CNODE(v), out);
 	sg_r_leave(&rd);
 	return st;
 }

@@ -1,35 +1,13 @@
 /*
- * repl.c — change sets: encoding a transaction, applying it on a replica,
- * and the digest that tells whether replicas are equal.  repl.h has the
- * argument; this file has the format:
- *
- *   header   u32 magic, u32 committed, u32 records
- *   record   u8 kind, u8 created, u8 dead, u8 0, u32 idx, u32 gen, u32 flags,
- *            then, unless dead, the version's bytes and its references
- *   ref      u8 code: 0 none, 1 the same as the slot's current version's,
- *            2 inline: u32 count, u32 elem, count*elem bytes (a blob), or
- *            the parameter block's bytes,
- *            3 an id list as its change from the current version's:
- *            u32 n, n u64 keys removed, u32 m, m (u32 id, u64 key) appended
- *
- * Versions travel as their struct's bytes: the ranks of one cluster run one
- * binary, so layouts agree; every pointer in them is replaced on arrival.
- * "The same as the current version's" is what keeps an edit small: a
- * colour change does not send the vertex arrays again.
+ * repl.c — change sets on a replica: applying one, and the digest that
+ * tells whether replicas are equal.  repl.h has the argument, changeset.h
+ * the format; the encoding is cs_encode.c's.
  */
 #include <stdlib.h>
 
+#include "changeset.h"
+#include "kind.h"
 #include "write.h"
-
-#define CS_MAGIC 0x53474353u /* "SGCS" */
-
-enum { REF_NONE = 0, REF_SAME = 1, REF_INLINE = 2, REF_DIFF = 3 };
-
-static const size_t ver_bytes[SG_K_COUNT] = {
-	[SG_K_NODE] = sizeof(struct sg_node_ver),
-	[SG_K_PRIM] = sizeof(struct sg_prim_ver),
-	[SG_K_TEX] = sizeof(struct sg_tex_ver),
-};
 
 sg_status sg_repl_attach(sg_scene *s, const struct sg_repl_ops *ops, void *arg, uint8_t tag)
 {
@@ -49,201 +27,6 @@ sg_status sg_repl_attach(sg_scene *s, const struct sg_repl_ops *ops, void *arg, 
 	s->repl = ops;
 	s->repl_arg = arg;
 	return SG_OK;
-}
-
-/* ------------------------------------------------------------- encoding */
-static int put(struct sg_cs *cs, const void *p, size_t n)
-{
-	if (cs->failed)
-		return -1;
-	if (cs->len + n > cs->cap) {
-		size_t nc = cs->cap ? cs->cap : 256;
-		unsigned char *nb;
-		while (nc < cs->len + n)
-			nc *= 2;
-		if (!(nb = sg_realloc(cs->buf, nc))) {
-			cs->failed = 1;
-			return -1;
-		}
-		cs->buf = nb;
-		cs->cap = nc;
-	}
-	if (n)
-		memcpy(cs->buf + cs->len, p, n);
-	cs->len += n;
-	return 0;
-}
-
-static int put_u32(struct sg_cs *cs, uint32_t v) { return put(cs, &v, sizeof v); }
-static int put_u8(struct sg_cs *cs, uint8_t v) { return put(cs, &v, 1); }
-
-static int put_blob(struct sg_cs *cs, const struct sg_blob *b, const struct sg_blob *cur)
-{
-	if (!b)
-		return put_u8(cs, REF_NONE);
-	if (b == cur)
-		return put_u8(cs, REF_SAME);
-	return put_u8(cs, REF_INLINE) | put_u32(cs, b->count) | put_u32(cs, b->elem) |
-	       put(cs, b->data, (size_t)b->count * b->elem);
-}
-
-/* An id list travels as what changed (ids.c's diff: the leaves both
- * versions share are skipped), so adding a child to a group of 100k sends
- * one entry, not the list. */
-struct diffw { struct sg_cs *cs; uint32_t n; int pass; };
-static int diff_rm(void *arg, uint64_t key)
-{
-	struct diffw *d = arg;
-	if (d->pass)
-		return 0;
-	d->n++;
-	return put(d->cs, &key, sizeof key);
-}
-static int diff_add(void *arg, uint32_t id, uint64_t key)
-{
-	struct diffw *d = arg;
-	if (!d->pass)
-		return 0;
-	d->n++;
-	return put_u32(d->cs, id) | put(d->cs, &key, sizeof key);
-}
-
-static int put_ids(struct sg_cs *cs, const struct sg_ids *t, const struct sg_ids *cur)
-{
-	int pass;
-	if (!t)
-		return put_u8(cs, REF_NONE);
-	if (t == cur)
-		return put_u8(cs, REF_SAME);
-	if (put_u8(cs, REF_DIFF))
-		return -1;
-	/* Removed keys, then appended entries: two walks, one count each. */
-	for (pass = 0; pass < 2; pass++) {
-		struct diffw d = {cs, 0, pass};
-		size_t at = cs->len;
-		if (put_u32(cs, 0) || sg_ids_diff(cur, t, diff_rm, diff_add, &d) || cs->failed)
-			return -1;
-		memcpy(cs->buf + at, &d.n, sizeof d.n);
-	}
-	return 0;
-}
-
-static int put_body(struct sg_cs *cs, const struct sg_ver *v, const struct sg_ver *cur)
-{
-	int r = put(cs, v, ver_bytes[v->kind]), i;
-	switch (v->kind) {
-	case SG_K_NODE: {
-		const struct sg_node_ver *n = CNODE(v), *c = cur ? CNODE(cur) : NULL;
-		r |= put_ids(cs, n->children, c ? c->children : NULL);
-		r |= put_ids(cs, n->prims, c ? c->prims : NULL);
-		r |= put_ids(cs, n->parents, c ? c->parents : NULL);
-		if (!n->params)
-			r |= put_u8(cs, REF_NONE);
-		else if (c && n->params == c->params)
-			r |= put_u8(cs, REF_SAME);
-		else
-			r |= put_u8(cs, REF_INLINE) | put(cs, n->params, sizeof *n->params);
-		/* The out-of-line fields the same way (callbacks are each
-		 * process's own: get_body keeps the replica's). */
-		if (!n->ext)
-			r |= put_u8(cs, REF_NONE);
-		else if (c && n->ext == c->ext)
-			r |= put_u8(cs, REF_SAME);
-		else
-			r |= put_u8(cs, REF_INLINE) | put(cs, n->ext, sizeof *n->ext);
-		break;
-	}
-	case SG_K_PRIM: {
-		const struct sg_prim_ver *p = CPRIM(v), *c = cur ? CPRIM(cur) : NULL;
-		for (i = 0; i < SG_ATTR_COUNT; i++)
-			r |= put_blob(cs, p->a[i], c ? c->a[i] : NULL);
-		r |= put_ids(cs, p->owners, c ? c->owners : NULL);
-		break;
-	}
-	case SG_K_TEX: {
-		const struct sg_tex_ver *t = CTEX(v), *c = cur ? CTEX(cur) : NULL;
-		r |= put_blob(cs, t->texels, c ? c->texels : NULL);
-		r |= put_blob(cs, t->owners, c ? c->owners : NULL);
-		break;
-	}
-	}
-	return r;
-}
-
-static void cs_begin(struct sg_cs *cs, int committed)
-{
-	sg_cs_free(cs);
-	cs->committed = committed;
-	put_u32(cs, CS_MAGIC);
-	put_u32(cs, (uint32_t)committed);
-	put_u32(cs, 0);
-}
-
-static void cs_count(struct sg_cs *cs, uint32_t n)
-{
-	if (!cs->failed)
-		memcpy(cs->buf + 8, &n, sizeof n);
-}
-
-int sg_cs_encode_commit(struct sg_txn *tx, struct sg_cs *cs)
-{
-	uint32_t n = 0;
-	size_t i;
-	cs_begin(cs, 1);
-	for (i = 0; i < tx->n; i++) {
-		struct sg_slot *sl = sg_pool_slot(&tx->s->pools[tx->t[i].kind], tx->t[i].idx);
-		const struct sg_ver *v = sl->pending;
-		const struct sg_ver *cur =
-			sl->created ? NULL
-			            : atomic_load_explicit(sg_pool_head(&tx->s->pools[tx->t[i].kind], tx->t[i].idx),
-			                                   memory_order_relaxed);
-		if (!v)
-			continue;
-		put_u8(cs, tx->t[i].kind);
-		put_u8(cs, sl->created);
-		put_u8(cs, v->dead);
-		put_u8(cs, 0);
-		put_u32(cs, tx->t[i].idx);
-		put_u32(cs, atomic_load_explicit(&sl->gen, memory_order_relaxed));
-		put_u32(cs, sl->flags);
-		if (!v->dead)
-			put_body(cs, v, cur);
-		n++;
-	}
-	cs_count(cs, n);
-	return cs->failed ? -1 : 0;
-}
-
-/* An aborted transaction changed one thing other processes must know: the
- * generations of the slots it created and gave back.  Burnt generations
- * keep a handle from an aborted transaction stale on every replica. */
-void sg_cs_encode_abort(struct sg_txn *tx, struct sg_cs *cs)
-{
-	uint32_t n = 0;
-	size_t i;
-	cs_begin(cs, 0);
-	for (i = 0; i < tx->n; i++) {
-		struct sg_slot *sl = sg_pool_slot(&tx->s->pools[tx->t[i].kind], tx->t[i].idx);
-		if (!sl->created)
-			continue;
-		put_u8(cs, tx->t[i].kind);
-		put_u8(cs, 1);
-		put_u8(cs, 1);
-		put_u8(cs, 0);
-		put_u32(cs, tx->t[i].idx);
-		put_u32(cs, atomic_load_explicit(&sl->gen, memory_order_relaxed));
-		put_u32(cs, 0);
-		n++;
-	}
-	cs_count(cs, n);
-	if (!n)
-		sg_cs_free(cs);
-}
-
-void sg_cs_free(struct sg_cs *cs)
-{
-	sg_free(cs->buf);
-	memset(cs, 0, sizeof *cs);
 }
 
 /* ------------------------------------------------------------- decoding */
@@ -387,17 +170,24 @@ static int get_params(struct rd *r, struct sg_params **out, struct sg_params *cu
 	return 0;
 }
 
-/* The out-of-line node fields (put_body), with the replica's callbacks:
- * those of cur, its current version's block (NULL: none). */
-static int get_ext(struct rd *r, struct sg_node_ext **out, struct sg_node_ext *cur)
+/* A node's out-of-line block (cs_encode.c), with the replica's own
+ * per-process fields: those of cur, its current version's block (NULL:
+ * none).  n is the version being decoded: where a block must be made for
+ * those fields alone, its translation comes from n's local (internal.h). */
+static int get_node_ext(struct rd *r, struct sg_node_ext **out, struct sg_node_ext *cur,
+                        const struct sg_node_ver *n)
 {
-	uint8_t code = get_u8(r);
+	const struct sg_kind_desc *d = &sg_node_ext_desc;
 	const struct sg_node_ext *own = cur ? cur : &sg_node_ext_none;
+	uint8_t code = get_u8(r);
 	const void *data;
 	struct sg_node_ext *x;
+	int i, mine = 0;
 	*out = NULL;
+	for (i = 0; i < d->nlocal; i++)
+		mine |= *(void *const *)((const char *)own + d->local[i]) != NULL;
 	if (code == REF_NONE) {
-		if (!own->view_pre && !own->view_post && !own->render_pre && !own->render_post && !own->switch_cb)
+		if (!mine)
 			return r->bad ? -1 : 0;
 		data = &sg_node_ext_none; /* defaults, and this process's callbacks */
 	} else if (code == REF_SAME) {
@@ -406,76 +196,62 @@ static int get_ext(struct rd *r, struct sg_node_ext **out, struct sg_node_ext *c
 		atomic_fetch_add_explicit(&cur->refs, 1, memory_order_relaxed);
 		*out = cur;
 		return 0;
-	} else if (code != REF_INLINE || !(data = get(r, sizeof *x)))
+	} else if (code != REF_INLINE || !(data = get(r, d->size)))
 		return -1;
-	if (!(x = sg_malloc(sizeof *x)))
+	if (!(x = sg_malloc(d->size)))
 		return -2;
-	memcpy(x, data, sizeof *x);
+	memcpy(x, data, d->size);
 	atomic_init(&x->refs, 1);
-	x->view_pre = own->view_pre;
-	x->view_post = own->view_post;
-	x->render_pre = own->render_pre;
-	x->render_post = own->render_post;
-	x->switch_cb = own->switch_cb;
-	x->view_user = own->view_user;
-	x->render_user = own->render_user;
-	x->switch_user = own->switch_user;
+	if (code == REF_NONE)
+		memcpy(x->t, n->local + 12, sizeof x->t);
+	for (i = 0; i < d->nlocal; i++)
+		memcpy((char *)x + d->local[i], (const char *)own + d->local[i], sizeof(void *));
 	*out = x;
 	return 0;
 }
+
+static int get_ref(struct rd *r, const struct sg_ref_field *f, void **out, void *cur, const struct sg_ver *v)
+{
+	if (f->type == SG_REF_BLOB)
+		return get_blob(r, (struct sg_blob **)out, cur);
+	if (f->type == SG_REF_PARAMS)
+		return get_params(r, (struct sg_params **)out, cur);
+	if (f->type == SG_REF_NODE_EXT)
+		return get_node_ext(r, (struct sg_node_ext **)out, cur, CNODE(v));
+	return get_ids(r, (struct sg_ids **)out, cur, f->type == SG_REF_IDS_BOXED);
+}
+
+_Static_assert(sizeof(void *) == sizeof(sg_view_cb_t) && sizeof(void *) == sizeof(sg_render_cb_t) &&
+                       sizeof(void *) == sizeof(sg_switch_cb_t),
+               "per-process fields are pointer-sized (kind.h)");
 
 /* A version from its bytes; every pointer either decoded or the replica's
  * own (callbacks).  On failure *out is NULL and nothing is left behind. */
 static int get_body(struct rd *r, int kind, const struct sg_ver *cur, struct sg_ver **out)
 {
-	const unsigned char *raw = get(r, ver_bytes[kind]);
+	const struct sg_kind_desc *d = &sg_kinds[kind];
+	const unsigned char *raw = get(r, d->size);
 	struct sg_ver *v;
 	int e = 0, i;
 	*out = NULL;
 	/* Bytes in a message are not aligned: read the kind as a byte. */
 	if (!raw || raw[offsetof(struct sg_ver, kind)] != kind)
 		return -1;
-	if (!(v = sg_malloc_lines(ver_bytes[kind])))
+	if (!(v = sg_malloc_lines(d->size)))
 		return -2;
-	memcpy(v, raw, ver_bytes[kind]);
+	memcpy(v, raw, d->size);
 	v->older = NULL;
 	v->dead = 0; /* tombstones travel as records, never as bodies */
-	switch (kind) {
-	case SG_K_NODE: {
-		struct sg_node_ver *n = NODE(v);
-		const struct sg_node_ver *c = cur ? CNODE(cur) : NULL;
-		n->children = n->prims = n->parents = NULL;
-		n->params = NULL;
-		n->ext = NULL;
-		if ((e = get_ids(r, &n->children, c ? c->children : NULL, 1)) ||
-		    (e = get_ids(r, &n->prims, c ? c->prims : NULL, 0)) ||
-		    (e = get_ids(r, &n->parents, c ? c->parents : NULL, 0)) ||
-		    (e = get_params(r, &n->params, c ? c->params : NULL)) ||
-		    (e = get_ext(r, &n->ext, c ? c->ext : NULL)))
-			break;
-		break;
+	for (i = 0; i < d->nrefs; i++)
+		*sg_ref_at(v, &d->refs[i]) = NULL;
+	for (i = 0; i < d->nlocal; i++) {
+		if (cur)
+			memcpy((char *)v + d->local[i], (const char *)cur + d->local[i], sizeof(void *));
+		else
+			memset((char *)v + d->local[i], 0, sizeof(void *));
 	}
-	case SG_K_PRIM: {
-		struct sg_prim_ver *p = PRIM(v);
-		const struct sg_prim_ver *c = cur ? CPRIM(cur) : NULL;
-		for (i = 0; i < SG_ATTR_COUNT; i++)
-			p->a[i] = NULL;
-		p->owners = NULL;
-		for (i = 0; i < SG_ATTR_COUNT && !e; i++)
-			e = get_blob(r, &p->a[i], c ? c->a[i] : NULL);
-		if (!e)
-			e = get_ids(r, &p->owners, c ? c->owners : NULL, 0);
-		break;
-	}
-	case SG_K_TEX: {
-		struct sg_tex_ver *t = TEX(v);
-		const struct sg_tex_ver *c = cur ? CTEX(cur) : NULL;
-		t->texels = t->owners = NULL;
-		if (!(e = get_blob(r, &t->texels, c ? c->texels : NULL)))
-			e = get_blob(r, &t->owners, c ? c->owners : NULL);
-		break;
-	}
-	}
+	for (i = 0; i < d->nrefs && !e; i++)
+		e = get_ref(r, &d->refs[i], sg_ref_at(v, &d->refs[i]), cur ? sg_ref_get(cur, &d->refs[i]) : NULL, v);
 	if (e) {
 		sg_ver_free(v);
 		return e;
@@ -498,45 +274,46 @@ static int get_rec(struct rd *r, struct rec *x)
 	return r->bad || x->kind >= SG_K_COUNT || x->created > 1 || x->dead > 1 ? -1 : 0;
 }
 
+/* Skips one reference of a body (skip_body). */
+static int skip_ref(struct rd *r, int type)
+{
+	uint8_t code = get_u8(r);
+	if (type == SG_REF_IDS || type == SG_REF_IDS_BOXED) {
+		uint32_t n;
+		if (code == REF_DIFF) {
+			n = get_u32(r);
+			if ((uint64_t)n * 8 > (uint64_t)(r->end - r->p) || !get(r, (size_t)n * 8))
+				return -1;
+			n = get_u32(r);
+			if ((uint64_t)n * 12 > (uint64_t)(r->end - r->p) || !get(r, (size_t)n * 12))
+				return -1;
+		} else if (code > REF_SAME)
+			return -1;
+	} else if (type == SG_REF_PARAMS || type == SG_REF_NODE_EXT) {
+		size_t n = type == SG_REF_PARAMS ? sizeof(struct sg_params) : sg_node_ext_desc.size;
+		if (code == REF_INLINE && !get(r, n))
+			return -1;
+		if (code > REF_INLINE)
+			return -1;
+	} else if (code == REF_INLINE) {
+		uint32_t count = get_u32(r), elem = get_u32(r);
+		if ((uint64_t)count * elem > (uint64_t)(r->end - r->p) || !get(r, (size_t)count * elem))
+			return -1;
+	} else if (code > REF_INLINE)
+		return -1;
+	return 0;
+}
+
 /* Skips a record's body without building it (the availability scan). */
 static int skip_body(struct rd *r, int kind)
 {
-	int i, nref = kind == SG_K_NODE ? 3 : kind == SG_K_PRIM ? SG_ATTR_COUNT + 1 : 2;
-	if (!get(r, ver_bytes[kind]))
+	const struct sg_kind_desc *d = &sg_kinds[kind];
+	int i;
+	if (!get(r, d->size))
 		return -1;
-	for (i = 0; i < nref; i++) {
-		int list = kind == SG_K_NODE || (kind == SG_K_PRIM && i == SG_ATTR_COUNT);
-		uint8_t code = get_u8(r);
-		if (list) {
-			uint32_t n;
-			if (code == REF_DIFF) {
-				n = get_u32(r);
-				if ((uint64_t)n * 8 > (uint64_t)(r->end - r->p) || !get(r, (size_t)n * 8))
-					return -1;
-				n = get_u32(r);
-				if ((uint64_t)n * 12 > (uint64_t)(r->end - r->p) || !get(r, (size_t)n * 12))
-					return -1;
-			} else if (code > REF_SAME)
-				return -1;
-		} else if (code == REF_INLINE) {
-			uint32_t count = get_u32(r), elem = get_u32(r);
-			if ((uint64_t)count * elem > (uint64_t)(r->end - r->p) || !get(r, (size_t)count * elem))
-				return -1;
-		} else if (code > REF_INLINE)
+	for (i = 0; i < d->nrefs; i++)
+		if (skip_ref(r, d->refs[i].type))
 			return -1;
-	}
-	if (kind == SG_K_NODE) {
-		uint8_t code = get_u8(r);
-		if (code == REF_INLINE && !get(r, sizeof(struct sg_params)))
-			return -1;
-		if (code > REF_INLINE)
-			return -1;
-		code = get_u8(r);
-		if (code == REF_INLINE && !get(r, sizeof(struct sg_node_ext)))
-			return -1;
-		if (code > REF_INLINE)
-			return -1;
-	}
 	return r->bad ? -1 : 0;
 }
 
@@ -666,59 +443,39 @@ static void mix_blob(struct fnv *f, const struct sg_blob *b)
 		mix(f, b->data, (size_t)b->count * b->elem);
 }
 
+/* A node's out-of-line fields, the defaults when it has no block, so
+ * that a replica holding a block for its own callbacks alone agrees; the
+ * translation from wherever it lives (internal.h). */
+static void mix_node_ext(struct fnv *f, const struct sg_node_ver *n, const struct sg_node_ext *x)
+{
+	const struct sg_kind_desc *d = &sg_node_ext_desc;
+	int i;
+	for (i = 0; i < d->ndigest; i++)
+		mix(f, (const char *)sg_node_ext(n) + d->digest[i].off, d->digest[i].size);
+	mix(f, x ? x->t : n->local + 12, sizeof x->t);
+}
+
+/* The generation, the kind's digest fields, then every reference
+ * (kind.h); a parameter block from its first field, past the count. */
 static void mix_ver(struct fnv *f, const struct sg_ver *v)
 {
+	const struct sg_kind_desc *d = &sg_kinds[v->kind];
 	int i;
 	MIX(f, v->gen);
-	switch (v->kind) {
-	case SG_K_NODE: {
-		const struct sg_node_ver *n = CNODE(v);
-		MIX(f, n->mask);
-		MIX(f, n->kind);
-		MIX(f, n->lod_mode);
-		MIX(f, n->lod_count);
-		mix_ids(f, n->children);
-		mix_ids(f, n->prims);
-		mix_ids(f, n->parents);
-		if (n->params)
-			mix(f, &n->params->has, sizeof *n->params - offsetof(struct sg_params, has));
-		MIX(f, n->center);
-		MIX(f, n->radius);
-		MIX(f, n->local);
-		MIX(f, n->box);
-		MIX(f, sg_node_ext(n)->switch_index);
-		MIX(f, n->pprops);
-		MIX(f, sg_node_ext(n)->lod);
-		mix(f, n->ext ? n->ext->t : n->local + 12, sizeof n->ext->t);
-		MIX(f, sg_node_ext(n)->r);
-		MIX(f, sg_node_ext(n)->sc);
-		MIX(f, sg_node_ext(n)->m);
-		MIX(f, sg_node_ext(n)->name);
-		MIX(f, sg_node_ext(n)->user);
-		break;
-	}
-	case SG_K_PRIM: {
-		const struct sg_prim_ver *p = CPRIM(v);
-		MIX(f, p->type);
-		for (i = 0; i < SG_ATTR_COUNT; i++)
-			mix_blob(f, p->a[i]);
-		MIX(f, p->tex);
-		MIX(f, p->tex_gen);
-		mix_ids(f, p->owners);
-		MIX(f, p->box);
-		/* Not the key: keys name cache entries of this process's pipes and
-		 * are unique across its scenes, so replicas draw their own. */
-		break;
-	}
-	case SG_K_TEX: {
-		const struct sg_tex_ver *t = CTEX(v);
-		MIX(f, t->width);
-		MIX(f, t->height);
-		mix_blob(f, t->texels);
-		MIX(f, t->params);
-		mix_blob(f, t->owners);
-		break;
-	}
+	for (i = 0; i < d->ndigest; i++)
+		mix(f, (const char *)v + d->digest[i].off, d->digest[i].size);
+	for (i = 0; i < d->nrefs; i++) {
+		const void *x = sg_ref_get(v, &d->refs[i]);
+		if (d->refs[i].type == SG_REF_BLOB)
+			mix_blob(f, x);
+		else if (d->refs[i].type == SG_REF_PARAMS) {
+			const struct sg_params *p = x;
+			if (p)
+				mix(f, &p->has, sizeof *p - offsetof(struct sg_params, has));
+		} else if (d->refs[i].type == SG_REF_NODE_EXT)
+			mix_node_ext(f, CNODE(v), x);
+		else
+			mix_ids(f, x);
 	}
 }
 
