@@ -23,6 +23,9 @@
 #include <string.h>
 
 #include "sg/sg.h"
+#include "cache_key.h"
+#include "handle.h"
+#include "render/props_pack.h" /* the format of a field (pprops) only */
 #include "sync.h"
 
 /* ---------------------------------------------------------- allocation */
@@ -88,10 +91,13 @@ struct sg_ids {
 	                      open transaction made); SG_IDS_BOXED: sums boxes */
 	uint16_t n;        /* entries here: ids (leaf) or subtrees */
 	uint32_t total;    /* ids in this subtree */
-	/* A leaf's uint32 ids[n], then (8-aligned) uint64 keys[n]; an inner
-	 * node's subtree pointers[n], then their largest keys[n].  Then, in a
-	 * children list, the boxes (ids.c). */
-	_Alignas(8) unsigned char data[];
+	/* A leaf's uint32 ids[n] right after the 12-byte header, then
+	 * (8-aligned) uint64 keys[n]; an inner node's subtree pointers[n] from
+	 * byte 16, then their largest keys[n].  Then, in a children list, the
+	 * boxes (ids.c).  No padding before the ids: a one-entry leaf — a
+	 * node's parent or primitive, most lists — is 24 bytes, a 32-byte
+	 * malloc chunk instead of 48. */
+	_Alignas(4) unsigned char data[];
 };
 enum { SG_IDS_STALE = 1, SG_IDS_BOXED = 2 };
 
@@ -176,22 +182,6 @@ struct sg_params { /* scene parameters, shared between versions */
 enum { SG_HAS_CAM3D = 1, SG_HAS_CAM2D = 2, SG_HAS_LIGHTS = 4, SG_HAS_BG = 8, SG_HAS_FOG = 16,
        SG_HAS_CLIP = 32 };
 
-/* A node's render properties packed as the view stage copies them into a
- * draw list: the set mask, then the values of the fields set, in sg_props
- * order (four colours of 16 bytes, then six 4-byte scalars).  The room past
- * the largest packing (92 bytes) lets the copy move whole draw-list entries
- * (render/view.c). */
-#define SG_PROPS_PACKED_BYTES 112
-struct sg_props_packed {
-	uint32_t set;
-	unsigned char v[SG_PROPS_PACKED_BYTES - 4];
-};
-/* Packs pr; returns the bytes used, the mask's 4 included. */
-uint32_t sg_props_pack(struct sg_props_packed *dst, const sg_props *pr);
-/* out = base with the fields packed at src over it (src: a packing's
- * bytes, wherever they were copied to); returns the bytes read. */
-uint32_t sg_props_unpack(sg_props *out, const sg_props *base, const unsigned char *src);
-
 /*
  * Hot fields first: versions start on a cache line (sg_malloc_lines) and
  * all the view stage reads of an ordinary node — a leaf with its own
@@ -217,25 +207,60 @@ struct sg_node_ver {
 	uint32_t prim0;          /* prims' first id when nprim == 1 */
 	float center[3], radius; /* bounding sphere, node frame */
 	float local[16];         /* T*R*S*M, kept current */
-	float opacity;           /* props.opacity, if props set it */
+	/* The props as set, packed by sg_node_set_props: the only copy
+	 * (sg_node_get_props unpacks it; a field not set reads as 0). */
+	float opacity;           /* props' opacity, if they set it */
 	uint32_t props_len;      /* bytes of pprops used */
-	struct sg_props_packed pprops; /* props, packed */
-	/* colder: switch and LOD nodes, callbacks, bounds */
+	struct sg_props_packed pprops;
+	/* colder: bounds, what most nodes set */
 	struct sg_box box;       /* bounds, node frame */
+	struct sg_node_ext *ext; /* the rest; NULL: all defaults (sg_node_ext) */
+	/* cold */
+	struct sg_ids *parents;
+};
+
+/*
+ * What few nodes set — callbacks, switch and LOD parameters, rotation,
+ * scale, explicit matrix, name, user value — lives out of line, so that a
+ * plain leaf's version is 320 bytes, not 704 (docs/design.md, "Memory per
+ * node"); so does the translation of a node that has such a block.
+ * Versions share it as they share id lists (a counted reference of the
+ * node kind's descriptor, kind.c): a clone takes a reference, and a
+ * setter writes through sg_node_ext_mut (ver.c).
+ *
+ * Reclamation invariant: a block is immutable once a published version
+ * holds it.  sg_node_ext_mut writes one in place only when the writable
+ * version is its only holder (refs == 1, read with acquire after every
+ * other holder's release), and a published version holding it would count;
+ * otherwise it copies.  A block is freed with its last holder, so a reader
+ * that reached a version reaches its block until that version's grace
+ * period ends.
+ */
+struct sg_node_ext {
+	_Atomic uint32_t refs;
+	int32_t switch_index;
 	sg_view_cb_t view_pre, view_post;
 	sg_render_cb_t render_pre, render_post;
 	sg_switch_cb_t switch_cb;
-	int32_t switch_index;
-	float lod[SG_LOD_MAX];
 	void *view_user, *render_user, *switch_user;
-	/* cold */
-	sg_props props;          /* as set (sg_node_set_props) */
-	struct sg_ids *parents;
-	float t[3], r[4], sc[3]; /* translate, rotate (quaternion xyzw), scale */
+	float lod[SG_LOD_MAX];
+	/* Translate: with no block, local[12..14] instead (local is then the
+	 * translation alone, see sg_node_compose_local). */
+	float t[3];
+	float r[4], sc[3];       /* rotate (quaternion xyzw), scale */
 	float m[16];             /* explicit matrix */
-	char name[SG_NAME_MAX];
 	uint64_t user;
+	char name[SG_NAME_MAX];
 };
+extern const struct sg_node_ext sg_node_ext_none; /* the defaults (kind.c) */
+static inline const struct sg_node_ext *sg_node_ext(const struct sg_node_ver *n)
+{
+	return n->ext ? n->ext : &sg_node_ext_none;
+}
+/* W: n's block, writable (a private copy if shared); NULL when out of
+ * memory, n unchanged.  Call before changing anything (write.h). */
+struct sg_node_ext *sg_node_ext_mut(struct sg_node_ver *n);
+void sg_node_ext_unref(struct sg_node_ext *x);
 
 
 /* What the view and render stages read (type, texture, key, positions)
@@ -245,7 +270,7 @@ struct sg_prim_ver {
 	uint8_t type;
 	uint32_t tex;                     /* texture slot + 1, 0 for none */
 	uint32_t tex_gen;
-	uint64_t key;                     /* context cache key */
+	sg_cache_key key;                 /* context cache key (cache_key.h) */
 	struct sg_blob *a[SG_ATTR_COUNT]; /* arrays, NULL when absent */
 	struct sg_ids *owners;            /* nodes holding it */
 	struct sg_box box;
@@ -256,29 +281,13 @@ struct sg_tex_ver {
 	int width, height;
 	struct sg_blob *texels;
 	sg_texture_params params;
-	uint64_t key_id, key_data;
+	sg_cache_key key_id, key_data; /* context cache keys (cache_key.h) */
 	struct sg_blob *owners; /* ids of prims using it (bounds-free, for destroy) */
 };
 
 /* Downcasts from a version to its kind's struct. */
 #define SG_NODE_PRIMS_OUT 0xff
 
-/* Fills the sealed fields from the rest: every version a reader can see
- * went through here (txn.c's commit, before the publishing store). */
-static inline void sg_node_seal(struct sg_node_ver *n)
-{
-	uint32_t c = sg_ids_count(n->prims);
-	n->empty = (uint8_t)(n->box.empty != 0);
-	n->has_cb = n->view_pre || n->view_post || n->render_pre || n->render_post || n->switch_cb;
-	n->nprim = c <= 1 ? (uint8_t)c : SG_NODE_PRIMS_OUT;
-	n->prim0 = c ? sg_ids_at(n->prims, 0) : UINT32_MAX;
-	n->opacity = n->props.opacity;
-	n->props_len = sg_props_pack(&n->pprops, &n->props);
-	n->xlate = 1;
-	for (int i = 0; i < 16; i++)
-		if (i < 12 || i == 15)
-			n->xlate &= n->local[i] == (i % 5 == 0 ? 1.0f : 0.0f);
-}
 /* The node's prim ids: the sealed copy when there is one (a leaf's single
  * primitive costs no extra cache line), else the list's first leaf; *more
  * is the rest (sg_ids_it) when the list has more than one leaf. */
@@ -371,14 +380,6 @@ static inline _Atomic(struct sg_ver *) *sg_pool_head(struct sg_pool *p, uint32_t
 	return &b->head[idx % SG_SLOT_BLOCK];
 }
 
-/* Handle encoding: low 32 bits slot+1, high 32 bits generation. */
-static inline uint64_t sg_handle_make(uint32_t idx, uint32_t gen)
-{
-	return ((uint64_t)gen << 32) | (uint64_t)(idx + 1);
-}
-static inline uint32_t sg_handle_idx(uint64_t h) { return (uint32_t)h - 1; }
-static inline uint32_t sg_handle_gen(uint64_t h) { return (uint32_t)(h >> 32); }
-
 /* ----------------------------------------------------------- reclaim */
 #define SG_MAX_PINS 256
 struct sg_retired {
@@ -422,7 +423,7 @@ struct sg_scene {
 	_Atomic uint64_t seq;   /* last committed version number */
 	uint64_t commits;       /* W */
 	uint64_t stamp;         /* W: graph-walk stamps */
-	uint64_t keys;          /* W: last relation key handed out (ids.c) */
+	uint64_t keys;          /* W: last relation key handed out (sg_w_key) */
 	_Atomic uint64_t versions_live;
 	struct sg_reclaim rc;
 	pthread_mutex_t lock_mtx; /* node-lock waits */

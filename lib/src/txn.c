@@ -1,15 +1,13 @@
 /*
- * txn.c — transactions: how writers build, publish and abort; how getters
- * read.  See sync.h for the publication protocol and write.h for the
+ * txn.c — transactions: how writers build, publish and abort.  See sync.h
  * shape of a writer call.
  */
 #include <math.h>
 #include <stdlib.h>
-#include <time.h>
 
+#include "cache_key.h"
+#include "seal.h"
 #include "write.h"
-
-static const char *const kind_name[SG_K_COUNT] = {"node", "primitive", "texture"};
 
 /* ------------------------------------------------------------- begin/end */
 /* A replicated scene's writer first waits for the cluster-wide turn
@@ -35,7 +33,7 @@ static sg_status txn_open(sg_scene *s, int implicit, int replay, struct sg_txn *
 	return SG_OK;
 }
 
-static void txn_close(struct sg_txn *tx)
+void sg_w_close(struct sg_txn *tx)
 {
 	sg_scene *s = tx->s;
 	sg_self()->txn = NULL;
@@ -94,7 +92,7 @@ sg_status sg_w_leave(struct sg_txn *tx, sg_status st)
 		st = commit(tx);
 	else
 		txn_abort(tx);
-	txn_close(tx);
+	sg_w_close(tx);
 	return st;
 }
 
@@ -132,7 +130,7 @@ sg_status sg_txn_commit(sg_scene *s)
 	if (!tx)
 		return st;
 	st = commit(tx);
-	txn_close(tx);
+	sg_w_close(tx);
 	return st;
 }
 
@@ -143,7 +141,7 @@ sg_status sg_txn_abort(sg_scene *s)
 	if (!tx)
 		return st;
 	txn_abort(tx);
-	txn_close(tx);
+	sg_w_close(tx);
 	return SG_OK;
 }
 
@@ -166,27 +164,6 @@ static struct sg_ver *head(struct sg_txn *tx, int kind, uint32_t idx)
 	return atomic_load_explicit(sg_pool_head(&tx->s->pools[kind], idx), memory_order_relaxed);
 }
 static struct sg_ver *head_of(struct sg_txn *tx, int kind, uint32_t idx) { return head(tx, kind, idx); }
-
-sg_status sg_w_check(struct sg_txn *tx, int kind, uint64_t h, const char *fn, uint32_t *idx)
-{
-	struct sg_pool *p = &tx->s->pools[kind];
-	uint32_t i = sg_handle_idx(h);
-	struct sg_slot *sl;
-	if (h == 0)
-		return sg_err(SG_ESTALE, "%s: null %s handle", fn, kind_name[kind]);
-	if (i >= p->used)
-		return sg_err(SG_ESTALE, "%s: %s handle names no slot", fn, kind_name[kind]);
-	sl = sg_pool_slot(p, i);
-	if (!sl->live || atomic_load_explicit(&sl->gen, memory_order_relaxed) != sg_handle_gen(h))
-		return sg_err(SG_ESTALE, "%s: %s was destroyed", fn, kind_name[kind]);
-	*idx = i;
-	return SG_OK;
-}
-
-uint64_t sg_w_handle(struct sg_txn *tx, int kind, uint32_t idx)
-{
-	return sg_handle_make(idx, atomic_load_explicit(&slot(tx, kind, idx)->gen, memory_order_relaxed));
-}
 
 const struct sg_ver *sg_w_peek(struct sg_txn *tx, int kind, uint32_t idx)
 {
@@ -326,42 +303,8 @@ sg_status sg_w_replay_end(struct sg_txn *tx, int do_commit)
 		st = commit(tx);
 	else
 		txn_abort(tx);
-	txn_close(tx);
+	sg_w_close(tx);
 	return st;
-}
-
-sg_status sg_w_wait(struct sg_txn *tx, _Atomic uint64_t *field, uint64_t value, struct sg_life *owner,
-                    const char *fn, const char *what)
-{
-	sg_scene *s = tx->s;
-	if (!tx->implicit || tx->n)
-		return sg_err(SG_EBUSY, "%s: %s by another thread", fn, what);
-	if (sg_self()->locks_held)
-		return sg_err(SG_EBUSY, "%s: %s by another thread, and the caller holds a lock (waiting could deadlock)",
-		              fn, what);
-	/* Implicit and nothing touched yet: give the write lock back, wait for
-	 * the owner's unlock, and have the caller start over.  lock_mtx is
-	 * taken before the write lock is released, and the unlocker broadcasts
-	 * under it after clearing the owner, so no wakeup is lost. */
-	pthread_mutex_lock(&s->lock_mtx);
-	if (owner) /* the entry may go while we wait: our own reference */
-		sg_life_ref(owner);
-	txn_close(tx);
-	/* An owner whose thread ends never unlocks, and nothing broadcasts
-	 * then: the wait wakes every 20 ms to look (lock.c). */
-	while (atomic_load_explicit(field, memory_order_relaxed) == value && !sg_life_dead(owner)) {
-		struct timespec ts;
-		clock_gettime(CLOCK_REALTIME, &ts);
-		ts.tv_nsec += 20000000;
-		if (ts.tv_nsec >= 1000000000) {
-			ts.tv_sec++;
-			ts.tv_nsec -= 1000000000;
-		}
-		pthread_cond_timedwait(&s->lock_cond, &s->lock_mtx, &ts);
-	}
-	pthread_mutex_unlock(&s->lock_mtx);
-	sg_life_unref(owner);
-	return SG__RETRY;
 }
 
 /* -------------------------------------------------------------- commit */
@@ -529,11 +472,103 @@ out:
 	return st;
 }
 
+/* Every retire record that publishing will take, allocated now so that
+ * publishing cannot fail; -1 when out of memory (*spare holds what was
+ * allocated). */
+static int reserve_retired(struct sg_txn *tx, struct sg_retired **spare)
+{
+	uint64_t need = 0;
+	size_t i;
+	for (i = 0; i < tx->n; i++) {
+		struct sg_slot *sl = slot(tx, tx->t[i].kind, tx->t[i].idx);
+		if (!sl->pending || (sl->created && sl->pending->dead))
+			continue;
+		need += head(tx, tx->t[i].kind, tx->t[i].idx) != NULL;
+		need += sl->pending->dead;
+	}
+	for (; need; need--) {
+		struct sg_retired *e = sg_malloc(sizeof *e);
+		if (!e)
+			return -1;
+		e->next = *spare;
+		*spare = e;
+	}
+	return 0;
+}
+
+/* Moves a reserved record onto the front of *list, for v at seq. */
+static struct sg_retired *retire(struct sg_retired **spare, struct sg_retired **list, int op, uint64_t seq,
+                                 struct sg_ver *v)
+{
+	struct sg_retired *e = *spare;
+	*spare = e->next;
+	e->op = (uint8_t)op;
+	e->seq = seq;
+	e->ver = v;
+	e->next = *list;
+	*list = e;
+	return e;
+}
+
+/* Publishes the transaction's entry i as commit seq: seals it, gives it its
+ * keys, stores the head.  Answers how many records it retired. */
+static uint64_t publish(struct sg_txn *tx, size_t i, uint64_t seq, struct sg_retired **spare,
+                        struct sg_retired **list)
+{
+	int kind = tx->t[i].kind;
+	uint32_t idx = tx->t[i].idx;
+	struct sg_pool *p = &tx->s->pools[kind];
+	struct sg_slot *sl = sg_pool_slot(p, idx);
+	struct sg_ver *v = sl->pending, *old;
+	uint32_t gen = atomic_load_explicit(&sl->gen, memory_order_relaxed);
+	uint32_t flags = sl->flags;
+	uint64_t nret = 0;
+	sl->pending = NULL;
+	sl->touched = 0;
+	sl->flags = 0;
+	if (!v)
+		return 0;
+	if (sl->created && v->dead) { /* born and died unseen */
+		sl->created = 0;
+		sg_ver_free(v);
+		sg_pool_unalloc(p, idx);
+		return 0;
+	}
+	sl->created = 0;
+	old = head(tx, kind, idx);
+	v->seq = seq;
+	v->gen = gen;
+	v->older = old;
+	if (!v->dead) {
+		if (kind == SG_K_NODE)
+			sg_node_seal(NODE(v));
+		sg_cache_key_assign(kind, v, flags);
+	}
+	/* Release: a reader that loads this head sees the version's
+	 * contents and its older link (sync.h). */
+	atomic_store_explicit(sg_pool_head(p, idx), v, memory_order_release);
+	atomic_fetch_add_explicit(&tx->s->versions_live, 1, memory_order_relaxed);
+	if (old) {
+		retire(spare, list, SG_RT_VER, seq, old);
+		nret++;
+	}
+	if (v->dead) {
+		struct sg_retired *e = retire(spare, list, SG_RT_UNLINK, seq, v);
+		e->kind = (uint8_t)kind;
+		e->idx = idx;
+		e->gen = gen;
+		nret++;
+		sl->freed = seq;
+		sg_pool_release(p, idx);
+	}
+	return nret;
+}
+
 static sg_status commit(struct sg_txn *tx)
 {
 	sg_scene *s = tx->s;
 	struct sg_retired *list = NULL, *spare = NULL, *e;
-	uint64_t seq, nret = 0, need = 0;
+	uint64_t seq, nret = 0;
 	size_t i;
 	sg_status st;
 
@@ -546,88 +581,13 @@ static sg_status commit(struct sg_txn *tx)
 	}
 	if ((st = propagate_bounds(tx)) != SG_OK)
 		goto abort;
-	/* Allocate every retire record now, so that publishing cannot fail. */
-	for (i = 0; i < tx->n; i++) {
-		struct sg_slot *sl = slot(tx, tx->t[i].kind, tx->t[i].idx);
-		if (!sl->pending || (sl->created && sl->pending->dead))
-			continue;
-		need += head(tx, tx->t[i].kind, tx->t[i].idx) != NULL;
-		need += sl->pending->dead;
+	if (reserve_retired(tx, &spare) != 0) {
+		st = sg_err(SG_ENOMEM, "sg_txn_commit: no memory; transaction aborted");
+		goto abort;
 	}
-	for (; need; need--) {
-		if (!(e = sg_malloc(sizeof *e))) {
-			st = sg_err(SG_ENOMEM, "sg_txn_commit: no memory; transaction aborted");
-			goto abort;
-		}
-		e->next = spare;
-		spare = e;
-	}
-
 	seq = atomic_load_explicit(&s->seq, memory_order_relaxed) + 1;
-	for (i = 0; i < tx->n; i++) {
-		int kind = tx->t[i].kind;
-		uint32_t idx = tx->t[i].idx;
-		struct sg_pool *p = &s->pools[kind];
-		struct sg_slot *sl = sg_pool_slot(p, idx);
-		struct sg_ver *v = sl->pending, *old;
-		uint32_t gen = atomic_load_explicit(&sl->gen, memory_order_relaxed);
-		uint32_t flags = sl->flags;
-		sl->pending = NULL;
-		sl->touched = 0;
-		sl->flags = 0;
-		if (!v)
-			continue;
-		if (sl->created && v->dead) { /* born and died unseen */
-			sl->created = 0;
-			sg_ver_free(v);
-			sg_pool_unalloc(p, idx);
-			continue;
-		}
-		sl->created = 0;
-		old = head(tx, kind, idx);
-		v->seq = seq;
-		v->gen = gen;
-		v->older = old;
-		if (kind == SG_K_NODE && !v->dead)
-			sg_node_seal(NODE(v));
-		if (kind == SG_K_PRIM && (flags & SG_CH_DATA) && !v->dead)
-			PRIM(v)->key = sg_sync_key_next(s->sync);
-		if (kind == SG_K_TEX && !v->dead) {
-			if (flags & SG_CH_TEXID)
-				TEX(v)->key_id = sg_sync_key_next(s->sync);
-			if (flags & SG_CH_DATA)
-				TEX(v)->key_data = sg_sync_key_next(s->sync);
-		}
-		/* Release: a reader that loads this head sees the version's
-		 * contents and its older link (sync.h). */
-		atomic_store_explicit(sg_pool_head(p, idx), v, memory_order_release);
-		atomic_fetch_add_explicit(&s->versions_live, 1, memory_order_relaxed);
-		if (old) {
-			e = spare;
-			spare = e->next;
-			e->op = SG_RT_VER;
-			e->seq = seq;
-			e->ver = old;
-			e->next = list;
-			list = e;
-			nret++;
-		}
-		if (v->dead) {
-			e = spare;
-			spare = e->next;
-			e->op = SG_RT_UNLINK;
-			e->seq = seq;
-			e->ver = v;
-			e->kind = (uint8_t)kind;
-			e->idx = idx;
-			e->gen = gen;
-			e->next = list;
-			list = e;
-			nret++;
-			sl->freed = seq;
-			sg_pool_release(p, idx);
-		}
-	}
+	for (i = 0; i < tx->n; i++)
+		nret += publish(tx, i, seq, &spare, &list);
 	/* Release: a reader that takes this snapshot sees every head above. */
 	atomic_store_explicit(&s->seq, seq, memory_order_release);
 	s->commits++;
@@ -641,122 +601,4 @@ abort:
 	}
 	txn_abort(tx);
 	return st;
-}
-
-/* -------------------------------------------------------- reader access */
-uint64_t sg_core_read_begin(sg_scene *s)
-{
-	struct sg_thread *t = sg_self();
-	if (t->rdepth++ == 0) {
-		t->rscene = s;
-		sg_sync_read_lock(s->sync);
-		/* Acquire: pairs with the commit's store-release (sync.h). */
-		t->rsnap = atomic_load_explicit(&s->seq, memory_order_acquire);
-	}
-	return t->rsnap;
-}
-
-void sg_core_read_end(sg_scene *s)
-{
-	struct sg_thread *t = sg_self();
-	if (--t->rdepth == 0) {
-		sg_sync_read_unlock(s->sync);
-		t->rscene = NULL;
-	}
-}
-
-sg_status sg_read_begin(sg_scene *s)
-{
-	struct sg_thread *t = sg_self();
-	if (!s)
-		return sg_err(SG_EINVAL, "sg_read_begin: scene is NULL");
-	if (t->txn)
-		return sg_err(SG_ESTATE, "sg_read_begin: inside a transaction");
-	if (t->rdepth && t->rscene != s)
-		return sg_err(SG_ESTATE, "sg_read_begin: a reader section is open on another scene");
-	sg_core_read_begin(s);
-	return SG_OK;
-}
-
-sg_status sg_read_end(sg_scene *s)
-{
-	struct sg_thread *t = sg_self();
-	if (!s)
-		return sg_err(SG_EINVAL, "sg_read_end: scene is NULL");
-	if (!t->rdepth || t->rscene != s)
-		return sg_err(SG_ESTATE, "sg_read_end: no reader section open on this scene");
-	sg_core_read_end(s);
-	return SG_OK;
-}
-
-uint64_t sg_read_seq(sg_scene *s)
-{
-	struct sg_thread *t = sg_self();
-	if (s && t->rdepth && t->rscene == s)
-		return t->rsnap;
-	return s ? atomic_load_explicit(&s->seq, memory_order_acquire) : 0;
-}
-
-sg_status sg_r_enter(sg_scene *s, const char *fn, struct sg_rd *rd)
-{
-	struct sg_thread *t = sg_self();
-	memset(rd, 0, sizeof *rd);
-	if (!s)
-		return sg_err(SG_EINVAL, "%s: scene is NULL", fn);
-	rd->s = s;
-	if (t->txn) {
-		if (t->txn->s != s)
-			return sg_err(SG_ESTATE, "%s: a transaction is open on another scene", fn);
-		rd->tx = t->txn;
-		return SG_OK;
-	}
-	if (t->rdepth && t->rscene != s)
-		return sg_err(SG_ESTATE, "%s: a reader section is open on another scene", fn);
-	rd->opened = 1;
-	rd->snap = sg_core_read_begin(s);
-	return SG_OK;
-}
-
-void sg_r_leave(struct sg_rd *rd)
-{
-	if (rd->opened)
-		sg_core_read_end(rd->s);
-}
-
-const struct sg_ver *sg_r_idx(struct sg_rd *rd, int kind, uint32_t idx)
-{
-	if (rd->tx)
-		return sg_w_peek(rd->tx, kind, idx);
-	return sg_read_ver(rd->s, kind, idx, rd->snap);
-}
-
-uint64_t sg_r_handle(struct sg_rd *rd, int kind, uint32_t idx)
-{
-	const struct sg_ver *v = sg_r_idx(rd, kind, idx);
-	return v ? sg_handle_make(idx, v->gen ? v->gen
-	                                      : atomic_load_explicit(&sg_pool_slot(&rd->s->pools[kind], idx)->gen,
-	                                                             memory_order_relaxed))
-	         : 0;
-}
-
-sg_status sg_r_get(struct sg_rd *rd, int kind, uint64_t h, const char *fn, const struct sg_ver **out)
-{
-	const struct sg_ver *v;
-	uint32_t gen;
-	if (h == 0)
-		return sg_err(SG_ESTALE, "%s: null %s handle", fn, kind_name[kind]);
-	if (rd->tx) {
-		uint32_t idx;
-		sg_status st = sg_w_check(rd->tx, kind, h, fn, &idx);
-		if (st)
-			return st;
-		*out = sg_w_peek(rd->tx, kind, idx);
-		return SG_OK;
-	}
-	v = sg_read_ver(rd->s, kind, sg_handle_idx(h), rd->snap);
-	gen = sg_handle_gen(h);
-	if (!v || v->dead || v->gen != gen)
-		return sg_err(SG_ESTALE, "%s: %s handle is stale or invalid", fn, kind_name[kind]);
-	*out = v;
-	return SG_OK;
 }

@@ -41,7 +41,9 @@
  *     application.  A writer's wait is therefore bounded by the longest
  *     frame in progress, and a thread inside a frame cannot write.
  *
- *   - Keys: a counter under its own mutex, as in the paper (4.3).
+ *   - Keys (paper 4.3) are not a backend's: the paper's mutex-protected
+ *     counter gave way to one atomic shared by every backend
+ *     (lib/src/cache_key.c says why).
  */
 #include <pthread.h>
 #include <stdlib.h>
@@ -51,9 +53,6 @@
 struct sg_sync {
 	pthread_rwlock_t rw;
 };
-
-static pthread_mutex_t key_mtx = PTHREAD_MUTEX_INITIALIZER;
-static uint64_t key_counter; /* guarded by key_mtx */
 
 const char *sg_sync_name(void) { return "mutex"; }
 
@@ -95,13 +94,3 @@ void sg_sync_grace_period(struct sg_sync *y)
 }
 int sg_sync_frame_exclusive(void) { return 1; }
 void sg_sync_thread_offline(struct sg_sync *y) { (void)y; }
-
-uint64_t sg_sync_key_next(struct sg_sync *y)
-{
-	uint64_t k;
-	(void)y;
-	pthread_mutex_lock(&key_mtx);
-	k = ++key_counter;
-	pthread_mutex_unlock(&key_mtx);
-	return k;
-}
