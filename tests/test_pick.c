@@ -109,16 +109,16 @@ static void test_stereo_pipe_picks_once(void **st)
 	(void)st;
 	sg_pipe_config_default(&c, W, H);
 	c.stereo = SG_STEREO_PAIR;
-	ROK(sg_pipe_create(scene, &c, &pair));
+	OK(sg_pipe_create(scene, &c, &pair));
 	project(0, 0, 0.5f, &x, &y);
-	ROK(sg_pipe_pick_all(mono, root, x, y, a, 16, &na));
-	ROK(sg_pipe_pick_all(pair, root, x, y, b, 16, &nb));
+	OK(sg_pipe_pick_all(mono, root, x, y, a, 16, &na));
+	OK(sg_pipe_pick_all(pair, root, x, y, b, 16, &nb));
 	assert_true(na >= 2); /* the box's front and back */
 	assert_int_equal(nb, na);
 	assert_int_equal(b[0].node.id, a[0].node.id);
 	assert_true(fabsf(b[0].distance - a[0].distance) < 1e-5f);
-	ROK(sg_pipe_destroy(pair));
-	ROK(sg_pipe_destroy(mono));
+	OK(sg_pipe_destroy(pair));
+	OK(sg_pipe_destroy(mono));
 }
 
 static void test_through_transforms(void **st)
