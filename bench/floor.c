@@ -145,7 +145,7 @@
 
 /* This thread's GL entry points, from its platform (render/gl_fns.h): the
  * floor calls GL as the render stage does, through a table. */
-static _Thread_local const struct sg_gl *F;
+static _Thread_local const struct sgi_gl *F;
 
 #define WARMUP_FRAMES 2
 #define FOVY_DEG 45.0
@@ -195,7 +195,7 @@ struct worker {
 	double t_start, t_end;
 	double cpu_start, cpu_end; /* the process's CPU seconds, all threads */
 	sg_image image;     /* the frame's pixels; thread 0's is kept */
-	struct sg_plat *plat;
+	struct sgi_plat *plat;
 	long *draw, ndraw;  /* --tile: the leaves a perfect culler keeps */
 	char err[256];
 	char renderer[128];
@@ -444,7 +444,7 @@ static void render_frame(const struct worker *w, GLuint list)
 			F->PopMatrix();
 		}
 	}
-	sg_plat_read_image(w->plat, w->image.rgba); /* OSMesa: glFinish; EGL: read back */
+	sgi_plat_read_image(w->plat, w->image.rgba); /* OSMesa: glFinish; EGL: read back */
 #undef LEAF
 }
 
@@ -468,8 +468,8 @@ static void *worker_main(void *arg)
 		sg_pipe_config_default(&pc, o->width, o->height);
 		pc.platform = o->platform;
 		pc.device = o->device;
-		if (sg_plat_resolve(&pc, &kind, &device, "floor") != SG_OK ||
-		    sg_plat_create(&w->plat, kind, device, o->width, o->height, w->image.rgba) != SG_OK) {
+		if (sgi_plat_resolve(&pc, &kind, &device, "floor") != SG_OK ||
+		    sgi_plat_create(&w->plat, kind, device, o->width, o->height, w->image.rgba) != SG_OK) {
 			snprintf(w->err, sizeof w->err, "%s", sg_errmsg());
 			goto wait;
 		}
@@ -526,7 +526,7 @@ wait:
 			F->DeleteBuffers(1, &vbo);
 		}
 		/* Released and destroyed in the thread that used it. */
-		sg_plat_destroy(w->plat);
+		sgi_plat_destroy(w->plat);
 		w->plat = NULL;
 	}
 	if (w->id != 0 || o->png == NULL)
@@ -722,7 +722,7 @@ int main(int argc, char **argv)
 	{
 		sg_pipe_config c;
 		sg_pipe_config_default(&c, 1, 1);
-		sg_malloc_tune(&c);
+		sgi_malloc_tune(&c);
 	}
 
 	struct scene scene;

@@ -43,8 +43,8 @@ int main(void)
 	pthread_create(&th, NULL, reader, NULL);
 	for (i = 0; i < 200000; i++) {
 		/* The planted bug: an in-place write to a published version. */
-		struct sg_node_ver *v = (struct sg_node_ver *)atomic_load(
-			sg_pool_head(&s->pools[SG_K_NODE], sg_handle_idx(n.id)));
+		struct sgi_node_ver *v = (struct sgi_node_ver *)atomic_load(
+			sgi_pool_head(&s->pools[SGI_K_NODE], sgi_handle_idx(n.id)));
 		v->ext->name[0] = (char)('a' + i % 26); /* set: the name is set */
 	}
 	atomic_store(&stop, 1);

@@ -297,9 +297,9 @@ static uint64_t fan_digest(sg_scene *s, sg_node g, size_t cap)
 		uint64_t d0_ = fan_digest((s), (g), (cap)), d1_;                         \
 		for (n_ = 0;; n_++) {                                                  \
 			sg_status st_;                                                 \
-			sg_fault_fail_after(n_);                                       \
+			sgi_fault_fail_after(n_);                                       \
 			st_ = (what);                                                  \
-			sg_fault_fail_after(-1);                                       \
+			sgi_fault_fail_after(-1);                                       \
 			if (st_ == SG_OK)                                              \
 				break;                                                 \
 			if (sg_txn_active(s))                                          \

@@ -56,13 +56,13 @@ static void digest(struct ctx *c, struct sgt_buf *b)
 
 static void pre(struct ctx *c)
 {
-	c->hits_before = sg_fault_hits();
+	c->hits_before = sgi_fault_hits();
 	digest(c, &c->before);
 }
 
 static int post(struct ctx *c, int st, const char *call, int line)
 {
-	long hits = sg_fault_hits() - c->hits_before;
+	long hits = sgi_fault_hits() - c->hits_before;
 	if (st != SG_OK && st != SG_ENOMEM)
 		fail_msg("line %d: %s returned %s: %s", line, call, sgt_name(st), sg_errmsg());
 	if (st == SG_ENOMEM && hits != 1)
@@ -221,12 +221,12 @@ static void sequence(struct ctx *c)
 			/* The commit is checked by hand: on failure nothing of the
 			 * transaction may be visible, not just "nothing changed by
 			 * the commit call". */
-			c->hits_before = sg_fault_hits();
+			c->hits_before = sgi_fault_hits();
 			st = sg_txn_commit(c->s);
 			c->in_txn = 0;
 			if (st != SG_OK && st != SG_ENOMEM)
 				fail_msg("sg_txn_commit returned %s: %s", sgt_name(st), sg_errmsg());
-			if ((st == SG_ENOMEM) != (sg_fault_hits() - c->hits_before == 1))
+			if ((st == SG_ENOMEM) != (sgi_fault_hits() - c->hits_before == 1))
 				fail_msg("sg_txn_commit: SG_ENOMEM and the injected failure disagree");
 			assert_false(sg_txn_active(c->s));
 			if (st == SG_ENOMEM) {
@@ -366,10 +366,10 @@ static void test_fail_every_allocation(void **state)
 		cfg.prims = (sg_pool_config){.initial = 0, .block = 1, .max = 8, .grow = 1};
 		cfg.textures = (sg_pool_config){.initial = 0, .block = 1, .max = 8, .grow = 1};
 		OK(sg_scene_create(&cfg, &c.s));
-		sg_fault_fail_after(n);
+		sgi_fault_fail_after(n);
 		sequence(&c);
-		hits = sg_fault_hits();
-		sg_fault_fail_after(-1);
+		hits = sgi_fault_hits();
+		sgi_fault_fail_after(-1);
 		assert_true(hits <= 1);
 		assert_int_equal(c.enomem, hits);
 		check_model(&c);
@@ -400,10 +400,10 @@ static void test_scene_create_fails(void **state)
 		sg_scene *s = NULL;
 		sg_status st;
 		long hits;
-		sg_fault_fail_after(n);
+		sgi_fault_fail_after(n);
 		st = sg_scene_create(NULL, &s);
-		hits = sg_fault_hits();
-		sg_fault_fail_after(-1);
+		hits = sgi_fault_hits();
+		sgi_fault_fail_after(-1);
 		if (hits) {
 			EXPECT(SG_ENOMEM, st);
 			assert_null(s);
@@ -431,10 +431,10 @@ static void test_failure_inside_txn(void **state)
 		long hits;
 		OK(sg_txn_begin(s));
 		OK(sg_node_set_user(s, a, 1));
-		sg_fault_fail_after(n);
+		sgi_fault_fail_after(n);
 		st = sg_node_create(s, &b);
-		hits = sg_fault_hits();
-		sg_fault_fail_after(-1);
+		hits = sgi_fault_hits();
+		sgi_fault_fail_after(-1);
 		assert_true(sg_txn_active(s));
 		OK(sg_node_set_name(s, a, "after"));
 		OK(sg_txn_commit(s));

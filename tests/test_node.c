@@ -805,7 +805,7 @@ static void test_derived_state_stays_finite(void **state)
 	OK(sg_prim_destroy(s, p));
 }
 
-/* The out-of-line block (internal.h, sg_node_ext): a node gets one on its
+/* The out-of-line block (internal.h, sgi_node_ext): a node gets one on its
  * first rare setter; its translation, kept in the local matrix until then,
  * must move in, and a transaction's private copy must not leak into the
  * published version when it aborts. */

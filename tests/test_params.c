@@ -12,7 +12,7 @@
 
 struct seen {
 	int has_params;
-	struct sg_params p;
+	struct sgi_params p;
 	sg_view_cb_t view_pre, view_post;
 	void *view_user;
 	sg_render_cb_t render_pre, render_post;
@@ -24,24 +24,24 @@ struct seen {
 static struct seen peek(sg_scene *s, sg_node n)
 {
 	struct seen r;
-	uint64_t snap = sg_core_read_begin(s);
-	const struct sg_node_ver *v =
-		(const struct sg_node_ver *)sg_read_ver(s, SG_K_NODE, sg_handle_idx(n.id), snap);
+	uint64_t snap = sgi_core_read_begin(s);
+	const struct sgi_node_ver *v =
+		(const struct sgi_node_ver *)sgi_read_ver(s, SGI_K_NODE, sgi_handle_idx(n.id), snap);
 	memset(&r, 0, sizeof r);
 	assert_non_null(v);
 	if (v->params) {
 		r.has_params = 1;
 		r.p = *v->params;
 	}
-	r.view_pre = sg_node_ext(v)->view_pre;
-	r.view_post = sg_node_ext(v)->view_post;
-	r.view_user = sg_node_ext(v)->view_user;
-	r.render_pre = sg_node_ext(v)->render_pre;
-	r.render_post = sg_node_ext(v)->render_post;
-	r.render_user = sg_node_ext(v)->render_user;
-	r.switch_cb = sg_node_ext(v)->switch_cb;
-	r.switch_user = sg_node_ext(v)->switch_user;
-	sg_core_read_end(s);
+	r.view_pre = sgi_node_ext(v)->view_pre;
+	r.view_post = sgi_node_ext(v)->view_post;
+	r.view_user = sgi_node_ext(v)->view_user;
+	r.render_pre = sgi_node_ext(v)->render_pre;
+	r.render_post = sgi_node_ext(v)->render_post;
+	r.render_user = sgi_node_ext(v)->render_user;
+	r.switch_cb = sgi_node_ext(v)->switch_cb;
+	r.switch_user = sgi_node_ext(v)->switch_user;
+	sgi_core_read_end(s);
 	return r;
 }
 
@@ -76,7 +76,7 @@ static void test_camera3d(void **state)
 	c.eye[2] = 99; /* copied: the caller's struct is not kept */
 	OK(sg_node_get_camera3d(s, n, &out));
 	assert_true(out.eye[2] == 5);
-	assert_true(has(s, n) & SG_HAS_CAM3D);
+	assert_true(has(s, n) & SGI_HAS_CAM3D);
 	c = good_cam();
 	c.projection = SG_ORTHOGRAPHIC;
 	c.ortho_height = 4;
@@ -131,7 +131,7 @@ static void test_camera3d(void **state)
 	keep = out;
 	EXPECT(SG_ENOENT, sg_node_get_camera3d(s, n, &out));
 	assert_memory_equal(&out, &keep, sizeof out);
-	assert_false(has(s, n) & SG_HAS_CAM3D);
+	assert_false(has(s, n) & SGI_HAS_CAM3D);
 	OK(sg_node_destroy(s, n));
 }
 
@@ -148,7 +148,7 @@ static void test_camera2d_background_fog(void **state)
 	OK(sg_node_set_background(s, n, bg));
 	OK(sg_node_set_fog(s, n, &f));
 	r = peek(s, n);
-	assert_true(r.p.has == (SG_HAS_CAM2D | SG_HAS_BG | SG_HAS_FOG));
+	assert_true(r.p.has == (SGI_HAS_CAM2D | SGI_HAS_BG | SGI_HAS_FOG));
 	assert_memory_equal(&r.p.cam2d, &c2, sizeof c2);
 	assert_memory_equal(r.p.background, bg, sizeof bg);
 	assert_memory_equal(&r.p.fog, &f, sizeof f);
@@ -177,7 +177,7 @@ static void test_camera2d_background_fog(void **state)
 	}
 	/* Clearing each leaves the others. */
 	OK(sg_node_set_background(s, n, NULL));
-	assert_int_equal(has(s, n), SG_HAS_CAM2D | SG_HAS_FOG);
+	assert_int_equal(has(s, n), SGI_HAS_CAM2D | SGI_HAS_FOG);
 	OK(sg_node_set_fog(s, n, NULL));
 	OK(sg_node_set_camera2d(s, n, NULL));
 	assert_int_equal(has(s, n), 0);
@@ -201,8 +201,8 @@ static void test_lights_clip(void **state)
 	OK(sg_node_set_light(s, n, SG_MAX_LIGHTS - 1, &l));
 	OK(sg_node_set_clip_plane(s, n, SG_MAX_CLIP_PLANES - 1, plane));
 	r = peek(s, n);
-	assert_true(r.p.has & SG_HAS_LIGHTS);
-	assert_true(r.p.has & SG_HAS_CLIP);
+	assert_true(r.p.has & SGI_HAS_LIGHTS);
+	assert_true(r.p.has & SGI_HAS_CLIP);
 	for (i = 0; i < SG_MAX_LIGHTS; i++)
 		assert_int_equal(r.p.light_on[i], i == 0 || i == SG_MAX_LIGHTS - 1);
 	assert_memory_equal(&r.p.lights[0], &l, sizeof l);
@@ -245,9 +245,9 @@ static void test_lights_clip(void **state)
 	}
 	/* Turning lights and planes off one at a time; the flag follows. */
 	OK(sg_node_set_light(s, n, 0, NULL));
-	assert_true(has(s, n) & SG_HAS_LIGHTS);
+	assert_true(has(s, n) & SGI_HAS_LIGHTS);
 	OK(sg_node_set_light(s, n, SG_MAX_LIGHTS - 1, NULL));
-	assert_false(has(s, n) & SG_HAS_LIGHTS);
+	assert_false(has(s, n) & SGI_HAS_LIGHTS);
 	OK(sg_node_set_clip_plane(s, n, SG_MAX_CLIP_PLANES - 1, NULL));
 	assert_int_equal(has(s, n), 0);
 	OK(sg_node_destroy(s, n));

@@ -68,12 +68,12 @@ static int setup(void **st)
 static int platforms(sg_platform *out, int *dev)
 {
 	int n = 0, d;
-	if (sg_plat_osmesa)
+	if (sgi_plat_osmesa)
 		out[n] = SG_PLATFORM_OSMESA, dev[n++] = -1;
-	if (sg_plat_egl && sg_plat_egl_surfaceless())
+	if (sgi_plat_egl && sgi_plat_egl_surfaceless())
 		out[n] = SG_PLATFORM_EGL_SURFACELESS, dev[n++] = -1;
-	if (sg_plat_egl)
-		for (d = 0; d < sg_plat_egl_devices() && n < 8; d++)
+	if (sgi_plat_egl)
+		for (d = 0; d < sgi_plat_egl_devices() && n < 8; d++)
 			out[n] = SG_PLATFORM_EGL_DEVICE, dev[n++] = d;
 	return n;
 }
@@ -204,18 +204,18 @@ static void test_selection(void **st)
 {
 	sg_pipe_config c;
 	sg_pipe *p = NULL;
-	int alive = sg_plat_contexts_alive(), hw = 0, d;
+	int alive = sgi_plat_contexts_alive(), hw = 0, d;
 	(void)st;
-	for (d = 0; d < sg_plat_egl_devices(); d++)
-		hw |= !sg_plat_egl_device_is_software(d);
+	for (d = 0; d < sgi_plat_egl_devices(); d++)
+		hw |= !sgi_plat_egl_device_is_software(d);
 	/* Automatic: a hardware device, else EGL on llvmpipe, else OSMesa. */
 	cfg_at(&c, SG_PLATFORM_AUTO, -1);
 	OK(sg_pipe_create(scene, &c, &p));
 	assert_int_equal(sg_pipe_platform(p),
 	                 hw ? SG_PLATFORM_EGL_DEVICE
-	                    : sg_plat_egl && sg_plat_egl_surfaceless() ? SG_PLATFORM_EGL_SURFACELESS : SG_PLATFORM_OSMESA);
+	                    : sgi_plat_egl && sgi_plat_egl_surfaceless() ? SG_PLATFORM_EGL_SURFACELESS : SG_PLATFORM_OSMESA);
 	OK(sg_pipe_destroy(p));
-	if (!sg_plat_egl)
+	if (!sgi_plat_egl)
 		goto refusals; /* an OSMesa-only build: the EGL forms are refused below */
 	/* The environment overrides the configuration, for every form. */
 	cfg_at(&c, SG_PLATFORM_AUTO, -1);
@@ -242,9 +242,9 @@ refusals:
 	assert_int_equal(sg_pipe_create(scene, &c, &p), SG_EINVAL);
 	setenv("SG_PLATFORM", "egl-device:99", 1);
 	assert_int_equal(sg_pipe_create(scene, &c, &p), SG_EGL);
-	assert_non_null(strstr(sg_errmsg(), sg_plat_egl ? "no EGL device 99" : "no EGL"));
+	assert_non_null(strstr(sg_errmsg(), sgi_plat_egl ? "no EGL device 99" : "no EGL"));
 	unsetenv("SG_PLATFORM");
-	cfg_at(&c, SG_PLATFORM_EGL_DEVICE, sg_plat_egl_devices());
+	cfg_at(&c, SG_PLATFORM_EGL_DEVICE, sgi_plat_egl_devices());
 	assert_int_equal(sg_pipe_create(scene, &c, &p), SG_EGL);
 	assert_non_null(strstr(sg_errmsg(), "no EGL device"));
 	cfg_at(&c, SG_PLATFORM_COUNT, -1);
@@ -253,7 +253,7 @@ refusals:
 	assert_int_equal(sg_pipe_create(scene, &c, &p), SG_EINVAL);
 	/* OSMesa: there, or refused as a platform the build lacks. */
 	cfg_at(&c, SG_PLATFORM_OSMESA, -1);
-	if (sg_plat_osmesa) {
+	if (sgi_plat_osmesa) {
 		OK(sg_pipe_create(scene, &c, &p));
 		assert_int_equal(sg_pipe_platform(p), SG_PLATFORM_OSMESA);
 		OK(sg_pipe_destroy(p));
@@ -263,7 +263,7 @@ refusals:
 		assert_non_null(strstr(sg_errmsg(), "no OSMesa"));
 	}
 	assert_null(p);
-	assert_int_equal(sg_plat_contexts_alive(), alive);
+	assert_int_equal(sgi_plat_contexts_alive(), alive);
 	assert_string_equal(sg_platform_name(SG_PLATFORM_EGL_SURFACELESS), "egl");
 	assert_string_equal(sg_platform_name((sg_platform)77), "?");
 }
@@ -301,18 +301,18 @@ static void test_threads(void **st)
 	sg_image ref, ref_osmesa = {0};
 	int i;
 	(void)st;
-	if (!sg_plat_egl)
+	if (!sgi_plat_egl)
 		skip(); /* an OSMesa-only build: test_render's threads cover it */
 	cfg_at(&c, SG_PLATFORM_EGL_SURFACELESS, -1);
 	ref = render_eye(&c, 0);
-	if (sg_plat_osmesa) {
+	if (sgi_plat_osmesa) {
 		cfg_at(&c, SG_PLATFORM_OSMESA, -1);
 		ref_osmesa = render_eye(&c, 0);
 	}
 	for (i = 0; i < N; i++) {
 		memset(&t[i], 0, sizeof t[i]);
 		/* One OSMesa pipe among them where the build has it. */
-		t[i].pl = i == N - 1 && sg_plat_osmesa ? SG_PLATFORM_OSMESA : SG_PLATFORM_EGL_SURFACELESS;
+		t[i].pl = i == N - 1 && sgi_plat_osmesa ? SG_PLATFORM_OSMESA : SG_PLATFORM_EGL_SURFACELESS;
 		t[i].mode = i % SG_MODE_COUNT;
 		t[i].frames = 6;
 		assert_int_equal(pthread_create(&id[i], NULL, th_main, &t[i]), 0);
@@ -352,17 +352,17 @@ static void test_nothing_left(void **st)
 			OK(sg_pipe_frame(p, root));
 			OK(sg_pipe_stats_get(p, &s));
 			assert_true(s.gl_alive >= 2); /* the box and the quad, and the texture */
-			sg_make_current(p);
+			sgi_make_current(p);
 			/* Buffers: a name per array (positions, normals, texcoords). */
 			if (r)
-				assert_true(sg_gl_names_alive(p) >= s.gl_alive);
+				assert_true(sgi_gl_names_alive(p) >= s.gl_alive);
 			else
-				assert_int_equal(sg_gl_names_alive(p), s.gl_alive);
+				assert_int_equal(sgi_gl_names_alive(p), s.gl_alive);
 			OK(sg_pipe_destroy(p));
 		}
-	assert_int_equal(sg_plat_names_left(), 0);
-	assert_int_equal(sg_plat_contexts_alive(), 0);
-	assert_int_equal(sg_plat_egl_displays_alive(), neg);
+	assert_int_equal(sgi_plat_names_left(), 0);
+	assert_int_equal(sgi_plat_contexts_alive(), 0);
+	assert_int_equal(sgi_plat_egl_displays_alive(), neg);
 }
 
 int main(void)

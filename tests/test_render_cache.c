@@ -278,14 +278,14 @@ static void test_pipe_create_oom(void **st)
 	c.mode = SG_MODE_MULTISTAGE_PARALLEL;
 	for (n = 0; n < 64 && !done; n++) {
 		sg_status s;
-		sg_fault_fail_after(n);
+		sgi_fault_fail_after(n);
 		s = sg_pipe_create(scene, &c, &p);
-		if (sg_fault_hits() == 0) {
-			sg_fault_fail_after(-1);
+		if (sgi_fault_hits() == 0) {
+			sgi_fault_fail_after(-1);
 			OK(s);
 			done = 1;
 		} else {
-			sg_fault_fail_after(-1);
+			sgi_fault_fail_after(-1);
 			if (s == SG_OK)
 				OK(sg_pipe_destroy(p)); /* a tolerated failure (e.g. listener queue) */
 			else
@@ -327,10 +327,10 @@ static void test_frame_alloc_failures(void **st)
 		for (n = 0, done = 0; n < 400 && !done; n++) {
 			sg_status s;
 			set_colour(prim[1], (float)(n % 7) / 7.0f, 1, 0); /* a rebuild in every frame */
-			sg_fault_fail_after(n);
+			sgi_fault_fail_after(n);
 			s = sg_pipe_frame(p, root);
-			done = sg_fault_hits() == 0;
-			sg_fault_fail_after(-1);
+			done = sgi_fault_hits() == 0;
+			sgi_fault_fail_after(-1);
 			if (s != SG_OK)
 				assert_int_equal(s, SG_ENOMEM);
 		}

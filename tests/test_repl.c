@@ -18,7 +18,7 @@ static sg_status acquire(void *arg)
 	return SG_OK;
 }
 
-static void release(void *arg, struct sg_cs *cs)
+static void release(void *arg, struct sgi_cs *cs)
 {
 	struct log *l = arg;
 	if (!cs->len)
@@ -33,7 +33,7 @@ static void release(void *arg, struct sg_cs *cs)
 	cs->buf = NULL;
 }
 
-static const struct sg_repl_ops ops = {acquire, release};
+static const struct sgi_repl_ops ops = {acquire, release};
 
 struct pair { sg_scene *a, *b; struct log log; };
 
@@ -42,8 +42,8 @@ static void pair_open(struct pair *p)
 	memset(p, 0, sizeof *p);
 	OK(sg_scene_create(NULL, &p->a));
 	OK(sg_scene_create(NULL, &p->b));
-	OK(sg_repl_attach(p->a, &ops, &p->log, 77));
-	OK(sg_repl_attach(p->b, &ops, &p->log, 77));
+	OK(sgi_repl_attach(p->a, &ops, &p->log, 77));
+	OK(sgi_repl_attach(p->b, &ops, &p->log, 77));
 }
 
 /* Applies everything logged to b; a slot still with b's reclaimer answers
@@ -55,7 +55,7 @@ static void pair_sync(struct pair *p)
 		uint64_t seq;
 		sg_status st;
 		int tries = 0;
-		while ((st = sg_repl_apply(p->b, p->log.buf[i], p->log.len[i], &seq)) == SG_EBUSY && tries++ < 100) {
+		while ((st = sgi_repl_apply(p->b, p->log.buf[i], p->log.len[i], &seq)) == SG_EBUSY && tries++ < 100) {
 			p->log.busy++;
 			OK(sg_scene_quiesce(p->b));
 		}
@@ -69,7 +69,7 @@ static void pair_sync(struct pair *p)
 		OK(sg_scene_stats_get(p->b, &sb));
 		assert_int_equal(sa.seq, sb.seq);
 	}
-	if (sg_repl_digest(p->a) != sg_repl_digest(p->b))
+	if (sgi_repl_digest(p->a) != sgi_repl_digest(p->b))
 		fail_msg("replicas differ at seq %llu", (unsigned long long)sg_read_seq(p->a));
 }
 
@@ -93,9 +93,9 @@ static void test_attach_rules(void **state)
 	struct log l = {0};
 	(void)state;
 	OK(sg_scene_create(NULL, &s));
-	EXPECT(SG_EINVAL, sg_repl_attach(s, &ops, &l, 0));
+	EXPECT(SG_EINVAL, sgi_repl_attach(s, &ops, &l, 0));
 	OK(sg_node_create(s, &n));
-	EXPECT(SG_ESTATE, sg_repl_attach(s, &ops, &l, 5)); /* has objects */
+	EXPECT(SG_ESTATE, sgi_repl_attach(s, &ops, &l, 5)); /* has objects */
 	OK(sg_scene_destroy(s));
 }
 
@@ -254,11 +254,11 @@ static void test_huge_lists_travel_as_changes(void **state)
 	assert_int_equal(p.log.n, 2);
 	for (i = 0; i < p.log.n; i++) {
 		uint64_t seq;
-		OK(sg_repl_apply(p.a, p.log.buf[i], p.log.len[i], &seq));
+		OK(sgi_repl_apply(p.a, p.log.buf[i], p.log.len[i], &seq));
 		free(p.log.buf[i]);
 	}
 	p.log.n = 0;
-	assert_true(sg_repl_digest(p.a) == sg_repl_digest(p.b));
+	assert_true(sgi_repl_digest(p.a) == sgi_repl_digest(p.b));
 	expect_same_group(&p, g);
 	pair_close(&p);
 }
@@ -343,24 +343,24 @@ static void test_reuse_waits_for_replica_reclaimer(void **state)
 	pair_open(&p);
 	OK(sg_node_create(p.a, &n));
 	pair_sync(&p);
-	OK(sg_pin_acquire(p.b, &pin)); /* an old frame on the replica */
-	sg_pin_set(p.b, pin, sg_core_read_begin(p.b));
-	sg_core_read_end(p.b);
+	OK(sgi_pin_acquire(p.b, &pin)); /* an old frame on the replica */
+	sgi_pin_set(p.b, pin, sgi_core_read_begin(p.b));
+	sgi_core_read_end(p.b);
 	OK(sg_node_destroy(p.a, n));
-	OK(sg_repl_apply(p.b, p.log.buf[0], p.log.len[0], &seq)); /* the destroy */
+	OK(sgi_repl_apply(p.b, p.log.buf[0], p.log.len[0], &seq)); /* the destroy */
 	OK(sg_scene_quiesce(p.a));                                 /* origin: slot back */
 	OK(sg_node_create(p.a, &m));
 	assert_int_equal((uint32_t)m.id, (uint32_t)n.id); /* same slot, new generation */
-	before = sg_repl_digest(p.b);
-	EXPECT(SG_EBUSY, sg_repl_apply(p.b, p.log.buf[1], p.log.len[1], &seq));
-	assert_true(sg_repl_digest(p.b) == before);
-	sg_pin_release(p.b, pin);
+	before = sgi_repl_digest(p.b);
+	EXPECT(SG_EBUSY, sgi_repl_apply(p.b, p.log.buf[1], p.log.len[1], &seq));
+	assert_true(sgi_repl_digest(p.b) == before);
+	sgi_pin_release(p.b, pin);
 	OK(sg_scene_quiesce(p.b));
-	OK(sg_repl_apply(p.b, p.log.buf[1], p.log.len[1], &seq));
+	OK(sgi_repl_apply(p.b, p.log.buf[1], p.log.len[1], &seq));
 	free(p.log.buf[0]);
 	free(p.log.buf[1]);
 	p.log.n = 0;
-	assert_true(sg_repl_digest(p.a) == sg_repl_digest(p.b));
+	assert_true(sgi_repl_digest(p.a) == sgi_repl_digest(p.b));
 	EXPECT(SG_ESTALE, sg_node_set_mask(p.b, n, 1));
 	OK(sg_node_set_mask(p.b, m, 1));
 	pair_close(&p);
@@ -386,17 +386,17 @@ static void test_malformed_refused(void **state)
 	assert_int_equal(p.log.n, 1);
 	cs = p.log.buf[0];
 	len = p.log.len[0];
-	before = sg_repl_digest(p.b);
+	before = sgi_repl_digest(p.b);
 	for (cut = 0; cut < len; cut += 7) {
-		EXPECT(SG_EREMOTE, sg_repl_apply(p.b, cs, cut, &seq));
-		assert_true(sg_repl_digest(p.b) == before);
+		EXPECT(SG_EREMOTE, sgi_repl_apply(p.b, cs, cut, &seq));
+		assert_true(sgi_repl_digest(p.b) == before);
 	}
 	cs[0] ^= 0xFF; /* magic */
-	EXPECT(SG_EREMOTE, sg_repl_apply(p.b, cs, len, &seq));
+	EXPECT(SG_EREMOTE, sgi_repl_apply(p.b, cs, len, &seq));
 	cs[0] ^= 0xFF;
 	cs[12] = 9; /* a record's kind */
-	EXPECT(SG_EREMOTE, sg_repl_apply(p.b, cs, len, &seq));
-	assert_true(sg_repl_digest(p.b) == before);
+	EXPECT(SG_EREMOTE, sgi_repl_apply(p.b, cs, len, &seq));
+	assert_true(sgi_repl_digest(p.b) == before);
 	assert_string_not_equal(sg_errmsg(), "");
 	pair_close(&p); /* frees the damaged one */
 }
@@ -413,7 +413,7 @@ static void test_divergence_detected(void **state)
 	OK(sg_node_create(p.a, &n));
 	OK(sg_node_set_mask(p.a, n, 3));
 	/* Skip the create: b never saw the node. */
-	EXPECT(SG_EREMOTE, sg_repl_apply(p.b, p.log.buf[1], p.log.len[1], &seq));
+	EXPECT(SG_EREMOTE, sgi_repl_apply(p.b, p.log.buf[1], p.log.len[1], &seq));
 	assert_non_null(strstr(sg_errmsg(), "does not have"));
 	pair_close(&p);
 }

@@ -14,7 +14,7 @@
  *     wall second (1.0 = one core).
  *
  *   candidates returns SECONDS
- *     The pool's return list (pool.c sg_pool_return / drain_returns): the
+ *     The pool's return list (pool.c sgi_pool_return / drain_returns): the
  *     reclaimer hands slots back one at a time while a writer drains the
  *     list whenever it is non-empty.
  *       mutex: pthread mutex around an intrusive list, as pool.c does;

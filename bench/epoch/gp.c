@@ -5,14 +5,14 @@
  * reader sections open in a loop.  bench/epoch/run.sh builds and runs it.
  *
  *   gp MODE PATTERN SECONDS
- *     MODE     poll: sg_sync_grace_period, as the backend does it
+ *     MODE     poll: sgi_sync_grace_period, as the backend does it
  *              spin: ck_epoch_synchronize on the same ck_epoch_t
  *     PATTERN  tight: back-to-back empty sections (lock, unlock, lock ...)
  *              long:  back-to-back sections each held ~1 ms (busy), like
  *                     view stages traversing a scene
  *
  * The backend's own source is compiled into this program (#include below),
- * so the readers use sg_sync_read_lock/unlock and the poll mode is the
+ * so the readers use sgi_sync_read_lock/unlock and the poll mode is the
  * backend's code, not a copy; the spin mode calls
  * ck_epoch_synchronize_wait(&epoch_global, NULL, NULL), which is what
  * ck_epoch_synchronize does.  Prints one JSON line: grace periods per
@@ -27,7 +27,7 @@
 
 static atomic_int stop;
 static atomic_long sections;
-static struct sg_sync *sy;
+static struct sgi_sync *sy;
 static int pattern_long;
 
 static double now(clockid_t c)
@@ -42,16 +42,16 @@ static void *reader(void *a)
 	long n = 0;
 	(void)a;
 	while (!atomic_load_explicit(&stop, memory_order_relaxed)) {
-		sg_sync_read_lock(sy);
+		sgi_sync_read_lock(sy);
 		if (pattern_long) {
 			double end = now(CLOCK_MONOTONIC) + 1e-3;
 			while (now(CLOCK_MONOTONIC) < end)
 				;
 		}
-		sg_sync_read_unlock(sy);
+		sgi_sync_read_unlock(sy);
 		n++;
 	}
-	sg_sync_thread_offline(sy);
+	sgi_sync_thread_offline(sy);
 	atomic_fetch_add(&sections, n);
 	return NULL;
 }
@@ -70,7 +70,7 @@ int main(int argc, char **argv)
 	}
 	spin = !strcmp(argv[1], "spin");
 	pattern_long = !strcmp(argv[2], "long");
-	if (sg_sync_create(&sy) != 0)
+	if (sgi_sync_create(&sy) != 0)
 		return 1;
 	for (i = 0; i < 2; i++)
 		pthread_create(&th[i], NULL, reader, NULL);
@@ -86,7 +86,7 @@ int main(int argc, char **argv)
 		if (spin)
 			ck_epoch_synchronize_wait(&epoch_global, NULL, NULL);
 		else
-			sg_sync_grace_period(sy);
+			sgi_sync_grace_period(sy);
 		d = now(CLOCK_MONOTONIC) - a;
 		sum += d;
 		if (d > worst)
@@ -102,6 +102,6 @@ int main(int argc, char **argv)
 	       "\"grace_period_us_max\":%.1f,\"reclaimer_cpu_per_wall_s\":%.3f,\"read_sections_per_s\":%.4g}\n",
 	       argv[1], argv[2], n / (t1 - t0), sum / n * 1e6, worst * 1e6, (c1 - c0) / (t1 - t0),
 	       (double)atomic_load(&sections) / (t1 - t0));
-	sg_sync_destroy(sy);
+	sgi_sync_destroy(sy);
 	return 0;
 }

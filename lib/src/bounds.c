@@ -16,14 +16,14 @@
 
 #include "internal.h"
 
-void sg_box_empty(struct sg_box *b)
+void sgi_box_empty(struct sgi_box *b)
 {
 	b->min[0] = b->min[1] = b->min[2] = FLT_MAX;
 	b->max[0] = b->max[1] = b->max[2] = -FLT_MAX;
 	b->empty = 1;
 }
 
-void sg_box_add_point(struct sg_box *b, const float p[3])
+void sgi_box_add_point(struct sgi_box *b, const float p[3])
 {
 	int i;
 	for (i = 0; i < 3; i++) {
@@ -35,12 +35,12 @@ void sg_box_add_point(struct sg_box *b, const float p[3])
 	b->empty = 0;
 }
 
-void sg_box_add_box(struct sg_box *b, const struct sg_box *o)
+void sgi_box_add_box(struct sgi_box *b, const struct sgi_box *o)
 {
 	if (o->empty)
 		return;
-	sg_box_add_point(b, o->min);
-	sg_box_add_point(b, o->max);
+	sgi_box_add_point(b, o->min);
+	sgi_box_add_point(b, o->max);
 }
 
 static float sat(double v)
@@ -48,7 +48,7 @@ static float sat(double v)
 	return v > FLT_MAX ? FLT_MAX : v < -FLT_MAX ? -FLT_MAX : v == v ? (float)v : 0.0f;
 }
 
-void sg_mat4_mul_sat(const float *a, const float *b, float *out)
+void sgi_mat4_mul_sat(const float *a, const float *b, float *out)
 {
 	float r[16];
 	int i, j;
@@ -59,7 +59,7 @@ void sg_mat4_mul_sat(const float *a, const float *b, float *out)
 	memcpy(out, r, sizeof r);
 }
 
-void sg_mat4_mulv_sat(const float *m, const float *v, float *out)
+void sgi_mat4_mulv_sat(const float *m, const float *v, float *out)
 {
 	float r[4];
 	int i;
@@ -70,7 +70,7 @@ void sg_mat4_mulv_sat(const float *m, const float *v, float *out)
 
 /* The box of o's corners under m (Arvo's method, as glm_aabb_transform),
  * in double and saturated. */
-void sg_box_add_transformed(struct sg_box *b, const struct sg_box *o, const float m[16])
+void sgi_box_add_transformed(struct sgi_box *b, const struct sgi_box *o, const float m[16])
 {
 	float lo[3], hi[3];
 	int i, j;
@@ -86,16 +86,16 @@ void sg_box_add_transformed(struct sg_box *b, const struct sg_box *o, const floa
 		lo[i] = sat(l);
 		hi[i] = sat(h);
 	}
-	sg_box_add_point(b, lo);
-	sg_box_add_point(b, hi);
+	sgi_box_add_point(b, lo);
+	sgi_box_add_point(b, hi);
 }
 
-void sg_node_compose_local(struct sg_node_ver *n)
+void sgi_node_compose_local(struct sgi_node_ver *n)
 {
 	mat4 t, r, m;
 	versor q;
 	mat4 s = GLM_MAT4_IDENTITY_INIT;
-	const struct sg_node_ext *x = sg_node_ext(n);
+	const struct sgi_node_ext *x = sgi_node_ext(n);
 	vec3 tr;
 	/* No block: every other factor is the identity, so local is T alone
 	 * and its last column is the translation (internal.h). */
@@ -107,9 +107,9 @@ void sg_node_compose_local(struct sg_node_ver *n)
 	s[0][0] = x->sc[0];
 	s[1][1] = x->sc[1];
 	s[2][2] = x->sc[2];
-	sg_mat4_mul_sat((float *)t, (float *)s, (float *)t);
+	sgi_mat4_mul_sat((float *)t, (float *)s, (float *)t);
 	memcpy(m, x->m, sizeof m);
-	sg_mat4_mul_sat((float *)t, (float *)m, (float *)t);
+	sgi_mat4_mul_sat((float *)t, (float *)m, (float *)t);
 	memcpy(n->local, t, sizeof t);
 	{
 		mat4 id = GLM_MAT4_IDENTITY_INIT;

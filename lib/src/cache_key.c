@@ -22,19 +22,19 @@
  */
 static _Atomic uint64_t key_counter;
 
-sg_cache_key sg_cache_key_next(void)
+sgi_cache_key sgi_cache_key_next(void)
 {
 	return atomic_fetch_add_explicit(&key_counter, 1, memory_order_relaxed) + 1;
 }
 
-void sg_cache_key_assign(int kind, struct sg_ver *v, uint32_t flags)
+void sgi_cache_key_assign(int kind, struct sgi_ver *v, uint32_t flags)
 {
-	if (kind == SG_K_PRIM && (flags & SG_CH_DATA))
-		PRIM(v)->key = sg_cache_key_next();
-	if (kind == SG_K_TEX) {
-		if (flags & SG_CH_TEXID)
-			TEX(v)->key_id = sg_cache_key_next();
-		if (flags & SG_CH_DATA)
-			TEX(v)->key_data = sg_cache_key_next();
+	if (kind == SGI_K_PRIM && (flags & SGI_CH_DATA))
+		SGI_PRIM(v)->key = sgi_cache_key_next();
+	if (kind == SGI_K_TEX) {
+		if (flags & SGI_CH_TEXID)
+			SGI_TEX(v)->key_id = sgi_cache_key_next();
+		if (flags & SGI_CH_DATA)
+			SGI_TEX(v)->key_data = sgi_cache_key_next();
 	}
 }

@@ -16,8 +16,8 @@
  * "The same as the current version's" is what keeps an edit small: a
  * colour change does not send the vertex arrays again.
  */
-#ifndef SG_CHANGESET_H
-#define SG_CHANGESET_H
+#ifndef SGI_CHANGESET_H
+#define SGI_CHANGESET_H
 
 #define CS_MAGIC 0x53474353u /* "SGCS" */
 

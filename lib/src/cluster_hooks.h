@@ -7,14 +7,14 @@
  * answers SG_ETIMEDOUT or SG_EREMOTE, with a message naming the rank,
  * instead of waiting for ever.
  */
-#ifndef SG_CLUSTER_HOOKS_H
-#define SG_CLUSTER_HOOKS_H
+#ifndef SGI_CLUSTER_HOOKS_H
+#define SGI_CLUSTER_HOOKS_H
 
 #include "internal.h"
 
-struct sg_wall_geom { int cols, rows, tile_width, tile_height; };
+struct sgi_wall_geom { int cols, rows, tile_width, tile_height; };
 
-struct sg_cluster_hooks {
+struct sgi_cluster_hooks {
 	int (*rank)(sg_cluster *c);
 	int (*size)(sg_cluster *c);
 	/* Agrees on one snapshot for the frame, one that every replica has
@@ -31,9 +31,9 @@ struct sg_cluster_hooks {
 	 * tile ids[i] of this rank; they must stay untouched until the wait),
 	 * and the wait blits every rank's into out on rank 0 (allocated by the
 	 * caller); *wait_ns tells how long the wait took. */
-	sg_status (*gather_post)(sg_cluster *c, const struct sg_wall_geom *g, const sg_image *imgs, const int *ids,
+	sg_status (*gather_post)(sg_cluster *c, const struct sgi_wall_geom *g, const sg_image *imgs, const int *ids,
 	                         int n, int collect);
-	sg_status (*gather_wait)(sg_cluster *c, const struct sg_wall_geom *g, const sg_image *imgs, const int *ids,
+	sg_status (*gather_wait)(sg_cluster *c, const struct sgi_wall_geom *g, const sg_image *imgs, const int *ids,
 	                         int n, sg_image *out, uint64_t *wait_ns);
 	/* A plain barrier (wall creation and destruction). */
 	sg_status (*barrier)(sg_cluster *c, const char *what);
@@ -45,7 +45,7 @@ struct sg_cluster_hooks {
  * cluster, which a second wall framing in between would take for its own,
  * so a wall with latency > 0 must be the cluster's only wall. */
 struct sg_cluster {
-	const struct sg_cluster_hooks *hooks;
+	const struct sgi_cluster_hooks *hooks;
 	int walls;      /* walls created on it and not destroyed */
 	int pipelined;  /* of which with latency > 0 */
 };

@@ -8,7 +8,7 @@
 #include "kind.h"
 #include "write.h"
 
-static int put(struct sg_cs *cs, const void *p, size_t n)
+static int put(struct sgi_cs *cs, const void *p, size_t n)
 {
 	if (cs->failed)
 		return -1;
@@ -17,7 +17,7 @@ static int put(struct sg_cs *cs, const void *p, size_t n)
 		unsigned char *nb;
 		while (nc < cs->len + n)
 			nc *= 2;
-		if (!(nb = sg_realloc(cs->buf, nc))) {
+		if (!(nb = sgi_realloc(cs->buf, nc))) {
 			cs->failed = 1;
 			return -1;
 		}
@@ -30,10 +30,10 @@ static int put(struct sg_cs *cs, const void *p, size_t n)
 	return 0;
 }
 
-static int put_u32(struct sg_cs *cs, uint32_t v) { return put(cs, &v, sizeof v); }
-static int put_u8(struct sg_cs *cs, uint8_t v) { return put(cs, &v, 1); }
+static int put_u32(struct sgi_cs *cs, uint32_t v) { return put(cs, &v, sizeof v); }
+static int put_u8(struct sgi_cs *cs, uint8_t v) { return put(cs, &v, 1); }
 
-static int put_blob(struct sg_cs *cs, const struct sg_blob *b, const struct sg_blob *cur)
+static int put_blob(struct sgi_cs *cs, const struct sgi_blob *b, const struct sgi_blob *cur)
 {
 	if (!b)
 		return put_u8(cs, REF_NONE);
@@ -46,7 +46,7 @@ static int put_blob(struct sg_cs *cs, const struct sg_blob *b, const struct sg_b
 /* An id list travels as what changed (ids.c's diff: the leaves both
  * versions share are skipped), so adding a child to a group of 100k sends
  * one entry, not the list. */
-struct diffw { struct sg_cs *cs; uint32_t n; int pass; };
+struct diffw { struct sgi_cs *cs; uint32_t n; int pass; };
 static int diff_rm(void *arg, uint64_t key)
 {
 	struct diffw *d = arg;
@@ -64,7 +64,7 @@ static int diff_add(void *arg, uint32_t id, uint64_t key)
 	return put_u32(d->cs, id) | put(d->cs, &key, sizeof key);
 }
 
-static int put_ids(struct sg_cs *cs, const struct sg_ids *t, const struct sg_ids *cur)
+static int put_ids(struct sgi_cs *cs, const struct sgi_ids *t, const struct sgi_ids *cur)
 {
 	int pass;
 	if (!t)
@@ -77,14 +77,14 @@ static int put_ids(struct sg_cs *cs, const struct sg_ids *t, const struct sg_ids
 	for (pass = 0; pass < 2; pass++) {
 		struct diffw d = {cs, 0, pass};
 		size_t at = cs->len;
-		if (put_u32(cs, 0) || sg_ids_diff(cur, t, diff_rm, diff_add, &d) || cs->failed)
+		if (put_u32(cs, 0) || sgi_ids_diff(cur, t, diff_rm, diff_add, &d) || cs->failed)
 			return -1;
 		memcpy(cs->buf + at, &d.n, sizeof d.n);
 	}
 	return 0;
 }
 
-static int put_params(struct sg_cs *cs, const struct sg_params *p, const struct sg_params *cur)
+static int put_params(struct sgi_cs *cs, const struct sgi_params *p, const struct sgi_params *cur)
 {
 	if (!p)
 		return put_u8(cs, REF_NONE);
@@ -95,28 +95,28 @@ static int put_params(struct sg_cs *cs, const struct sg_params *p, const struct 
 
 /* A node's out-of-line block as a parameter block travels; its
  * callbacks' bytes are sent but never used (repl.c keeps the replica's). */
-static int put_node_ext(struct sg_cs *cs, const struct sg_node_ext *x, const struct sg_node_ext *cur)
+static int put_node_ext(struct sgi_cs *cs, const struct sgi_node_ext *x, const struct sgi_node_ext *cur)
 {
 	if (!x)
 		return put_u8(cs, REF_NONE);
 	if (x == cur)
 		return put_u8(cs, REF_SAME);
-	return put_u8(cs, REF_INLINE) | put(cs, x, sg_node_ext_desc.size);
+	return put_u8(cs, REF_INLINE) | put(cs, x, sgi_node_ext_desc.size);
 }
 
 /* The version's bytes, then each reference in its kind's order (kind.h). */
-static int put_body(struct sg_cs *cs, const struct sg_ver *v, const struct sg_ver *cur)
+static int put_body(struct sgi_cs *cs, const struct sgi_ver *v, const struct sgi_ver *cur)
 {
-	const struct sg_kind_desc *d = &sg_kinds[v->kind];
+	const struct sgi_kind_desc *d = &sgi_kinds[v->kind];
 	int r = put(cs, v, d->size), i;
 	for (i = 0; i < d->nrefs; i++) {
-		const struct sg_ref_field *f = &d->refs[i];
-		const void *x = sg_ref_get(v, f), *c = cur ? sg_ref_get(cur, f) : NULL;
-		if (f->type == SG_REF_BLOB)
+		const struct sgi_ref_field *f = &d->refs[i];
+		const void *x = sgi_ref_get(v, f), *c = cur ? sgi_ref_get(cur, f) : NULL;
+		if (f->type == SGI_REF_BLOB)
 			r |= put_blob(cs, x, c);
-		else if (f->type == SG_REF_PARAMS)
+		else if (f->type == SGI_REF_PARAMS)
 			r |= put_params(cs, x, c);
-		else if (f->type == SG_REF_NODE_EXT)
+		else if (f->type == SGI_REF_NODE_EXT)
 			r |= put_node_ext(cs, x, c);
 		else
 			r |= put_ids(cs, x, c);
@@ -124,32 +124,32 @@ static int put_body(struct sg_cs *cs, const struct sg_ver *v, const struct sg_ve
 	return r;
 }
 
-static void cs_begin(struct sg_cs *cs, int committed)
+static void cs_begin(struct sgi_cs *cs, int committed)
 {
-	sg_cs_free(cs);
+	sgi_cs_free(cs);
 	cs->committed = committed;
 	put_u32(cs, CS_MAGIC);
 	put_u32(cs, (uint32_t)committed);
 	put_u32(cs, 0);
 }
 
-static void cs_count(struct sg_cs *cs, uint32_t n)
+static void cs_count(struct sgi_cs *cs, uint32_t n)
 {
 	if (!cs->failed)
 		memcpy(cs->buf + 8, &n, sizeof n);
 }
 
-int sg_cs_encode_commit(struct sg_txn *tx, struct sg_cs *cs)
+int sgi_cs_encode_commit(struct sgi_txn *tx, struct sgi_cs *cs)
 {
 	uint32_t n = 0;
 	size_t i;
 	cs_begin(cs, 1);
 	for (i = 0; i < tx->n; i++) {
-		struct sg_slot *sl = sg_pool_slot(&tx->s->pools[tx->t[i].kind], tx->t[i].idx);
-		const struct sg_ver *v = sl->pending;
-		const struct sg_ver *cur =
+		struct sgi_slot *sl = sgi_pool_slot(&tx->s->pools[tx->t[i].kind], tx->t[i].idx);
+		const struct sgi_ver *v = sl->pending;
+		const struct sgi_ver *cur =
 			sl->created ? NULL
-			            : atomic_load_explicit(sg_pool_head(&tx->s->pools[tx->t[i].kind], tx->t[i].idx),
+			            : atomic_load_explicit(sgi_pool_head(&tx->s->pools[tx->t[i].kind], tx->t[i].idx),
 			                                   memory_order_relaxed);
 		if (!v)
 			continue;
@@ -171,13 +171,13 @@ int sg_cs_encode_commit(struct sg_txn *tx, struct sg_cs *cs)
 /* An aborted transaction changed one thing other processes must know: the
  * generations of the slots it created and gave back.  Burnt generations
  * keep a handle from an aborted transaction stale on every replica. */
-void sg_cs_encode_abort(struct sg_txn *tx, struct sg_cs *cs)
+void sgi_cs_encode_abort(struct sgi_txn *tx, struct sgi_cs *cs)
 {
 	uint32_t n = 0;
 	size_t i;
 	cs_begin(cs, 0);
 	for (i = 0; i < tx->n; i++) {
-		struct sg_slot *sl = sg_pool_slot(&tx->s->pools[tx->t[i].kind], tx->t[i].idx);
+		struct sgi_slot *sl = sgi_pool_slot(&tx->s->pools[tx->t[i].kind], tx->t[i].idx);
 		if (!sl->created)
 			continue;
 		put_u8(cs, tx->t[i].kind);
@@ -191,12 +191,12 @@ void sg_cs_encode_abort(struct sg_txn *tx, struct sg_cs *cs)
 	}
 	cs_count(cs, n);
 	if (!n)
-		sg_cs_free(cs);
+		sgi_cs_free(cs);
 }
 
-void sg_cs_free(struct sg_cs *cs)
+void sgi_cs_free(struct sgi_cs *cs)
 {
-	sg_free(cs->buf);
+	sgi_free(cs->buf);
 	memset(cs, 0, sizeof *cs);
 }
 

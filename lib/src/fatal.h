@@ -7,10 +7,10 @@
  * Included by the backends too (variants/), which have no other
  * dependency on the core.
  */
-#ifndef SG_FATAL_H
-#define SG_FATAL_H
+#ifndef SGI_FATAL_H
+#define SGI_FATAL_H
 
 /* Writes "sg: <what>" to stderr and aborts (a core dump shows where). */
-_Noreturn void sg_fatal(const char *what);
+_Noreturn void sgi_fatal(const char *what);
 
 #endif

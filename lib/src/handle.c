@@ -4,34 +4,34 @@
 #include "kind.h"
 #include "write.h"
 
-sg_status sg_w_check(struct sg_txn *tx, int kind, uint64_t h, const char *fn, uint32_t *idx)
+sg_status sgi_w_check(struct sgi_txn *tx, int kind, uint64_t h, const char *fn, uint32_t *idx)
 {
-	struct sg_pool *p = &tx->s->pools[kind];
-	uint32_t i = sg_handle_idx(h);
-	struct sg_slot *sl;
+	struct sgi_pool *p = &tx->s->pools[kind];
+	uint32_t i = sgi_handle_idx(h);
+	struct sgi_slot *sl;
 	if (h == 0)
-		return sg_err(SG_ESTALE, "%s: null %s handle", fn, sg_kinds[kind].name);
+		return sgi_err(SG_ESTALE, "%s: null %s handle", fn, sgi_kinds[kind].name);
 	if (i >= p->used)
-		return sg_err(SG_ESTALE, "%s: %s handle names no slot", fn, sg_kinds[kind].name);
-	sl = sg_pool_slot(p, i);
+		return sgi_err(SG_ESTALE, "%s: %s handle names no slot", fn, sgi_kinds[kind].name);
+	sl = sgi_pool_slot(p, i);
 	/* Relaxed: only writers store generations, and we hold the write lock. */
-	if (!sl->live || atomic_load_explicit(&sl->gen, memory_order_relaxed) != sg_handle_gen(h))
-		return sg_err(SG_ESTALE, "%s: %s was destroyed", fn, sg_kinds[kind].name);
+	if (!sl->live || atomic_load_explicit(&sl->gen, memory_order_relaxed) != sgi_handle_gen(h))
+		return sgi_err(SG_ESTALE, "%s: %s was destroyed", fn, sgi_kinds[kind].name);
 	*idx = i;
 	return SG_OK;
 }
 
-uint64_t sg_w_handle(struct sg_txn *tx, int kind, uint32_t idx)
+uint64_t sgi_w_handle(struct sgi_txn *tx, int kind, uint32_t idx)
 {
-	struct sg_slot *sl = sg_pool_slot(&tx->s->pools[kind], idx);
-	return sg_handle_make(idx, atomic_load_explicit(&sl->gen, memory_order_relaxed));
+	struct sgi_slot *sl = sgi_pool_slot(&tx->s->pools[kind], idx);
+	return sgi_handle_make(idx, atomic_load_explicit(&sl->gen, memory_order_relaxed));
 }
 
-sg_status sg_r_check(const struct sg_ver *v, int kind, uint64_t h, const char *fn)
+sg_status sgi_r_check(const struct sgi_ver *v, int kind, uint64_t h, const char *fn)
 {
 	if (h == 0)
-		return sg_err(SG_ESTALE, "%s: null %s handle", fn, sg_kinds[kind].name);
-	if (!v || v->dead || v->gen != sg_handle_gen(h))
-		return sg_err(SG_ESTALE, "%s: %s handle is stale or invalid", fn, sg_kinds[kind].name);
+		return sgi_err(SG_ESTALE, "%s: null %s handle", fn, sgi_kinds[kind].name);
+	if (!v || v->dead || v->gen != sgi_handle_gen(h))
+		return sgi_err(SG_ESTALE, "%s: %s handle is stale or invalid", fn, sgi_kinds[kind].name);
 	return SG_OK;
 }

@@ -6,8 +6,8 @@
  * time the slot is handed out again, so a handle to a destroyed object
  * never matches its slot's next tenant and answers SG_ESTALE (sg/scene.h).
  */
-#ifndef SG_HANDLE_H
-#define SG_HANDLE_H
+#ifndef SGI_HANDLE_H
+#define SGI_HANDLE_H
 
 #include <stdint.h>
 
@@ -15,12 +15,12 @@
 
 /* Encoding: low 32 bits slot+1, high 32 bits generation, so that the
  * all-zero handle is the null one. */
-static inline uint64_t sg_handle_make(uint32_t idx, uint32_t gen)
+static inline uint64_t sgi_handle_make(uint32_t idx, uint32_t gen)
 {
 	return ((uint64_t)gen << 32) | (uint64_t)(idx + 1);
 }
-static inline uint32_t sg_handle_idx(uint64_t h) { return (uint32_t)h - 1; }
-static inline uint32_t sg_handle_gen(uint64_t h) { return (uint32_t)(h >> 32); }
+static inline uint32_t sgi_handle_idx(uint64_t h) { return (uint32_t)h - 1; }
+static inline uint32_t sgi_handle_gen(uint64_t h) { return (uint32_t)(h >> 32); }
 
 /* The generation a slot takes when handed out again (pool.c): the scene's
  * tag (high 8 bits, never 0) and a reuse count (low 24).  A handle from
@@ -28,23 +28,23 @@ static inline uint32_t sg_handle_gen(uint64_t h) { return (uint32_t)(h >> 32); }
  * in the same slot (unless 256 scenes apart), and generation 0 — the
  * all-zero handle — never exists.  Replicas share a tag (repl.h), so their
  * handles are equal. */
-static inline uint32_t sg_handle_next_gen(uint32_t gen, uint8_t tag)
+static inline uint32_t sgi_handle_next_gen(uint32_t gen, uint8_t tag)
 {
 	return (uint32_t)tag << 24 | ((gen + 1) & 0xFFFFFFu);
 }
 
-struct sg_txn;
-struct sg_ver;
+struct sgi_txn;
+struct sgi_ver;
 
 /* Writer side: SG_OK and the slot if h names a live object of `kind` as
  * the open transaction sees it; SG_ESTALE with a message naming fn
  * otherwise. */
-sg_status sg_w_check(struct sg_txn *tx, int kind, uint64_t h, const char *fn, uint32_t *idx);
+sg_status sgi_w_check(struct sgi_txn *tx, int kind, uint64_t h, const char *fn, uint32_t *idx);
 /* The handle of slot idx's object as the transaction sees it. */
-uint64_t sg_w_handle(struct sg_txn *tx, int kind, uint32_t idx);
+uint64_t sgi_w_handle(struct sgi_txn *tx, int kind, uint32_t idx);
 
 /* Reader side: SG_OK if v — what a snapshot holds at h's slot, or NULL —
  * is the live object h names; SG_ESTALE with a message otherwise. */
-sg_status sg_r_check(const struct sg_ver *v, int kind, uint64_t h, const char *fn);
+sg_status sgi_r_check(const struct sgi_ver *v, int kind, uint64_t h, const char *fn);
 
 #endif

@@ -5,7 +5,7 @@
  * A list is an ordered sequence of (id, key) entries, keys increasing.
  * A key names one relation (a parent-child edge, a node-primitive use) and
  * both ends store it: the scene hands out keys from one counter that only
- * grows (sg_w_key), so appending in call order keeps a list sorted by key,
+ * grows (sgi_w_key), so appending in call order keeps a list sorted by key,
  * and removing an edge from a list of 100k is a search by the key that the
  * other end's — short — list holds, not a scan.
  *
@@ -21,7 +21,7 @@
  * Reclamation invariant (the argument that old versions stay readable):
  *   1. A node is immutable once it is reachable from a published version.
  *      Operations only write nodes they allocated in the same call, and the
- *      box pass (sg_ids_fix) only writes boxed nodes still marked stale,
+ *      box pass (sgi_ids_fix) only writes boxed nodes still marked stale,
  *      which are exactly the ones made by the open transaction: the commit
  *      sums every children list it changed before it publishes (txn.c's
  *      propagate_bounds pushes each node whose list differs from its
@@ -49,18 +49,18 @@
 struct ebox { float min[3], max[3]; }; /* an entry's box; min > max: empty */
 
 /* Offsets from data (byte 12 of a node, which malloc aligns to 16). */
-#define IDS_HDR offsetof(struct sg_ids, data)
+#define IDS_HDR offsetof(struct sgi_ids, data)
 static size_t leaf_keys_off(uint32_t n) { return ((IDS_HDR + (size_t)n * 4 + 7) & ~(size_t)7) - IDS_HDR; }
 #define IDS_KIDS_OFF (((IDS_HDR + 7) & ~(size_t)7) - IDS_HDR)
 
-static uint64_t *keys(struct sg_ids *t)
+static uint64_t *keys(struct sgi_ids *t)
 {
-	return (uint64_t *)(t->data + (t->level ? IDS_KIDS_OFF + (size_t)t->n * sizeof(struct sg_ids *)
+	return (uint64_t *)(t->data + (t->level ? IDS_KIDS_OFF + (size_t)t->n * sizeof(struct sgi_ids *)
 	                                        : leaf_keys_off(t->n)));
 }
-static const uint64_t *ckeys(const struct sg_ids *t) { return keys((struct sg_ids *)t); }
-static uint32_t *ids(struct sg_ids *t) { return (uint32_t *)t->data; }
-static struct sg_ids **kids(const struct sg_ids *t) { return (struct sg_ids **)(t->data + IDS_KIDS_OFF); }
+static const uint64_t *ckeys(const struct sgi_ids *t) { return keys((struct sgi_ids *)t); }
+static uint32_t *ids(struct sgi_ids *t) { return (uint32_t *)t->data; }
+static struct sgi_ids **kids(const struct sgi_ids *t) { return (struct sgi_ids **)(t->data + IDS_KIDS_OFF); }
 /*
  * Boxed nodes (children lists) have, after the keys, the union of their
  * entries' boxes, then each entry's box — a leaf's child, an inner node's
@@ -72,47 +72,47 @@ static struct sg_ids **kids(const struct sg_ids *t) { return (struct sg_ids **)(
  * lists).
  */
 #define IDS_SMALL 8
-static int boxed(const struct sg_ids *t) { return (t->flags & SG_IDS_BOXED) != 0; }
-static int eboxed(const struct sg_ids *t) { return boxed(t) && (t->level || t->n > IDS_SMALL); }
-static struct sg_box *bbox(const struct sg_ids *t) { return (struct sg_box *)(ckeys(t) + t->n); }
-static struct ebox *eboxes(const struct sg_ids *t) { return (struct ebox *)(bbox(t) + 1); }
-static uint64_t *dirty(const struct sg_ids *t)
+static int boxed(const struct sgi_ids *t) { return (t->flags & SGI_IDS_BOXED) != 0; }
+static int eboxed(const struct sgi_ids *t) { return boxed(t) && (t->level || t->n > IDS_SMALL); }
+static struct sgi_box *bbox(const struct sgi_ids *t) { return (struct sgi_box *)(ckeys(t) + t->n); }
+static struct ebox *eboxes(const struct sgi_ids *t) { return (struct ebox *)(bbox(t) + 1); }
+static uint64_t *dirty(const struct sgi_ids *t)
 {
 	uintptr_t p = (uintptr_t)(eboxes(t) + t->n);
 	return (uint64_t *)((p + 7) & ~(uintptr_t)7);
 }
 static uint64_t all_bits(uint32_t n) { return n < 64 ? ((uint64_t)1 << n) - 1 : ~(uint64_t)0; }
 
-static struct sg_ids *node_new(uint8_t level, uint32_t n, uint8_t box)
+static struct sgi_ids *node_new(uint8_t level, uint32_t n, uint8_t box)
 {
-	size_t bytes = IDS_HDR + (level ? IDS_KIDS_OFF + (size_t)n * (sizeof(struct sg_ids *) + 8)
+	size_t bytes = IDS_HDR + (level ? IDS_KIDS_OFF + (size_t)n * (sizeof(struct sgi_ids *) + 8)
 	                                : leaf_keys_off(n) + (size_t)n * 8);
-	struct sg_ids *t;
+	struct sgi_ids *t;
 	if (box)
-		bytes += sizeof(struct sg_box);
+		bytes += sizeof(struct sgi_box);
 	if (box && (level || n > IDS_SMALL))
 		bytes += (size_t)n * sizeof(struct ebox) + 8 + 8;
-	if (!(t = sg_malloc(bytes)))
+	if (!(t = sgi_malloc(bytes)))
 		return NULL;
 	atomic_init(&t->refs, 1);
 	t->level = level;
-	t->flags = (uint8_t)(SG_IDS_STALE | (box ? SG_IDS_BOXED : 0));
+	t->flags = (uint8_t)(SGI_IDS_STALE | (box ? SGI_IDS_BOXED : 0));
 	t->n = (uint16_t)n;
 	t->total = 0;
 	if (box)
-		sg_box_empty(bbox(t));
+		sgi_box_empty(bbox(t));
 	if (eboxed(t))
 		*dirty(t) = 0;
 	return t;
 }
 
-const struct sg_box *sg_ids_box(const struct sg_ids *t) { return t && boxed(t) ? bbox(t) : NULL; }
+const struct sgi_box *sgi_ids_box(const struct sgi_ids *t) { return t && boxed(t) ? bbox(t) : NULL; }
 
-static uint8_t boxed_of(const struct sg_ids *t) { return (uint8_t)((t->flags & SG_IDS_BOXED) != 0); }
+static uint8_t boxed_of(const struct sgi_ids *t) { return (uint8_t)((t->flags & SGI_IDS_BOXED) != 0); }
 
 /* Entries [from, from + c) of src's boxes and dirty bits to [to, ...) of
  * dst's, if dst keeps them (from a small leaf: all to sum again). */
-static void box_copy(struct sg_ids *dst, uint32_t to, const struct sg_ids *src, uint32_t from, uint32_t c)
+static void box_copy(struct sgi_ids *dst, uint32_t to, const struct sgi_ids *src, uint32_t from, uint32_t c)
 {
 	if (!c || !eboxed(dst))
 		return;
@@ -126,30 +126,30 @@ static void box_copy(struct sg_ids *dst, uint32_t to, const struct sg_ids *src, 
 
 /* Copies leaf entries [from, from + c) of src to [to, ...) of dst, boxes
  * and dirty bits included. */
-static void leaf_copy(struct sg_ids *dst, uint32_t to, const struct sg_ids *src, uint32_t from, uint32_t c)
+static void leaf_copy(struct sgi_ids *dst, uint32_t to, const struct sgi_ids *src, uint32_t from, uint32_t c)
 {
 	if (!c)
 		return;
-	memcpy(ids(dst) + to, sg_ids_leaf(src) + from, c * sizeof(uint32_t));
+	memcpy(ids(dst) + to, sgi_ids_leaf(src) + from, c * sizeof(uint32_t));
 	memcpy(keys(dst) + to, ckeys(src) + from, c * sizeof(uint64_t));
 	box_copy(dst, to, src, from, c);
 }
 
-static void mark(struct sg_ids *t, uint32_t i)
+static void mark(struct sgi_ids *t, uint32_t i)
 {
 	if (eboxed(t))
 		*dirty(t) |= (uint64_t)1 << i;
 }
 
-struct sg_ids *sg_ids_ref(const struct sg_ids *t)
+struct sgi_ids *sgi_ids_ref(const struct sgi_ids *t)
 {
 	/* Relaxed: the caller holds a reference, so t cannot die. */
 	if (t)
-		atomic_fetch_add_explicit(&((struct sg_ids *)t)->refs, 1, memory_order_relaxed);
-	return (struct sg_ids *)t;
+		atomic_fetch_add_explicit(&((struct sgi_ids *)t)->refs, 1, memory_order_relaxed);
+	return (struct sgi_ids *)t;
 }
 
-void sg_ids_unref(struct sg_ids *t)
+void sgi_ids_unref(struct sgi_ids *t)
 {
 	uint32_t i;
 	/* acq_rel: the last holder sees every other holder's reads done. */
@@ -157,20 +157,20 @@ void sg_ids_unref(struct sg_ids *t)
 		return;
 	if (t->level)
 		for (i = 0; i < t->n; i++)
-			sg_ids_unref(kids(t)[i]);
-	sg_free(t);
+			sgi_ids_unref(kids(t)[i]);
+	sgi_free(t);
 }
 
 /* An inner node like t with subtree i replaced by k (n kids), or with k
  * appended (n + 1); references taken on the shared subtrees, k's given. */
-static struct sg_ids *inner_with(const struct sg_ids *t, uint32_t i, struct sg_ids *k, uint32_t n)
+static struct sgi_ids *inner_with(const struct sgi_ids *t, uint32_t i, struct sgi_ids *k, uint32_t n)
 {
-	struct sg_ids *c = node_new(t->level, n, boxed_of(t));
+	struct sgi_ids *c = node_new(t->level, n, boxed_of(t));
 	uint32_t j, m = t->n;
 	if (!c)
 		return NULL;
 	for (j = 0; j < m && j < n; j++) {
-		kids(c)[j] = j == i ? k : sg_ids_ref(kids(t)[j]);
+		kids(c)[j] = j == i ? k : sgi_ids_ref(kids(t)[j]);
 		keys(c)[j] = ckeys(t)[j];
 		c->total += kids(c)[j]->total;
 	}
@@ -186,9 +186,9 @@ static struct sg_ids *inner_with(const struct sg_ids *t, uint32_t i, struct sg_i
 }
 
 /* ------------------------------------------------------------- append */
-static struct sg_ids *leaf_one(uint32_t id, uint64_t key, uint8_t boxed)
+static struct sgi_ids *leaf_one(uint32_t id, uint64_t key, uint8_t boxed)
 {
-	struct sg_ids *c = node_new(0, 1, boxed);
+	struct sgi_ids *c = node_new(0, 1, boxed);
 	if (!c)
 		return NULL;
 	ids(c)[0] = id;
@@ -200,16 +200,16 @@ static struct sg_ids *leaf_one(uint32_t id, uint64_t key, uint8_t boxed)
 
 /* *out: t's new version (a reference), *split: a new right sibling at t's
  * level when t had no room (then *out is t itself). */
-static int app(const struct sg_ids *t, uint32_t id, uint64_t key, struct sg_ids **out, struct sg_ids **split)
+static int app(const struct sgi_ids *t, uint32_t id, uint64_t key, struct sgi_ids **out, struct sgi_ids **split)
 {
-	struct sg_ids *k, *s, *c;
+	struct sgi_ids *k, *s, *c;
 	*split = NULL;
 	if (t->level == 0) {
 		uint32_t n = t->n;
 		if (n == IDS_LEAF) {
 			if (!(c = leaf_one(id, key, boxed_of(t))))
 				return -1;
-			*out = sg_ids_ref(t);
+			*out = sgi_ids_ref(t);
 			*split = c;
 			return 0;
 		}
@@ -228,26 +228,26 @@ static int app(const struct sg_ids *t, uint32_t id, uint64_t key, struct sg_ids 
 	if (!s) {
 		c = inner_with(t, t->n - 1, k, t->n);
 	} else if (t->n < IDS_INNER) {
-		sg_ids_unref(k); /* t's own last subtree, unchanged */
+		sgi_ids_unref(k); /* t's own last subtree, unchanged */
 		if ((c = inner_with(t, t->n, s, t->n + 1)))
 			keys(c)[t->n] = key;
 		k = s;
 	} else {
-		sg_ids_unref(k);
+		sgi_ids_unref(k);
 		if (!(c = node_new(t->level, 1, boxed_of(t)))) {
-			sg_ids_unref(s);
+			sgi_ids_unref(s);
 			return -1;
 		}
 		kids(c)[0] = s;
 		keys(c)[0] = key;
 		c->total = s->total;
 		mark(c, 0);
-		*out = sg_ids_ref(t);
+		*out = sgi_ids_ref(t);
 		*split = c;
 		return 0;
 	}
 	if (!c) {
-		sg_ids_unref(k);
+		sgi_ids_unref(k);
 		return -1;
 	}
 	*out = c;
@@ -255,14 +255,14 @@ static int app(const struct sg_ids *t, uint32_t id, uint64_t key, struct sg_ids 
 }
 
 /* Bulk build of `n` entries, compact: leaves full, inner nodes full. */
-static struct sg_ids *build(const uint32_t *id, const uint64_t *key, uint32_t n, uint8_t boxed)
+static struct sgi_ids *build(const uint32_t *id, const uint64_t *key, uint32_t n, uint8_t boxed)
 {
-	struct sg_ids **lv, *root = NULL;
+	struct sgi_ids **lv, *root = NULL;
 	uint32_t m = (n + IDS_LEAF - 1) / IDS_LEAF, i, j;
 	uint8_t level = 0;
 	if (!n)
 		return NULL;
-	if (!(lv = sg_calloc(m, sizeof *lv)))
+	if (!(lv = sgi_calloc(m, sizeof *lv)))
 		return NULL;
 	for (i = 0; i < m; i++) {
 		uint32_t c = n - i * IDS_LEAF < IDS_LEAF ? n - i * IDS_LEAF : IDS_LEAF;
@@ -270,7 +270,7 @@ static struct sg_ids *build(const uint32_t *id, const uint64_t *key, uint32_t n,
 			goto fail;
 		memcpy(ids(lv[i]), id + (size_t)i * IDS_LEAF, c * sizeof *id);
 		memcpy(keys(lv[i]), key + (size_t)i * IDS_LEAF, c * sizeof *key);
-		if (eboxed(lv[i])) /* every entry summed again: rare (sg_ids_append) */
+		if (eboxed(lv[i])) /* every entry summed again: rare (sgi_ids_append) */
 			*dirty(lv[i]) = all_bits(c);
 		lv[i]->total = c;
 	}
@@ -279,11 +279,11 @@ static struct sg_ids *build(const uint32_t *id, const uint64_t *key, uint32_t n,
 		level++;
 		for (i = 0; i < up; i++) {
 			uint32_t c = m - i * IDS_INNER < IDS_INNER ? m - i * IDS_INNER : IDS_INNER;
-			struct sg_ids *p = node_new(level, c, boxed);
+			struct sgi_ids *p = node_new(level, c, boxed);
 			if (!p)
 				goto fail_up;
 			for (j = 0; j < c; j++) {
-				struct sg_ids *k = lv[i * IDS_INNER + j];
+				struct sgi_ids *k = lv[i * IDS_INNER + j];
 				kids(p)[j] = k;
 				keys(p)[j] = ckeys(k)[k->n - 1];
 				p->total += k->total;
@@ -295,58 +295,58 @@ static struct sg_ids *build(const uint32_t *id, const uint64_t *key, uint32_t n,
 			continue;
 		fail_up: /* below i: new parents; from i * IDS_INNER: unmoved subtrees */
 			for (j = 0; j < i; j++)
-				sg_ids_unref(lv[j]), lv[j] = NULL;
+				sgi_ids_unref(lv[j]), lv[j] = NULL;
 			for (j = i * IDS_INNER; j < m; j++)
-				sg_ids_unref(lv[j]), lv[j] = NULL;
+				sgi_ids_unref(lv[j]), lv[j] = NULL;
 			m = 0;
 			goto fail;
 		}
 		m = up;
 	}
 	root = lv[0];
-	sg_free(lv);
+	sgi_free(lv);
 	return root;
 fail:
 	for (i = 0; i < m; i++)
-		sg_ids_unref(lv[i]);
-	sg_free(lv);
+		sgi_ids_unref(lv[i]);
+	sgi_free(lv);
 	return NULL;
 }
 
-static int rebuild(const struct sg_ids *t, struct sg_ids **out)
+static int rebuild(const struct sgi_ids *t, struct sgi_ids **out)
 {
-	uint32_t n = sg_ids_count(t), i = 0, j;
-	uint32_t *id = sg_malloc((size_t)n * sizeof *id + 1);
-	uint64_t *key = sg_malloc((size_t)n * sizeof *key + 1);
-	struct sg_ids_it it;
-	const struct sg_ids *l;
+	uint32_t n = sgi_ids_count(t), i = 0, j;
+	uint32_t *id = sgi_malloc((size_t)n * sizeof *id + 1);
+	uint64_t *key = sgi_malloc((size_t)n * sizeof *key + 1);
+	struct sgi_ids_it it;
+	const struct sgi_ids *l;
 	int r = 0;
 	if (!id || !key) {
 		r = -1;
 		goto out;
 	}
-	sg_ids_it_init(&it, t);
-	while ((l = sg_ids_it_next(&it)))
+	sgi_ids_it_init(&it, t);
+	while ((l = sgi_ids_it_next(&it)))
 		for (j = 0; j < l->n; j++, i++) {
-			id[i] = sg_ids_leaf(l)[j];
+			id[i] = sgi_ids_leaf(l)[j];
 			key[i] = ckeys(l)[j];
 		}
 	if (!(*out = build(id, key, n, boxed_of(t))))
 		r = -1;
 out:
-	sg_free(id);
-	sg_free(key);
+	sgi_free(id);
+	sgi_free(key);
 	return r;
 }
 
 /* A new root over an append's two halves: the old tree nt and the split s,
  * whose first key is `key`.  Takes both references (dropped on failure). */
-static struct sg_ids *root_of_two(uint8_t level, uint8_t boxed, struct sg_ids *nt, struct sg_ids *s, uint64_t key)
+static struct sgi_ids *root_of_two(uint8_t level, uint8_t boxed, struct sgi_ids *nt, struct sgi_ids *s, uint64_t key)
 {
-	struct sg_ids *r = node_new(level, 2, boxed);
+	struct sgi_ids *r = node_new(level, 2, boxed);
 	if (!r) {
-		sg_ids_unref(nt);
-		sg_ids_unref(s);
+		sgi_ids_unref(nt);
+		sgi_ids_unref(s);
 		return NULL;
 	}
 	kids(r)[0] = nt;
@@ -359,9 +359,9 @@ static struct sg_ids *root_of_two(uint8_t level, uint8_t boxed, struct sg_ids *n
 	return r;
 }
 
-int sg_ids_append(const struct sg_ids *t, uint32_t id, uint64_t key, int boxed, struct sg_ids **out)
+int sgi_ids_append(const struct sgi_ids *t, uint32_t id, uint64_t key, int boxed, struct sgi_ids **out)
 {
-	struct sg_ids *nt, *s, *r;
+	struct sgi_ids *nt, *s, *r;
 	if (!t)
 		return (*out = leaf_one(id, key, (uint8_t)(boxed != 0))) ? 0 : -1;
 	if (app(t, id, key, &nt, &s))
@@ -370,11 +370,11 @@ int sg_ids_append(const struct sg_ids *t, uint32_t id, uint64_t key, int boxed, 
 		*out = nt;
 		return 0;
 	}
-	if (t->level + 1 >= SG_IDS_DEPTH) {
+	if (t->level + 1 >= SGI_IDS_DEPTH) {
 		/* Too tall after many removals: compact, then append. */
-		struct sg_ids *c;
-		sg_ids_unref(nt);
-		sg_ids_unref(s);
+		struct sgi_ids *c;
+		sgi_ids_unref(nt);
+		sgi_ids_unref(s);
 		if (rebuild(t, &c))
 			return -1;
 		r = NULL;
@@ -383,7 +383,7 @@ int sg_ids_append(const struct sg_ids *t, uint32_t id, uint64_t key, int boxed, 
 		} else if (s) { /* c was built full on its right edge */
 			r = root_of_two((uint8_t)(c->level + 1), boxed_of(t), nt, s, key);
 		}
-		sg_ids_unref(c);
+		sgi_ids_unref(c);
 		if (!r)
 			return -1;
 		*out = r;
@@ -412,10 +412,10 @@ static uint32_t lower(const uint64_t *k, uint32_t n, uint64_t key)
 
 /* *out: t's new version without `key` (remove) or with the path to it
  * copied (touch); NULL when removal empties t.  1: no such key. */
-static int edit(const struct sg_ids *t, uint64_t key, int remove, struct sg_ids **out)
+static int edit(const struct sgi_ids *t, uint64_t key, int remove, struct sgi_ids **out)
 {
 	uint32_t i = lower(ckeys(t), t->n, key), n = t->n;
-	struct sg_ids *k, *c;
+	struct sgi_ids *k, *c;
 	int r;
 	if (i == n)
 		return 1;
@@ -451,7 +451,7 @@ static int edit(const struct sg_ids *t, uint64_t key, int remove, struct sg_ids 
 		for (j = 0; j < n; j++) {
 			if (j == i)
 				continue;
-			kids(c)[o] = sg_ids_ref(kids(t)[j]);
+			kids(c)[o] = sgi_ids_ref(kids(t)[j]);
 			keys(c)[o] = ckeys(t)[j];
 			c->total += kids(c)[o]->total;
 			o++;
@@ -460,16 +460,16 @@ static int edit(const struct sg_ids *t, uint64_t key, int remove, struct sg_ids 
 		box_copy(c, i, t, i + 1, n - i - 1);
 	}
 	if (!c) {
-		sg_ids_unref(k);
+		sgi_ids_unref(k);
 		return -1;
 	}
 	*out = c;
 	return 0;
 }
 
-int sg_ids_remove(const struct sg_ids *t, uint64_t key, struct sg_ids **out)
+int sgi_ids_remove(const struct sgi_ids *t, uint64_t key, struct sgi_ids **out)
 {
-	struct sg_ids *r;
+	struct sgi_ids *r;
 	int e;
 	if (!t)
 		return 1;
@@ -477,21 +477,21 @@ int sg_ids_remove(const struct sg_ids *t, uint64_t key, struct sg_ids **out)
 		return e;
 	/* An inner root of one subtree is that subtree. */
 	while (r && r->level && r->n == 1) {
-		struct sg_ids *k = sg_ids_ref(kids(r)[0]);
-		sg_ids_unref(r);
+		struct sgi_ids *k = sgi_ids_ref(kids(r)[0]);
+		sgi_ids_unref(r);
 		r = k;
 	}
 	*out = r;
 	return 0;
 }
 
-int sg_ids_touch(const struct sg_ids *t, uint64_t key, struct sg_ids **out)
+int sgi_ids_touch(const struct sgi_ids *t, uint64_t key, struct sgi_ids **out)
 {
 	return t ? edit(t, key, 0, out) : 1;
 }
 
 /* ------------------------------------------------------------ reading */
-void sg_ids_it_init(struct sg_ids_it *it, const struct sg_ids *t)
+void sgi_ids_it_init(struct sgi_ids_it *it, const struct sgi_ids *t)
 {
 	it->d = t ? 0 : -1;
 	if (t) {
@@ -500,10 +500,10 @@ void sg_ids_it_init(struct sg_ids_it *it, const struct sg_ids *t)
 	}
 }
 
-const struct sg_ids *sg_ids_it_next(struct sg_ids_it *it)
+const struct sgi_ids *sgi_ids_it_next(struct sgi_ids_it *it)
 {
 	while (it->d >= 0) {
-		const struct sg_ids *t = it->st[it->d];
+		const struct sgi_ids *t = it->st[it->d];
 		if (t->level == 0) {
 			it->d--;
 			return t;
@@ -518,17 +518,17 @@ const struct sg_ids *sg_ids_it_next(struct sg_ids_it *it)
 	return NULL;
 }
 
-const uint64_t *sg_ids_leaf_keys(const struct sg_ids *leaf) { return ckeys(leaf); }
+const uint64_t *sgi_ids_leaf_keys(const struct sgi_ids *leaf) { return ckeys(leaf); }
 
-int sg_ids_find(const struct sg_ids *t, uint32_t id, uint64_t *key)
+int sgi_ids_find(const struct sgi_ids *t, uint32_t id, uint64_t *key)
 {
-	struct sg_ids_it it;
-	const struct sg_ids *l;
+	struct sgi_ids_it it;
+	const struct sgi_ids *l;
 	uint32_t i;
-	sg_ids_it_init(&it, t);
-	while ((l = sg_ids_it_next(&it)))
+	sgi_ids_it_init(&it, t);
+	while ((l = sgi_ids_it_next(&it)))
 		for (i = 0; i < l->n; i++)
-			if (sg_ids_leaf(l)[i] == id) {
+			if (sgi_ids_leaf(l)[i] == id) {
 				if (key)
 					*key = ckeys(l)[i];
 				return 1;
@@ -536,7 +536,7 @@ int sg_ids_find(const struct sg_ids *t, uint32_t id, uint64_t *key)
 	return 0;
 }
 
-int sg_ids_find_key(const struct sg_ids *t, uint64_t key, uint32_t *id)
+int sgi_ids_find_key(const struct sgi_ids *t, uint64_t key, uint32_t *id)
 {
 	while (t) {
 		uint32_t i = lower(ckeys(t), t->n, key);
@@ -546,7 +546,7 @@ int sg_ids_find_key(const struct sg_ids *t, uint64_t key, uint32_t *id)
 			if (ckeys(t)[i] != key)
 				return 0;
 			if (id)
-				*id = sg_ids_leaf(t)[i];
+				*id = sgi_ids_leaf(t)[i];
 			return 1;
 		}
 		t = kids(t)[i];
@@ -554,30 +554,30 @@ int sg_ids_find_key(const struct sg_ids *t, uint64_t key, uint32_t *id)
 	return 0;
 }
 
-uint32_t sg_ids_at(const struct sg_ids *t, uint32_t i)
+uint32_t sgi_ids_at(const struct sgi_ids *t, uint32_t i)
 {
 	while (t && t->level) {
 		uint32_t j;
 		for (j = 0; j < t->n && i >= kids(t)[j]->total; j++)
 			i -= kids(t)[j]->total;
 		if (j == t->n)
-			return SG_NIL;
+			return SGI_NIL;
 		t = kids(t)[j];
 	}
-	return t && i < t->n ? sg_ids_leaf(t)[i] : SG_NIL;
+	return t && i < t->n ? sgi_ids_leaf(t)[i] : SGI_NIL;
 }
 
-uint64_t sg_ids_last_key(const struct sg_ids *t) { return t ? ckeys(t)[t->n - 1] : 0; }
+uint64_t sgi_ids_last_key(const struct sgi_ids *t) { return t ? ckeys(t)[t->n - 1] : 0; }
 
 /* --------------------------------------------------------------- boxes */
-void sg_ids_fix(struct sg_ids *t, sg_ids_box_fn fn, void *arg)
+void sgi_ids_fix(struct sgi_ids *t, sgi_ids_box_fn fn, void *arg)
 {
-	struct sg_box *u;
+	struct sgi_box *u;
 	uint32_t i;
-	if (!t || !(t->flags & SG_IDS_STALE) || !boxed(t))
+	if (!t || !(t->flags & SGI_IDS_STALE) || !boxed(t))
 		return;
 	u = bbox(t);
-	sg_box_empty(u);
+	sgi_box_empty(u);
 	if (!eboxed(t)) { /* a small leaf: all of it */
 		for (i = 0; i < t->n; i++)
 			fn(arg, ids(t)[i], u);
@@ -589,12 +589,12 @@ void sg_ids_fix(struct sg_ids *t, sg_ids_box_fn fn, void *arg)
 		for (i = 0; i < t->n; i++) {
 			struct ebox *e = &eboxes(t)[i];
 			if (m >> i & 1) {
-				struct sg_box b;
+				struct sgi_box b;
 				if (t->level) {
-					sg_ids_fix(kids(t)[i], fn, arg);
+					sgi_ids_fix(kids(t)[i], fn, arg);
 					b = *bbox(kids(t)[i]);
 				} else {
-					sg_box_empty(&b);
+					sgi_box_empty(&b);
 					fn(arg, ids(t)[i], &b);
 				}
 				memcpy(e->min, b.min, sizeof e->min);
@@ -603,38 +603,38 @@ void sg_ids_fix(struct sg_ids *t, sg_ids_box_fn fn, void *arg)
 					e->min[0] = 1, e->max[0] = 0;
 			}
 			if (e->min[0] <= e->max[0]) {
-				sg_box_add_point(u, e->min);
-				sg_box_add_point(u, e->max);
+				sgi_box_add_point(u, e->min);
+				sgi_box_add_point(u, e->max);
 			}
 		}
 		*dirty(t) = 0;
 	}
-	t->flags &= (uint8_t)~SG_IDS_STALE;
+	t->flags &= (uint8_t)~SGI_IDS_STALE;
 }
 
 /* ---------------------------------------------------------------- diff */
-int sg_ids_diff(const struct sg_ids *from, const struct sg_ids *to, sg_ids_rm_fn rm, sg_ids_add_fn add, void *arg)
+int sgi_ids_diff(const struct sgi_ids *from, const struct sgi_ids *to, sgi_ids_rm_fn rm, sgi_ids_add_fn add, void *arg)
 {
-	struct sg_ids_it ia, ib;
-	const struct sg_ids *a, *b;
+	struct sgi_ids_it ia, ib;
+	const struct sgi_ids *a, *b;
 	uint32_t i = 0, j = 0;
-	sg_ids_it_init(&ia, from);
-	sg_ids_it_init(&ib, to);
-	a = sg_ids_it_next(&ia);
-	b = sg_ids_it_next(&ib);
+	sgi_ids_it_init(&ia, from);
+	sgi_ids_it_init(&ib, to);
+	a = sgi_ids_it_next(&ia);
+	b = sgi_ids_it_next(&ib);
 	while (a || b) {
 		if (a && b && a == b && !i && !j) { /* shared leaf: nothing changed here */
-			a = sg_ids_it_next(&ia);
-			b = sg_ids_it_next(&ib);
+			a = sgi_ids_it_next(&ia);
+			b = sgi_ids_it_next(&ib);
 			continue;
 		}
 		if (a && i == a->n) {
-			a = sg_ids_it_next(&ia);
+			a = sgi_ids_it_next(&ia);
 			i = 0;
 			continue;
 		}
 		if (b && j == b->n) {
-			b = sg_ids_it_next(&ib);
+			b = sgi_ids_it_next(&ib);
 			j = 0;
 			continue;
 		}
@@ -643,7 +643,7 @@ int sg_ids_diff(const struct sg_ids *from, const struct sg_ids *to, sg_ids_rm_fn
 				return -1;
 			i++;
 		} else if (b && (!a || ckeys(b)[j] < ckeys(a)[i])) {
-			if (add(arg, sg_ids_leaf(b)[j], ckeys(b)[j]))
+			if (add(arg, sgi_ids_leaf(b)[j], ckeys(b)[j]))
 				return -1;
 			j++;
 		} else {

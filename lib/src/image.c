@@ -20,13 +20,13 @@
 
 #include <spng.h>
 
-#include "internal.h" /* sg_err: the message behind every failing status */
+#include "internal.h" /* sgi_err: the message behind every failing status */
 
-/* sg_err keeping errno: sg_image_write_png's caller reads it. */
+/* sgi_err keeping errno: sg_image_write_png's caller reads it. */
 static sg_status fail(sg_status code, const char *fn, const char *why)
 {
 	int e = errno;
-	sg_err(code, "%s: %s", fn, why);
+	sgi_err(code, "%s: %s", fn, why);
 	errno = e;
 	return code;
 }

@@ -3,18 +3,22 @@
  *
  * Identity and state are apart (see sync.h for the full argument):
  *
- *   struct sg_slot   identity: preallocated in pools, never moves, never
+ *   struct sgi_slot  identity: preallocated in pools, never moves, never
  *                    freed before the scene.  A handle names a slot and a
  *                    generation.
- *   struct sg_ver    state: an immutable version, newest first in a chain
+ *   struct sgi_ver   state: an immutable version, newest first in a chain
  *                    hung from the slot's head, tagged with the commit
  *                    number (seq) that published it.
+ *
+ * Names: sg_ and SG_ are the API (lib/include/sg/, exported); everything
+ * of the library's inside is sgi_ and SGI_, so that a reader of any file
+ * sees at a glance what a user can call.
  *
  * Writer-private fields (marked W) are touched only under the write lock.
  * Fields marked R are read by readers and written only before publication.
  */
-#ifndef SG_INTERNAL_H
-#define SG_INTERNAL_H
+#ifndef SGI_INTERNAL_H
+#define SGI_INTERNAL_H
 
 #include <pthread.h>
 #include <stdarg.h>
@@ -31,19 +35,19 @@
 /* ---------------------------------------------------------- allocation */
 /* Every allocation of the library goes through these (alloc.c), so that a
  * test build can fail the N-th one. */
-void *sg_malloc(size_t n);
-void *sg_calloc(size_t m, size_t n);
-/* n bytes starting on a cache line (freed with sg_free). */
-void *sg_malloc_lines(size_t n);
-void *sg_realloc(void *p, size_t n);
-void sg_free(void *p);
+void *sgi_malloc(size_t n);
+void *sgi_calloc(size_t m, size_t n);
+/* n bytes starting on a cache line (freed with sgi_free). */
+void *sgi_malloc_lines(size_t n);
+void *sgi_realloc(void *p, size_t n);
+void sgi_free(void *p);
 
 /* -------------------------------------------------------------- errors */
 /* Records a detailed message for sg_errmsg() and returns code. */
-sg_status sg_err(sg_status code, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+sg_status sgi_err(sg_status code, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 /* Sets this thread's message to one another thread recorded (whole, as
  * sg_errmsg() gave it there) and returns code: a wall's tile threads. */
-sg_status sg_err_relay(sg_status code, const char *msg);
+sg_status sgi_err_relay(sg_status code, const char *msg);
 
 /* -------------------------------------------------- blobs (heavy data) */
 /*
@@ -52,7 +56,7 @@ sg_status sg_err_relay(sg_status code, const char *msg);
  * Refcounts are atomic because the reclaimer thread drops references while
  * writers take them.
  */
-struct sg_blob {
+struct sgi_blob {
 	_Atomic uint32_t refs;
 	uint32_t count; /* elements */
 	uint32_t elem;  /* bytes per element */
@@ -62,17 +66,17 @@ struct sg_blob {
 	_Alignas(16) unsigned char inline_data[]; /* copied data lives here */
 };
 
-struct sg_blob *sg_blob_copy(const void *data, uint32_t count, uint32_t elem);
-struct sg_blob *sg_blob_borrow(const void *data, uint32_t count, uint32_t elem, sg_free_fn fn,
+struct sgi_blob *sgi_blob_copy(const void *data, uint32_t count, uint32_t elem);
+struct sgi_blob *sgi_blob_borrow(const void *data, uint32_t count, uint32_t elem, sg_free_fn fn,
                                void *arg);
-static inline struct sg_blob *sg_blob_ref(struct sg_blob *b)
+static inline struct sgi_blob *sgi_blob_ref(struct sgi_blob *b)
 {
 	/* Relaxed: the caller already holds a reference, so b cannot die. */
 	if (b)
 		atomic_fetch_add_explicit(&b->refs, 1, memory_order_relaxed);
 	return b;
 }
-void sg_blob_unref(struct sg_blob *b);
+void sgi_blob_unref(struct sgi_blob *b);
 
 /* ------------------------------------------------ id lists (ids.c) */
 /*
@@ -81,14 +85,14 @@ void sg_blob_unref(struct sg_blob *b);
  * them.  Versions share them; an edit copies one path.  NULL is the empty
  * list.  ids.c has the shape and the reclamation argument.
  */
-struct sg_box { float min[3], max[3]; int empty; };
+struct sgi_box { float min[3], max[3]; int empty; };
 
-#define SG_IDS_DEPTH 10 /* levels at most (ids.c compacts before more) */
-struct sg_ids {
+#define SGI_IDS_DEPTH 10 /* levels at most (ids.c compacts before more) */
+struct sgi_ids {
 	_Atomic uint32_t refs;
 	uint8_t level;     /* 0: a leaf of ids */
-	uint8_t flags;     /* SG_IDS_STALE: box not summed yet (only nodes an
-	                      open transaction made); SG_IDS_BOXED: sums boxes */
+	uint8_t flags;     /* SGI_IDS_STALE: box not summed yet (only nodes an
+	                      open transaction made); SGI_IDS_BOXED: sums boxes */
 	uint16_t n;        /* entries here: ids (leaf) or subtrees */
 	uint32_t total;    /* ids in this subtree */
 	/* A leaf's uint32 ids[n] right after the 12-byte header, then
@@ -99,67 +103,67 @@ struct sg_ids {
 	 * malloc chunk instead of 48. */
 	_Alignas(4) unsigned char data[];
 };
-enum { SG_IDS_STALE = 1, SG_IDS_BOXED = 2 };
+enum { SGI_IDS_STALE = 1, SGI_IDS_BOXED = 2 };
 
-struct sg_ids *sg_ids_ref(const struct sg_ids *t);
-void sg_ids_unref(struct sg_ids *t);
-static inline uint32_t sg_ids_count(const struct sg_ids *t) { return t ? t->total : 0; }
-static inline const uint32_t *sg_ids_leaf(const struct sg_ids *leaf) { return (const uint32_t *)leaf->data; }
-const uint64_t *sg_ids_leaf_keys(const struct sg_ids *leaf);
+struct sgi_ids *sgi_ids_ref(const struct sgi_ids *t);
+void sgi_ids_unref(struct sgi_ids *t);
+static inline uint32_t sgi_ids_count(const struct sgi_ids *t) { return t ? t->total : 0; }
+static inline const uint32_t *sgi_ids_leaf(const struct sgi_ids *leaf) { return (const uint32_t *)leaf->data; }
+const uint64_t *sgi_ids_leaf_keys(const struct sgi_ids *leaf);
 /* New lists in *out (NULL: empty); 0, -1 when out of memory, 1 when key
  * is not there (remove, touch).  The source list is unchanged.  append
  * wants a key above every key of the list (boxed: a new list sums its
  * entries' boxes, as children lists do); touch marks the entry for the box
  * pass to sum again, copying the path to it. */
-int sg_ids_append(const struct sg_ids *t, uint32_t id, uint64_t key, int boxed, struct sg_ids **out);
-int sg_ids_remove(const struct sg_ids *t, uint64_t key, struct sg_ids **out);
-int sg_ids_touch(const struct sg_ids *t, uint64_t key, struct sg_ids **out);
+int sgi_ids_append(const struct sgi_ids *t, uint32_t id, uint64_t key, int boxed, struct sgi_ids **out);
+int sgi_ids_remove(const struct sgi_ids *t, uint64_t key, struct sgi_ids **out);
+int sgi_ids_touch(const struct sgi_ids *t, uint64_t key, struct sgi_ids **out);
 /* Linear: the first entry naming id (for short lists: the other end of a
  * relation is searched by key). */
-int sg_ids_find(const struct sg_ids *t, uint32_t id, uint64_t *key);
+int sgi_ids_find(const struct sgi_ids *t, uint32_t id, uint64_t *key);
 /* Logarithmic, by key. */
-int sg_ids_find_key(const struct sg_ids *t, uint64_t key, uint32_t *id);
-uint32_t sg_ids_at(const struct sg_ids *t, uint32_t i); /* SG_NIL past the end */
-uint64_t sg_ids_last_key(const struct sg_ids *t);
+int sgi_ids_find_key(const struct sgi_ids *t, uint64_t key, uint32_t *id);
+uint32_t sgi_ids_at(const struct sgi_ids *t, uint32_t i); /* SGI_NIL past the end */
+uint64_t sgi_ids_last_key(const struct sgi_ids *t);
 
 /* Leaves in order: contiguous runs of ids for loops. */
-struct sg_ids_it {
-	const struct sg_ids *st[SG_IDS_DEPTH + 1];
-	uint16_t at[SG_IDS_DEPTH + 1];
+struct sgi_ids_it {
+	const struct sgi_ids *st[SGI_IDS_DEPTH + 1];
+	uint16_t at[SGI_IDS_DEPTH + 1];
 	int d;
 };
-void sg_ids_it_init(struct sg_ids_it *it, const struct sg_ids *t);
-const struct sg_ids *sg_ids_it_next(struct sg_ids_it *it);
+void sgi_ids_it_init(struct sgi_ids_it *it, const struct sgi_ids *t);
+const struct sgi_ids *sgi_ids_it_next(struct sgi_ids_it *it);
 /* for (each id x of list t) body — x in scope of body. */
-#define SG_IDS_EACH(t, x, body)                                                   \
+#define SGI_IDS_EACH(t, x, body)                                                   \
 	do {                                                                      \
-		struct sg_ids_it it_;                                             \
-		const struct sg_ids *l_;                                          \
-		sg_ids_it_init(&it_, (t));                                        \
-		while ((l_ = sg_ids_it_next(&it_)))                               \
+		struct sgi_ids_it it_;                                             \
+		const struct sgi_ids *l_;                                          \
+		sgi_ids_it_init(&it_, (t));                                        \
+		while ((l_ = sgi_ids_it_next(&it_)))                               \
 			for (uint32_t j_ = 0; j_ < l_->n; j_++) {                 \
-				uint32_t x = sg_ids_leaf(l_)[j_];                 \
+				uint32_t x = sgi_ids_leaf(l_)[j_];                 \
 				body;                                             \
 			}                                                         \
 	} while (0)
 
 /* Sums the stale nodes' boxes: fn adds entry id's bounds to acc (called
- * for the entries added or touched since the last pass only).  sg_ids_box
+ * for the entries added or touched since the last pass only).  sgi_ids_box
  * is the union (a children list's, after a pass; NULL for none). */
-typedef void (*sg_ids_box_fn)(void *arg, uint32_t id, struct sg_box *acc);
-void sg_ids_fix(struct sg_ids *t, sg_ids_box_fn fn, void *arg);
-const struct sg_box *sg_ids_box(const struct sg_ids *t);
+typedef void (*sgi_ids_box_fn)(void *arg, uint32_t id, struct sgi_box *acc);
+void sgi_ids_fix(struct sgi_ids *t, sgi_ids_box_fn fn, void *arg);
+const struct sgi_box *sgi_ids_box(const struct sgi_ids *t);
 /* What turns `from` into `to`: removed keys, then appended entries, in key
  * order; leaves both share are skipped.  Stops at a callback's nonzero. */
-typedef int (*sg_ids_rm_fn)(void *arg, uint64_t key);
-typedef int (*sg_ids_add_fn)(void *arg, uint32_t id, uint64_t key);
-int sg_ids_diff(const struct sg_ids *from, const struct sg_ids *to, sg_ids_rm_fn rm, sg_ids_add_fn add, void *arg);
+typedef int (*sgi_ids_rm_fn)(void *arg, uint64_t key);
+typedef int (*sgi_ids_add_fn)(void *arg, uint32_t id, uint64_t key);
+int sgi_ids_diff(const struct sgi_ids *from, const struct sgi_ids *to, sgi_ids_rm_fn rm, sgi_ids_add_fn add, void *arg);
 
 /* ------------------------------------------------------------ versions */
-enum sg_kind { SG_K_NODE = 0, SG_K_PRIM, SG_K_TEX, SG_K_COUNT };
+enum sgi_kind { SGI_K_NODE = 0, SGI_K_PRIM, SGI_K_TEX, SGI_K_COUNT };
 
-struct sg_ver {
-	struct sg_ver *older; /* R: next older version; never followed once
+struct sgi_ver {
+	struct sgi_ver *older; /* R: next older version; never followed once
 	                         this version's seq <= every live snapshot */
 	uint64_t seq;         /* R: commit that published it */
 	uint32_t gen;         /* R: generation of the object it belongs to */
@@ -167,9 +171,9 @@ struct sg_ver {
 	uint8_t dead;         /* R: tombstone of a destroyed object */
 };
 
-struct sg_params { /* scene parameters, shared between versions */
+struct sgi_params { /* scene parameters, shared between versions */
 	_Atomic uint32_t refs;
-	uint32_t has; /* SG_HAS_* */
+	uint32_t has; /* SGI_HAS_* */
 	sg_camera3d cam3d;
 	sg_camera2d cam2d;
 	uint8_t light_on[SG_MAX_LIGHTS];
@@ -179,30 +183,30 @@ struct sg_params { /* scene parameters, shared between versions */
 	uint8_t clip_on[SG_MAX_CLIP_PLANES];
 	float clip[SG_MAX_CLIP_PLANES][4];
 };
-enum { SG_HAS_CAM3D = 1, SG_HAS_CAM2D = 2, SG_HAS_LIGHTS = 4, SG_HAS_BG = 8, SG_HAS_FOG = 16,
-       SG_HAS_CLIP = 32 };
+enum { SGI_HAS_CAM3D = 1, SGI_HAS_CAM2D = 2, SGI_HAS_LIGHTS = 4, SGI_HAS_BG = 8, SGI_HAS_FOG = 16,
+       SGI_HAS_CLIP = 32 };
 
 /*
- * Hot fields first: versions start on a cache line (sg_malloc_lines) and
+ * Hot fields first: versions start on a cache line (sgi_malloc_lines) and
  * all the view stage reads of an ordinary node — a leaf with its own
  * colour, say — lies in the first three lines: header, mask and flags,
  * lists, bounding sphere, matrix, packed properties.  The sealed fields summarise
  * colder ones, so that the common case never touches those; names,
  * transform components and the user value are writers' and getters'.
  */
-struct sg_node_ver {
-	struct sg_ver v;
+struct sgi_node_ver {
+	struct sgi_ver v;
 	uint32_t mask;
 	uint8_t kind;            /* sg_node_kind */
 	uint8_t lod_mode;
 	uint8_t lod_count;
 	uint8_t identity;        /* local is the identity (skip it when drawing) */
-	struct sg_ids *children, *prims;
-	struct sg_params *params; /* NULL when none */
-	/* Sealed by the commit that publishes the version (sg_node_seal). */
+	struct sgi_ids *children, *prims;
+	struct sgi_params *params; /* NULL when none */
+	/* Sealed by the commit that publishes the version (sgi_node_seal). */
 	uint8_t empty;           /* box.empty */
 	uint8_t has_cb;          /* some callback is set */
-	uint8_t nprim;           /* prims' count if <= 1, else SG_NODE_PRIMS_OUT */
+	uint8_t nprim;           /* prims' count if <= 1, else SGI_NODE_PRIMS_OUT */
 	uint8_t xlate;           /* local only translates (by local[12..14]) */
 	uint32_t prim0;          /* prims' first id when nprim == 1 */
 	float center[3], radius; /* bounding sphere, node frame */
@@ -211,12 +215,12 @@ struct sg_node_ver {
 	 * (sg_node_get_props unpacks it; a field not set reads as 0). */
 	float opacity;           /* props' opacity, if they set it */
 	uint32_t props_len;      /* bytes of pprops used */
-	struct sg_props_packed pprops;
+	struct sgi_props_packed pprops;
 	/* colder: bounds, what most nodes set */
-	struct sg_box box;       /* bounds, node frame */
-	struct sg_node_ext *ext; /* the rest; NULL: all defaults (sg_node_ext) */
+	struct sgi_box box;       /* bounds, node frame */
+	struct sgi_node_ext *ext; /* the rest; NULL: all defaults (sgi_node_ext) */
 	/* cold */
-	struct sg_ids *parents;
+	struct sgi_ids *parents;
 };
 
 /*
@@ -226,17 +230,17 @@ struct sg_node_ver {
  * node"); so does the translation of a node that has such a block.
  * Versions share it as they share id lists (a counted reference of the
  * node kind's descriptor, kind.c): a clone takes a reference, and a
- * setter writes through sg_node_ext_mut (ver.c).
+ * setter writes through sgi_node_ext_mut (ver.c).
  *
  * Reclamation invariant: a block is immutable once a published version
- * holds it.  sg_node_ext_mut writes one in place only when the writable
+ * holds it.  sgi_node_ext_mut writes one in place only when the writable
  * version is its only holder (refs == 1, read with acquire after every
  * other holder's release), and a published version holding it would count;
  * otherwise it copies.  A block is freed with its last holder, so a reader
  * that reached a version reaches its block until that version's grace
  * period ends.
  */
-struct sg_node_ext {
+struct sgi_node_ext {
 	_Atomic uint32_t refs;
 	int32_t switch_index;
 	sg_view_cb_t view_pre, view_post;
@@ -245,56 +249,56 @@ struct sg_node_ext {
 	void *view_user, *render_user, *switch_user;
 	float lod[SG_LOD_MAX];
 	/* Translate: with no block, local[12..14] instead (local is then the
-	 * translation alone, see sg_node_compose_local). */
+	 * translation alone, see sgi_node_compose_local). */
 	float t[3];
 	float r[4], sc[3];       /* rotate (quaternion xyzw), scale */
 	float m[16];             /* explicit matrix */
 	uint64_t user;
 	char name[SG_NAME_MAX];
 };
-extern const struct sg_node_ext sg_node_ext_none; /* the defaults (kind.c) */
-static inline const struct sg_node_ext *sg_node_ext(const struct sg_node_ver *n)
+extern const struct sgi_node_ext sgi_node_ext_none; /* the defaults (kind.c) */
+static inline const struct sgi_node_ext *sgi_node_ext(const struct sgi_node_ver *n)
 {
-	return n->ext ? n->ext : &sg_node_ext_none;
+	return n->ext ? n->ext : &sgi_node_ext_none;
 }
 /* W: n's block, writable (a private copy if shared); NULL when out of
  * memory, n unchanged.  Call before changing anything (write.h). */
-struct sg_node_ext *sg_node_ext_mut(struct sg_node_ver *n);
-void sg_node_ext_unref(struct sg_node_ext *x);
+struct sgi_node_ext *sgi_node_ext_mut(struct sgi_node_ver *n);
+void sgi_node_ext_unref(struct sgi_node_ext *x);
 
 
 /* What the view and render stages read (type, texture, key, positions)
  * is in the first cache line. */
-struct sg_prim_ver {
-	struct sg_ver v;
+struct sgi_prim_ver {
+	struct sgi_ver v;
 	uint8_t type;
 	uint32_t tex;                     /* texture slot + 1, 0 for none */
 	uint32_t tex_gen;
-	sg_cache_key key;                 /* context cache key (cache_key.h) */
-	struct sg_blob *a[SG_ATTR_COUNT]; /* arrays, NULL when absent */
-	struct sg_ids *owners;            /* nodes holding it */
-	struct sg_box box;
+	sgi_cache_key key;                 /* context cache key (cache_key.h) */
+	struct sgi_blob *a[SG_ATTR_COUNT]; /* arrays, NULL when absent */
+	struct sgi_ids *owners;            /* nodes holding it */
+	struct sgi_box box;
 };
 
-struct sg_tex_ver {
-	struct sg_ver v;
+struct sgi_tex_ver {
+	struct sgi_ver v;
 	int width, height;
-	struct sg_blob *texels;
+	struct sgi_blob *texels;
 	sg_texture_params params;
-	sg_cache_key key_id, key_data; /* context cache keys (cache_key.h) */
-	struct sg_blob *owners; /* ids of prims using it (bounds-free, for destroy) */
+	sgi_cache_key key_id, key_data; /* context cache keys (cache_key.h) */
+	struct sgi_blob *owners; /* ids of prims using it (bounds-free, for destroy) */
 };
 
 /* Downcasts from a version to its kind's struct. */
-#define SG_NODE_PRIMS_OUT 0xff
+#define SGI_NODE_PRIMS_OUT 0xff
 
 /* The node's prim ids: the sealed copy when there is one (a leaf's single
  * primitive costs no extra cache line), else the list's first leaf; *more
- * is the rest (sg_ids_it) when the list has more than one leaf. */
-static inline const uint32_t *sg_node_prims(const struct sg_node_ver *n, uint32_t *count, int *more)
+ * is the rest (sgi_ids_it) when the list has more than one leaf. */
+static inline const uint32_t *sgi_node_prims(const struct sgi_node_ver *n, uint32_t *count, int *more)
 {
 	*more = 0;
-	if (n->nprim != SG_NODE_PRIMS_OUT) {
+	if (n->nprim != SGI_NODE_PRIMS_OUT) {
 		*count = n->nprim;
 		return &n->prim0;
 	}
@@ -304,23 +308,23 @@ static inline const uint32_t *sg_node_prims(const struct sg_node_ver *n, uint32_
 		return NULL;
 	}
 	*count = n->prims->n;
-	return sg_ids_leaf(n->prims);
+	return sgi_ids_leaf(n->prims);
 }
 
-#define NODE(v) ((struct sg_node_ver *)(v))
-#define PRIM(v) ((struct sg_prim_ver *)(v))
-#define TEX(v) ((struct sg_tex_ver *)(v))
-#define CNODE(v) ((const struct sg_node_ver *)(v))
-#define CPRIM(v) ((const struct sg_prim_ver *)(v))
-#define CTEX(v) ((const struct sg_tex_ver *)(v))
+#define SGI_NODE(v) ((struct sgi_node_ver *)(v))
+#define SGI_PRIM(v) ((struct sgi_prim_ver *)(v))
+#define SGI_TEX(v) ((struct sgi_tex_ver *)(v))
+#define SGI_CNODE(v) ((const struct sgi_node_ver *)(v))
+#define CPRIM(v) ((const struct sgi_prim_ver *)(v))
+#define CTEX(v) ((const struct sgi_tex_ver *)(v))
 
 /* ---------------------------------------------------------- slots/pools */
-#define SG_NIL UINT32_MAX
-#define SG_SLOT_BLOCK 1024u
-#define SG_POOL_MAX_BLOCKS 4096u
+#define SGI_NIL UINT32_MAX
+#define SGI_SLOT_BLOCK 1024u
+#define SGI_POOL_MAX_BLOCKS 4096u
 
-struct sg_slot {
-	struct sg_ver *pending;        /* W: this transaction's new version */
+struct sgi_slot {
+	struct sgi_ver *pending;        /* W: this transaction's new version */
 	_Atomic uint32_t gen;          /* W writes; anyone reads for handle checks */
 	uint8_t live;                  /* W: allocated, not destroyed (writer view) */
 	uint8_t touched;               /* W: in the open transaction's list */
@@ -335,22 +339,22 @@ struct sg_slot {
 	uint32_t flags;                /* W: per-transaction change bits */
 	uint64_t freed;                /* W: commit that destroyed the last object here */
 };
-enum { SG_CH_DATA = 1, SG_CH_BOUNDS = 2, SG_CH_XFORM = 4, SG_CH_TEXID = 8 };
+enum { SGI_CH_DATA = 1, SGI_CH_BOUNDS = 2, SGI_CH_XFORM = 4, SGI_CH_TEXID = 8 };
 
 /* Readers load nothing of a slot but its head: heads live apart from the
  * writer's bookkeeping, so that a traversal reads 8 to a cache line (the
  * children of a node are mostly neighbours) instead of one 80-byte slot
  * each. */
-struct sg_block {
-	_Atomic(struct sg_ver *) head[SG_SLOT_BLOCK];
-	struct sg_slot slot[SG_SLOT_BLOCK];
+struct sgi_block {
+	_Atomic(struct sgi_ver *) head[SGI_SLOT_BLOCK];
+	struct sgi_slot slot[SGI_SLOT_BLOCK];
 };
 
-struct sg_pool {
+struct sgi_pool {
 	uint8_t kind;
 	uint8_t tag;             /* the scene's, in every generation (pool.c) */
 	sg_pool_config cfg;
-	_Atomic(struct sg_block *) blocks[SG_POOL_MAX_BLOCKS];
+	_Atomic(struct sgi_block *) blocks[SGI_POOL_MAX_BLOCKS];
 	_Atomic uint32_t nslots; /* slots with storage; readers bound-check here */
 	uint32_t cap;            /* W: logical capacity (<= nslots) */
 	uint32_t used;           /* W: high-water mark of slots handed out */
@@ -365,97 +369,97 @@ struct sg_pool {
 	_Atomic uint64_t gate;
 };
 
-static inline struct sg_slot *sg_pool_slot(struct sg_pool *p, uint32_t idx)
+static inline struct sgi_slot *sgi_pool_slot(struct sgi_pool *p, uint32_t idx)
 {
 	/* Acquire: pairs with the release that published a new block. */
-	struct sg_block *b = atomic_load_explicit(&p->blocks[idx / SG_SLOT_BLOCK], memory_order_acquire);
-	return &b->slot[idx % SG_SLOT_BLOCK];
+	struct sgi_block *b = atomic_load_explicit(&p->blocks[idx / SGI_SLOT_BLOCK], memory_order_acquire);
+	return &b->slot[idx % SGI_SLOT_BLOCK];
 }
 
 /* The slot's newest published version, or NULL. */
-static inline _Atomic(struct sg_ver *) *sg_pool_head(struct sg_pool *p, uint32_t idx)
+static inline _Atomic(struct sgi_ver *) *sgi_pool_head(struct sgi_pool *p, uint32_t idx)
 {
 	/* Acquire: as above. */
-	struct sg_block *b = atomic_load_explicit(&p->blocks[idx / SG_SLOT_BLOCK], memory_order_acquire);
-	return &b->head[idx % SG_SLOT_BLOCK];
+	struct sgi_block *b = atomic_load_explicit(&p->blocks[idx / SGI_SLOT_BLOCK], memory_order_acquire);
+	return &b->head[idx % SGI_SLOT_BLOCK];
 }
 
 /* ----------------------------------------------------------- reclaim */
-#define SG_MAX_PINS 256
-struct sg_retired {
-	struct sg_retired *next;
+#define SGI_MAX_PINS 256
+struct sgi_retired {
+	struct sgi_retired *next;
 	uint64_t seq; /* free once every pin >= seq (and after a grace period) */
-	uint8_t op;   /* SG_RT_* */
+	uint8_t op;   /* SGI_RT_* */
 	uint8_t kind;
 	uint32_t idx, gen;
-	struct sg_ver *ver;
+	struct sgi_ver *ver;
 };
-enum { SG_RT_VER = 0, SG_RT_UNLINK, SG_RT_SLOT };
+enum { SGI_RT_VER = 0, SGI_RT_UNLINK, SGI_RT_SLOT };
 
-typedef void (*sg_slot_free_cb)(void *arg, int kind, uint32_t idx, uint32_t gen);
-struct sg_listener { struct sg_listener *next; sg_slot_free_cb fn; void *arg; };
+typedef void (*sgi_slot_free_cb)(void *arg, int kind, uint32_t idx, uint32_t gen);
+struct sgi_listener { struct sgi_listener *next; sgi_slot_free_cb fn; void *arg; };
 
-struct sg_reclaim {
+struct sgi_reclaim {
 	pthread_t thread;
 	int running;               /* under mtx */
 	pthread_mutex_t mtx;
 	pthread_cond_t cond;       /* new work / stop */
 	pthread_cond_t idle_cond;  /* quiesce waiters */
-	struct sg_retired *queue;  /* under mtx: handed over by writers */
-	struct sg_retired *queue_tail;
+	struct sgi_retired *queue;  /* under mtx: handed over by writers */
+	struct sgi_retired *queue_tail;
 	uint64_t retired, processed; /* under mtx */
 	int sleeping;              /* under mtx: waiting for work, wants a signal */
 	int hurry;                 /* under mtx: quiesce waiters (no batching) */
-	_Atomic uint64_t pins[SG_MAX_PINS]; /* UINT64_MAX: idle */
-	uint8_t pin_used[SG_MAX_PINS];      /* under mtx */
-	struct sg_listener *listeners;      /* under mtx */
+	_Atomic uint64_t pins[SGI_MAX_PINS]; /* UINT64_MAX: idle */
+	uint8_t pin_used[SGI_MAX_PINS];      /* under mtx */
+	struct sgi_listener *listeners;      /* under mtx */
 };
 
 /* ------------------------------------------------------------- scene */
 /* Published counters: nodes, prims, textures, their slots, commits, seq. */
-#define SG_STATS_PUB 8
-struct sg_txn;
-struct sg_repl_ops;
+#define SGI_STATS_PUB 8
+struct sgi_txn;
+struct sgi_repl_ops;
 
 struct sg_scene {
-	struct sg_sync *sync;
-	struct sg_pool pools[SG_K_COUNT];
+	struct sgi_sync *sync;
+	struct sgi_pool pools[SGI_K_COUNT];
 	_Atomic uint64_t seq;   /* last committed version number */
 	uint64_t commits;       /* W */
 	uint64_t stamp;         /* W: graph-walk stamps */
-	uint64_t keys;          /* W: last relation key handed out (sg_w_key) */
+	uint64_t keys;          /* W: last relation key handed out (sgi_w_key) */
 	_Atomic uint64_t versions_live;
-	struct sg_reclaim rc;
+	struct sgi_reclaim rc;
 	pthread_mutex_t lock_mtx; /* node-lock waits */
 	pthread_cond_t lock_cond;
 	_Atomic int pipes;        /* pipes attached (scene_destroy refuses) */
 	/* Locks held now (node and subtree), W: lock.c. */
-	struct sg_held { uint32_t idx; uint8_t subtree; uint64_t owner; struct sg_life *life; } *held;
+	struct sgi_held { uint32_t idx; uint8_t subtree; uint64_t owner; struct sgi_life *life; } *held;
 	uint32_t nheld, capheld, nsub;
 	uint64_t lock_visits;     /* W: nodes visited by lock checks (tests: cost) */
 	/* A replica of a graph held by several processes (repl.h); set before
 	 * any writer, then read-only. */
-	const struct sg_repl_ops *repl;
+	const struct sgi_repl_ops *repl;
 	void *repl_arg;
 	/* sg_scene_stats_get's counters as of the last transaction's end,
 	 * published by the writer under a sequence count (odd: being written),
 	 * so that a reader of them waits for no writer (scene.c). */
 	struct {
 		_Atomic uint64_t gen;
-		_Atomic uint64_t v[SG_STATS_PUB];
+		_Atomic uint64_t v[SGI_STATS_PUB];
 	} pub;
 };
 
 /* Per-thread state. */
-struct sg_thread {
+struct sgi_thread {
 	uint64_t tid;        /* nonzero, unique per thread */
-	struct sg_txn *txn;  /* open transaction (explicit or implicit) */
+	struct sgi_txn *txn;  /* open transaction (explicit or implicit) */
 	sg_scene *rscene;    /* scene of the open reader section */
 	int rdepth;
 	uint64_t rsnap;
 	int locks_held;      /* node and subtree locks this thread holds */
 };
-struct sg_thread *sg_self(void);
+struct sgi_thread *sgi_self(void);
 
 /*
  * A thread's liveness, for locks that outlive their owner (lock.c): made
@@ -463,14 +467,14 @@ struct sg_thread *sg_self(void);
  * thread ends, freed when the thread and every held-table entry that
  * names it have let go.
  */
-struct sg_life {
+struct sgi_life {
 	_Atomic int alive;
 	_Atomic uint32_t refs;
 };
-struct sg_life *sg_self_life(void); /* NULL when out of memory */
-void sg_life_ref(struct sg_life *l);
-void sg_life_unref(struct sg_life *l); /* NULL is accepted */
-static inline int sg_life_dead(struct sg_life *l)
+struct sgi_life *sgi_self_life(void); /* NULL when out of memory */
+void sgi_life_ref(struct sgi_life *l);
+void sgi_life_unref(struct sgi_life *l); /* NULL is accepted */
+static inline int sgi_life_dead(struct sgi_life *l)
 {
 	/* Acquire: pairs with the destructor's release, after the thread's
 	 * last write call. */
@@ -478,81 +482,81 @@ static inline int sg_life_dead(struct sg_life *l)
 }
 
 /* ------------------------------------------------------ core functions */
-int sg_pool_init(struct sg_pool *p, int kind, const sg_pool_config *cfg, uint8_t tag);
-void sg_pool_fini(struct sg_pool *p);
-sg_status sg_pool_alloc(struct sg_pool *p, uint32_t *idx); /* W */
-void sg_pool_unalloc(struct sg_pool *p, uint32_t idx);     /* W: never-published slot */
+int sgi_pool_init(struct sgi_pool *p, int kind, const sg_pool_config *cfg, uint8_t tag);
+void sgi_pool_fini(struct sgi_pool *p);
+sg_status sgi_pool_alloc(struct sgi_pool *p, uint32_t *idx); /* W */
+void sgi_pool_unalloc(struct sgi_pool *p, uint32_t idx);     /* W: never-published slot */
 /* W: SG_OK if slot idx can be taken now (growing the pool if needed),
  * SG_EBUSY while the reclaimer still has it; then takes it with gen. */
-sg_status sg_pool_free_at(struct sg_pool *p, uint32_t idx);
-sg_status sg_pool_alloc_at(struct sg_pool *p, uint32_t idx, uint32_t gen);
-void sg_pool_release(struct sg_pool *p, uint32_t idx);     /* W: destroy committed */
-void sg_pool_return(struct sg_pool *p, uint32_t idx);      /* reclaimer */
+sg_status sgi_pool_free_at(struct sgi_pool *p, uint32_t idx);
+sg_status sgi_pool_alloc_at(struct sgi_pool *p, uint32_t idx, uint32_t gen);
+void sgi_pool_release(struct sgi_pool *p, uint32_t idx);     /* W: destroy committed */
+void sgi_pool_return(struct sgi_pool *p, uint32_t idx);      /* reclaimer */
 
 /* Version lifecycle (ver.c). */
-struct sg_ver *sg_ver_new(int kind);
-struct sg_ver *sg_ver_clone(const struct sg_ver *v);
-void sg_ver_free(struct sg_ver *v);
-void sg_params_unref(struct sg_params *p);
+struct sgi_ver *sgi_ver_new(int kind);
+struct sgi_ver *sgi_ver_clone(const struct sgi_ver *v);
+void sgi_ver_free(struct sgi_ver *v);
+void sgi_params_unref(struct sgi_params *p);
 
 /*
  * Reader path: the newest version of slot idx visible at snapshot `snap`,
  * or NULL (slot unused then).  Safe only inside a reader section or while
  * holding a pin <= snap.
  */
-static inline const struct sg_ver *sg_read_ver(sg_scene *s, int kind, uint32_t idx, uint64_t snap)
+static inline const struct sgi_ver *sgi_read_ver(sg_scene *s, int kind, uint32_t idx, uint64_t snap)
 {
-	struct sg_pool *p = &s->pools[kind];
-	const struct sg_ver *v;
+	struct sgi_pool *p = &s->pools[kind];
+	const struct sgi_ver *v;
 	if (idx >= atomic_load_explicit(&p->nslots, memory_order_acquire))
 		return NULL;
 	/* Acquire: pairs with the writer's store-release of the head, so the
 	 * version's contents are visible; older links were set before that. */
-	v = atomic_load_explicit(sg_pool_head(p, idx), memory_order_acquire);
+	v = atomic_load_explicit(sgi_pool_head(p, idx), memory_order_acquire);
 	while (v && v->seq > snap)
 		v = v->older;
 	return v;
 }
 
 /* Reclaimer (reclaim.c). */
-int sg_reclaim_start(sg_scene *s);
-void sg_reclaim_stop(sg_scene *s);
-void sg_reclaim_hand(sg_scene *s, struct sg_retired *list, uint64_t n); /* writer */
+int sgi_reclaim_start(sg_scene *s);
+void sgi_reclaim_stop(sg_scene *s);
+void sgi_reclaim_hand(sg_scene *s, struct sgi_retired *list, uint64_t n); /* writer */
 /* W (or before the scene is shared): publishes the counters that
  * sg_scene_stats_get reads. */
-void sg_stats_publish(sg_scene *s);
-sg_status sg_pin_acquire(sg_scene *s, int *pin);
+void sgi_stats_publish(sg_scene *s);
+sg_status sgi_pin_acquire(sg_scene *s, int *pin);
 /* The smallest pin (UINT64_MAX when none is set). */
-uint64_t sg_pins_min(sg_scene *s);
-void sg_pin_release(sg_scene *s, int pin);
-static inline void sg_pin_set(sg_scene *s, int pin, uint64_t snap)
+uint64_t sgi_pins_min(sg_scene *s);
+void sgi_pin_release(sg_scene *s, int pin);
+static inline void sgi_pin_set(sg_scene *s, int pin, uint64_t snap)
 {
 	/* Release: the reclaimer reads pins with acquire after a grace period;
 	 * see reclaim.c for why a pin set inside a reader section is seen. */
 	atomic_store_explicit(&s->rc.pins[pin], snap, memory_order_release);
 }
-static inline void sg_pin_clear(sg_scene *s, int pin)
+static inline void sgi_pin_clear(sg_scene *s, int pin)
 {
 	/* Release: every read of pinned versions happens before the reclaimer
 	 * sees the pin move and frees them. */
 	atomic_store_explicit(&s->rc.pins[pin], UINT64_MAX, memory_order_release);
 }
-sg_status sg_listener_add(sg_scene *s, sg_slot_free_cb fn, void *arg);
-void sg_listener_remove(sg_scene *s, sg_slot_free_cb fn, void *arg);
+sg_status sgi_listener_add(sg_scene *s, sgi_slot_free_cb fn, void *arg);
+void sgi_listener_remove(sg_scene *s, sgi_slot_free_cb fn, void *arg);
 
 /* Reader sections for the core's own callers (renderer): returns the snapshot. */
-uint64_t sg_core_read_begin(sg_scene *s);
-void sg_core_read_end(sg_scene *s);
+uint64_t sgi_core_read_begin(sg_scene *s);
+void sgi_core_read_end(sg_scene *s);
 
 /* Geometry helpers (bounds.c). */
-void sg_box_empty(struct sg_box *b);
-void sg_box_add_point(struct sg_box *b, const float p[3]);
-void sg_box_add_box(struct sg_box *b, const struct sg_box *o);
-void sg_box_add_transformed(struct sg_box *b, const struct sg_box *o, const float m[16]);
+void sgi_box_empty(struct sgi_box *b);
+void sgi_box_add_point(struct sgi_box *b, const float p[3]);
+void sgi_box_add_box(struct sgi_box *b, const struct sgi_box *o);
+void sgi_box_add_transformed(struct sgi_box *b, const struct sgi_box *o, const float m[16]);
 /* Column-major a * b and m * v, taken in double and saturated at +-FLT_MAX
  * (bounds.c: the non-finite rule).  out may alias an input. */
-void sg_mat4_mul_sat(const float *a, const float *b, float *out);
-void sg_mat4_mulv_sat(const float *m, const float *v, float *out);
-void sg_node_compose_local(struct sg_node_ver *n);
+void sgi_mat4_mul_sat(const float *a, const float *b, float *out);
+void sgi_mat4_mulv_sat(const float *m, const float *v, float *out);
+void sgi_node_compose_local(struct sgi_node_ver *n);
 
 #endif

@@ -5,81 +5,81 @@
 #include "kind.h"
 
 /* A node's out-of-line fields when it has no block (internal.h). */
-const struct sg_node_ext sg_node_ext_none = {
+const struct sgi_node_ext sgi_node_ext_none = {
 	.switch_index = -1,
 	.r = {0, 0, 0, 1},
 	.sc = {1, 1, 1},
 	.m = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1},
 };
 
-static void node_init(struct sg_ver *v)
+static void node_init(struct sgi_ver *v)
 {
 	static const float ident[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
-	struct sg_node_ver *n = NODE(v);
+	struct sgi_node_ver *n = SGI_NODE(v);
 	n->kind = SG_NODE_GROUP;
 	n->mask = SG_MASK_DEFAULT;
 	memcpy(n->local, ident, sizeof ident);
-	n->props_len = 4; /* sg_props_pack of none: the mask alone */
+	n->props_len = 4; /* sgi_props_pack of none: the mask alone */
 	n->identity = 1;
-	sg_box_empty(&n->box);
+	sgi_box_empty(&n->box);
 }
 
-static void prim_init(struct sg_ver *v) { sg_box_empty(&PRIM(v)->box); }
+static void prim_init(struct sgi_ver *v) { sgi_box_empty(&SGI_PRIM(v)->box); }
 
 #define REF(T, f, type) {offsetof(T, f), type}
 #define PLAIN(T, f) {offsetof(T, f), sizeof(((T *)0)->f)}
-#define ATTR(i) REF(struct sg_prim_ver, a[i], SG_REF_BLOB)
+#define ATTR(i) REF(struct sgi_prim_ver, a[i], SGI_REF_BLOB)
 _Static_assert(SG_ATTR_COUNT == 5, "one ATTR() below per primitive array");
 
-const struct sg_kind_desc sg_kinds[SG_K_COUNT] = {
-	[SG_K_NODE] = {
+const struct sgi_kind_desc sgi_kinds[SGI_K_COUNT] = {
+	[SGI_K_NODE] = {
 		.name = "node",
-		.size = sizeof(struct sg_node_ver),
+		.size = sizeof(struct sgi_node_ver),
 		.init = node_init,
 		.nrefs = 5,
-		.refs = {REF(struct sg_node_ver, children, SG_REF_IDS_BOXED), REF(struct sg_node_ver, prims, SG_REF_IDS),
-		         REF(struct sg_node_ver, parents, SG_REF_IDS), REF(struct sg_node_ver, params, SG_REF_PARAMS),
-		         REF(struct sg_node_ver, ext, SG_REF_NODE_EXT)},
+		.refs = {REF(struct sgi_node_ver, children, SGI_REF_IDS_BOXED), REF(struct sgi_node_ver, prims, SGI_REF_IDS),
+		         REF(struct sgi_node_ver, parents, SGI_REF_IDS), REF(struct sgi_node_ver, params, SGI_REF_PARAMS),
+		         REF(struct sgi_node_ver, ext, SGI_REF_NODE_EXT)},
 		/* The props by their packing, the only copy; the out-of-line
-		 * block's fields by sg_node_ext_desc. */
+		 * block's fields by sgi_node_ext_desc. */
 		.ndigest = 9,
-		.digest = {PLAIN(struct sg_node_ver, mask), PLAIN(struct sg_node_ver, kind),
-		           PLAIN(struct sg_node_ver, lod_mode), PLAIN(struct sg_node_ver, lod_count),
-		           PLAIN(struct sg_node_ver, center), PLAIN(struct sg_node_ver, radius),
-		           PLAIN(struct sg_node_ver, local), PLAIN(struct sg_node_ver, box),
-		           PLAIN(struct sg_node_ver, pprops)},
+		.digest = {PLAIN(struct sgi_node_ver, mask), PLAIN(struct sgi_node_ver, kind),
+		           PLAIN(struct sgi_node_ver, lod_mode), PLAIN(struct sgi_node_ver, lod_count),
+		           PLAIN(struct sgi_node_ver, center), PLAIN(struct sgi_node_ver, radius),
+		           PLAIN(struct sgi_node_ver, local), PLAIN(struct sgi_node_ver, box),
+		           PLAIN(struct sgi_node_ver, pprops)},
 	},
-	[SG_K_PRIM] = {
+	[SGI_K_PRIM] = {
 		.name = "primitive",
-		.size = sizeof(struct sg_prim_ver),
+		.size = sizeof(struct sgi_prim_ver),
 		.init = prim_init,
 		.nrefs = SG_ATTR_COUNT + 1,
-		.refs = {ATTR(0), ATTR(1), ATTR(2), ATTR(3), ATTR(4), REF(struct sg_prim_ver, owners, SG_REF_IDS)},
+		.refs = {ATTR(0), ATTR(1), ATTR(2), ATTR(3), ATTR(4), REF(struct sgi_prim_ver, owners, SGI_REF_IDS)},
 		/* Not the key: keys name cache entries of this process's pipes and
 		 * are unique across its scenes, so replicas draw their own. */
 		.ndigest = 4,
-		.digest = {PLAIN(struct sg_prim_ver, type), PLAIN(struct sg_prim_ver, tex),
-		           PLAIN(struct sg_prim_ver, tex_gen), PLAIN(struct sg_prim_ver, box)},
+		.digest = {PLAIN(struct sgi_prim_ver, type), PLAIN(struct sgi_prim_ver, tex),
+		           PLAIN(struct sgi_prim_ver, tex_gen), PLAIN(struct sgi_prim_ver, box)},
 	},
-	[SG_K_TEX] = {
+	[SGI_K_TEX] = {
 		.name = "texture",
-		.size = sizeof(struct sg_tex_ver),
+		.size = sizeof(struct sgi_tex_ver),
 		.nrefs = 2,
-		.refs = {REF(struct sg_tex_ver, texels, SG_REF_BLOB), REF(struct sg_tex_ver, owners, SG_REF_BLOB)},
+		.refs = {REF(struct sgi_tex_ver, texels, SGI_REF_BLOB), REF(struct sgi_tex_ver, owners, SGI_REF_BLOB)},
 		.ndigest = 3,
-		.digest = {PLAIN(struct sg_tex_ver, width), PLAIN(struct sg_tex_ver, height),
-		           PLAIN(struct sg_tex_ver, params)},
+		.digest = {PLAIN(struct sgi_tex_ver, width), PLAIN(struct sgi_tex_ver, height),
+		           PLAIN(struct sgi_tex_ver, params)},
 	},
 };
 
 /* A node's out-of-line block: not a kind, but described the same way for
  * change sets and digests.  Its translation is digested apart (repl.c):
  * with no block it lives in local. */
-#define EXT(f) offsetof(struct sg_node_ext, f)
-#define EXT_PLAIN(f) PLAIN(struct sg_node_ext, f)
-const struct sg_kind_desc sg_node_ext_desc = {
+#define EXT(f) offsetof(struct sgi_node_ext, f)
+#define EXT_PLAIN(f) PLAIN(struct sgi_node_ext, f)
+const struct sgi_kind_desc sgi_node_ext_desc = {
 	.name = "node block",
-	.size = sizeof(struct sg_node_ext),
+	.size = sizeof(struct sgi_node_ext),
 	.nlocal = 8,
 	.local = {EXT(view_pre), EXT(view_post), EXT(render_pre), EXT(render_post), EXT(switch_cb), EXT(view_user),
 	          EXT(render_user), EXT(switch_user)},

@@ -19,56 +19,56 @@
  *           ref); derived and per-process ones — sealed fields, cache keys
  *           — are left out.
  */
-#ifndef SG_KIND_H
-#define SG_KIND_H
+#ifndef SGI_KIND_H
+#define SGI_KIND_H
 
 #include <stddef.h>
 
 #include "internal.h"
 
-enum sg_ref_type {
-	SG_REF_IDS,       /* struct sg_ids * */
-	SG_REF_IDS_BOXED, /* struct sg_ids *, a children list: sums boxes */
-	SG_REF_BLOB,      /* struct sg_blob * */
-	SG_REF_PARAMS,    /* struct sg_params * */
-	SG_REF_NODE_EXT,  /* struct sg_node_ext *: a change set carries its
+enum sgi_ref_type {
+	SGI_REF_IDS,       /* struct sgi_ids * */
+	SGI_REF_IDS_BOXED, /* struct sgi_ids *, a children list: sums boxes */
+	SGI_REF_BLOB,      /* struct sgi_blob * */
+	SGI_REF_PARAMS,    /* struct sgi_params * */
+	SGI_REF_NODE_EXT,  /* struct sgi_node_ext *: a change set carries its
 	                     fields but the callbacks, which stay the replica's */
 };
 
-struct sg_ref_field { uint16_t off; uint8_t type; };
-struct sg_plain_field { uint16_t off, size; };
+struct sgi_ref_field { uint16_t off; uint8_t type; };
+struct sgi_plain_field { uint16_t off, size; };
 
-#define SG_KIND_REFS_MAX (SG_ATTR_COUNT + 1)
-#define SG_KIND_LOCAL_MAX 8
-#define SG_KIND_DIGEST_MAX 20
+#define SGI_KIND_REFS_MAX (SG_ATTR_COUNT + 1)
+#define SGI_KIND_LOCAL_MAX 8
+#define SGI_KIND_DIGEST_MAX 20
 
-struct sg_kind_desc {
+struct sgi_kind_desc {
 	const char *name;                 /* in messages */
 	size_t size;                      /* bytes of the version struct */
-	void (*init)(struct sg_ver *v);   /* defaults after zeroing; NULL: none */
+	void (*init)(struct sgi_ver *v);   /* defaults after zeroing; NULL: none */
 	uint8_t nrefs, nlocal, ndigest;
-	struct sg_ref_field refs[SG_KIND_REFS_MAX];
-	uint16_t local[SG_KIND_LOCAL_MAX]; /* offsets of pointer-sized fields */
-	struct sg_plain_field digest[SG_KIND_DIGEST_MAX];
+	struct sgi_ref_field refs[SGI_KIND_REFS_MAX];
+	uint16_t local[SGI_KIND_LOCAL_MAX]; /* offsets of pointer-sized fields */
+	struct sgi_plain_field digest[SGI_KIND_DIGEST_MAX];
 };
 
-extern const struct sg_kind_desc sg_kinds[SG_K_COUNT];
-/* The fields of a node's out-of-line block (SG_REF_NODE_EXT): local and
+extern const struct sgi_kind_desc sgi_kinds[SGI_K_COUNT];
+/* The fields of a node's out-of-line block (SGI_REF_NODE_EXT): local and
  * digest as above; size, the bytes a change set carries. */
-extern const struct sg_kind_desc sg_node_ext_desc;
+extern const struct sgi_kind_desc sgi_node_ext_desc;
 
 /* The reference field f of version v. */
-static inline void **sg_ref_at(struct sg_ver *v, const struct sg_ref_field *f)
+static inline void **sgi_ref_at(struct sgi_ver *v, const struct sgi_ref_field *f)
 {
 	return (void **)((char *)v + f->off);
 }
-static inline void *sg_ref_get(const struct sg_ver *v, const struct sg_ref_field *f)
+static inline void *sgi_ref_get(const struct sgi_ver *v, const struct sgi_ref_field *f)
 {
 	return *(void *const *)((const char *)v + f->off);
 }
 
 /* Takes / drops one reference on p (NULL is accepted), by type (ver.c). */
-void sg_ref_take(int type, void *p);
-void sg_ref_drop(int type, void *p);
+void sgi_ref_take(int type, void *p);
+void sgi_ref_drop(int type, void *p);
 
 #endif

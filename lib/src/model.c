@@ -47,7 +47,7 @@ static sg_status finish(struct mesh *m, unsigned *count, const sg_model_options 
 		uint32_t v, f;
 		for (v = 0; v < 3 * me->nv; v++)
 			if (!isfinite(me->pos[v]) || !isfinite(me->nrm[v]))
-				return sg_err(SG_EIO, "sg_model_load: mesh %u has non-finite vertices", i);
+				return sgi_err(SG_EIO, "sg_model_load: mesh %u has non-finite vertices", i);
 		for (v = 0; v < 3 * me->nv; v++) {
 			if (me->pos[v] < info->min[v % 3])
 				info->min[v % 3] = me->pos[v];
@@ -56,13 +56,13 @@ static sg_status finish(struct mesh *m, unsigned *count, const sg_model_options 
 		}
 		for (f = 0; f < me->ni[0]; f++)
 			if (me->idx[0][f] >= me->nv)
-				return sg_err(SG_EIO, "sg_model_load: mesh %u has an index out of range", i);
+				return sgi_err(SG_EIO, "sg_model_load: mesh %u has an index out of range", i);
 		/* Coarser levels: meshoptimizer keeps the shape while dropping
 		 * triangles; the vertex arrays are shared between levels. */
 		for (k = 1; me->ni[0] && k < (unsigned)o->lod_levels; k++) {
 			size_t target = (size_t)((float)me->ni[k - 1] * o->lod_ratio) / 3 * 3;
-			if (!(me->idx[k] = sg_malloc((size_t)me->ni[k - 1] * sizeof(uint32_t))))
-				return sg_err(SG_ENOMEM, "sg_model_load");
+			if (!(me->idx[k] = sgi_malloc((size_t)me->ni[k - 1] * sizeof(uint32_t))))
+				return sgi_err(SG_ENOMEM, "sg_model_load");
 			if (target < 3)
 				target = 3;
 			me->ni[k] = (uint32_t)meshopt_simplify(me->idx[k], me->idx[k - 1], me->ni[k - 1], me->pos, me->nv,
@@ -81,14 +81,14 @@ static sg_status finish(struct mesh *m, unsigned *count, const sg_model_options 
 		n++;
 	}
 	if (!n)
-		return sg_err(SG_EIO, "sg_model_load: the file holds no triangle mesh with normals");
+		return sgi_err(SG_EIO, "sg_model_load: the file holds no triangle mesh with normals");
 	/* Drop the empty meshes: move the others down. */
 	for (i = 0, j = 0; i < *count; i++) {
 		if (!m[i].ni[0]) {
-			sg_free(m[i].pos);
-			sg_free(m[i].nrm);
+			sgi_free(m[i].pos);
+			sgi_free(m[i].nrm);
 			for (k = 0; k < SG_MODEL_MAX_LODS; k++)
-				sg_free(m[i].idx[k]);
+				sgi_free(m[i].idx[k]);
 			continue;
 		}
 		m[j++] = m[i];
@@ -132,7 +132,7 @@ static sg_status build(sg_scene *s, const struct mesh *m, unsigned n, const sg_m
 				fs[i] = (float)sc;
 				ft[i] = (float)t[i];
 				if (!isfinite(fs[i]) || fs[i] == 0 || !isfinite(ft[i]))
-					return sg_err(SG_EIO, "sg_model_load: extent %g cannot be scaled to size %g in float", ext,
+					return sgi_err(SG_EIO, "sg_model_load: extent %g cannot be scaled to size %g in float", ext,
 					              (double)o->size);
 			}
 			TRY(sg_node_set_scale(s, top, fs));
@@ -183,14 +183,14 @@ sg_status sg_model_load(sg_scene *s, const char *path, const sg_model_options *o
 	int own_txn;
 	sg_status st;
 	if (!s || !path || !out)
-		return sg_err(SG_EINVAL, "sg_model_load: NULL argument");
+		return sgi_err(SG_EINVAL, "sg_model_load: NULL argument");
 	if (opts)
 		o = *opts;
 	else
 		sg_model_options_default(&o);
 	if (o.lod_levels < 1 || o.lod_levels > SG_MODEL_MAX_LODS || !(o.lod_ratio > 0 && o.lod_ratio < 1) ||
 	    !(o.size >= 0) || !isfinite(o.size))
-		return sg_err(SG_EINVAL, "sg_model_load: lod_levels 1..%d, lod_ratio in (0,1), size >= 0",
+		return sgi_err(SG_EINVAL, "sg_model_load: lod_levels 1..%d, lod_ratio in (0,1), size >= 0",
 		              SG_MODEL_MAX_LODS);
 	memset(&inf, 0, sizeof inf);
 	/* Every byte Assimp sees comes through io: regular files only, each

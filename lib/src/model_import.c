@@ -209,14 +209,14 @@ static sg_status read_meshes(struct mio *io, int fd, double deadline, struct mes
 	}
 	h.msg[sizeof h.msg - 1] = 0;
 	if (h.status != SG_OK)
-		return sg_err(h.status == SG_ENOMEM ? SG_ENOMEM : SG_EIO, "%s", h.msg);
+		return sgi_err(h.status == SG_ENOMEM ? SG_ENOMEM : SG_EIO, "%s", h.msg);
 	if (!h.meshes)
-		return sg_err(SG_EIO, "sg_model_load: the file holds no triangle mesh with normals");
+		return sgi_err(SG_EIO, "sg_model_load: the file holds no triangle mesh with normals");
 	if (h.meshes > io->lim.faces)
-		return sg_err(SG_EIO, "sg_model_load: %u meshes, over limit faces %llu", h.meshes,
+		return sgi_err(SG_EIO, "sg_model_load: %u meshes, over limit faces %llu", h.meshes,
 		              (unsigned long long)io->lim.faces);
-	if (!(m = sg_calloc(h.meshes, sizeof *m)))
-		return sg_err(SG_ENOMEM, "sg_model_load");
+	if (!(m = sgi_calloc(h.meshes, sizeof *m)))
+		return sgi_err(SG_ENOMEM, "sg_model_load");
 	for (i = 0; i < h.meshes; i++) {
 		struct wire_mesh wm;
 		if ((r = get(fd, &wm, sizeof wm, deadline)))
@@ -231,12 +231,12 @@ static sg_status read_meshes(struct mio *io, int fd, double deadline, struct mes
 		m[i].nv = wm.nv;
 		m[i].ni[0] = wm.ni;
 		memcpy(m[i].colour, wm.colour, sizeof wm.colour);
-		m[i].pos = sg_malloc((size_t)wm.nv * 3 * sizeof(float));
-		m[i].nrm = sg_malloc((size_t)wm.nv * 3 * sizeof(float));
-		m[i].idx[0] = sg_malloc((size_t)wm.ni * sizeof(uint32_t) + 1);
+		m[i].pos = sgi_malloc((size_t)wm.nv * 3 * sizeof(float));
+		m[i].nrm = sgi_malloc((size_t)wm.nv * 3 * sizeof(float));
+		m[i].idx[0] = sgi_malloc((size_t)wm.ni * sizeof(uint32_t) + 1);
 		if (!m[i].pos || !m[i].nrm || !m[i].idx[0]) {
 			meshes_free(m, h.meshes);
-			return sg_err(SG_ENOMEM, "sg_model_load");
+			return sgi_err(SG_ENOMEM, "sg_model_load");
 		}
 		if ((r = get(fd, m[i].pos, (size_t)wm.nv * 3 * sizeof(float), deadline)) ||
 		    (r = get(fd, m[i].nrm, (size_t)wm.nv * 3 * sizeof(float), deadline)) ||
@@ -259,12 +259,12 @@ sg_status mio_import(struct mio *io, const char *path, unsigned flags, struct me
 	sg_status st;
 	double deadline = now() + io->lim.seconds;
 	if (pipe2(fds, O_CLOEXEC) != 0)
-		return sg_err(SG_EIO, "sg_model_load: pipe: %s", strerror(errno));
+		return sgi_err(SG_EIO, "sg_model_load: pipe: %s", strerror(errno));
 	if ((pid = fork()) < 0) {
 		int e = errno;
 		close(fds[0]);
 		close(fds[1]);
-		return sg_err(e == ENOMEM || e == EAGAIN ? SG_ENOMEM : SG_EIO, "sg_model_load: fork: %s", strerror(e));
+		return sgi_err(e == ENOMEM || e == EAGAIN ? SG_ENOMEM : SG_EIO, "sg_model_load: fork: %s", strerror(e));
 	}
 	if (pid == 0) {
 		close(fds[0]);
@@ -278,20 +278,20 @@ sg_status mio_import(struct mio *io, const char *path, unsigned flags, struct me
 	while (waitpid(pid, &ws, 0) < 0 && errno == EINTR)
 		;
 	if (cut == 2)
-		return sg_err(SG_EIO, "sg_model_load: %s: Assimp took more than %u s, over limit seconds", path,
+		return sgi_err(SG_EIO, "sg_model_load: %s: Assimp took more than %u s, over limit seconds", path,
 		              io->lim.seconds);
 	if (cut == 1) {
 		/* The child ended without a full answer: Assimp aborted, crashed
 		 * or ran out of the address space it was given. */
 		if (WIFSIGNALED(ws))
-			return sg_err(SG_EIO, "sg_model_load: %s: Assimp ended on signal %d (%s) parsing it", path,
+			return sgi_err(SG_EIO, "sg_model_load: %s: Assimp ended on signal %d (%s) parsing it", path,
 			              WTERMSIG(ws), WTERMSIG(ws) == SIGABRT ? "an assertion or out of memory" : "a crash");
-		return sg_err(SG_EIO, "sg_model_load: %s: Assimp ended without an answer (exit %d)", path,
+		return sgi_err(SG_EIO, "sg_model_load: %s: Assimp ended without an answer (exit %d)", path,
 		              WIFEXITED(ws) ? WEXITSTATUS(ws) : -1);
 	}
 	if (st == SG_OK && (!WIFEXITED(ws) || WEXITSTATUS(ws) != 0)) {
 		meshes_free(*out, *n);
-		return sg_err(SG_EIO, "sg_model_load: %s: Assimp's process failed after its answer", path);
+		return sgi_err(SG_EIO, "sg_model_load: %s: Assimp's process failed after its answer", path);
 	}
 	return st;
 }
@@ -302,10 +302,10 @@ void meshes_free(struct mesh *m, unsigned n)
 {
 	unsigned i, k;
 	for (i = 0; m && i < n; i++) {
-		sg_free(m[i].pos);
-		sg_free(m[i].nrm);
+		sgi_free(m[i].pos);
+		sgi_free(m[i].nrm);
 		for (k = 0; k < SG_MODEL_MAX_LODS; k++)
-			sg_free(m[i].idx[k]);
+			sgi_free(m[i].idx[k]);
 	}
-	sg_free(m);
+	sgi_free(m);
 }

@@ -43,9 +43,9 @@ void mio_free(struct mio *io)
 	struct mio_file *f = io->files, *nx;
 	for (; f; f = nx) {
 		nx = f->next;
-		sg_free(f->name);
-		sg_free(f->data);
-		sg_free(f);
+		sgi_free(f->name);
+		sgi_free(f->data);
+		sgi_free(f);
 	}
 	io->files = NULL;
 }
@@ -69,34 +69,34 @@ sg_status mio_read(struct mio *io, const char *path, struct mio_file **out)
 		}
 	/* stat first: opening a device or FIFO may itself block or act. */
 	if (stat(path, &sb) != 0)
-		return sg_err(SG_EIO, "sg_model_load: %s: %s", path, strerror(errno));
+		return sgi_err(SG_EIO, "sg_model_load: %s: %s", path, strerror(errno));
 	if (!S_ISREG(sb.st_mode))
-		return sg_err(SG_EIO, "sg_model_load: %s is %s", path, kind_of(sb.st_mode));
+		return sgi_err(SG_EIO, "sg_model_load: %s is %s", path, kind_of(sb.st_mode));
 	if ((fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC)) < 0)
-		return sg_err(SG_EIO, "sg_model_load: %s: %s", path, strerror(errno));
+		return sgi_err(SG_EIO, "sg_model_load: %s: %s", path, strerror(errno));
 	if (fstat(fd, &sb) != 0 || !S_ISREG(sb.st_mode)) {
 		close(fd);
-		return sg_err(SG_EIO, "sg_model_load: %s is %s", path, kind_of(sb.st_mode));
+		return sgi_err(SG_EIO, "sg_model_load: %s is %s", path, kind_of(sb.st_mode));
 	}
 	if ((uint64_t)sb.st_size > io->lim.file_bytes) {
 		close(fd);
-		return sg_err(SG_EIO, "sg_model_load: %s is %lld bytes, over limit file_bytes %llu", path,
+		return sgi_err(SG_EIO, "sg_model_load: %s is %lld bytes, over limit file_bytes %llu", path,
 		              (long long)sb.st_size, (unsigned long long)io->lim.file_bytes);
 	}
 	if (io->bytes + (uint64_t)sb.st_size > io->lim.memory) {
 		close(fd);
-		return sg_err(SG_ENOMEM, "sg_model_load: files of %llu bytes, over limit memory %llu",
+		return sgi_err(SG_ENOMEM, "sg_model_load: files of %llu bytes, over limit memory %llu",
 		              (unsigned long long)(io->bytes + (uint64_t)sb.st_size),
 		              (unsigned long long)io->lim.memory);
 	}
-	if (!(f = sg_calloc(1, sizeof *f)) || !(f->name = sg_malloc(strlen(path) + 1)) ||
-	    !(f->data = sg_malloc((size_t)sb.st_size + 1))) {
+	if (!(f = sgi_calloc(1, sizeof *f)) || !(f->name = sgi_malloc(strlen(path) + 1)) ||
+	    !(f->data = sgi_malloc((size_t)sb.st_size + 1))) {
 		close(fd);
 		if (f) {
-			sg_free(f->name);
-			sg_free(f);
+			sgi_free(f->name);
+			sgi_free(f);
 		}
-		return sg_err(SG_ENOMEM, "sg_model_load");
+		return sgi_err(SG_ENOMEM, "sg_model_load");
 	}
 	strcpy(f->name, path);
 	/* At most what fstat said: a file that grows while read is cut there. */
@@ -107,10 +107,10 @@ sg_status mio_read(struct mio *io, const char *path, struct mio_file **out)
 		if (r < 0) {
 			int e = errno;
 			close(fd);
-			sg_free(f->name);
-			sg_free(f->data);
-			sg_free(f);
-			return sg_err(SG_EIO, "sg_model_load: %s: %s", path, strerror(e));
+			sgi_free(f->name);
+			sgi_free(f->data);
+			sgi_free(f);
+			return sgi_err(SG_EIO, "sg_model_load: %s: %s", path, strerror(e));
 		}
 		if (r == 0)
 			break;
@@ -224,7 +224,7 @@ static sg_status scan_ply(const struct mio *io, const struct mio_file *f, struct
 		}
 	}
 	if (!ok)
-		return sg_err(SG_EIO, "sg_model_load: %s: PLY header has no end_header line", f->name);
+		return sgi_err(SG_EIO, "sg_model_load: %s: PLY header has no end_header line", f->name);
 	/* The limits first: their message says more than the body's size. */
 	{
 		sg_status st = mio_check_counts(io, sat_add(c->vertices, c->other), c->faces, "the file declares");
@@ -235,7 +235,7 @@ static sg_status scan_ply(const struct mio *io, const struct mio_file *f, struct
 		uint64_t body = (uint64_t)(end - p);
 		/* The last ASCII property needs no separator after it. */
 		if (need > body + 1)
-			return sg_err(SG_EIO, "sg_model_load: %s: PLY body holds %llu bytes, its header needs at least %llu",
+			return sgi_err(SG_EIO, "sg_model_load: %s: PLY body holds %llu bytes, its header needs at least %llu",
 			              f->name, (unsigned long long)body, (unsigned long long)need);
 	}
 	return SG_OK;
@@ -328,7 +328,7 @@ static sg_status scan_gltf(const struct mio *io, const struct mio_file *f, struc
 			c->faces = sat_add(c->faces, v / 3);
 		} else {
 			if (v > io->lim.file_bytes)
-				return sg_err(SG_EIO, "sg_model_load: %s: a glTF buffer of %llu bytes, over limit file_bytes %llu",
+				return sgi_err(SG_EIO, "sg_model_load: %s: a glTF buffer of %llu bytes, over limit file_bytes %llu",
 				              f->name, (unsigned long long)v, (unsigned long long)io->lim.file_bytes);
 			bytes = sat_add(bytes, v);
 		}
@@ -342,14 +342,14 @@ sg_status mio_check_counts(const struct mio *io, uint64_t vertices, uint64_t fac
 {
 	uint64_t mem;
 	if (vertices > io->lim.vertices)
-		return sg_err(SG_EIO, "sg_model_load: %s %llu vertices, over limit vertices %llu", what,
+		return sgi_err(SG_EIO, "sg_model_load: %s %llu vertices, over limit vertices %llu", what,
 		              (unsigned long long)vertices, (unsigned long long)io->lim.vertices);
 	if (faces > io->lim.faces)
-		return sg_err(SG_EIO, "sg_model_load: %s %llu faces, over limit faces %llu", what,
+		return sgi_err(SG_EIO, "sg_model_load: %s %llu faces, over limit faces %llu", what,
 		              (unsigned long long)faces, (unsigned long long)io->lim.faces);
 	mem = sat_add(io->bytes, sat_add(sat_mul(vertices, MIO_VERTEX_BYTES), sat_mul(faces, MIO_FACE_BYTES)));
 	if (mem > io->lim.memory)
-		return sg_err(SG_ENOMEM, "sg_model_load: %s would need about %llu bytes, over limit memory %llu", what,
+		return sgi_err(SG_ENOMEM, "sg_model_load: %s would need about %llu bytes, over limit memory %llu", what,
 		              (unsigned long long)mem, (unsigned long long)io->lim.memory);
 	return SG_OK;
 }
@@ -434,14 +434,14 @@ static struct aiFile *s_open(struct aiFileIO *aio, const char *name, const char 
 		/* Kept for the caller: Assimp's own message would only say the
 		 * file could not be opened. */
 		if (io->st == SG_OK) {
-			/* Without sg_err's ": <strerror>" tail: it is added again. */
+			/* Without sgi_err's ": <strerror>" tail: it is added again. */
 			size_t n = strlen(sg_errmsg()), t = strlen(sg_strerror(st)) + 2;
 			io->st = st;
 			snprintf(io->msg, sizeof io->msg, "%.*s", (int)(n > t ? n - t : n), sg_errmsg());
 		}
 		return NULL;
 	}
-	if (!(af = sg_calloc(1, sizeof *af + sizeof *s)))
+	if (!(af = sgi_calloc(1, sizeof *af + sizeof *s)))
 		return NULL;
 	s = (struct mio_stream *)(af + 1);
 	s->f = f;
@@ -458,7 +458,7 @@ static struct aiFile *s_open(struct aiFileIO *aio, const char *name, const char 
 static void s_close(struct aiFileIO *aio, struct aiFile *af)
 {
 	(void)aio;
-	sg_free(af);
+	sgi_free(af);
 }
 
 void mio_aifileio(struct mio *io, struct aiFileIO *out)

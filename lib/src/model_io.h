@@ -8,8 +8,8 @@
  * through the aiFileIO callbacks.  mio_prescan checks what the model file
  * declares against the limits before Assimp allocates anything.
  */
-#ifndef SG_MODEL_IO_H
-#define SG_MODEL_IO_H
+#ifndef SGI_MODEL_IO_H
+#define SGI_MODEL_IO_H
 
 #include <assimp/cfileio.h>
 

@@ -1,7 +1,7 @@
 /*
  * params.c — scene parameters, render properties and callbacks on nodes.
  *
- * Parameters live in one shared block per node version (struct sg_params);
+ * Parameters live in one shared block per node version (struct sgi_params);
  * changing one copies the block, so versions stay immutable.
  */
 #include <math.h>
@@ -10,20 +10,20 @@
 #include "seal.h"
 #include "write.h"
 
-void sg_params_unref(struct sg_params *p);
+void sgi_params_unref(struct sgi_params *p);
 
 /* The node's writable parameters (a private copy), or NULL with *st set.
  * The pointer is the result, not an out-parameter: gcc -O3 cannot see that
- * sg_err() never answers SG_OK, and took the out-parameter for unset. */
-static struct sg_params *edit_params(struct sg_txn *tx, sg_node n, const char *fn, sg_status *st)
+ * sgi_err() never answers SG_OK, and took the out-parameter for unset. */
+static struct sgi_params *edit_params(struct sgi_txn *tx, sg_node n, const char *fn, sg_status *st)
 {
 	uint32_t idx;
-	struct sg_node_ver *e;
-	struct sg_params *np;
-	if ((*st = sg_w_check(tx, SG_K_NODE, n.id, fn, &idx)) || (*st = sg_w_lockcheck(tx, idx, fn)))
+	struct sgi_node_ver *e;
+	struct sgi_params *np;
+	if ((*st = sgi_w_check(tx, SGI_K_NODE, n.id, fn, &idx)) || (*st = sgi_w_lockcheck(tx, idx, fn)))
 		return NULL;
-	if (!(e = NODE(sg_w_edit(tx, SG_K_NODE, idx))) || !(np = sg_malloc(sizeof *np))) {
-		*st = sg_err(SG_ENOMEM, "%s", fn);
+	if (!(e = SGI_NODE(sgi_w_edit(tx, SGI_K_NODE, idx))) || !(np = sgi_malloc(sizeof *np))) {
+		*st = sgi_err(SG_ENOMEM, "%s", fn);
 		return NULL;
 	}
 	if (e->params)
@@ -31,15 +31,15 @@ static struct sg_params *edit_params(struct sg_txn *tx, sg_node n, const char *f
 	else
 		memset(np, 0, sizeof *np);
 	atomic_init(&np->refs, 1);
-	sg_params_unref(e->params);
+	sgi_params_unref(e->params);
 	e->params = np;
 	*st = SG_OK;
 	return np;
 }
 
 #define PARAM_SETTER(s, n, fn, ...)                                         \
-	SG_WRITER_BODY(s, {                                                 \
-		struct sg_params *p = edit_params(tx, (n), (fn), &st_);     \
+	SGI_WRITER_BODY(s, {                                                 \
+		struct sgi_params *p = edit_params(tx, (n), (fn), &st_);     \
 		if (p) {                                                    \
 			__VA_ARGS__;                                        \
 		}                                                           \
@@ -67,61 +67,61 @@ sg_status sg_node_set_camera3d(sg_scene *s, sg_node n, const sg_camera3d *c)
 		    /* Range tests alone let +inf through; every float must be finite. */
 		    !isfinite(c->fovy_deg) || !isfinite(c->ortho_height) || !isfinite(c->aspect) ||
 		    !isfinite(c->eye_sep) || !isfinite(c->focal))
-			return sg_err(SG_EINVAL, "sg_node_set_camera3d: camera is malformed");
+			return sgi_err(SG_EINVAL, "sg_node_set_camera3d: camera is malformed");
 	}
 	PARAM_SETTER(s, n, "sg_node_set_camera3d", {
 		if (c) {
 			p->cam3d = *c;
-			p->has |= SG_HAS_CAM3D;
+			p->has |= SGI_HAS_CAM3D;
 		} else
-			p->has &= ~(uint32_t)SG_HAS_CAM3D;
+			p->has &= ~(uint32_t)SGI_HAS_CAM3D;
 	});
 }
 
 sg_status sg_node_get_camera3d(sg_scene *s, sg_node n, sg_camera3d *out)
 {
-	struct sg_rd rd;
-	const struct sg_ver *v;
+	struct sgi_rd rd;
+	const struct sgi_ver *v;
 	sg_status st;
 	if (!out)
-		return sg_err(SG_EINVAL, "sg_node_get_camera3d: out is NULL");
-	if ((st = sg_r_enter(s, "sg_node_get_camera3d", &rd)))
+		return sgi_err(SG_EINVAL, "sg_node_get_camera3d: out is NULL");
+	if ((st = sgi_r_enter(s, "sg_node_get_camera3d", &rd)))
 		return st;
-	if (!(st = sg_r_get(&rd, SG_K_NODE, n.id, "sg_node_get_camera3d", &v))) {
-		const struct sg_params *p = CNODE(v)->params;
-		if (p && (p->has & SG_HAS_CAM3D))
+	if (!(st = sgi_r_get(&rd, SGI_K_NODE, n.id, "sg_node_get_camera3d", &v))) {
+		const struct sgi_params *p = SGI_CNODE(v)->params;
+		if (p && (p->has & SGI_HAS_CAM3D))
 			*out = p->cam3d;
 		else
-			st = sg_err(SG_ENOENT, "sg_node_get_camera3d: node has no 3D camera");
+			st = sgi_err(SG_ENOENT, "sg_node_get_camera3d: node has no 3D camera");
 	}
-	sg_r_leave(&rd);
+	sgi_r_leave(&rd);
 	return st;
 }
 
 sg_status sg_node_set_camera2d(sg_scene *s, sg_node n, const sg_camera2d *c)
 {
 	if (c && (!finite_n(&c->xmin, 4) || !(c->xmax > c->xmin) || !(c->ymax > c->ymin)))
-		return sg_err(SG_EINVAL, "sg_node_set_camera2d: camera is malformed");
+		return sgi_err(SG_EINVAL, "sg_node_set_camera2d: camera is malformed");
 	PARAM_SETTER(s, n, "sg_node_set_camera2d", {
 		if (c) {
 			p->cam2d = *c;
-			p->has |= SG_HAS_CAM2D;
+			p->has |= SGI_HAS_CAM2D;
 		} else
-			p->has &= ~(uint32_t)SG_HAS_CAM2D;
+			p->has &= ~(uint32_t)SGI_HAS_CAM2D;
 	});
 }
 
 sg_status sg_node_set_light(sg_scene *s, sg_node n, int index, const sg_light *l)
 {
 	if (index < 0 || index >= SG_MAX_LIGHTS)
-		return sg_err(SG_EINVAL, "sg_node_set_light: index %d out of 0..%d", index, SG_MAX_LIGHTS - 1);
+		return sgi_err(SG_EINVAL, "sg_node_set_light: index %d out of 0..%d", index, SG_MAX_LIGHTS - 1);
 	/* Every float of the light, colours and spot/attenuation terms included:
 	 * a NaN there would reach GL unchecked. */
 	if (l && (l->type < SG_LIGHT_DIRECTIONAL || l->type > SG_LIGHT_SPOT || !finite_n(l->position, 3) ||
 	          !finite_n(l->direction, 3) || !finite_n(l->ambient, 4) || !finite_n(l->diffuse, 4) ||
 	          !finite_n(l->specular, 4) || !isfinite(l->spot_cutoff_deg) || !isfinite(l->spot_exponent) ||
 	          !finite_n(l->attenuation, 3)))
-		return sg_err(SG_EINVAL, "sg_node_set_light: light is malformed");
+		return sgi_err(SG_EINVAL, "sg_node_set_light: light is malformed");
 	PARAM_SETTER(s, n, "sg_node_set_light", {
 		int i, any = 0;
 		p->light_on[index] = l != NULL;
@@ -129,20 +129,20 @@ sg_status sg_node_set_light(sg_scene *s, sg_node n, int index, const sg_light *l
 			p->lights[index] = *l;
 		for (i = 0; i < SG_MAX_LIGHTS; i++)
 			any |= p->light_on[i];
-		p->has = any ? p->has | SG_HAS_LIGHTS : p->has & ~(uint32_t)SG_HAS_LIGHTS;
+		p->has = any ? p->has | SGI_HAS_LIGHTS : p->has & ~(uint32_t)SGI_HAS_LIGHTS;
 	});
 }
 
 sg_status sg_node_set_background(sg_scene *s, sg_node n, const float rgba[4])
 {
 	if (rgba && !finite_n(rgba, 4))
-		return sg_err(SG_EINVAL, "sg_node_set_background: colour not finite");
+		return sgi_err(SG_EINVAL, "sg_node_set_background: colour not finite");
 	PARAM_SETTER(s, n, "sg_node_set_background", {
 		if (rgba) {
 			memcpy(p->background, rgba, sizeof p->background);
-			p->has |= SG_HAS_BG;
+			p->has |= SGI_HAS_BG;
 		} else
-			p->has &= ~(uint32_t)SG_HAS_BG;
+			p->has &= ~(uint32_t)SGI_HAS_BG;
 	});
 }
 
@@ -150,20 +150,20 @@ sg_status sg_node_set_fog(sg_scene *s, sg_node n, const sg_fog *f)
 {
 	if (f && (f->mode < SG_FOG_LINEAR || f->mode > SG_FOG_EXP2 || !isfinite(f->start) || !isfinite(f->end) ||
 	          !(f->density >= 0) || !isfinite(f->density) || !finite_n(f->color, 4)))
-		return sg_err(SG_EINVAL, "sg_node_set_fog: fog is malformed");
+		return sgi_err(SG_EINVAL, "sg_node_set_fog: fog is malformed");
 	PARAM_SETTER(s, n, "sg_node_set_fog", {
 		if (f) {
 			p->fog = *f;
-			p->has |= SG_HAS_FOG;
+			p->has |= SGI_HAS_FOG;
 		} else
-			p->has &= ~(uint32_t)SG_HAS_FOG;
+			p->has &= ~(uint32_t)SGI_HAS_FOG;
 	});
 }
 
 sg_status sg_node_set_clip_plane(sg_scene *s, sg_node n, int index, const float plane[4])
 {
 	if (index < 0 || index >= SG_MAX_CLIP_PLANES || (plane && !finite_n(plane, 4)))
-		return sg_err(SG_EINVAL, "sg_node_set_clip_plane: bad index or plane");
+		return sgi_err(SG_EINVAL, "sg_node_set_clip_plane: bad index or plane");
 	PARAM_SETTER(s, n, "sg_node_set_clip_plane", {
 		int i, any = 0;
 		p->clip_on[index] = plane != NULL;
@@ -171,7 +171,7 @@ sg_status sg_node_set_clip_plane(sg_scene *s, sg_node n, int index, const float 
 			memcpy(p->clip[index], plane, sizeof p->clip[index]);
 		for (i = 0; i < SG_MAX_CLIP_PLANES; i++)
 			any |= p->clip_on[i];
-		p->has = any ? p->has | SG_HAS_CLIP : p->has & ~(uint32_t)SG_HAS_CLIP;
+		p->has = any ? p->has | SGI_HAS_CLIP : p->has & ~(uint32_t)SGI_HAS_CLIP;
 	});
 }
 
@@ -187,19 +187,19 @@ sg_status sg_node_set_props(sg_scene *s, sg_node n, const sg_props *pr)
 	           ((pr->set & SG_PROP_SHADING) && pr->shading != SG_SHADE_SMOOTH && pr->shading != SG_SHADE_FLAT) ||
 	           !finite_n(pr->ambient, 4) || !finite_n(pr->diffuse, 4) || !finite_n(pr->specular, 4) ||
 	           !finite_n(pr->emission, 4)))
-		return sg_err(SG_EINVAL, "sg_node_set_props: properties out of range");
-	SG_WRITER_BODY(s, {
-		struct sg_node_ver *e;
-		if (!(st_ = sg_w_check(tx, SG_K_NODE, n.id, "sg_node_set_props", &idx)) &&
-		    !(st_ = sg_w_lockcheck(tx, idx, "sg_node_set_props"))) {
+		return sgi_err(SG_EINVAL, "sg_node_set_props: properties out of range");
+	SGI_WRITER_BODY(s, {
+		struct sgi_node_ver *e;
+		if (!(st_ = sgi_w_check(tx, SGI_K_NODE, n.id, "sg_node_set_props", &idx)) &&
+		    !(st_ = sgi_w_lockcheck(tx, idx, "sg_node_set_props"))) {
 			sg_props none;
 			memset(&none, 0, sizeof none);
 			if (!pr)
 				pr = &none;
-			if (!(e = NODE(sg_w_edit(tx, SG_K_NODE, idx)))) {
-				st_ = sg_err(SG_ENOMEM, "sg_node_set_props");
+			if (!(e = SGI_NODE(sgi_w_edit(tx, SGI_K_NODE, idx)))) {
+				st_ = sgi_err(SG_ENOMEM, "sg_node_set_props");
 			} else {
-				sg_node_props_store(e, pr);
+				sgi_node_props_store(e, pr);
 			}
 		}
 	});
@@ -207,30 +207,30 @@ sg_status sg_node_set_props(sg_scene *s, sg_node n, const sg_props *pr)
 
 sg_status sg_node_get_props(sg_scene *s, sg_node n, sg_props *out)
 {
-	struct sg_rd rd;
-	const struct sg_ver *v;
+	struct sgi_rd rd;
+	const struct sgi_ver *v;
 	sg_status st;
 	if (!out)
-		return sg_err(SG_EINVAL, "sg_node_get_props: out is NULL");
-	if ((st = sg_r_enter(s, "sg_node_get_props", &rd)))
+		return sgi_err(SG_EINVAL, "sg_node_get_props: out is NULL");
+	if ((st = sgi_r_enter(s, "sg_node_get_props", &rd)))
 		return st;
-	if (!(st = sg_r_get(&rd, SG_K_NODE, n.id, "sg_node_get_props", &v)))
-		sg_node_props_load(CNODE(v), out);
-	sg_r_leave(&rd);
+	if (!(st = sgi_r_get(&rd, SGI_K_NODE, n.id, "sg_node_get_props", &v)))
+		sgi_node_props_load(SGI_CNODE(v), out);
+	sgi_r_leave(&rd);
 	return st;
 }
 
 /* ----------------------------------------------------------- callbacks */
 #define CB_SETTER(s, n, fn, ...)                                            \
-	SG_WRITER_BODY(s, {                                                 \
+	SGI_WRITER_BODY(s, {                                                 \
 		uint32_t idx_;                                              \
-		struct sg_node_ver *e;                                      \
-		struct sg_node_ext *x;                                      \
-		if (!(st_ = sg_w_check(tx, SG_K_NODE, (n).id, fn, &idx_)) && \
-		    !(st_ = sg_w_lockcheck(tx, idx_, fn))) {                \
-			if (!(e = NODE(sg_w_edit(tx, SG_K_NODE, idx_))) ||  \
-			    !(x = sg_node_ext_mut(e)))                      \
-				st_ = sg_err(SG_ENOMEM, "%s", fn);          \
+		struct sgi_node_ver *e;                                      \
+		struct sgi_node_ext *x;                                      \
+		if (!(st_ = sgi_w_check(tx, SGI_K_NODE, (n).id, fn, &idx_)) && \
+		    !(st_ = sgi_w_lockcheck(tx, idx_, fn))) {                \
+			if (!(e = SGI_NODE(sgi_w_edit(tx, SGI_K_NODE, idx_))) ||  \
+			    !(x = sgi_node_ext_mut(e)))                      \
+				st_ = sgi_err(SG_ENOMEM, "%s", fn);          \
 			else {                                              \
 				__VA_ARGS__;                                \
 			}                                                   \

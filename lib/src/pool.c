@@ -2,7 +2,7 @@
  * pool.c — preallocated object pools with free and allocated lists
  * (paper 4.2).
  *
- * Slots live in blocks of SG_SLOT_BLOCK that are never moved or freed
+ * Slots live in blocks of SGI_SLOT_BLOCK that are never moved or freed
  * before the scene, so a reader may index a slot while a writer grows the
  * pool: the block pointer is published with a store-release before
  * nslots grows past it (readers check nslots with acquire first).
@@ -17,19 +17,19 @@
 
 #include "internal.h"
 
-static int add_block(struct sg_pool *p)
+static int add_block(struct sgi_pool *p)
 {
 	uint32_t n = atomic_load_explicit(&p->nslots, memory_order_relaxed);
-	uint32_t bi = n / SG_SLOT_BLOCK, i;
-	struct sg_block *b;
-	if (bi >= SG_POOL_MAX_BLOCKS)
+	uint32_t bi = n / SGI_SLOT_BLOCK, i;
+	struct sgi_block *b;
+	if (bi >= SGI_POOL_MAX_BLOCKS)
 		return -1;
-	b = sg_calloc(1, sizeof *b);
+	b = sgi_calloc(1, sizeof *b);
 	if (!b)
 		return -1;
-	for (i = 0; i < SG_SLOT_BLOCK; i++) {
-		struct sg_slot *sl = &b->slot[i];
-		sl->next = sl->prev = SG_NIL;
+	for (i = 0; i < SGI_SLOT_BLOCK; i++) {
+		struct sgi_slot *sl = &b->slot[i];
+		sl->next = sl->prev = SGI_NIL;
 		atomic_init(&b->head[i], NULL);
 		atomic_init(&sl->gen, 0);
 		atomic_init(&sl->lock_owner, 0);
@@ -37,17 +37,17 @@ static int add_block(struct sg_pool *p)
 	}
 	/* Release: a reader that sees the new nslots sees the block. */
 	atomic_store_explicit(&p->blocks[bi], b, memory_order_release);
-	atomic_store_explicit(&p->nslots, n + SG_SLOT_BLOCK, memory_order_release);
+	atomic_store_explicit(&p->nslots, n + SGI_SLOT_BLOCK, memory_order_release);
 	return 0;
 }
 
-int sg_pool_init(struct sg_pool *p, int kind, const sg_pool_config *cfg, uint8_t tag)
+int sgi_pool_init(struct sgi_pool *p, int kind, const sg_pool_config *cfg, uint8_t tag)
 {
 	memset(p, 0, sizeof *p);
 	p->kind = (uint8_t)kind;
 	p->tag = tag;
 	p->cfg = *cfg;
-	p->free_head = p->alloc_head = p->ret_head = SG_NIL;
+	p->free_head = p->alloc_head = p->ret_head = SGI_NIL;
 	atomic_init(&p->nslots, 0);
 	atomic_init(&p->gate, UINT64_MAX);
 	if (pthread_mutex_init(&p->ret_mtx, NULL) != 0)
@@ -55,57 +55,57 @@ int sg_pool_init(struct sg_pool *p, int kind, const sg_pool_config *cfg, uint8_t
 	p->cap = cfg->initial;
 	while (atomic_load_explicit(&p->nslots, memory_order_relaxed) < p->cap)
 		if (add_block(p) != 0) {
-			sg_pool_fini(p);
+			sgi_pool_fini(p);
 			return -1;
 		}
 	return 0;
 }
 
-void sg_pool_fini(struct sg_pool *p)
+void sgi_pool_fini(struct sgi_pool *p)
 {
 	uint32_t i;
-	for (i = 0; i < SG_POOL_MAX_BLOCKS; i++) {
-		struct sg_block *b = atomic_load_explicit(&p->blocks[i], memory_order_relaxed);
+	for (i = 0; i < SGI_POOL_MAX_BLOCKS; i++) {
+		struct sgi_block *b = atomic_load_explicit(&p->blocks[i], memory_order_relaxed);
 		if (!b)
 			break;
-		sg_free(b);
+		sgi_free(b);
 		atomic_store_explicit(&p->blocks[i], NULL, memory_order_relaxed);
 	}
 	pthread_mutex_destroy(&p->ret_mtx);
 }
 
-static void link_alloc(struct sg_pool *p, uint32_t idx)
+static void link_alloc(struct sgi_pool *p, uint32_t idx)
 {
-	struct sg_slot *sl = sg_pool_slot(p, idx);
-	sl->prev = SG_NIL;
+	struct sgi_slot *sl = sgi_pool_slot(p, idx);
+	sl->prev = SGI_NIL;
 	sl->next = p->alloc_head;
-	if (p->alloc_head != SG_NIL)
-		sg_pool_slot(p, p->alloc_head)->prev = idx;
+	if (p->alloc_head != SGI_NIL)
+		sgi_pool_slot(p, p->alloc_head)->prev = idx;
 	p->alloc_head = idx;
 }
 
-static void unlink_alloc(struct sg_pool *p, uint32_t idx)
+static void unlink_alloc(struct sgi_pool *p, uint32_t idx)
 {
-	struct sg_slot *sl = sg_pool_slot(p, idx);
-	if (sl->prev != SG_NIL)
-		sg_pool_slot(p, sl->prev)->next = sl->next;
+	struct sgi_slot *sl = sgi_pool_slot(p, idx);
+	if (sl->prev != SGI_NIL)
+		sgi_pool_slot(p, sl->prev)->next = sl->next;
 	else
 		p->alloc_head = sl->next;
-	if (sl->next != SG_NIL)
-		sg_pool_slot(p, sl->next)->prev = sl->prev;
-	sl->next = sl->prev = SG_NIL;
+	if (sl->next != SGI_NIL)
+		sgi_pool_slot(p, sl->next)->prev = sl->prev;
+	sl->next = sl->prev = SGI_NIL;
 }
 
-static void drain_returns(struct sg_pool *p)
+static void drain_returns(struct sgi_pool *p)
 {
 	uint32_t idx;
 	pthread_mutex_lock(&p->ret_mtx);
 	idx = p->ret_head;
-	p->ret_head = SG_NIL;
+	p->ret_head = SGI_NIL;
 	pthread_mutex_unlock(&p->ret_mtx);
 	/* The return list links through next; splice it onto the free list. */
-	while (idx != SG_NIL) {
-		struct sg_slot *sl = sg_pool_slot(p, idx);
+	while (idx != SGI_NIL) {
+		struct sgi_slot *sl = sgi_pool_slot(p, idx);
 		uint32_t nx = sl->next;
 		sl->next = p->free_head;
 		p->free_head = idx;
@@ -113,10 +113,10 @@ static void drain_returns(struct sg_pool *p)
 	}
 }
 
-static sg_status grow(struct sg_pool *p, uint32_t need)
+static sg_status grow(struct sgi_pool *p, uint32_t need)
 {
 	while (p->cap < need) {
-		uint32_t g = p->cfg.block ? p->cfg.block : SG_SLOT_BLOCK;
+		uint32_t g = p->cfg.block ? p->cfg.block : SGI_SLOT_BLOCK;
 		if (!p->cfg.grow || p->cap >= p->cfg.max)
 			return SG_EFULL;
 		if (g > p->cfg.max - p->cap)
@@ -130,9 +130,9 @@ static sg_status grow(struct sg_pool *p, uint32_t need)
 }
 
 /* The slot leaves the free state: fresh lock fields, allocated list. */
-static void take(struct sg_pool *p, uint32_t idx)
+static void take(struct sgi_pool *p, uint32_t idx)
 {
-	struct sg_slot *sl = sg_pool_slot(p, idx);
+	struct sgi_slot *sl = sgi_pool_slot(p, idx);
 	sl->live = 1;
 	sl->pending = NULL;
 	sl->flags = 0;
@@ -146,12 +146,12 @@ static void take(struct sg_pool *p, uint32_t idx)
 
 /* The first free slot the gate allows, among the first `scan`; unlinked.
  * Without a gate that is the head, at once. */
-static uint32_t pick_free(struct sg_pool *p, uint32_t scan)
+static uint32_t pick_free(struct sgi_pool *p, uint32_t scan)
 {
 	uint64_t gate = atomic_load_explicit(&p->gate, memory_order_relaxed);
 	uint32_t *link = &p->free_head;
-	while (*link != SG_NIL && scan--) {
-		struct sg_slot *sl = sg_pool_slot(p, *link);
+	while (*link != SGI_NIL && scan--) {
+		struct sgi_slot *sl = sgi_pool_slot(p, *link);
 		if (sl->freed <= gate) {
 			uint32_t idx = *link;
 			*link = sl->next;
@@ -159,25 +159,25 @@ static uint32_t pick_free(struct sg_pool *p, uint32_t scan)
 		}
 		link = &sl->next;
 	}
-	return SG_NIL;
+	return SGI_NIL;
 }
 
-sg_status sg_pool_alloc(struct sg_pool *p, uint32_t *out)
+sg_status sgi_pool_alloc(struct sgi_pool *p, uint32_t *out)
 {
 	uint32_t idx;
-	struct sg_slot *sl;
+	struct sgi_slot *sl;
 	sg_status st;
-	if (p->free_head == SG_NIL)
+	if (p->free_head == SGI_NIL)
 		drain_returns(p);
-	if ((idx = pick_free(p, 64)) == SG_NIL) {
+	if ((idx = pick_free(p, 64)) == SGI_NIL) {
 		if (p->used >= p->cap && (st = grow(p, p->used + 1)) != SG_OK &&
-		    (idx = pick_free(p, UINT32_MAX)) == SG_NIL)
+		    (idx = pick_free(p, UINT32_MAX)) == SGI_NIL)
 			return st;
-		if (idx == SG_NIL)
+		if (idx == SGI_NIL)
 			idx = p->used++;
 	}
-	sl = sg_pool_slot(p, idx);
-	atomic_store_explicit(&sl->gen, sg_handle_next_gen(atomic_load_explicit(&sl->gen, memory_order_relaxed), p->tag),
+	sl = sgi_pool_slot(p, idx);
+	atomic_store_explicit(&sl->gen, sgi_handle_next_gen(atomic_load_explicit(&sl->gen, memory_order_relaxed), p->tag),
 	                      memory_order_relaxed);
 	take(p, idx);
 	*out = idx;
@@ -186,12 +186,12 @@ sg_status sg_pool_alloc(struct sg_pool *p, uint32_t *out)
 
 /* The free-list link that points at idx, or NULL: slot idx is not free
  * (yet); idx below used. */
-static uint32_t *free_link(struct sg_pool *p, uint32_t idx)
+static uint32_t *free_link(struct sgi_pool *p, uint32_t idx)
 {
 	uint32_t *link = &p->free_head;
 	drain_returns(p);
-	while (*link != SG_NIL && *link != idx)
-		link = &sg_pool_slot(p, *link)->next;
+	while (*link != SGI_NIL && *link != idx)
+		link = &sgi_pool_slot(p, *link)->next;
 	return *link == idx ? link : NULL;
 }
 
@@ -201,7 +201,7 @@ static uint32_t *free_link(struct sg_pool *p, uint32_t idx)
  * SG_EBUSY, and the caller comes back after the grace period.  The free
  * list is singly linked, so this is a scan; replicas only, one per create.
  */
-sg_status sg_pool_alloc_at(struct sg_pool *p, uint32_t idx, uint32_t gen)
+sg_status sgi_pool_alloc_at(struct sgi_pool *p, uint32_t idx, uint32_t gen)
 {
 	sg_status st = SG_OK;
 	uint32_t *link;
@@ -209,20 +209,20 @@ sg_status sg_pool_alloc_at(struct sg_pool *p, uint32_t idx, uint32_t gen)
 		if (idx >= p->cap && (st = grow(p, idx + 1)) != SG_OK)
 			return st;
 		while (p->used < idx) { /* the skipped slots are free, in order */
-			sg_pool_slot(p, p->used)->next = p->free_head;
+			sgi_pool_slot(p, p->used)->next = p->free_head;
 			p->free_head = p->used++;
 		}
 		p->used++;
 	} else if ((link = free_link(p, idx)) != NULL)
-		*link = sg_pool_slot(p, idx)->next;
+		*link = sgi_pool_slot(p, idx)->next;
 	else
 		return SG_EBUSY;
-	atomic_store_explicit(&sg_pool_slot(p, idx)->gen, gen, memory_order_relaxed);
+	atomic_store_explicit(&sgi_pool_slot(p, idx)->gen, gen, memory_order_relaxed);
 	take(p, idx);
 	return SG_OK;
 }
 
-sg_status sg_pool_free_at(struct sg_pool *p, uint32_t idx)
+sg_status sgi_pool_free_at(struct sgi_pool *p, uint32_t idx)
 {
 	sg_status st;
 	if (idx >= p->used)
@@ -230,9 +230,9 @@ sg_status sg_pool_free_at(struct sg_pool *p, uint32_t idx)
 	return free_link(p, idx) ? SG_OK : SG_EBUSY;
 }
 
-void sg_pool_unalloc(struct sg_pool *p, uint32_t idx)
+void sgi_pool_unalloc(struct sgi_pool *p, uint32_t idx)
 {
-	struct sg_slot *sl = sg_pool_slot(p, idx);
+	struct sgi_slot *sl = sgi_pool_slot(p, idx);
 	unlink_alloc(p, idx);
 	sl->live = 0;
 	sl->next = p->free_head;
@@ -241,16 +241,16 @@ void sg_pool_unalloc(struct sg_pool *p, uint32_t idx)
 }
 
 /* Called by the writer when an object is destroyed: leaves the allocated
- * list now; the slot itself comes back through sg_pool_return later. */
-void sg_pool_release(struct sg_pool *p, uint32_t idx)
+ * list now; the slot itself comes back through sgi_pool_return later. */
+void sgi_pool_release(struct sgi_pool *p, uint32_t idx)
 {
 	unlink_alloc(p, idx);
 	p->live--;
 }
 
-void sg_pool_return(struct sg_pool *p, uint32_t idx)
+void sgi_pool_return(struct sgi_pool *p, uint32_t idx)
 {
-	struct sg_slot *sl = sg_pool_slot(p, idx);
+	struct sgi_slot *sl = sgi_pool_slot(p, idx);
 	pthread_mutex_lock(&p->ret_mtx);
 	sl->next = p->ret_head;
 	p->ret_head = idx;

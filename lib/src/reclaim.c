@@ -9,7 +9,7 @@
  *   (b) frames whose render stage still uses V after its view stage left
  *       its reader section (multistage-parallel, view-parallel).
  *
- * (a) is the backend's grace period: once sg_sync_grace_period() returns
+ * (a) is the backend's grace period: once sgi_sync_grace_period() returns
  * on this thread, every section that was open when the entry reached us
  * has ended, and any section opened later took a snapshot >= S (the
  * writer stored the commit number before handing the entry over).
@@ -36,7 +36,7 @@
  * memb flavour interrupts every CPU running the process (membarrier), and
  * waking this thread costs the writer a system call.  So a writer signals
  * only a reclaimer that sleeps, and the reclaimer, once woken, lets
- * commits gather for SG_RECLAIM_BATCH_MS (or until SG_RECLAIM_BATCH_MAX
+ * commits gather for SGI_RECLAIM_BATCH_MS (or until SGI_RECLAIM_BATCH_MAX
  * entries wait, or someone quiesces) before one grace period covers them
  * all.  Versions then live at most that much longer than they must.
  */
@@ -47,13 +47,13 @@
 
 #include "internal.h"
 
-void sg_params_unref(struct sg_params *p);
+void sgi_params_unref(struct sgi_params *p);
 
-uint64_t sg_pins_min(sg_scene *s)
+uint64_t sgi_pins_min(sg_scene *s)
 {
 	uint64_t m = UINT64_MAX;
 	int i;
-	for (i = 0; i < SG_MAX_PINS; i++) {
+	for (i = 0; i < SGI_MAX_PINS; i++) {
 		/* Acquire: see the header comment, (b). */
 		uint64_t p = atomic_load_explicit(&s->rc.pins[i], memory_order_acquire);
 		if (p < m)
@@ -62,9 +62,9 @@ uint64_t sg_pins_min(sg_scene *s)
 	return m;
 }
 
-static void notify(sg_scene *s, struct sg_retired *e)
+static void notify(sg_scene *s, struct sgi_retired *e)
 {
-	struct sg_listener *l;
+	struct sgi_listener *l;
 	pthread_mutex_lock(&s->rc.mtx);
 	for (l = s->rc.listeners; l; l = l->next)
 		l->fn(l->arg, e->kind, e->idx, e->gen);
@@ -73,10 +73,10 @@ static void notify(sg_scene *s, struct sg_retired *e)
 
 /* Processes what the pins allow; returns entries freed, moves UNLINKed
  * slots onto *regp for one more grace period. */
-static uint64_t process(sg_scene *s, struct sg_retired **wait, struct sg_retired **regp)
+static uint64_t process(sg_scene *s, struct sgi_retired **wait, struct sgi_retired **regp)
 {
-	uint64_t m = sg_pins_min(s), done = 0;
-	struct sg_retired **pp = wait, *e;
+	uint64_t m = sgi_pins_min(s), done = 0;
+	struct sgi_retired **pp = wait, *e;
 	while ((e = *pp)) {
 		if (e->seq > m) {
 			pp = &e->next;
@@ -84,28 +84,28 @@ static uint64_t process(sg_scene *s, struct sg_retired **wait, struct sg_retired
 		}
 		*pp = e->next;
 		switch (e->op) {
-		case SG_RT_VER:
-			sg_ver_free(e->ver);
+		case SGI_RT_VER:
+			sgi_ver_free(e->ver);
 			atomic_fetch_sub_explicit(&s->versions_live, 1, memory_order_relaxed);
-			sg_free(e);
+			sgi_free(e);
 			done++;
 			break;
-		case SG_RT_UNLINK: {
+		case SGI_RT_UNLINK: {
 			/* Relaxed is enough: readers that load NULL touch nothing, and
 			 * those that still load the tombstone are covered by the next
 			 * grace period. */
-			atomic_store_explicit(sg_pool_head(&s->pools[e->kind], e->idx), NULL, memory_order_relaxed);
-			e->op = SG_RT_SLOT;
+			atomic_store_explicit(sgi_pool_head(&s->pools[e->kind], e->idx), NULL, memory_order_relaxed);
+			e->op = SGI_RT_SLOT;
 			e->next = *regp;
 			*regp = e;
 			break;
 		}
-		case SG_RT_SLOT:
-			sg_ver_free(e->ver);
+		case SGI_RT_SLOT:
+			sgi_ver_free(e->ver);
 			atomic_fetch_sub_explicit(&s->versions_live, 1, memory_order_relaxed);
 			notify(s, e);
-			sg_pool_return(&s->pools[e->kind], e->idx);
-			sg_free(e);
+			sgi_pool_return(&s->pools[e->kind], e->idx);
+			sgi_free(e);
 			done++;
 			break;
 		}
@@ -113,15 +113,15 @@ static uint64_t process(sg_scene *s, struct sg_retired **wait, struct sg_retired
 	return done;
 }
 
-static void append(struct sg_retired **dst, struct sg_retired *list)
+static void append(struct sgi_retired **dst, struct sgi_retired *list)
 {
 	while (*dst)
 		dst = &(*dst)->next;
 	*dst = list;
 }
 
-#define SG_RECLAIM_BATCH_MS 1
-#define SG_RECLAIM_BATCH_MAX 4096u
+#define SGI_RECLAIM_BATCH_MS 1
+#define SGI_RECLAIM_BATCH_MAX 4096u
 
 static void deadline_ms(struct timespec *ts, long ms)
 {
@@ -134,19 +134,19 @@ static void deadline_ms(struct timespec *ts, long ms)
 }
 
 /* Under rc->mtx: may the batch keep growing (see the header)? */
-static int batching(const struct sg_reclaim *rc)
+static int batching(const struct sgi_reclaim *rc)
 {
-	return rc->running && !rc->hurry && rc->retired - rc->processed < SG_RECLAIM_BATCH_MAX;
+	return rc->running && !rc->hurry && rc->retired - rc->processed < SGI_RECLAIM_BATCH_MAX;
 }
 
 static void *reclaimer(void *arg)
 {
 	sg_scene *s = arg;
-	struct sg_reclaim *rc = &s->rc;
-	struct sg_retired *wait = NULL, *regp = NULL;
+	struct sgi_reclaim *rc = &s->rc;
+	struct sgi_retired *wait = NULL, *regp = NULL;
 	pthread_mutex_lock(&rc->mtx);
 	for (;;) {
-		struct sg_retired *fresh;
+		struct sgi_retired *fresh;
 		uint64_t done;
 		while (rc->running && !rc->queue && !wait && !regp) {
 			rc->sleeping = 1;
@@ -159,7 +159,7 @@ static void *reclaimer(void *arg)
 			/* Writers do not signal now unless the batch is full or
 			 * someone quiesces. */
 			struct timespec ts;
-			deadline_ms(&ts, SG_RECLAIM_BATCH_MS);
+			deadline_ms(&ts, SGI_RECLAIM_BATCH_MS);
 			while (batching(rc) && pthread_cond_timedwait(&rc->cond, &rc->mtx, &ts) == 0)
 				;
 		}
@@ -170,7 +170,7 @@ static void *reclaimer(void *arg)
 		append(&fresh, regp);
 		regp = NULL;
 		if (fresh) {
-			sg_sync_grace_period(s->sync);
+			sgi_sync_grace_period(s->sync);
 			append(&wait, fresh);
 		}
 		done = process(s, &wait, &regp);
@@ -191,11 +191,11 @@ static void *reclaimer(void *arg)
 	return NULL;
 }
 
-int sg_reclaim_start(sg_scene *s)
+int sgi_reclaim_start(sg_scene *s)
 {
-	struct sg_reclaim *rc = &s->rc;
+	struct sgi_reclaim *rc = &s->rc;
 	int i;
-	for (i = 0; i < SG_MAX_PINS; i++)
+	for (i = 0; i < SGI_MAX_PINS; i++)
 		atomic_init(&rc->pins[i], UINT64_MAX);
 	if (pthread_mutex_init(&rc->mtx, NULL) != 0)
 		return -1;
@@ -216,10 +216,10 @@ fail_mtx:
 	return -1;
 }
 
-void sg_reclaim_stop(sg_scene *s)
+void sgi_reclaim_stop(sg_scene *s)
 {
-	struct sg_reclaim *rc = &s->rc;
-	struct sg_listener *l;
+	struct sgi_reclaim *rc = &s->rc;
+	struct sgi_listener *l;
 	pthread_mutex_lock(&rc->mtx);
 	rc->running = 0;
 	pthread_cond_broadcast(&rc->cond);
@@ -227,23 +227,23 @@ void sg_reclaim_stop(sg_scene *s)
 	pthread_join(rc->thread, NULL);
 	while ((l = rc->listeners)) {
 		rc->listeners = l->next;
-		sg_free(l);
+		sgi_free(l);
 	}
 	pthread_cond_destroy(&rc->idle_cond);
 	pthread_cond_destroy(&rc->cond);
 	pthread_mutex_destroy(&rc->mtx);
 }
 
-#define SG_RETIRE_HIGH 32768u
-#define SG_RETIRE_NAP_NS 50000L
+#define SGI_RETIRE_HIGH 32768u
+#define SGI_RETIRE_NAP_NS 50000L
 
-void sg_reclaim_hand(sg_scene *s, struct sg_retired *list, uint64_t n)
+void sgi_reclaim_hand(sg_scene *s, struct sgi_retired *list, uint64_t n)
 {
-	struct sg_reclaim *rc = &s->rc;
+	struct sgi_reclaim *rc = &s->rc;
 	uint64_t backlog;
 	if (!list)
 		return;
-	struct sg_retired *tail = list;
+	struct sgi_retired *tail = list;
 	/* Find the batch's tail outside the mutex, then link in O(1): walking
 	 * the whole queue on every commit made writers pay for a long frame's
 	 * backlog (measured: 410k -> 138k commits/s behind 50 ms sections). */
@@ -259,7 +259,7 @@ void sg_reclaim_hand(sg_scene *s, struct sg_retired *list, uint64_t n)
 	backlog = rc->retired - rc->processed;
 	/* Signal a sleeping reclaimer, or a batching one whose batch is full;
 	 * otherwise it is awake and will find the entries (see the header). */
-	if (rc->sleeping || backlog >= SG_RECLAIM_BATCH_MAX)
+	if (rc->sleeping || backlog >= SGI_RECLAIM_BATCH_MAX)
 		pthread_cond_signal(&rc->cond);
 	pthread_mutex_unlock(&rc->mtx);
 	/* Backpressure without waiting: on a small machine a full-rate writer
@@ -267,24 +267,24 @@ void sg_reclaim_hand(sg_scene *s, struct sg_retired *list, uint64_t n)
 	 * commit.  Past a high-water mark the writer offers the CPU once per
 	 * commit; past twice that (the yield was not enough: CFS may hand the
 	 * CPU straight back, as seen on a loaded 2-core machine, where 220k
-	 * commits/s left 100k versions pending) it sleeps SG_RETIRE_NAP_NS a
+	 * commits/s left 100k versions pending) it sleeps SGI_RETIRE_NAP_NS a
 	 * commit, which gives the reclaimer real CPU time.  Either way it never
 	 * waits for a grace period, a reader or a frame: the delay is fixed. */
-	if (backlog > 2 * SG_RETIRE_HIGH) {
-		struct timespec nap = {0, SG_RETIRE_NAP_NS};
+	if (backlog > 2 * SGI_RETIRE_HIGH) {
+		struct timespec nap = {0, SGI_RETIRE_NAP_NS};
 		nanosleep(&nap, NULL);
-	} else if (backlog > SG_RETIRE_HIGH) {
+	} else if (backlog > SGI_RETIRE_HIGH) {
 		sched_yield();
 	}
 }
 
 sg_status sg_scene_quiesce(sg_scene *s)
 {
-	struct sg_thread *t = sg_self();
+	struct sgi_thread *t = sgi_self();
 	if (!s)
-		return sg_err(SG_EINVAL, "sg_scene_quiesce: scene is NULL");
+		return sgi_err(SG_EINVAL, "sg_scene_quiesce: scene is NULL");
 	if (t->txn || t->rdepth)
-		return sg_err(SG_ESTATE, "sg_scene_quiesce: inside a transaction or reader section");
+		return sgi_err(SG_ESTATE, "sg_scene_quiesce: inside a transaction or reader section");
 	pthread_mutex_lock(&s->rc.mtx);
 	s->rc.hurry++;
 	pthread_cond_signal(&s->rc.cond); /* end a batching wait */
@@ -295,11 +295,11 @@ sg_status sg_scene_quiesce(sg_scene *s)
 	return SG_OK;
 }
 
-sg_status sg_pin_acquire(sg_scene *s, int *pin)
+sg_status sgi_pin_acquire(sg_scene *s, int *pin)
 {
 	int i;
 	pthread_mutex_lock(&s->rc.mtx);
-	for (i = 0; i < SG_MAX_PINS; i++)
+	for (i = 0; i < SGI_MAX_PINS; i++)
 		if (!s->rc.pin_used[i]) {
 			s->rc.pin_used[i] = 1;
 			pthread_mutex_unlock(&s->rc.mtx);
@@ -307,22 +307,22 @@ sg_status sg_pin_acquire(sg_scene *s, int *pin)
 			return SG_OK;
 		}
 	pthread_mutex_unlock(&s->rc.mtx);
-	return sg_err(SG_EFULL, "too many frames in flight (%d pins)", SG_MAX_PINS);
+	return sgi_err(SG_EFULL, "too many frames in flight (%d pins)", SGI_MAX_PINS);
 }
 
-void sg_pin_release(sg_scene *s, int pin)
+void sgi_pin_release(sg_scene *s, int pin)
 {
-	sg_pin_clear(s, pin);
+	sgi_pin_clear(s, pin);
 	pthread_mutex_lock(&s->rc.mtx);
 	s->rc.pin_used[pin] = 0;
 	pthread_mutex_unlock(&s->rc.mtx);
 }
 
-sg_status sg_listener_add(sg_scene *s, sg_slot_free_cb fn, void *arg)
+sg_status sgi_listener_add(sg_scene *s, sgi_slot_free_cb fn, void *arg)
 {
-	struct sg_listener *l = sg_malloc(sizeof *l);
+	struct sgi_listener *l = sgi_malloc(sizeof *l);
 	if (!l)
-		return sg_err(SG_ENOMEM, "sg_listener_add");
+		return sgi_err(SG_ENOMEM, "sgi_listener_add");
 	l->fn = fn;
 	l->arg = arg;
 	pthread_mutex_lock(&s->rc.mtx);
@@ -332,14 +332,14 @@ sg_status sg_listener_add(sg_scene *s, sg_slot_free_cb fn, void *arg)
 	return SG_OK;
 }
 
-void sg_listener_remove(sg_scene *s, sg_slot_free_cb fn, void *arg)
+void sgi_listener_remove(sg_scene *s, sgi_slot_free_cb fn, void *arg)
 {
-	struct sg_listener **pp, *l;
+	struct sgi_listener **pp, *l;
 	pthread_mutex_lock(&s->rc.mtx);
 	for (pp = &s->rc.listeners; (l = *pp); pp = &l->next)
 		if (l->fn == fn && l->arg == arg) {
 			*pp = l->next;
-			sg_free(l);
+			sgi_free(l);
 			break;
 		}
 	pthread_mutex_unlock(&s->rc.mtx);

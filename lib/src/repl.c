@@ -9,19 +9,19 @@
 #include "kind.h"
 #include "write.h"
 
-sg_status sg_repl_attach(sg_scene *s, const struct sg_repl_ops *ops, void *arg, uint8_t tag)
+sg_status sgi_repl_attach(sg_scene *s, const struct sgi_repl_ops *ops, void *arg, uint8_t tag)
 {
 	int k;
 	if (!s)
-		return sg_err(SG_EINVAL, "sg_repl_attach: scene is NULL");
+		return sgi_err(SG_EINVAL, "sgi_repl_attach: scene is NULL");
 	if (ops) {
-		for (k = 0; k < SG_K_COUNT; k++)
+		for (k = 0; k < SGI_K_COUNT; k++)
 			if (s->pools[k].used)
-				return sg_err(SG_ESTATE, "sg_repl_attach: the scene has objects already; "
+				return sgi_err(SG_ESTATE, "sgi_repl_attach: the scene has objects already; "
 				                         "attach a new scene, before any writer call");
 		if (!tag)
-			return sg_err(SG_EINVAL, "sg_repl_attach: tag 0 is no scene's");
-		for (k = 0; k < SG_K_COUNT; k++)
+			return sgi_err(SG_EINVAL, "sgi_repl_attach: tag 0 is no scene's");
+		for (k = 0; k < SGI_K_COUNT; k++)
 			s->pools[k].tag = tag;
 	}
 	s->repl = ops;
@@ -59,7 +59,7 @@ static uint8_t get_u8(struct rd *r)
 }
 
 /* 0 on success; -1 malformed; -2 out of memory. */
-static int get_blob(struct rd *r, struct sg_blob **out, struct sg_blob *cur)
+static int get_blob(struct rd *r, struct sgi_blob **out, struct sgi_blob *cur)
 {
 	uint8_t code = get_u8(r);
 	uint32_t count, elem;
@@ -70,7 +70,7 @@ static int get_blob(struct rd *r, struct sg_blob **out, struct sg_blob *cur)
 	if (code == REF_SAME) {
 		if (!cur)
 			return -1;
-		*out = sg_blob_ref(cur);
+		*out = sgi_blob_ref(cur);
 		return 0;
 	}
 	if (code != REF_INLINE)
@@ -80,7 +80,7 @@ static int get_blob(struct rd *r, struct sg_blob **out, struct sg_blob *cur)
 	if (r->bad || elem == 0 || elem > 64 || (uint64_t)count * elem > (uint64_t)(r->end - r->p))
 		return -1;
 	data = get(r, (size_t)count * elem);
-	return (*out = sg_blob_copy(data, count, elem)) ? 0 : -2;
+	return (*out = sgi_blob_copy(data, count, elem)) ? 0 : -2;
 }
 
 static uint64_t get_u64(struct rd *r)
@@ -94,11 +94,11 @@ static uint64_t get_u64(struct rd *r)
 
 /* An id list: the current version's with the change applied (put_ids).
  * Removed keys must be there and appended ones above every key. */
-static int get_ids(struct rd *r, struct sg_ids **out, struct sg_ids *cur, int boxed)
+static int get_ids(struct rd *r, struct sgi_ids **out, struct sgi_ids *cur, int boxed)
 {
 	uint8_t code = get_u8(r);
 	uint32_t n, i, id;
-	struct sg_ids *t, *nt;
+	struct sgi_ids *t, *nt;
 	uint64_t key;
 	*out = NULL;
 	if (code == REF_NONE)
@@ -106,48 +106,48 @@ static int get_ids(struct rd *r, struct sg_ids **out, struct sg_ids *cur, int bo
 	if (code == REF_SAME) {
 		if (!cur)
 			return -1;
-		*out = sg_ids_ref(cur);
+		*out = sgi_ids_ref(cur);
 		return 0;
 	}
 	if (code != REF_DIFF)
 		return -1;
-	t = sg_ids_ref(cur);
+	t = sgi_ids_ref(cur);
 	n = get_u32(r);
 	for (i = 0; i < n && !r->bad; i++) {
-		int e = sg_ids_remove(t, get_u64(r), &nt);
+		int e = sgi_ids_remove(t, get_u64(r), &nt);
 		if (e || r->bad) {
-			sg_ids_unref(t);
+			sgi_ids_unref(t);
 			return e < 0 ? -2 : -1;
 		}
-		sg_ids_unref(t);
+		sgi_ids_unref(t);
 		t = nt;
 	}
 	n = get_u32(r);
 	for (i = 0; i < n && !r->bad; i++) {
 		id = get_u32(r);
 		key = get_u64(r);
-		if (r->bad || (t && key <= sg_ids_last_key(t))) {
-			sg_ids_unref(t);
+		if (r->bad || (t && key <= sgi_ids_last_key(t))) {
+			sgi_ids_unref(t);
 			return -1;
 		}
-		if (sg_ids_append(t, id, key, boxed, &nt)) {
-			sg_ids_unref(t);
+		if (sgi_ids_append(t, id, key, boxed, &nt)) {
+			sgi_ids_unref(t);
 			return -2;
 		}
-		sg_ids_unref(t);
+		sgi_ids_unref(t);
 		t = nt;
 		if (key > r->maxkey)
 			r->maxkey = key;
 	}
 	if (r->bad) {
-		sg_ids_unref(t);
+		sgi_ids_unref(t);
 		return -1;
 	}
 	*out = t;
 	return 0;
 }
 
-static int get_params(struct rd *r, struct sg_params **out, struct sg_params *cur)
+static int get_params(struct rd *r, struct sgi_params **out, struct sgi_params *cur)
 {
 	uint8_t code = get_u8(r);
 	const void *data;
@@ -163,7 +163,7 @@ static int get_params(struct rd *r, struct sg_params **out, struct sg_params *cu
 	}
 	if (code != REF_INLINE || !(data = get(r, sizeof **out)))
 		return -1;
-	if (!(*out = sg_malloc(sizeof **out)))
+	if (!(*out = sgi_malloc(sizeof **out)))
 		return -2;
 	memcpy(*out, data, sizeof **out);
 	atomic_init(&(*out)->refs, 1);
@@ -174,14 +174,14 @@ static int get_params(struct rd *r, struct sg_params **out, struct sg_params *cu
  * per-process fields: those of cur, its current version's block (NULL:
  * none).  n is the version being decoded: where a block must be made for
  * those fields alone, its translation comes from n's local (internal.h). */
-static int get_node_ext(struct rd *r, struct sg_node_ext **out, struct sg_node_ext *cur,
-                        const struct sg_node_ver *n)
+static int get_node_ext(struct rd *r, struct sgi_node_ext **out, struct sgi_node_ext *cur,
+                        const struct sgi_node_ver *n)
 {
-	const struct sg_kind_desc *d = &sg_node_ext_desc;
-	const struct sg_node_ext *own = cur ? cur : &sg_node_ext_none;
+	const struct sgi_kind_desc *d = &sgi_node_ext_desc;
+	const struct sgi_node_ext *own = cur ? cur : &sgi_node_ext_none;
 	uint8_t code = get_u8(r);
 	const void *data;
-	struct sg_node_ext *x;
+	struct sgi_node_ext *x;
 	int i, mine = 0;
 	*out = NULL;
 	for (i = 0; i < d->nlocal; i++)
@@ -189,7 +189,7 @@ static int get_node_ext(struct rd *r, struct sg_node_ext **out, struct sg_node_e
 	if (code == REF_NONE) {
 		if (!mine)
 			return r->bad ? -1 : 0;
-		data = &sg_node_ext_none; /* defaults, and this process's callbacks */
+		data = &sgi_node_ext_none; /* defaults, and this process's callbacks */
 	} else if (code == REF_SAME) {
 		if (!cur)
 			return -1;
@@ -198,7 +198,7 @@ static int get_node_ext(struct rd *r, struct sg_node_ext **out, struct sg_node_e
 		return 0;
 	} else if (code != REF_INLINE || !(data = get(r, d->size)))
 		return -1;
-	if (!(x = sg_malloc(d->size)))
+	if (!(x = sgi_malloc(d->size)))
 		return -2;
 	memcpy(x, data, d->size);
 	atomic_init(&x->refs, 1);
@@ -210,15 +210,15 @@ static int get_node_ext(struct rd *r, struct sg_node_ext **out, struct sg_node_e
 	return 0;
 }
 
-static int get_ref(struct rd *r, const struct sg_ref_field *f, void **out, void *cur, const struct sg_ver *v)
+static int get_ref(struct rd *r, const struct sgi_ref_field *f, void **out, void *cur, const struct sgi_ver *v)
 {
-	if (f->type == SG_REF_BLOB)
-		return get_blob(r, (struct sg_blob **)out, cur);
-	if (f->type == SG_REF_PARAMS)
-		return get_params(r, (struct sg_params **)out, cur);
-	if (f->type == SG_REF_NODE_EXT)
-		return get_node_ext(r, (struct sg_node_ext **)out, cur, CNODE(v));
-	return get_ids(r, (struct sg_ids **)out, cur, f->type == SG_REF_IDS_BOXED);
+	if (f->type == SGI_REF_BLOB)
+		return get_blob(r, (struct sgi_blob **)out, cur);
+	if (f->type == SGI_REF_PARAMS)
+		return get_params(r, (struct sgi_params **)out, cur);
+	if (f->type == SGI_REF_NODE_EXT)
+		return get_node_ext(r, (struct sgi_node_ext **)out, cur, SGI_CNODE(v));
+	return get_ids(r, (struct sgi_ids **)out, cur, f->type == SGI_REF_IDS_BOXED);
 }
 
 _Static_assert(sizeof(void *) == sizeof(sg_view_cb_t) && sizeof(void *) == sizeof(sg_render_cb_t) &&
@@ -227,23 +227,23 @@ _Static_assert(sizeof(void *) == sizeof(sg_view_cb_t) && sizeof(void *) == sizeo
 
 /* A version from its bytes; every pointer either decoded or the replica's
  * own (callbacks).  On failure *out is NULL and nothing is left behind. */
-static int get_body(struct rd *r, int kind, const struct sg_ver *cur, struct sg_ver **out)
+static int get_body(struct rd *r, int kind, const struct sgi_ver *cur, struct sgi_ver **out)
 {
-	const struct sg_kind_desc *d = &sg_kinds[kind];
+	const struct sgi_kind_desc *d = &sgi_kinds[kind];
 	const unsigned char *raw = get(r, d->size);
-	struct sg_ver *v;
+	struct sgi_ver *v;
 	int e = 0, i;
 	*out = NULL;
 	/* Bytes in a message are not aligned: read the kind as a byte. */
-	if (!raw || raw[offsetof(struct sg_ver, kind)] != kind)
+	if (!raw || raw[offsetof(struct sgi_ver, kind)] != kind)
 		return -1;
-	if (!(v = sg_malloc_lines(d->size)))
+	if (!(v = sgi_malloc_lines(d->size)))
 		return -2;
 	memcpy(v, raw, d->size);
 	v->older = NULL;
 	v->dead = 0; /* tombstones travel as records, never as bodies */
 	for (i = 0; i < d->nrefs; i++)
-		*sg_ref_at(v, &d->refs[i]) = NULL;
+		*sgi_ref_at(v, &d->refs[i]) = NULL;
 	for (i = 0; i < d->nlocal; i++) {
 		if (cur)
 			memcpy((char *)v + d->local[i], (const char *)cur + d->local[i], sizeof(void *));
@@ -251,9 +251,9 @@ static int get_body(struct rd *r, int kind, const struct sg_ver *cur, struct sg_
 			memset((char *)v + d->local[i], 0, sizeof(void *));
 	}
 	for (i = 0; i < d->nrefs && !e; i++)
-		e = get_ref(r, &d->refs[i], sg_ref_at(v, &d->refs[i]), cur ? sg_ref_get(cur, &d->refs[i]) : NULL, v);
+		e = get_ref(r, &d->refs[i], sgi_ref_at(v, &d->refs[i]), cur ? sgi_ref_get(cur, &d->refs[i]) : NULL, v);
 	if (e) {
-		sg_ver_free(v);
+		sgi_ver_free(v);
 		return e;
 	}
 	*out = v;
@@ -271,14 +271,14 @@ static int get_rec(struct rd *r, struct rec *x)
 	x->idx = get_u32(r);
 	x->gen = get_u32(r);
 	x->flags = get_u32(r);
-	return r->bad || x->kind >= SG_K_COUNT || x->created > 1 || x->dead > 1 ? -1 : 0;
+	return r->bad || x->kind >= SGI_K_COUNT || x->created > 1 || x->dead > 1 ? -1 : 0;
 }
 
 /* Skips one reference of a body (skip_body). */
 static int skip_ref(struct rd *r, int type)
 {
 	uint8_t code = get_u8(r);
-	if (type == SG_REF_IDS || type == SG_REF_IDS_BOXED) {
+	if (type == SGI_REF_IDS || type == SGI_REF_IDS_BOXED) {
 		uint32_t n;
 		if (code == REF_DIFF) {
 			n = get_u32(r);
@@ -289,8 +289,8 @@ static int skip_ref(struct rd *r, int type)
 				return -1;
 		} else if (code > REF_SAME)
 			return -1;
-	} else if (type == SG_REF_PARAMS || type == SG_REF_NODE_EXT) {
-		size_t n = type == SG_REF_PARAMS ? sizeof(struct sg_params) : sg_node_ext_desc.size;
+	} else if (type == SGI_REF_PARAMS || type == SGI_REF_NODE_EXT) {
+		size_t n = type == SGI_REF_PARAMS ? sizeof(struct sgi_params) : sgi_node_ext_desc.size;
 		if (code == REF_INLINE && !get(r, n))
 			return -1;
 		if (code > REF_INLINE)
@@ -307,7 +307,7 @@ static int skip_ref(struct rd *r, int type)
 /* Skips a record's body without building it (the availability scan). */
 static int skip_body(struct rd *r, int kind)
 {
-	const struct sg_kind_desc *d = &sg_kinds[kind];
+	const struct sgi_kind_desc *d = &sgi_kinds[kind];
 	int i;
 	if (!get(r, d->size))
 		return -1;
@@ -319,7 +319,7 @@ static int skip_body(struct rd *r, int kind)
 
 static sg_status malformed(const char *why)
 {
-	return sg_err(SG_EREMOTE, "change set does not apply: %s", why);
+	return sgi_err(SG_EREMOTE, "change set does not apply: %s", why);
 }
 
 /* Every slot the change set creates must be free here; they may still be
@@ -340,8 +340,8 @@ static sg_status scan(sg_scene *s, const unsigned char *buf, size_t len, uint32_
 		if (get_rec(&r, &x) || (!x.dead && skip_body(&r, x.kind)))
 			return malformed("truncated or bad record");
 		if (x.created && st == SG_OK) {
-			struct sg_pool *p = &s->pools[x.kind];
-			sg_status a = sg_pool_free_at(p, x.idx);
+			struct sgi_pool *p = &s->pools[x.kind];
+			sg_status a = sgi_pool_free_at(p, x.idx);
 			if (a == SG_EFULL)
 				return malformed("a created slot is beyond this replica's pool");
 			if (a)
@@ -353,31 +353,31 @@ static sg_status scan(sg_scene *s, const unsigned char *buf, size_t len, uint32_
 	return st;
 }
 
-sg_status sg_repl_apply(sg_scene *s, const void *buf, size_t len, uint64_t *seq)
+sg_status sgi_repl_apply(sg_scene *s, const void *buf, size_t len, uint64_t *seq)
 {
-	struct sg_txn *tx;
+	struct sgi_txn *tx;
 	struct rd r = {buf, (const unsigned char *)buf + len, 0, 0};
 	uint32_t committed = 0, nrec = 0, i;
 	sg_status st;
 	if (!s || !buf)
-		return sg_err(SG_EINVAL, "sg_repl_apply: NULL argument");
-	if ((st = sg_w_replay_open(s, &tx)) != SG_OK)
+		return sgi_err(SG_EINVAL, "sgi_repl_apply: NULL argument");
+	if ((st = sgi_w_replay_open(s, &tx)) != SG_OK)
 		return st;
 	if ((st = scan(s, buf, len, &committed, &nrec)) != SG_OK)
 		goto fail;
 	(void)get(&r, 12);
 	for (i = 0; i < nrec; i++) {
 		struct rec x;
-		struct sg_ver *v = NULL;
-		const struct sg_ver *cur = NULL;
-		struct sg_slot *sl;
+		struct sgi_ver *v = NULL;
+		const struct sgi_ver *cur = NULL;
+		struct sgi_slot *sl;
 		int e;
 		get_rec(&r, &x);
-		sl = sg_pool_slot(&s->pools[x.kind], x.idx);
+		sl = sgi_pool_slot(&s->pools[x.kind], x.idx);
 		if (!committed) { /* burnt: take and give back, as the origin did */
-			if ((st = sg_pool_alloc_at(&s->pools[x.kind], x.idx, x.gen)) != SG_OK)
+			if ((st = sgi_pool_alloc_at(&s->pools[x.kind], x.idx, x.gen)) != SG_OK)
 				goto fail;
-			sg_pool_unalloc(&s->pools[x.kind], x.idx);
+			sgi_pool_unalloc(&s->pools[x.kind], x.idx);
 			continue;
 		}
 		if (!x.created) {
@@ -386,28 +386,28 @@ sg_status sg_repl_apply(sg_scene *s, const void *buf, size_t len, uint64_t *seq)
 				st = malformed("it edits an object this replica does not have");
 				goto fail;
 			}
-			cur = atomic_load_explicit(sg_pool_head(&s->pools[x.kind], x.idx), memory_order_relaxed);
+			cur = atomic_load_explicit(sgi_pool_head(&s->pools[x.kind], x.idx), memory_order_relaxed);
 		}
 		if (!x.dead && (e = get_body(&r, x.kind, cur, &v)) != 0) {
-			st = e == -2 ? sg_err(SG_ENOMEM, "sg_repl_apply: no memory") : malformed("bad reference");
+			st = e == -2 ? sgi_err(SG_ENOMEM, "sgi_repl_apply: no memory") : malformed("bad reference");
 			goto fail;
 		}
-		if ((st = sg_w_install(tx, x.kind, x.idx, x.created, x.gen, x.flags, v)) != SG_OK)
+		if ((st = sgi_w_install(tx, x.kind, x.idx, x.created, x.gen, x.flags, v)) != SG_OK)
 			goto fail; /* install took v, or freed it */
 	}
 	if (!committed) {
-		sg_w_replay_end(tx, 0);
+		sgi_w_replay_end(tx, 0);
 		*seq = atomic_load_explicit(&s->seq, memory_order_relaxed);
 		return SG_OK;
 	}
 	/* Keys this replica hands out later stay above the origin's. */
 	if (r.maxkey > s->keys)
 		s->keys = r.maxkey;
-	st = sg_w_replay_end(tx, 1);
+	st = sgi_w_replay_end(tx, 1);
 	*seq = atomic_load_explicit(&s->seq, memory_order_relaxed);
 	return st;
 fail:
-	sg_w_replay_end(tx, 0);
+	sgi_w_replay_end(tx, 0);
 	return st;
 }
 
@@ -422,20 +422,20 @@ static void mix(struct fnv *f, const void *p, size_t n)
 }
 #define MIX(f, x) mix((f), &(x), sizeof(x))
 
-static void mix_ids(struct fnv *f, const struct sg_ids *t)
+static void mix_ids(struct fnv *f, const struct sgi_ids *t)
 {
-	struct sg_ids_it it;
-	const struct sg_ids *l;
-	uint32_t c = sg_ids_count(t);
+	struct sgi_ids_it it;
+	const struct sgi_ids *l;
+	uint32_t c = sgi_ids_count(t);
 	MIX(f, c);
-	sg_ids_it_init(&it, t);
-	while ((l = sg_ids_it_next(&it))) {
-		mix(f, sg_ids_leaf(l), (size_t)l->n * sizeof(uint32_t));
-		mix(f, sg_ids_leaf_keys(l), (size_t)l->n * sizeof(uint64_t));
+	sgi_ids_it_init(&it, t);
+	while ((l = sgi_ids_it_next(&it))) {
+		mix(f, sgi_ids_leaf(l), (size_t)l->n * sizeof(uint32_t));
+		mix(f, sgi_ids_leaf_keys(l), (size_t)l->n * sizeof(uint64_t));
 	}
 }
 
-static void mix_blob(struct fnv *f, const struct sg_blob *b)
+static void mix_blob(struct fnv *f, const struct sgi_blob *b)
 {
 	uint32_t c = b ? b->count : 0;
 	MIX(f, c);
@@ -446,55 +446,55 @@ static void mix_blob(struct fnv *f, const struct sg_blob *b)
 /* A node's out-of-line fields, the defaults when it has no block, so
  * that a replica holding a block for its own callbacks alone agrees; the
  * translation from wherever it lives (internal.h). */
-static void mix_node_ext(struct fnv *f, const struct sg_node_ver *n, const struct sg_node_ext *x)
+static void mix_node_ext(struct fnv *f, const struct sgi_node_ver *n, const struct sgi_node_ext *x)
 {
-	const struct sg_kind_desc *d = &sg_node_ext_desc;
+	const struct sgi_kind_desc *d = &sgi_node_ext_desc;
 	int i;
 	for (i = 0; i < d->ndigest; i++)
-		mix(f, (const char *)sg_node_ext(n) + d->digest[i].off, d->digest[i].size);
+		mix(f, (const char *)sgi_node_ext(n) + d->digest[i].off, d->digest[i].size);
 	mix(f, x ? x->t : n->local + 12, sizeof x->t);
 }
 
 /* The generation, the kind's digest fields, then every reference
  * (kind.h); a parameter block from its first field, past the count. */
-static void mix_ver(struct fnv *f, const struct sg_ver *v)
+static void mix_ver(struct fnv *f, const struct sgi_ver *v)
 {
-	const struct sg_kind_desc *d = &sg_kinds[v->kind];
+	const struct sgi_kind_desc *d = &sgi_kinds[v->kind];
 	int i;
 	MIX(f, v->gen);
 	for (i = 0; i < d->ndigest; i++)
 		mix(f, (const char *)v + d->digest[i].off, d->digest[i].size);
 	for (i = 0; i < d->nrefs; i++) {
-		const void *x = sg_ref_get(v, &d->refs[i]);
-		if (d->refs[i].type == SG_REF_BLOB)
+		const void *x = sgi_ref_get(v, &d->refs[i]);
+		if (d->refs[i].type == SGI_REF_BLOB)
 			mix_blob(f, x);
-		else if (d->refs[i].type == SG_REF_PARAMS) {
-			const struct sg_params *p = x;
+		else if (d->refs[i].type == SGI_REF_PARAMS) {
+			const struct sgi_params *p = x;
 			if (p)
-				mix(f, &p->has, sizeof *p - offsetof(struct sg_params, has));
-		} else if (d->refs[i].type == SG_REF_NODE_EXT)
-			mix_node_ext(f, CNODE(v), x);
+				mix(f, &p->has, sizeof *p - offsetof(struct sgi_params, has));
+		} else if (d->refs[i].type == SGI_REF_NODE_EXT)
+			mix_node_ext(f, SGI_CNODE(v), x);
 		else
 			mix_ids(f, x);
 	}
 }
 
-uint64_t sg_repl_digest(sg_scene *s)
+uint64_t sgi_repl_digest(sg_scene *s)
 {
 	struct fnv f = {0xcbf29ce484222325ull};
-	uint64_t snap = sg_core_read_begin(s);
+	uint64_t snap = sgi_core_read_begin(s);
 	int k;
 	MIX(&f, snap);
-	for (k = 0; k < SG_K_COUNT; k++) {
+	for (k = 0; k < SGI_K_COUNT; k++) {
 		uint32_t i, n = atomic_load_explicit(&s->pools[k].nslots, memory_order_acquire);
 		for (i = 0; i < n; i++) {
-			const struct sg_ver *v = sg_read_ver(s, k, i, snap);
+			const struct sgi_ver *v = sgi_read_ver(s, k, i, snap);
 			if (!v || v->dead)
 				continue;
 			MIX(&f, i);
 			mix_ver(&f, v);
 		}
 	}
-	sg_core_read_end(s);
+	sgi_core_read_end(s);
 	return f.h;
 }

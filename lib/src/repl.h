@@ -23,36 +23,36 @@
  * Function pointers (callbacks) and their user pointers are per process:
  * a change set never carries them, a replica keeps its own.
  */
-#ifndef SG_REPL_H
-#define SG_REPL_H
+#ifndef SGI_REPL_H
+#define SGI_REPL_H
 
 #include "internal.h"
 
-struct sg_cs {
+struct sgi_cs {
 	unsigned char *buf;
 	size_t len, cap;
 	int committed; /* 1: a commit; 0: an abort that burnt created slots */
 	int failed;    /* encoding ran out of memory */
 };
 
-struct sg_repl_ops {
+struct sgi_repl_ops {
 	/* Before a transaction of this process takes the write lock. */
 	sg_status (*acquire)(void *arg);
 	/* Under the write lock, when the transaction has committed or aborted:
 	 * takes the change set (cs->buf may be taken over: set it to NULL) and
 	 * ends the turn.  An empty cs means nothing changed. */
-	void (*release)(void *arg, struct sg_cs *cs);
+	void (*release)(void *arg, struct sgi_cs *cs);
 };
 
 /* Installs hooks on a scene that no writer uses yet; NULL ops uninstalls.
  * The tag makes generations, hence handles, equal on every replica. */
-sg_status sg_repl_attach(sg_scene *s, const struct sg_repl_ops *ops, void *arg, uint8_t tag);
+sg_status sgi_repl_attach(sg_scene *s, const struct sgi_repl_ops *ops, void *arg, uint8_t tag);
 
 /* txn.c's side: what a transaction hands to release(). */
-struct sg_txn;
-int sg_cs_encode_commit(struct sg_txn *tx, struct sg_cs *cs);
-void sg_cs_encode_abort(struct sg_txn *tx, struct sg_cs *cs);
-void sg_cs_free(struct sg_cs *cs);
+struct sgi_txn;
+int sgi_cs_encode_commit(struct sgi_txn *tx, struct sgi_cs *cs);
+void sgi_cs_encode_abort(struct sgi_txn *tx, struct sgi_cs *cs);
+void sgi_cs_free(struct sgi_cs *cs);
 
 /*
  * Applies a change set from another process as one transaction.  SG_OK
@@ -61,9 +61,9 @@ void sg_cs_free(struct sg_cs *cs);
  * if it does not apply (malformed, or this replica differs from its
  * origin) — nothing changed either.
  */
-sg_status sg_repl_apply(sg_scene *s, const void *buf, size_t len, uint64_t *seq);
+sg_status sgi_repl_apply(sg_scene *s, const void *buf, size_t len, uint64_t *seq);
 
 /* A digest of the replicated state: equal on equal replicas. */
-uint64_t sg_repl_digest(sg_scene *s);
+uint64_t sgi_repl_digest(sg_scene *s);
 
 #endif

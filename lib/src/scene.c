@@ -13,17 +13,17 @@ void sg_scene_config_default(sg_scene_config *cfg)
 	cfg->nodes = cfg->prims = cfg->textures = d;
 }
 
-const char *sg_backend_name(void) { return sg_sync_name(); }
+const char *sg_backend_name(void) { return sgi_sync_name(); }
 
 /* The one promise backends differ in today: the renderer asks the same
  * question (pipe.c) before it renders a frame. */
-unsigned sg_backend_caps(void) { return sg_sync_frame_exclusive() ? 0u : SG_CAP_WRITERS_OVERLAP_READERS; }
+unsigned sg_backend_caps(void) { return sgi_sync_frame_exclusive() ? 0u : SG_CAP_WRITERS_OVERLAP_READERS; }
 
 static sg_status check_pool(const sg_pool_config *p, const char *what)
 {
 	if (p->max == 0 || p->initial > p->max ||
-	    p->max > (uint64_t)SG_SLOT_BLOCK * SG_POOL_MAX_BLOCKS || (p->grow && p->block == 0))
-		return sg_err(SG_EINVAL, "sg_scene_create: bad %s pool configuration", what);
+	    p->max > (uint64_t)SGI_SLOT_BLOCK * SGI_POOL_MAX_BLOCKS || (p->grow && p->block == 0))
+		return sgi_err(SG_EINVAL, "sg_scene_create: bad %s pool configuration", what);
 	return SG_OK;
 }
 
@@ -36,7 +36,7 @@ sg_status sg_scene_create(const sg_scene_config *cfg, sg_scene **out)
 	uint8_t tag;
 	int k;
 	if (!out)
-		return sg_err(SG_EINVAL, "sg_scene_create: out is NULL");
+		return sgi_err(SG_EINVAL, "sg_scene_create: out is NULL");
 	if (!cfg) {
 		sg_scene_config_default(&d);
 		cfg = &d;
@@ -44,27 +44,27 @@ sg_status sg_scene_create(const sg_scene_config *cfg, sg_scene **out)
 	if ((st = check_pool(&cfg->nodes, "node")) || (st = check_pool(&cfg->prims, "primitive")) ||
 	    (st = check_pool(&cfg->textures, "texture")))
 		return st;
-	s = sg_calloc(1, sizeof *s);
+	s = sgi_calloc(1, sizeof *s);
 	if (!s)
-		return sg_err(SG_ENOMEM, "sg_scene_create");
+		return sgi_err(SG_ENOMEM, "sg_scene_create");
 	atomic_init(&s->seq, 1);
 	tag = (uint8_t)(atomic_fetch_add(&next_tag, 1) % 255 + 1); /* 1..255 */
 	atomic_init(&s->versions_live, 0);
 	atomic_init(&s->pipes, 0);
-	if (sg_sync_create(&s->sync) != 0)
+	if (sgi_sync_create(&s->sync) != 0)
 		goto fail_free;
-	for (k = 0; k < SG_K_COUNT; k++) {
-		const sg_pool_config *pc = k == SG_K_NODE ? &cfg->nodes : k == SG_K_PRIM ? &cfg->prims : &cfg->textures;
-		if (sg_pool_init(&s->pools[k], k, pc, tag) != 0)
+	for (k = 0; k < SGI_K_COUNT; k++) {
+		const sg_pool_config *pc = k == SGI_K_NODE ? &cfg->nodes : k == SGI_K_PRIM ? &cfg->prims : &cfg->textures;
+		if (sgi_pool_init(&s->pools[k], k, pc, tag) != 0)
 			goto fail_pools;
 	}
 	if (pthread_mutex_init(&s->lock_mtx, NULL) != 0)
 		goto fail_pools;
 	if (pthread_cond_init(&s->lock_cond, NULL) != 0)
 		goto fail_lock;
-	if (sg_reclaim_start(s) != 0)
+	if (sgi_reclaim_start(s) != 0)
 		goto fail_cond;
-	sg_stats_publish(s);
+	sgi_stats_publish(s);
 	*out = s;
 	return SG_OK;
 fail_cond:
@@ -73,11 +73,11 @@ fail_lock:
 	pthread_mutex_destroy(&s->lock_mtx);
 fail_pools:
 	while (k-- > 0)
-		sg_pool_fini(&s->pools[k]);
-	sg_sync_destroy(s->sync);
+		sgi_pool_fini(&s->pools[k]);
+	sgi_sync_destroy(s->sync);
 fail_free:
-	sg_free(s);
-	return sg_err(SG_ENOMEM, "sg_scene_create: out of memory or threads");
+	sgi_free(s);
+	return sgi_err(SG_ENOMEM, "sg_scene_create: out of memory or threads");
 }
 
 sg_status sg_scene_destroy(sg_scene *s)
@@ -87,27 +87,27 @@ sg_status sg_scene_destroy(sg_scene *s)
 	if (!s)
 		return SG_OK;
 	if (atomic_load(&s->pipes) != 0)
-		return sg_err(SG_EBUSY, "sg_scene_destroy: pipes are still attached");
-	if (sg_self()->txn || sg_self()->rdepth)
-		return sg_err(SG_ESTATE, "sg_scene_destroy: inside a transaction or reader section");
+		return sgi_err(SG_EBUSY, "sg_scene_destroy: pipes are still attached");
+	if (sgi_self()->txn || sgi_self()->rdepth)
+		return sgi_err(SG_ESTATE, "sg_scene_destroy: inside a transaction or reader section");
 	/* The reclaimer drains everything retired before it stops (no pins can
 	 * be held: pipes are gone). */
-	sg_reclaim_stop(s);
-	for (k = 0; k < SG_K_COUNT; k++) {
-		struct sg_pool *p = &s->pools[k];
+	sgi_reclaim_stop(s);
+	for (k = 0; k < SGI_K_COUNT; k++) {
+		struct sgi_pool *p = &s->pools[k];
 		/* Every superseded version was retired and is freed; only heads
 		 * remain, and their older links dangle: free heads alone. */
 		for (i = 0; i < p->used; i++) {
-			sg_ver_free(atomic_load_explicit(sg_pool_head(p, i), memory_order_relaxed));
+			sgi_ver_free(atomic_load_explicit(sgi_pool_head(p, i), memory_order_relaxed));
 		}
-		sg_pool_fini(p);
+		sgi_pool_fini(p);
 	}
 	pthread_cond_destroy(&s->lock_cond);
 	pthread_mutex_destroy(&s->lock_mtx);
-	sg_sync_destroy(s->sync);
+	sgi_sync_destroy(s->sync);
 	for (i = 0; i < s->nheld; i++)
-		sg_life_unref(s->held[i].life);
-	sg_free(s->held);
-	sg_free(s);
+		sgi_life_unref(s->held[i].life);
+	sgi_free(s->held);
+	sgi_free(s);
 	return SG_OK;
 }

@@ -3,30 +3,30 @@
  */
 #include "seal.h"
 
-void sg_node_seal(struct sg_node_ver *n)
+void sgi_node_seal(struct sgi_node_ver *n)
 {
-	uint32_t c = sg_ids_count(n->prims);
-	const struct sg_node_ext *x = sg_node_ext(n);
+	uint32_t c = sgi_ids_count(n->prims);
+	const struct sgi_node_ext *x = sgi_node_ext(n);
 	n->empty = (uint8_t)(n->box.empty != 0);
 	n->has_cb = x->view_pre || x->view_post || x->render_pre || x->render_post || x->switch_cb;
-	n->nprim = c <= 1 ? (uint8_t)c : SG_NODE_PRIMS_OUT;
-	n->prim0 = c ? sg_ids_at(n->prims, 0) : UINT32_MAX;
+	n->nprim = c <= 1 ? (uint8_t)c : SGI_NODE_PRIMS_OUT;
+	n->prim0 = c ? sgi_ids_at(n->prims, 0) : UINT32_MAX;
 	n->xlate = 1;
 	for (int i = 0; i < 16; i++)
 		if (i < 12 || i == 15)
 			n->xlate &= n->local[i] == (i % 5 == 0 ? 1.0f : 0.0f);
 }
 
-void sg_node_props_store(struct sg_node_ver *n, const sg_props *pr)
+void sgi_node_props_store(struct sgi_node_ver *n, const sg_props *pr)
 {
-	n->props_len = sg_props_pack(&n->pprops, pr);
+	n->props_len = sgi_props_pack(&n->pprops, pr);
 	n->opacity = (pr->set & SG_PROP_OPACITY) ? pr->opacity : 0;
 }
 
-void sg_node_props_load(const struct sg_node_ver *n, sg_props *out)
+void sgi_node_props_load(const struct sgi_node_ver *n, sg_props *out)
 {
 	sg_props none;
 	memset(&none, 0, sizeof none);
-	sg_props_unpack(out, &none, (const unsigned char *)&n->pprops);
+	sgi_props_unpack(out, &none, (const unsigned char *)&n->pprops);
 	out->set = n->pprops.set; /* unpack keeps base's */
 }

@@ -7,8 +7,8 @@
  * is the renderer's format (render/props_pack.h): the one arrow from the
  * core into the renderer, to a leaf that depends on nothing of either.
  */
-#ifndef SG_SEAL_H
-#define SG_SEAL_H
+#ifndef SGI_SEAL_H
+#define SGI_SEAL_H
 
 #include "internal.h"
 
@@ -16,13 +16,13 @@
  * from the rest.  Every node version a
  * reader can see went through here: txn.c's commit, before the publishing
  * store. */
-void sg_node_seal(struct sg_node_ver *n);
+void sgi_node_seal(struct sgi_node_ver *n);
 
 /* Stores pr (checked) as n's properties: packed at once, the packing being
  * the only copy (pprops, props_len, opacity), so that a version carries no
  * 92-byte sg_props as set (docs/design.md, "Memory per node"). */
-void sg_node_props_store(struct sg_node_ver *n, const sg_props *pr);
+void sgi_node_props_store(struct sgi_node_ver *n, const sg_props *pr);
 /* The properties n itself sets, unpacked; a field not in set reads as 0. */
-void sg_node_props_load(const struct sg_node_ver *n, sg_props *out);
+void sgi_node_props_load(const struct sgi_node_ver *n, sg_props *out);
 
 #endif

@@ -9,41 +9,41 @@
 /* A sequence count around the values (each an atomic: no data race, so
  * nothing for TSan to see, and a torn read is caught by the count): a
  * writer bumps gen to odd, stores, bumps it to even. */
-void sg_stats_publish(sg_scene *s)
+void sgi_stats_publish(sg_scene *s)
 {
-	uint64_t g = atomic_load_explicit(&s->pub.gen, memory_order_relaxed), v[SG_STATS_PUB];
+	uint64_t g = atomic_load_explicit(&s->pub.gen, memory_order_relaxed), v[SGI_STATS_PUB];
 	int i;
-	v[0] = s->pools[SG_K_NODE].live;
-	v[1] = s->pools[SG_K_PRIM].live;
-	v[2] = s->pools[SG_K_TEX].live;
-	v[3] = s->pools[SG_K_NODE].cap;
-	v[4] = s->pools[SG_K_PRIM].cap;
-	v[5] = s->pools[SG_K_TEX].cap;
+	v[0] = s->pools[SGI_K_NODE].live;
+	v[1] = s->pools[SGI_K_PRIM].live;
+	v[2] = s->pools[SGI_K_TEX].live;
+	v[3] = s->pools[SGI_K_NODE].cap;
+	v[4] = s->pools[SGI_K_PRIM].cap;
+	v[5] = s->pools[SGI_K_TEX].cap;
 	v[6] = s->commits;
 	v[7] = atomic_load_explicit(&s->seq, memory_order_relaxed);
 	atomic_store_explicit(&s->pub.gen, g + 1, memory_order_relaxed);
 	atomic_thread_fence(memory_order_release);
-	for (i = 0; i < SG_STATS_PUB; i++)
+	for (i = 0; i < SGI_STATS_PUB; i++)
 		atomic_store_explicit(&s->pub.v[i], v[i], memory_order_relaxed);
 	atomic_store_explicit(&s->pub.gen, g + 2, memory_order_release);
 }
 
 sg_status sg_scene_stats_get(sg_scene *s, sg_scene_stats *out)
 {
-	uint64_t g0, g1, v[SG_STATS_PUB];
+	uint64_t g0, g1, v[SGI_STATS_PUB];
 	int i;
 	if (!s || !out)
-		return sg_err(SG_EINVAL, "sg_scene_stats_get: NULL argument");
+		return sgi_err(SG_EINVAL, "sg_scene_stats_get: NULL argument");
 	/* Kept from when the counters were read under the write lock (which a
 	 * transaction of this thread already holds): the documented contract. */
-	if (sg_self()->txn || sg_self()->rdepth)
-		return sg_err(SG_ESTATE, "sg_scene_stats_get: inside a transaction or reader section");
+	if (sgi_self()->txn || sgi_self()->rdepth)
+		return sgi_err(SG_ESTATE, "sg_scene_stats_get: inside a transaction or reader section");
 	/* The counters as of the last transaction's end, read without the write
 	 * lock: a poller never waits behind an open transaction (nor, on mutex,
 	 * behind frames).  A writer holds gen odd for eight stores: retry. */
 	do {
 		g0 = atomic_load_explicit(&s->pub.gen, memory_order_acquire);
-		for (i = 0; i < SG_STATS_PUB; i++)
+		for (i = 0; i < SGI_STATS_PUB; i++)
 			v[i] = atomic_load_explicit(&s->pub.v[i], memory_order_relaxed);
 		atomic_thread_fence(memory_order_acquire);
 		g1 = atomic_load_explicit(&s->pub.gen, memory_order_relaxed);

@@ -17,11 +17,11 @@
  *     newest version whose seq is not above it.  So a reader sees every
  *     transaction committed before its start and none after: a snapshot.
  *
- *   - Writers are serialized by sg_sync_write_lock: at most one writer
+ *   - Writers are serialized by sgi_sync_write_lock: at most one writer
  *     builds and publishes at a time, so commit numbers are issued in order
  *     and the writer-private fields of slots need no other lock.
  *
- *   - sg_sync_read_lock/unlock bracket a reader section.  What a backend
+ *   - sgi_sync_read_lock/unlock bracket a reader section.  What a backend
  *     promises about them is the one thing that differs: mutex (the
  *     baseline) makes them exclude writers (the paper's policy: a
  *     writer-preferring rwlock, so readers also wait for a writer); rcu
@@ -29,7 +29,7 @@
  *     let writers go on, and their read_lock never waits for a writer or
  *     a grace period (a thread's first section registers it, once).
  *
- *   - A superseded version is freed only after sg_sync_grace_period() has
+ *   - A superseded version is freed only after sgi_sync_grace_period() has
  *     returned on the reclaimer thread (no reader section that could have
  *     reached it is still open) AND every frame pin (reclaim.c) that could
  *     see it has moved past its seq.  The grace period covers readers that
@@ -39,19 +39,19 @@
  * None of these is on a per-object path: a frame calls the read pair once,
  * a transaction the write pair once, so plain calls cost nothing here.
  */
-#ifndef SG_SYNC_H
-#define SG_SYNC_H
+#ifndef SGI_SYNC_H
+#define SGI_SYNC_H
 
 #include <stdint.h>
 
-struct sg_sync;
+struct sgi_sync;
 
 /* The backend's name, as sg_backend_name() reports it. */
-const char *sg_sync_name(void);
+const char *sgi_sync_name(void);
 
 /* Creates/destroys the backend's per-scene state; 0 on success. */
-int sg_sync_create(struct sg_sync **out);
-void sg_sync_destroy(struct sg_sync *y);
+int sgi_sync_create(struct sgi_sync **out);
+void sgi_sync_destroy(struct sgi_sync *y);
 
 /*
  * Writer serialization.  Held for a whole transaction.  Not recursive.  A
@@ -59,16 +59,16 @@ void sg_sync_destroy(struct sg_sync *y);
  * mutex: the rwlock held exclusively, so it also waits for open reader
  * sections; rcu and epoch: one pthread mutex that readers never take.
  */
-void sg_sync_write_lock(struct sg_sync *y);
-void sg_sync_write_unlock(struct sg_sync *y);
+void sgi_sync_write_lock(struct sgi_sync *y);
+void sgi_sync_write_unlock(struct sgi_sync *y);
 
 /*
  * Reader sections; the core keeps a per-thread nesting count and calls
  * these only for the outermost section.  May be called from any thread; a
  * backend that needs per-thread registration does it here, lazily.
  */
-void sg_sync_read_lock(struct sg_sync *y);
-void sg_sync_read_unlock(struct sg_sync *y);
+void sgi_sync_read_lock(struct sgi_sync *y);
+void sgi_sync_read_unlock(struct sgi_sync *y);
 
 /*
  * Called on the reclaimer thread: returns once every reader section that
@@ -78,7 +78,7 @@ void sg_sync_read_unlock(struct sg_sync *y);
  * synchronize_rcu(); epoch calls ck_epoch_synchronize_wait(), yielding and
  * then sleeping while a section holds it back (variants/epoch/).
  */
-void sg_sync_grace_period(struct sg_sync *y);
+void sgi_sync_grace_period(struct sgi_sync *y);
 
 /*
  * The reader/writer policy for frames.  1: a whole frame, from its begin to
@@ -88,12 +88,12 @@ void sg_sync_grace_period(struct sg_sync *y);
  * are reader sections, and writers commit while frames render: rcu and
  * epoch (variants/common/writer_mutex.c).
  */
-int sg_sync_frame_exclusive(void);
+int sgi_sync_frame_exclusive(void);
 
 /* Called by a thread that used reader sections, before it exits (optional:
  * the backend also cleans up at thread exit by itself).  rcu unregisters
  * the thread from liburcu, epoch gives its ck_epoch record back for reuse;
  * mutex has nothing to do. */
-void sg_sync_thread_offline(struct sg_sync *y);
+void sgi_sync_thread_offline(struct sgi_sync *y);
 
 #endif

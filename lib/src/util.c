@@ -9,7 +9,7 @@
 #include "fault.h"
 #include "fatal.h"
 
-_Noreturn void sg_fatal(const char *what)
+_Noreturn void sgi_fatal(const char *what)
 {
 	fputs("sg: ", stderr);
 	fputs(what, stderr);
@@ -27,12 +27,12 @@ _Noreturn void sg_fatal(const char *what)
 static _Atomic long fail_countdown = -1;
 static _Atomic long fail_hits;
 
-void sg_fault_fail_after(long n)
+void sgi_fault_fail_after(long n)
 {
 	atomic_store(&fail_hits, 0);
 	atomic_store(&fail_countdown, n);
 }
-long sg_fault_hits(void) { return atomic_load(&fail_hits); }
+long sgi_fault_hits(void) { return atomic_load(&fail_hits); }
 
 static int should_fail(void)
 {
@@ -49,15 +49,15 @@ static int should_fail(void)
 	return 0;
 }
 
-void *sg_malloc(size_t n) { return should_fail() ? NULL : malloc(n); }
-void *sg_calloc(size_t m, size_t n) { return should_fail() ? NULL : calloc(m, n); }
-void *sg_malloc_lines(size_t n)
+void *sgi_malloc(size_t n) { return should_fail() ? NULL : malloc(n); }
+void *sgi_calloc(size_t m, size_t n) { return should_fail() ? NULL : calloc(m, n); }
+void *sgi_malloc_lines(size_t n)
 {
 	/* aligned_alloc wants a size that is a multiple of the alignment. */
 	return should_fail() ? NULL : aligned_alloc(64, (n + 63) & ~(size_t)63);
 }
-void *sg_realloc(void *p, size_t n) { return should_fail() ? NULL : realloc(p, n); }
-void sg_free(void *p) { free(p); }
+void *sgi_realloc(void *p, size_t n) { return should_fail() ? NULL : realloc(p, n); }
+void sgi_free(void *p) { free(p); }
 
 /* -------------------------------------------------------------- errors */
 static const char *const messages[SG_STATUS_COUNT] = {
@@ -90,13 +90,13 @@ static _Thread_local char errbuf[256];
 
 const char *sg_errmsg(void) { return errbuf; }
 
-sg_status sg_err_relay(sg_status code, const char *msg)
+sg_status sgi_err_relay(sg_status code, const char *msg)
 {
 	snprintf(errbuf, sizeof errbuf, "%s", msg);
 	return code;
 }
 
-sg_status sg_err(sg_status code, const char *fmt, ...)
+sg_status sgi_err(sg_status code, const char *fmt, ...)
 {
 	va_list ap;
 	int n;
@@ -110,9 +110,9 @@ sg_status sg_err(sg_status code, const char *fmt, ...)
 
 /* -------------------------------------------------------------- threads */
 static _Atomic uint64_t next_tid = 1;
-static _Thread_local struct sg_thread self;
+static _Thread_local struct sgi_thread self;
 
-struct sg_thread *sg_self(void)
+struct sgi_thread *sgi_self(void)
 {
 	if (!self.tid)
 		self.tid = atomic_fetch_add_explicit(&next_tid, 1, memory_order_relaxed);
@@ -120,10 +120,10 @@ struct sg_thread *sg_self(void)
 }
 
 /* --------------------------------------------------------------- blobs */
-struct sg_blob *sg_blob_copy(const void *data, uint32_t count, uint32_t elem)
+struct sgi_blob *sgi_blob_copy(const void *data, uint32_t count, uint32_t elem)
 {
 	size_t bytes = (size_t)count * elem;
-	struct sg_blob *b = sg_malloc(sizeof *b + bytes);
+	struct sgi_blob *b = sgi_malloc(sizeof *b + bytes);
 	if (!b)
 		return NULL;
 	atomic_init(&b->refs, 1);
@@ -137,10 +137,10 @@ struct sg_blob *sg_blob_copy(const void *data, uint32_t count, uint32_t elem)
 	return b;
 }
 
-struct sg_blob *sg_blob_borrow(const void *data, uint32_t count, uint32_t elem, sg_free_fn fn,
+struct sgi_blob *sgi_blob_borrow(const void *data, uint32_t count, uint32_t elem, sg_free_fn fn,
                                void *arg)
 {
-	struct sg_blob *b = sg_malloc(sizeof *b);
+	struct sgi_blob *b = sgi_malloc(sizeof *b);
 	if (!b)
 		return NULL;
 	atomic_init(&b->refs, 1);
@@ -152,7 +152,7 @@ struct sg_blob *sg_blob_borrow(const void *data, uint32_t count, uint32_t elem, 
 	return b;
 }
 
-void sg_blob_unref(struct sg_blob *b)
+void sgi_blob_unref(struct sgi_blob *b)
 {
 	if (!b)
 		return;
@@ -162,5 +162,5 @@ void sg_blob_unref(struct sg_blob *b)
 		return;
 	if (b->free_fn)
 		b->free_fn(b->data, b->free_arg);
-	sg_free(b);
+	sgi_free(b);
 }

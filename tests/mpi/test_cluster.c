@@ -104,7 +104,7 @@ static sg_node shared_root(sg_cluster *cl, sg_scene *s)
 static void setup_ex(int *argc, char ***argv, int timeout_ms, int nokeep, sg_cluster **cl, sg_scene **s)
 {
 	sg_cluster_config cc;
-	int pins[SG_MAX_PINS], n = 0;
+	int pins[SGI_MAX_PINS], n = 0;
 	sg_cluster_config_default(&cc);
 	if (timeout_ms)
 		cc.timeout_ms = timeout_ms;
@@ -113,11 +113,11 @@ static void setup_ex(int *argc, char ***argv, int timeout_ms, int nokeep, sg_clu
 	size_ = sg_cluster_size(*cl);
 	OK(sg_scene_create(NULL, s));
 	if (nokeep && rank_ == 1)
-		while (n < SG_MAX_PINS && sg_pin_acquire(*s, &pins[n]) == SG_OK)
+		while (n < SGI_MAX_PINS && sgi_pin_acquire(*s, &pins[n]) == SG_OK)
 			n++;
 	OK(sg_cluster_attach(*cl, *s));
 	while (n > 0)
-		sg_pin_release(*s, pins[--n]);
+		sgi_pin_release(*s, pins[--n]);
 }
 
 static void setup(int *argc, char ***argv, int timeout_ms, sg_cluster **cl, sg_scene **s)
@@ -482,7 +482,7 @@ static int case_diverge(int argc, char **argv)
 	OK(sg_wall_frame(w, root));
 	OK(sg_node_get_children(s, root, &victim, 1, &(size_t){0}));
 	if (rank_ == 1) { /* behind the cluster's back: detach, destroy, reattach */
-		const struct sg_repl_ops *ops = s->repl;
+		const struct sgi_repl_ops *ops = s->repl;
 		void *arg = s->repl_arg;
 		s->repl = NULL;
 		OK(sg_node_destroy(s, victim));

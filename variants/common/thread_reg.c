@@ -15,7 +15,7 @@ static pthread_once_t reg_once = PTHREAD_ONCE_INIT;
 static void reg_exit(void *token)
 {
 	if (token)
-		sg_backend_thread_unregister(token);
+		sgi_backend_thread_unregister(token);
 }
 
 static void reg_init(void)
@@ -23,23 +23,23 @@ static void reg_init(void)
 	/* Without the key no thread could ever be unregistered; the
 	 * library's reader sections cannot fail, so stop here. */
 	if (pthread_key_create(&reg_key, reg_exit) != 0)
-		sg_fatal("pthread_key_create failed (thread registration)");
+		sgi_fatal("pthread_key_create failed (thread registration)");
 }
 
-void *sg_thread_reg_self(void)
+void *sgi_thread_reg_self(void)
 {
 	void *token;
 	pthread_once(&reg_once, reg_init);
 	token = pthread_getspecific(reg_key);
 	if (token)
 		return token;
-	token = sg_backend_thread_register();
+	token = sgi_backend_thread_register();
 	/* A non-NULL value is also what makes the destructor run at exit. */
 	pthread_setspecific(reg_key, token);
 	return token;
 }
 
-void sg_thread_reg_offline(void)
+void sgi_thread_reg_offline(void)
 {
 	void *token;
 	pthread_once(&reg_once, reg_init);
@@ -47,5 +47,5 @@ void sg_thread_reg_offline(void)
 	if (!token)
 		return;
 	pthread_setspecific(reg_key, NULL);
-	sg_backend_thread_unregister(token);
+	sgi_backend_thread_unregister(token);
 }

@@ -8,29 +8,29 @@
  * Registration.  Such libraries need every reader thread registered before
  * its first section (liburcu's rcu_register_thread, ck_epoch's records),
  * and the core lets any thread read without ceremony.  So the backend asks
- * sg_thread_reg_self() at each outermost section: the first call in a
- * thread runs the backend's sg_backend_thread_register() and keeps its
+ * sgi_thread_reg_self() at each outermost section: the first call in a
+ * thread runs the backend's sgi_backend_thread_register() and keeps its
  * token in a pthread key; the key's destructor runs
- * sg_backend_thread_unregister(token) when the thread exits, and
- * sg_thread_reg_offline() does it early (sg_sync_thread_offline).  A thread
+ * sgi_backend_thread_unregister(token) when the thread exits, and
+ * sgi_thread_reg_offline() does it early (sgi_sync_thread_offline).  A thread
  * that reads again after going offline registers again.  The key is only
  * ever touched by its own thread, so it needs no ordering.
  */
-#ifndef SG_THREAD_REG_H
-#define SG_THREAD_REG_H
+#ifndef SGI_THREAD_REG_H
+#define SGI_THREAD_REG_H
 
 /*
  * Defined by the backend.  register: registers the calling thread, returns
  * its token (never NULL: the key holds NULL for "not registered").
  * unregister: undoes it, in the same thread, outside any reader section.
  */
-void *sg_backend_thread_register(void);
-void sg_backend_thread_unregister(void *token);
+void *sgi_backend_thread_register(void);
+void sgi_backend_thread_unregister(void *token);
 
 /* The calling thread's token; registers it first if needed. */
-void *sg_thread_reg_self(void);
+void *sgi_thread_reg_self(void);
 
 /* Unregisters the calling thread now if it is registered. */
-void sg_thread_reg_offline(void);
+void sgi_thread_reg_offline(void);
 
 #endif

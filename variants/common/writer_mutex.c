@@ -12,13 +12,13 @@
 #include "sync.h"
 #include "thread_reg.h"
 
-struct sg_sync {
+struct sgi_sync {
 	pthread_mutex_t wlock;
 };
 
-int sg_sync_create(struct sg_sync **out)
+int sgi_sync_create(struct sgi_sync **out)
 {
-	struct sg_sync *y = calloc(1, sizeof *y);
+	struct sgi_sync *y = calloc(1, sizeof *y);
 	if (!y)
 		return -1;
 	if (pthread_mutex_init(&y->wlock, NULL) != 0) {
@@ -29,7 +29,7 @@ int sg_sync_create(struct sg_sync **out)
 	return 0;
 }
 
-void sg_sync_destroy(struct sg_sync *y)
+void sgi_sync_destroy(struct sgi_sync *y)
 {
 	if (!y)
 		return;
@@ -37,15 +37,15 @@ void sg_sync_destroy(struct sg_sync *y)
 	free(y);
 }
 
-void sg_sync_write_lock(struct sg_sync *y) { pthread_mutex_lock(&y->wlock); }
-void sg_sync_write_unlock(struct sg_sync *y) { pthread_mutex_unlock(&y->wlock); }
+void sgi_sync_write_lock(struct sgi_sync *y) { pthread_mutex_lock(&y->wlock); }
+void sgi_sync_write_unlock(struct sgi_sync *y) { pthread_mutex_unlock(&y->wlock); }
 
 /* Frames are not reader sections: writers commit while pipes render, and
  * each frame reads the snapshot it took (pins keep it alive). */
-int sg_sync_frame_exclusive(void) { return 0; }
+int sgi_sync_frame_exclusive(void) { return 0; }
 
-void sg_sync_thread_offline(struct sg_sync *y)
+void sgi_sync_thread_offline(struct sgi_sync *y)
 {
 	(void)y;
-	sg_thread_reg_offline();
+	sgi_thread_reg_offline();
 }

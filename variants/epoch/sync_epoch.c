@@ -23,12 +23,12 @@
  *
  *   - Records are per thread.  ck_epoch records are not threads, but a
  *     reader section belongs to one thread (the core counts nesting per
- *     thread and calls sg_sync_read_lock only for the outermost), so each
+ *     thread and calls sgi_sync_read_lock only for the outermost), so each
  *     thread gets its own record, lazily at its first section
  *     (variants/common/thread_reg.c, shared with the rcu backend): a record
  *     freed by an exited thread is taken back with ck_epoch_recycle, else a
  *     new one is allocated and ck_epoch_register'ed.  At thread exit (pthread
- *     key destructor) or sg_sync_thread_offline the record is
+ *     key destructor) or sgi_sync_thread_offline the record is
  *     ck_epoch_unregister'ed, i.e. marked free for the next thread.  Records
  *     are never freed: ck's scanners walk the record list at any time (ck:
  *     "the record cannot be physically destroyed"); they stay reachable from
@@ -104,8 +104,8 @@
 #include "tsan.h"
 
 /* The poll interval while a record holds a grace period back. */
-#define SG_EPOCH_POLL_MIN_NS 100000L
-#define SG_EPOCH_POLL_MAX_NS 500000L
+#define SGI_EPOCH_POLL_MIN_NS 100000L
+#define SGI_EPOCH_POLL_MAX_NS 500000L
 
 static ck_epoch_t epoch_global;
 static pthread_once_t epoch_once = PTHREAD_ONCE_INIT;
@@ -114,7 +114,7 @@ static char gp_token; /* TSan's name for the grace-period edge: see above */
 static void epoch_init(void) { ck_epoch_init(&epoch_global); }
 
 /* thread_reg.c's hooks: the token is the thread's record. */
-void *sg_backend_thread_register(void)
+void *sgi_backend_thread_register(void)
 {
 	ck_epoch_record_t *r;
 	void *p;
@@ -122,46 +122,46 @@ void *sg_backend_thread_register(void)
 	r = ck_epoch_recycle(&epoch_global, NULL);
 	if (r) {
 		/* The exited owner released it before ck_epoch_unregister. */
-		sg_tsan_acquire(r);
+		sgi_tsan_acquire(r);
 		return r;
 	}
 	/* Cache-line aligned, as ck declares the type; never freed (above). */
 	if (posix_memalign(&p, CK_MD_CACHELINE, sizeof *r) != 0) {
 		/* A reader section cannot fail; this is ~256 bytes once per
 		 * thread that ever reads while no freed record is available. */
-		sg_fatal("epoch backend: out of memory for a thread's epoch record");
+		sgi_fatal("epoch backend: out of memory for a thread's epoch record");
 	}
 	r = p;
 	ck_epoch_register(&epoch_global, r, NULL);
 	return r;
 }
 
-void sg_backend_thread_unregister(void *token)
+void sgi_backend_thread_unregister(void *token)
 {
 	ck_epoch_record_t *r = token;
 	/* Hands the record's memory to whoever recycles it (see above). */
-	sg_tsan_release(r);
+	sgi_tsan_release(r);
 	ck_epoch_unregister(r);
 }
 
-const char *sg_sync_name(void) { return "epoch"; }
+const char *sgi_sync_name(void) { return "epoch"; }
 
-/* sg_sync_create/destroy and the writer lock: variants/common/writer_mutex.c. */
+/* sgi_sync_create/destroy and the writer lock: variants/common/writer_mutex.c. */
 
-void sg_sync_read_lock(struct sg_sync *y)
+void sgi_sync_read_lock(struct sgi_sync *y)
 {
 	(void)y;
 	/* Full fence on active = 1 before the section's loads: see above. */
-	ck_epoch_begin(sg_thread_reg_self(), NULL);
+	ck_epoch_begin(sgi_thread_reg_self(), NULL);
 }
 
-void sg_sync_read_unlock(struct sg_sync *y)
+void sgi_sync_read_unlock(struct sgi_sync *y)
 {
-	ck_epoch_record_t *r = sg_thread_reg_self();
+	ck_epoch_record_t *r = sgi_thread_reg_self();
 	(void)y;
 	/* Before the end: after it, the reclaimer may already be past the
 	 * grace period and TSan would not order our reads before its frees. */
-	sg_tsan_release(&gp_token);
+	sgi_tsan_release(&gp_token);
 	/* Release fence, then active = 0: see above. */
 	ck_epoch_end(r, NULL);
 }
@@ -175,7 +175,7 @@ struct poll_backoff {
  * microseconds: yield a few times before sleeping, so that grace periods
  * keep up with a full-rate writer (tests/test_memory.c) without spinning a
  * core through a long frame. */
-#define SG_EPOCH_POLL_YIELDS 64
+#define SGI_EPOCH_POLL_YIELDS 64
 
 /* Called by ck_epoch_synchronize_wait instead of spinning while record cr
  * is still active in an older epoch; ck scans again when it returns. */
@@ -185,26 +185,26 @@ static void poll_wait(ck_epoch_t *g, ck_epoch_record_t *cr, void *ct)
 	struct timespec ts = { 0, b->ns };
 	(void)g;
 	(void)cr;
-	if (b->yields < SG_EPOCH_POLL_YIELDS) {
+	if (b->yields < SGI_EPOCH_POLL_YIELDS) {
 		b->yields++;
 		sched_yield();
 		return;
 	}
 	nanosleep(&ts, NULL);
-	if (b->ns < SG_EPOCH_POLL_MAX_NS) {
+	if (b->ns < SGI_EPOCH_POLL_MAX_NS) {
 		b->ns *= 2;
-		if (b->ns > SG_EPOCH_POLL_MAX_NS)
-			b->ns = SG_EPOCH_POLL_MAX_NS;
+		if (b->ns > SGI_EPOCH_POLL_MAX_NS)
+			b->ns = SGI_EPOCH_POLL_MAX_NS;
 	}
 }
 
-void sg_sync_grace_period(struct sg_sync *y)
+void sgi_sync_grace_period(struct sgi_sync *y)
 {
-	struct poll_backoff b = { SG_EPOCH_POLL_MIN_NS, 0 };
+	struct poll_backoff b = { SGI_EPOCH_POLL_MIN_NS, 0 };
 	(void)y;
 	pthread_once(&epoch_once, epoch_init); /* before any reader, too */
 	/* Called on the reclaimer thread, never inside a reader section (ck
 	 * requires it: our own record, if any, would hold us back). */
 	ck_epoch_synchronize_wait(&epoch_global, poll_wait, &b);
-	sg_tsan_acquire(&gp_token);
+	sgi_tsan_acquire(&gp_token);
 }

@@ -36,7 +36,7 @@
  *     happens-before edge TSan sees.
  *
  *   - Frames: a frame is one reader section from its begin to its end
- *     (sg_sync_frame_exclusive), so that writers never commit while a pipe
+ *     (sgi_sync_frame_exclusive), so that writers never commit while a pipe
  *     renders — the paper's policy, enforced instead of left to the
  *     application.  A writer's wait is therefore bounded by the longest
  *     frame in progress, and a thread inside a frame cannot write.
@@ -50,15 +50,15 @@
 
 #include "sync.h"
 
-struct sg_sync {
+struct sgi_sync {
 	pthread_rwlock_t rw;
 };
 
-const char *sg_sync_name(void) { return "mutex"; }
+const char *sgi_sync_name(void) { return "mutex"; }
 
-int sg_sync_create(struct sg_sync **out)
+int sgi_sync_create(struct sgi_sync **out)
 {
-	struct sg_sync *y = calloc(1, sizeof *y);
+	struct sgi_sync *y = calloc(1, sizeof *y);
 	pthread_rwlockattr_t a;
 	if (!y)
 		return -1;
@@ -74,7 +74,7 @@ int sg_sync_create(struct sg_sync **out)
 	return 0;
 }
 
-void sg_sync_destroy(struct sg_sync *y)
+void sgi_sync_destroy(struct sgi_sync *y)
 {
 	if (!y)
 		return;
@@ -82,15 +82,15 @@ void sg_sync_destroy(struct sg_sync *y)
 	free(y);
 }
 
-void sg_sync_write_lock(struct sg_sync *y) { pthread_rwlock_wrlock(&y->rw); }
-void sg_sync_write_unlock(struct sg_sync *y) { pthread_rwlock_unlock(&y->rw); }
-void sg_sync_read_lock(struct sg_sync *y) { pthread_rwlock_rdlock(&y->rw); }
-void sg_sync_read_unlock(struct sg_sync *y) { pthread_rwlock_unlock(&y->rw); }
-void sg_sync_grace_period(struct sg_sync *y)
+void sgi_sync_write_lock(struct sgi_sync *y) { pthread_rwlock_wrlock(&y->rw); }
+void sgi_sync_write_unlock(struct sgi_sync *y) { pthread_rwlock_unlock(&y->rw); }
+void sgi_sync_read_lock(struct sgi_sync *y) { pthread_rwlock_rdlock(&y->rw); }
+void sgi_sync_read_unlock(struct sgi_sync *y) { pthread_rwlock_unlock(&y->rw); }
+void sgi_sync_grace_period(struct sgi_sync *y)
 {
 	/* Waits out every open reader section (see the header comment). */
 	pthread_rwlock_wrlock(&y->rw);
 	pthread_rwlock_unlock(&y->rw);
 }
-int sg_sync_frame_exclusive(void) { return 1; }
-void sg_sync_thread_offline(struct sg_sync *y) { (void)y; }
+int sgi_sync_frame_exclusive(void) { return 1; }
+void sgi_sync_thread_offline(struct sgi_sync *y) { (void)y; }

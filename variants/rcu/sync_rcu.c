@@ -44,41 +44,41 @@ static char gp_token; /* TSan's name for the grace-period edge: see above */
 
 /* thread_reg.c's hooks.  liburcu keeps the registration in its own TLS,
  * so the token only says "registered". */
-void *sg_backend_thread_register(void)
+void *sgi_backend_thread_register(void)
 {
 	rcu_register_thread();
 	return (void *)1;
 }
 
-void sg_backend_thread_unregister(void *token)
+void sgi_backend_thread_unregister(void *token)
 {
 	(void)token;
 	rcu_unregister_thread();
 }
 
-const char *sg_sync_name(void) { return "rcu"; }
+const char *sgi_sync_name(void) { return "rcu"; }
 
-/* sg_sync_create/destroy and the writer lock: variants/common/writer_mutex.c. */
+/* sgi_sync_create/destroy and the writer lock: variants/common/writer_mutex.c. */
 
-void sg_sync_read_lock(struct sg_sync *y)
+void sgi_sync_read_lock(struct sgi_sync *y)
 {
 	(void)y;
-	sg_thread_reg_self();
+	sgi_thread_reg_self();
 	rcu_read_lock();
 }
 
-void sg_sync_read_unlock(struct sg_sync *y)
+void sgi_sync_read_unlock(struct sgi_sync *y)
 {
 	(void)y;
 	/* Before the unlock: after it, the reclaimer may already be past the
 	 * grace period and TSan would not order our reads before its frees. */
-	sg_tsan_release(&gp_token);
+	sgi_tsan_release(&gp_token);
 	rcu_read_unlock();
 }
 
-void sg_sync_grace_period(struct sg_sync *y)
+void sgi_sync_grace_period(struct sgi_sync *y)
 {
 	(void)y;
 	synchronize_rcu();
-	sg_tsan_acquire(&gp_token);
+	sgi_tsan_acquire(&gp_token);
 }

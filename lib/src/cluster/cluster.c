@@ -132,7 +132,7 @@ struct cl {
 	int a0, ahead;
 };
 
-static const struct sg_cluster_hooks hooks;
+static const struct sgi_cluster_hooks hooks;
 
 void sg_cluster_config_default(sg_cluster_config *cfg)
 {
@@ -183,12 +183,12 @@ static sg_status fail_locked(struct cl *c, sg_status code, const char *fmt, ...)
 		va_end(ap);
 		pthread_cond_broadcast(&c->cond);
 	}
-	return sg_err(code, "rank %d: %s", c->rank, c->why);
+	return sgi_err(code, "rank %d: %s", c->rank, c->why);
 }
 
 static sg_status failed_status(struct cl *c, const char *fn)
 {
-	return sg_err(SG_EREMOTE, "%s: the cluster failed earlier (rank %d: %s)", fn, c->rank, c->why);
+	return sgi_err(SG_EREMOTE, "%s: the cluster failed earlier (rank %d: %s)", fn, c->rank, c->why);
 }
 
 /* Out of memory in the replication machinery cannot be undone (a commit
@@ -276,7 +276,7 @@ static void apply(struct cl *c, const unsigned char *buf, size_t len)
 	scene = c->s; /* set by attach before any rank can write */
 	pthread_mutex_unlock(&c->mtx);
 	memcpy(&stamp, buf, 8);
-	while ((st = sg_repl_apply(scene, buf + 8, len - 8, &seq)) == SG_EBUSY || st == SG_ENOMEM) {
+	while ((st = sgi_repl_apply(scene, buf + 8, len - 8, &seq)) == SG_EBUSY || st == SG_ENOMEM) {
 		if (now_ns() - t0 > (uint64_t)c->cfg.timeout_ms * 1000000u)
 			break;
 		retries++;
@@ -491,7 +491,7 @@ static void keep_expire(struct cl *c)
 	pthread_mutex_lock(&c->mtx);
 	/* An agreement posted ahead names a version only the keep pin holds. */
 	if (c->keep_set && !c->in_frame && !c->ahead && now_ns() - c->last_frame_ns > KEEP_IDLE_MS * 1000000ull) {
-		sg_pin_clear(c->s, c->keep_pin);
+		sgi_pin_clear(c->s, c->keep_pin);
 		c->keep_set = 0;
 	}
 	pthread_mutex_unlock(&c->mtx);
@@ -542,7 +542,7 @@ static sg_status acquire(void *arg)
 	uint64_t t0 = now_ns();
 	sg_status st = SG_OK;
 	if (pthread_mutex_timedlock(&c->turn, &dl) != 0)
-		return sg_err(SG_ETIMEDOUT, "rank %d: another writer of this rank held the writer turn for %d ms",
+		return sgi_err(SG_ETIMEDOUT, "rank %d: another writer of this rank held the writer turn for %d ms",
 		              c->rank, c->cfg.timeout_ms);
 	pthread_mutex_lock(&c->mtx);
 	if (c->failed) {
@@ -561,7 +561,7 @@ static sg_status acquire(void *arg)
 	if (!c->granted) {
 		c->want = 0;
 		st = c->failed ? failed_status(c, "writer")
-		               : sg_err(SG_ETIMEDOUT, "rank %d: no writer turn from rank 0 within %d ms", c->rank,
+		               : sgi_err(SG_ETIMEDOUT, "rank %d: no writer turn from rank 0 within %d ms", c->rank,
 		                        c->cfg.timeout_ms);
 	}
 	c->st.turn_wait_ns += now_ns() - t0;
@@ -571,7 +571,7 @@ static sg_status acquire(void *arg)
 	return st;
 }
 
-static void release(void *arg, struct sg_cs *cs)
+static void release(void *arg, struct sgi_cs *cs)
 {
 	struct cl *c = arg;
 	size_t len = 8 + cs->len;
@@ -602,7 +602,7 @@ static void release(void *arg, struct sg_cs *cs)
 	pthread_mutex_unlock(&c->turn);
 }
 
-static const struct sg_repl_ops ops = {acquire, release};
+static const struct sgi_repl_ops ops = {acquire, release};
 
 /* ------------------------------------------------------------ lifecycle */
 sg_status sg_cluster_create(int *argc, char ***argv, const sg_cluster_config *cfg, sg_cluster **out)
@@ -610,18 +610,18 @@ sg_status sg_cluster_create(int *argc, char ***argv, const sg_cluster_config *cf
 	struct cl *c;
 	int inited = 0, provided = 0;
 	if (!out)
-		return sg_err(SG_EINVAL, "sg_cluster_create: out is NULL");
+		return sgi_err(SG_EINVAL, "sg_cluster_create: out is NULL");
 	MPI_Initialized(&inited);
 	if (!inited) {
 		if (MPI_Init_thread(argc, argv, MPI_THREAD_MULTIPLE, &provided) != MPI_SUCCESS)
-			return sg_err(SG_EREMOTE, "sg_cluster_create: MPI_Init_thread failed");
+			return sgi_err(SG_EREMOTE, "sg_cluster_create: MPI_Init_thread failed");
 	} else
 		MPI_Query_thread(&provided);
 	if (provided < MPI_THREAD_MULTIPLE)
-		return sg_err(SG_ESTATE, "sg_cluster_create: MPI gives thread level %d, MPI_THREAD_MULTIPLE needed",
+		return sgi_err(SG_ESTATE, "sg_cluster_create: MPI gives thread level %d, MPI_THREAD_MULTIPLE needed",
 		              provided);
 	if (!(c = calloc(1, sizeof *c)))
-		return sg_err(SG_ENOMEM, "sg_cluster_create");
+		return sgi_err(SG_ENOMEM, "sg_cluster_create");
 	c->base.hooks = &hooks;
 	sg_cluster_config_default(&c->cfg);
 	if (cfg) {
@@ -650,7 +650,7 @@ sg_status sg_cluster_create(int *argc, char ***argv, const sg_cluster_config *cf
 	if (!c->q || pthread_create(&c->th, NULL, repl_main, c) != 0) {
 		free(c->q);
 		free(c);
-		return sg_err(SG_ENOMEM, "sg_cluster_create: no memory or thread");
+		return sgi_err(SG_ENOMEM, "sg_cluster_create: no memory or thread");
 	}
 	c->thread_up = 1;
 	*out = &c->base;
@@ -710,7 +710,7 @@ static sg_status wait_reqs(struct cl *c, MPI_Request *r, int n, const char *what
 			pthread_mutex_lock(&c->mtx);
 			fail_locked(c, SG_ETIMEDOUT, "%s: not every rank arrived within %d ms", what, c->cfg.timeout_ms);
 			pthread_mutex_unlock(&c->mtx);
-			return sg_err(SG_ETIMEDOUT, "rank %d: %s: not every rank arrived within %d ms", c->rank, what,
+			return sgi_err(SG_ETIMEDOUT, "rank %d: %s: not every rank arrived within %d ms", c->rank, what,
 			              c->cfg.timeout_ms);
 		}
 		sleep_us(20);
@@ -721,7 +721,7 @@ static sg_status check(struct cl *c, const char *fn)
 {
 	int f;
 	if (!pthread_equal(pthread_self(), c->owner))
-		return sg_err(SG_ETHREAD, "%s: cluster used from a thread other than its creator", fn);
+		return sgi_err(SG_ETHREAD, "%s: cluster used from a thread other than its creator", fn);
 	pthread_mutex_lock(&c->mtx);
 	f = c->failed;
 	pthread_mutex_unlock(&c->mtx);
@@ -744,7 +744,7 @@ static sg_status h_barrier(sg_cluster *cl, const char *what)
 static void set_gate(sg_scene *s, uint64_t gate)
 {
 	int k;
-	for (k = 0; k < SG_K_COUNT; k++)
+	for (k = 0; k < SGI_K_COUNT; k++)
 		atomic_store_explicit(&s->pools[k].gate, gate, memory_order_relaxed);
 }
 
@@ -767,14 +767,14 @@ sg_status sg_cluster_attach(sg_cluster *cl, sg_scene *s)
 	int mine, all;
 	MPI_Request r;
 	if (!c || !s)
-		return sg_err(SG_EINVAL, "sg_cluster_attach: NULL argument");
+		return sgi_err(SG_EINVAL, "sg_cluster_attach: NULL argument");
 	if ((st = check(c, "sg_cluster_attach")))
 		return st;
 	if (c->s)
-		return sg_err(SG_ESTATE, "sg_cluster_attach: a scene is attached already");
+		return sgi_err(SG_ESTATE, "sg_cluster_attach: a scene is attached already");
 	/* One tag for every replica, so handles are equal. */
 	tag = (uint8_t)(0xA0 + c->size % 16);
-	st = sg_repl_attach(s, &ops, c, tag);
+	st = sgi_repl_attach(s, &ops, c, tag);
 	mine = st != SG_OK;
 	/* Before the collective: once it completes rank 0 may write, and the
 	 * replication thread must know where to apply. */
@@ -787,15 +787,15 @@ sg_status sg_cluster_attach(sg_cluster *cl, sg_scene *s)
 	if (st)
 		return st;
 	if (all) {
-		sg_repl_attach(s, NULL, NULL, 0);
+		sgi_repl_attach(s, NULL, NULL, 0);
 		pthread_mutex_lock(&c->mtx);
 		c->s = NULL;
 		pthread_mutex_unlock(&c->mtx);
-		return sg_err(SG_EREMOTE, "sg_cluster_attach: another rank's scene could not be attached");
+		return sgi_err(SG_EREMOTE, "sg_cluster_attach: another rank's scene could not be attached");
 	}
 	set_gate(s, 0); /* no reuse until a frame says where pins are */
 	/* Without a keep pin every frame syncs: slower, still correct. */
-	if (sg_pin_acquire(s, &c->keep_pin) != SG_OK)
+	if (sgi_pin_acquire(s, &c->keep_pin) != SG_OK)
 		c->keep_pin = -1;
 	return SG_OK;
 }
@@ -810,7 +810,7 @@ static sg_status agree(struct cl *c, int pin, uint64_t *snap, const char *fn)
 	if ((st = check(c, fn)))
 		return st;
 	if (!c->s)
-		return sg_err(SG_ESTATE, "%s: no scene attached", fn);
+		return sgi_err(SG_ESTATE, "%s: no scene attached", fn);
 	/* Everyone arrives before rank 0 holds the turn: a rank still joining
 	 * its writer threads needs the turn to get here. */
 	MPI_Ibarrier(c->frame, &r);
@@ -852,14 +852,14 @@ static sg_status agree(struct cl *c, int pin, uint64_t *snap, const char *fn)
 		/* Pin S inside a reader section (reclaim.c), and find the
 		 * smallest pin here for the slot-reuse gate. */
 		uint64_t lo, m;
-		uint64_t cur = sg_core_read_begin(c->s);
+		uint64_t cur = sgi_core_read_begin(c->s);
 		if (pin >= 0 && !local_fail)
-			sg_pin_set(c->s, pin, S);
+			sgi_pin_set(c->s, pin, S);
 		lo = cur < S ? cur : S;
-		m = sg_pins_min(c->s);
+		m = sgi_pins_min(c->s);
 		if (m < lo)
 			lo = m;
-		sg_core_read_end(c->s);
+		sgi_core_read_end(c->s);
 		red[0] = (uint64_t)local_fail;
 		red[1] = UINT64_MAX - lo;
 	}
@@ -877,7 +877,7 @@ static sg_status agree(struct cl *c, int pin, uint64_t *snap, const char *fn)
 		return st;
 	if (out[0]) {
 		if (pin >= 0)
-			sg_pin_clear(c->s, pin);
+			sgi_pin_clear(c->s, pin);
 		return remote_failure(c, fn);
 	}
 	set_gate(c->s, UINT64_MAX - out[1]);
@@ -890,12 +890,12 @@ static sg_status agree(struct cl *c, int pin, uint64_t *snap, const char *fn)
  * as reclaim.c requires of a new pin. */
 static void pin_frame(struct cl *c, int pin, uint64_t S)
 {
-	sg_core_read_begin(c->s);
+	sgi_core_read_begin(c->s);
 	if (pin >= 0)
-		sg_pin_set(c->s, pin, S);
+		sgi_pin_set(c->s, pin, S);
 	if (c->keep_pin >= 0)
-		sg_pin_set(c->s, c->keep_pin, S);
-	sg_core_read_end(c->s);
+		sgi_pin_set(c->s, c->keep_pin, S);
+	sgi_core_read_end(c->s);
 }
 
 /* What a rank says in a frame's allreduce: failed, its seq, its smallest
@@ -904,10 +904,10 @@ static void pin_frame(struct cl *c, int pin, uint64_t S)
  * honours (reclaim.c), ours included. */
 static void frame_say(struct cl *c, int fast, uint64_t red[4])
 {
-	uint64_t cur = sg_core_read_begin(c->s), lo = sg_pins_min(c->s);
+	uint64_t cur = sgi_core_read_begin(c->s), lo = sgi_pins_min(c->s);
 	if (cur < lo)
 		lo = cur;
-	sg_core_read_end(c->s);
+	sgi_core_read_end(c->s);
 	pthread_mutex_lock(&c->mtx);
 	red[0] = (uint64_t)(c->failed != 0); /* since check(): the replication thread's */
 	pthread_mutex_unlock(&c->mtx);
@@ -986,9 +986,9 @@ static sg_status h_frame_sync(sg_cluster *cl, sg_scene *s, int pin, int depth, u
 	sg_status st;
 	int fast, sync = 0;
 	if (s != c->s)
-		return sg_err(SG_EINVAL, "sg_wall_frame: the wall's scene is not the cluster's");
+		return sgi_err(SG_EINVAL, "sg_wall_frame: the wall's scene is not the cluster's");
 	if (depth < 0 || depth > SG_WALL_LATENCY_MAX)
-		return sg_err(SG_EINVAL, "sg_wall_frame: latency %d", depth);
+		return sgi_err(SG_EINVAL, "sg_wall_frame: latency %d", depth);
 	pthread_mutex_lock(&c->mtx);
 	c->in_frame = 1;
 	fast = c->keep_set;
@@ -1044,7 +1044,7 @@ static int reserve(void **p, size_t *cap, size_t need)
 /* Posts the swap barrier and, with `collect`, the tiles' transfer to rank
  * 0, which then overlaps it instead of following it; into the ring's next
  * set. */
-static sg_status h_gather_post(sg_cluster *cl, const struct sg_wall_geom *g, const sg_image *imgs, const int *ids,
+static sg_status h_gather_post(sg_cluster *cl, const struct sgi_wall_geom *g, const sg_image *imgs, const int *ids,
                                int n, int collect)
 {
 	struct cl *c = (struct cl *)cl;
@@ -1053,13 +1053,13 @@ static sg_status h_gather_post(sg_cluster *cl, const struct sg_wall_geom *g, con
 	struct gset *gs;
 	sg_status st;
 	if (c->gn == SG_WALL_LATENCY_MAX)
-		return sg_err(SG_ESTATE, "sg_wall_frame: %d frames' swaps are posted already", c->gn);
+		return sgi_err(SG_ESTATE, "sg_wall_frame: %d frames' swaps are posted already", c->gn);
 	if ((st = check(c, "sg_wall_frame (swap barrier)")))
 		return st;
 	gs = &c->g[(c->g0 + c->gn) % SG_WALL_LATENCY_MAX];
 	if (reserve((void **)&gs->req, &gs->cap_req, ((size_t)ntiles + 1) * sizeof *gs->req) ||
 	    (collect && c->rank == 0 && reserve((void **)&gs->buf, &gs->cap_buf, (size_t)ntiles * bytes)))
-		return sg_err(SG_ENOMEM, "sg_wall_frame: gather");
+		return sgi_err(SG_ENOMEM, "sg_wall_frame: gather");
 	MPI_Ibarrier(c->frame, &gs->req[k++]);
 	if (collect && c->rank != 0) {
 		for (i = 0; i < n; i++) {
@@ -1068,7 +1068,7 @@ static sg_status h_gather_post(sg_cluster *cl, const struct sg_wall_geom *g, con
 				if (reserve((void **)&gs->buf, &gs->cap_buf, bytes)) {
 					/* The barrier is posted: others wait for it. */
 					wait_reqs(c, gs->req, k, "sg_wall_frame (swap barrier)");
-					return sg_err(SG_ENOMEM, "sg_wall_frame: gather");
+					return sgi_err(SG_ENOMEM, "sg_wall_frame: gather");
 				}
 				memset(gs->buf, 0, bytes);
 				px = gs->buf;
@@ -1089,7 +1089,7 @@ static sg_status h_gather_post(sg_cluster *cl, const struct sg_wall_geom *g, con
  * into out (imgs: its own tiles of that frame).  Each tile's messages carry
  * its tag, and MPI does not let messages of one tag overtake each other,
  * so the ring's sets receive their own frame's tiles in order. */
-static sg_status h_gather_wait(sg_cluster *cl, const struct sg_wall_geom *g, const sg_image *imgs, const int *ids,
+static sg_status h_gather_wait(sg_cluster *cl, const struct sgi_wall_geom *g, const sg_image *imgs, const int *ids,
                                int n, sg_image *out, uint64_t *wait_ns)
 {
 	struct cl *c = (struct cl *)cl;
@@ -1123,13 +1123,13 @@ static sg_status h_gather_wait(sg_cluster *cl, const struct sg_wall_geom *g, con
 	return SG_OK;
 }
 
-static const struct sg_cluster_hooks hooks = {h_rank,        h_size,        h_frame_sync, h_frame_end,
+static const struct sgi_cluster_hooks hooks = {h_rank,        h_size,        h_frame_sync, h_frame_end,
                                               h_gather_post, h_gather_wait, h_barrier};
 
 sg_status sg_cluster_sync(sg_cluster *cl)
 {
 	if (!cl)
-		return sg_err(SG_EINVAL, "sg_cluster_sync: cluster is NULL");
+		return sgi_err(SG_EINVAL, "sg_cluster_sync: cluster is NULL");
 	return agree((struct cl *)cl, -1, NULL, "sg_cluster_sync");
 }
 
@@ -1141,17 +1141,17 @@ sg_status sg_cluster_verify(sg_cluster *cl)
 	sg_status st;
 	int i;
 	if (!c)
-		return sg_err(SG_EINVAL, "sg_cluster_verify: cluster is NULL");
+		return sgi_err(SG_EINVAL, "sg_cluster_verify: cluster is NULL");
 	if ((st = agree(c, -1, NULL, "sg_cluster_verify")))
 		return st;
-	d = sg_repl_digest(c->s);
+	d = sgi_repl_digest(c->s);
 	if (!(all = calloc((size_t)c->size, sizeof *all)))
-		return sg_err(SG_ENOMEM, "sg_cluster_verify");
+		return sgi_err(SG_ENOMEM, "sg_cluster_verify");
 	MPI_Iallgather(&d, 1, MPI_UINT64_T, all, 1, MPI_UINT64_T, c->frame, &r);
 	st = wait_reqs(c, &r, 1, "sg_cluster_verify");
 	for (i = 1; !st && i < c->size; i++)
 		if (all[i] != all[0])
-			st = sg_err(SG_EREMOTE, "sg_cluster_verify: rank %d's replica differs from rank 0's (%016llx vs %016llx)",
+			st = sgi_err(SG_EREMOTE, "sg_cluster_verify: rank %d's replica differs from rank 0's (%016llx vs %016llx)",
 			            i, (unsigned long long)all[i], (unsigned long long)all[0]);
 	free(all);
 	return st;
@@ -1161,7 +1161,7 @@ sg_status sg_cluster_stats_get(sg_cluster *cl, sg_cluster_stats *out)
 {
 	struct cl *c = (struct cl *)cl;
 	if (!c || !out)
-		return sg_err(SG_EINVAL, "sg_cluster_stats_get: NULL argument");
+		return sgi_err(SG_EINVAL, "sg_cluster_stats_get: NULL argument");
 	pthread_mutex_lock(&c->mtx);
 	*out = c->st;
 	pthread_mutex_unlock(&c->mtx);
@@ -1172,7 +1172,7 @@ sg_status sg_cluster_stats_reset(sg_cluster *cl)
 {
 	struct cl *c = (struct cl *)cl;
 	if (!c)
-		return sg_err(SG_EINVAL, "sg_cluster_stats_reset: cluster is NULL");
+		return sgi_err(SG_EINVAL, "sg_cluster_stats_reset: cluster is NULL");
 	pthread_mutex_lock(&c->mtx);
 	memset(&c->st, 0, sizeof c->st);
 	pthread_mutex_unlock(&c->mtx);
@@ -1187,7 +1187,7 @@ sg_status sg_cluster_destroy(sg_cluster *cl)
 	if (!c)
 		return SG_OK;
 	if (!pthread_equal(pthread_self(), c->owner))
-		return sg_err(SG_ETHREAD, "sg_cluster_destroy: cluster used from a thread other than its creator");
+		return sgi_err(SG_ETHREAD, "sg_cluster_destroy: cluster used from a thread other than its creator");
 	if (c->s)
 		st = sg_cluster_sync(cl);
 	if (!st)
@@ -1201,9 +1201,9 @@ sg_status sg_cluster_destroy(sg_cluster *cl)
 	post(c, M_STOP, NULL, 0);
 	pthread_join(c->th, NULL);
 	if (c->s && c->keep_pin >= 0)
-		sg_pin_release(c->s, c->keep_pin);
+		sgi_pin_release(c->s, c->keep_pin);
 	if (c->s)
-		sg_repl_attach(c->s, NULL, NULL, 0);
+		sgi_repl_attach(c->s, NULL, NULL, 0);
 	MPI_Comm_free(&c->repl);
 	MPI_Comm_free(&c->frame);
 	if (c->owns_mpi)

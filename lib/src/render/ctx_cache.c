@@ -26,14 +26,14 @@ static const GLenum gl_mode[SG_PRIM_TYPE_COUNT] = {
 };
 
 /* The highest name generated, so that teardown can check that none is
- * left (sg_gl_names_alive); GL hands names out from 1 upwards. */
+ * left (sgi_gl_names_alive); GL hands names out from 1 upwards. */
 static void note_name(struct sg_pipe *p, uint32_t name)
 {
 	if (name > p->max_name)
 		p->max_name = name;
 }
 
-uint32_t sg_gl_names_alive(struct sg_pipe *p)
+uint32_t sgi_gl_names_alive(struct sg_pipe *p)
 {
 	uint32_t n = 0, i;
 	for (i = 1; i <= p->max_name; i++)
@@ -49,7 +49,7 @@ static int grow_cache(void **tab, uint32_t *n, uint32_t need, size_t elem)
 		return 0;
 	while (nn <= need)
 		nn *= 2;
-	if (!(nt = sg_realloc(*tab, (size_t)nn * elem)))
+	if (!(nt = sgi_realloc(*tab, (size_t)nn * elem)))
 		return -1;
 	memset((char *)nt + (size_t)*n * elem, 0, (size_t)(nn - *n) * elem);
 	*tab = nt;
@@ -57,7 +57,7 @@ static int grow_cache(void **tab, uint32_t *n, uint32_t need, size_t elem)
 	return 0;
 }
 
-static void prim_delete(struct sg_pipe *p, struct sg_cache_prim *c)
+static void prim_delete(struct sg_pipe *p, struct sgi_cache_prim *c)
 {
 	int i;
 	if (!c->key)
@@ -68,11 +68,11 @@ static void prim_delete(struct sg_pipe *p, struct sg_cache_prim *c)
 		if (c->buf[i])
 			p->glf->DeleteBuffers(1, &c->buf[i]);
 	memset(c, 0, sizeof *c);
-	sg_stat_add(p, deletions, 1);
-	sg_stat_add(p, gl_alive, -1);
+	sgi_stat_add(p, deletions, 1);
+	sgi_stat_add(p, gl_alive, -1);
 }
 
-static void tex_delete(struct sg_pipe *p, struct sg_cache_tex *c)
+static void tex_delete(struct sg_pipe *p, struct sgi_cache_tex *c)
 {
 	if (!c->key_id)
 		return;
@@ -80,19 +80,19 @@ static void tex_delete(struct sg_pipe *p, struct sg_cache_tex *c)
 	if (p->gl.tex_name == c->name)
 		p->gl.tex_name = 0;
 	memset(c, 0, sizeof *c);
-	sg_stat_add(p, deletions, 1);
-	sg_stat_add(p, gl_alive, -1);
+	sgi_stat_add(p, deletions, 1);
+	sgi_stat_add(p, gl_alive, -1);
 }
 
 /* A primitive drawable as given?  Counts must agree; indices in range. */
-static int prim_valid(const struct sg_prim_ver *pv, uint32_t *count)
+static int prim_valid(const struct sgi_prim_ver *pv, uint32_t *count)
 {
 	uint32_t nv = pv->a[SG_ATTR_POSITION]->count, i;
 	for (i = SG_ATTR_NORMAL; i <= SG_ATTR_TEXCOORD; i++)
 		if (pv->a[i] && pv->a[i]->count != nv)
 			return 0;
 	if (pv->type == SG_INDEXED_TRIANGLES) {
-		const struct sg_blob *ix = pv->a[SG_ATTR_INDEX];
+		const struct sgi_blob *ix = pv->a[SG_ATTR_INDEX];
 		if (!ix)
 			return 0;
 		for (i = 0; i < ix->count; i++)
@@ -104,7 +104,7 @@ static int prim_valid(const struct sg_prim_ver *pv, uint32_t *count)
 	return 1;
 }
 
-static void client_arrays(struct sg_pipe *p, const struct sg_prim_ver *pv, const struct sg_cache_prim *c, int buffers)
+static void client_arrays(struct sg_pipe *p, const struct sgi_prim_ver *pv, const struct sgi_cache_prim *c, int buffers)
 {
 	static const GLint comps[SG_ATTR_COUNT] = {3, 3, 4, 2, 1};
 	int i;
@@ -144,7 +144,7 @@ static void client_arrays(struct sg_pipe *p, const struct sg_prim_ver *pv, const
 		p->glf->BindBuffer(GL_ARRAY_BUFFER, 0);
 }
 
-static void draw_arrays(struct sg_pipe *p, const struct sg_prim_ver *pv, const struct sg_cache_prim *c, int buffers)
+static void draw_arrays(struct sg_pipe *p, const struct sgi_prim_ver *pv, const struct sgi_cache_prim *c, int buffers)
 {
 	GLenum mode = gl_mode[pv->type];
 	if (pv->type == SG_INDEXED_TRIANGLES) {
@@ -158,7 +158,7 @@ static void draw_arrays(struct sg_pipe *p, const struct sg_prim_ver *pv, const s
 		p->glf->DrawArrays(mode, 0, (GLsizei)c->count);
 }
 
-static int prim_build(struct sg_pipe *p, struct sg_cache_prim *c, const struct sg_prim_ver *pv)
+static int prim_build(struct sg_pipe *p, struct sgi_cache_prim *c, const struct sgi_prim_ver *pv)
 {
 	int buffers = p->cfg.retained == SG_RETAINED_BUFFERS, i;
 	uint32_t count;
@@ -171,7 +171,7 @@ static int prim_build(struct sg_pipe *p, struct sg_cache_prim *c, const struct s
 		c->has[i] = pv->a[i] != NULL;
 	if (buffers) {
 		for (i = 0; i < SG_ATTR_COUNT; i++) {
-			const struct sg_blob *b = pv->a[i];
+			const struct sgi_blob *b = pv->a[i];
 			GLenum target = i == SG_ATTR_INDEX ? GL_ELEMENT_ARRAY_BUFFER : GL_ARRAY_BUFFER;
 			if (!b || (i == SG_ATTR_INDEX && pv->type != SG_INDEXED_TRIANGLES))
 				continue;
@@ -200,9 +200,9 @@ static int prim_build(struct sg_pipe *p, struct sg_cache_prim *c, const struct s
 	return 0;
 }
 
-void sg_cache_tex_bind(struct sg_pipe *p, const struct sg_tex_ver *tv, uint32_t slot)
+void sgi_cache_tex_bind(struct sg_pipe *p, const struct sgi_tex_ver *tv, uint32_t slot)
 {
-	struct sg_cache_tex *c;
+	struct sgi_cache_tex *c;
 	if (!tv) {
 		if (p->gl.texture) {
 			p->glf->Disable(GL_TEXTURE_2D);
@@ -211,7 +211,7 @@ void sg_cache_tex_bind(struct sg_pipe *p, const struct sg_tex_ver *tv, uint32_t 
 		return;
 	}
 	if (grow_cache((void **)&p->tc, &p->ntc, slot, sizeof *p->tc)) {
-		sg_stat_add(p, errors, 1);
+		sgi_stat_add(p, errors, 1);
 		return;
 	}
 	c = &p->tc[slot];
@@ -222,7 +222,7 @@ void sg_cache_tex_bind(struct sg_pipe *p, const struct sg_tex_ver *tv, uint32_t 
 		c->key_id = tv->key_id;
 		c->gen = tv->v.gen;
 		c->key_data = 0;
-		sg_stat_add(p, gl_alive, 1);
+		sgi_stat_add(p, gl_alive, 1);
 	}
 	p->glf->BindTexture(GL_TEXTURE_2D, c->name);
 	p->gl.tex_name = c->name;
@@ -241,7 +241,7 @@ void sg_cache_tex_bind(struct sg_pipe *p, const struct sg_tex_ver *tv, uint32_t 
 		p->glf->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, tp->wrap_t == SG_WRAP_CLAMP ? GL_CLAMP_TO_EDGE : GL_REPEAT);
 		p->glf->TexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
 		c->key_data = tv->key_data;
-		sg_stat_add(p, rebuilds, 1);
+		sgi_stat_add(p, rebuilds, 1);
 	}
 	if (!p->gl.texture) {
 		p->glf->Enable(GL_TEXTURE_2D);
@@ -249,11 +249,11 @@ void sg_cache_tex_bind(struct sg_pipe *p, const struct sg_tex_ver *tv, uint32_t 
 	}
 }
 
-struct sg_cache_prim *sg_cache_prim_get(struct sg_pipe *p, uint32_t slot, const struct sg_prim_ver *pv)
+struct sgi_cache_prim *sgi_cache_prim_get(struct sg_pipe *p, uint32_t slot, const struct sgi_prim_ver *pv)
 {
-	struct sg_cache_prim *c;
+	struct sgi_cache_prim *c;
 	if (grow_cache((void **)&p->pc, &p->npc, slot, sizeof *p->pc)) {
-		sg_stat_add(p, errors, 1);
+		sgi_stat_add(p, errors, 1);
 		return NULL;
 	}
 	c = &p->pc[slot];
@@ -261,17 +261,17 @@ struct sg_cache_prim *sg_cache_prim_get(struct sg_pipe *p, uint32_t slot, const 
 		/* Stale (paper 4.3): the object changed since we built it. */
 		prim_delete(p, c);
 		if (prim_build(p, c, pv) != 0) {
-			sg_stat_add(p, errors, 1);
+			sgi_stat_add(p, errors, 1);
 			return NULL;
 		}
-		sg_stat_add(p, rebuilds, 1);
-		sg_stat_add(p, gl_alive, 1);
+		sgi_stat_add(p, rebuilds, 1);
+		sgi_stat_add(p, gl_alive, 1);
 	} else
-		sg_stat_add(p, cache_hits, 1);
+		sgi_stat_add(p, cache_hits, 1);
 	return c;
 }
 
-void sg_cache_prim_call(struct sg_pipe *p, const struct sg_cache_prim *c, const struct sg_prim_ver *pv)
+void sgi_cache_prim_call(struct sg_pipe *p, const struct sgi_cache_prim *c, const struct sgi_prim_ver *pv)
 {
 	if (c->list)
 		p->glf->CallList(c->list);
@@ -281,31 +281,31 @@ void sg_cache_prim_call(struct sg_pipe *p, const struct sg_cache_prim *c, const 
 	}
 }
 
-void sg_exec_drain(struct sg_pipe *p)
+void sgi_exec_drain(struct sg_pipe *p)
 {
 	int budget = p->cfg.delete_budget;
 	pthread_mutex_lock(&p->delq_mtx);
 	while (p->ndelq && budget-- > 0) {
-		struct sg_delq_item it = p->delq[--p->ndelq];
+		struct sgi_delq_item it = p->delq[--p->ndelq];
 		pthread_mutex_unlock(&p->delq_mtx);
-		if (it.kind == SG_K_PRIM && it.idx < p->npc && p->pc[it.idx].key && p->pc[it.idx].gen == it.gen)
+		if (it.kind == SGI_K_PRIM && it.idx < p->npc && p->pc[it.idx].key && p->pc[it.idx].gen == it.gen)
 			prim_delete(p, &p->pc[it.idx]);
-		else if (it.kind == SG_K_TEX && it.idx < p->ntc && p->tc[it.idx].key_id && p->tc[it.idx].gen == it.gen)
+		else if (it.kind == SGI_K_TEX && it.idx < p->ntc && p->tc[it.idx].key_id && p->tc[it.idx].gen == it.gen)
 			tex_delete(p, &p->tc[it.idx]);
 		pthread_mutex_lock(&p->delq_mtx);
 	}
 	pthread_mutex_unlock(&p->delq_mtx);
 }
 
-void sg_gl_delete_all(struct sg_pipe *p)
+void sgi_gl_delete_all(struct sg_pipe *p)
 {
 	uint32_t i;
 	for (i = 0; i < p->npc; i++)
 		prim_delete(p, &p->pc[i]);
 	for (i = 0; i < p->ntc; i++)
 		tex_delete(p, &p->tc[i]);
-	sg_free(p->pc);
-	sg_free(p->tc);
+	sgi_free(p->pc);
+	sgi_free(p->tc);
 	p->pc = NULL;
 	p->tc = NULL;
 	p->npc = p->ntc = 0;

@@ -9,8 +9,8 @@
  * EGL).  A call through the table costs what a call through the PLT does
  * (docs/renderer.md has the measurement).
  */
-#ifndef SG_GL_FNS_H
-#define SG_GL_FNS_H
+#ifndef SGI_GL_FNS_H
+#define SGI_GL_FNS_H
 
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/gl.h>
@@ -18,7 +18,7 @@
 #include <stddef.h>
 
 /* X(name): the entry point gl<name>.  Kept sorted. */
-#define SG_GL_FUNCS(X)                                                                          \
+#define SGI_GL_FUNCS(X)                                                                          \
 	X(BindBuffer) X(BindFramebuffer) X(BindRenderbuffer) X(BindTexture) X(BlendFuncSeparate)  \
 	X(BufferData) X(CallList) X(CheckFramebufferStatus) X(Clear) X(ClearColor) X(ClearDepth)  \
 	X(ClipPlane) X(Color3ub) X(Color3ubv) X(Color4fv) X(ColorMask) X(ColorMaterial)          \
@@ -34,21 +34,21 @@
 	X(RenderbufferStorage) X(ShadeModel) X(TexCoordPointer) X(TexEnvi) X(TexImage2D)          \
 	X(TexParameteri) X(Translated) X(Translatef) X(VertexPointer) X(Viewport)
 
-struct sg_gl {
-#define SG_GL_FIELD(n) __typeof__(&gl##n) n;
-	SG_GL_FUNCS(SG_GL_FIELD)
-#undef SG_GL_FIELD
+struct sgi_gl {
+#define SGI_GL_FIELD(n) __typeof__(&gl##n) n;
+	SGI_GL_FUNCS(SGI_GL_FIELD)
+#undef SGI_GL_FIELD
 };
 
 /* Fills t through get ("glClear" -> address); NULL when every entry point
  * was found, else the name of the first one missing. */
-static inline const char *sg_gl_load(struct sg_gl *t, void *(*get)(const char *name))
+static inline const char *sgi_gl_load(struct sgi_gl *t, void *(*get)(const char *name))
 {
-#define SG_GL_LOAD(n)                                             \
+#define SGI_GL_LOAD(n)                                             \
 	if (!(t->n = (__typeof__(t->n))get("gl" #n)))            \
 		return "gl" #n;
-	SG_GL_FUNCS(SG_GL_LOAD)
-#undef SG_GL_LOAD
+	SGI_GL_FUNCS(SGI_GL_LOAD)
+#undef SGI_GL_LOAD
 	return NULL;
 }
 

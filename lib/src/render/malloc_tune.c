@@ -25,11 +25,11 @@
 #include "malloc_tune.h"
 
 /* Four times the knee measured above, for larger images and several pipes. */
-#define SG_TRIM_THRESHOLD (64 << 20)
+#define SGI_TRIM_THRESHOLD (64 << 20)
 
 static atomic_int tuned;
 
-void sg_malloc_tune(const sg_pipe_config *c)
+void sgi_malloc_tune(const sg_pipe_config *c)
 {
 	const char *env = getenv("SG_MALLOC_TUNE"), *tun = getenv("GLIBC_TUNABLES");
 	if (c->keep_malloc || (env && !strcmp(env, "0")))
@@ -40,6 +40,6 @@ void sg_malloc_tune(const sg_pipe_config *c)
 	if (atomic_exchange(&tuned, 1))
 		return;
 #ifdef __GLIBC__
-	mallopt(M_TRIM_THRESHOLD, SG_TRIM_THRESHOLD);
+	mallopt(M_TRIM_THRESHOLD, SGI_TRIM_THRESHOLD);
 #endif
 }

@@ -38,11 +38,11 @@ static int ray_tri(const float o[3], const float d[3], const float *a, const flo
 	return *t >= 0 && *t <= 1; /* between the near and far planes */
 }
 
-static void add_hit(struct sg_pick *pk, const sg_pick_hit *h)
+static void add_hit(struct sgi_pick *pk, const sg_pick_hit *h)
 {
 	if (pk->n == pk->cap) {
 		size_t nc = pk->cap ? 2 * pk->cap : 16;
-		sg_pick_hit *nh = sg_realloc(pk->hits, nc * sizeof *nh);
+		sg_pick_hit *nh = sgi_realloc(pk->hits, nc * sizeof *nh);
 		if (!nh) {
 			pk->oom = 1;
 			return;
@@ -55,7 +55,7 @@ static void add_hit(struct sg_pick *pk, const sg_pick_hit *h)
 
 /* The pixel's centre, unprojected at the near and far planes of the camera
  * pv (proj * view): the ray in the camera frame.  Kept while the camera is. */
-static void pick_ray(struct sg_pick *pk, const float *proj_view)
+static void pick_ray(struct sgi_pick *pk, const float *proj_view)
 {
 	const sg_pipe_config *cf = &pk->p->cfg;
 	mat4 pv, inv;
@@ -79,12 +79,12 @@ static void pick_ray(struct sg_pick *pk, const float *proj_view)
 }
 
 /* The triangles of vp's primitive against the ray (the sink's prim hook). */
-static void pick_prim(struct sg_view_sink *k, const struct sg_view_prim *vp)
+static void pick_prim(struct sgi_view_sink *k, const struct sgi_view_prim *vp)
 {
-	struct sg_pick *pk = (struct sg_pick *)k;
-	const struct sg_prim_ver *pv = vp->pv;
+	struct sgi_pick *pk = (struct sgi_pick *)k;
+	const struct sgi_prim_ver *pv = vp->pv;
 	const float *model = vp->model, *ray_o = pk->ray_o, *ray_d = pk->ray_d;
-	const struct sg_blob *pos = pv->a[SG_ATTR_POSITION], *ix = pv->a[SG_ATTR_INDEX];
+	const struct sgi_blob *pos = pv->a[SG_ATTR_POSITION], *ix = pv->a[SG_ATTR_INDEX];
 	const float *P;
 	mat4 m, inv;
 	vec4 o4, d4, lo, ld;
@@ -131,8 +131,8 @@ static void pick_prim(struct sg_view_sink *k, const struct sg_view_prim *vp)
 			mat4 pvm;
 			memcpy(pvm, vp->proj_view, sizeof pvm);
 			glm_mat4_mulv(pvm, w, clip);
-			h.node.id = sg_handle_make(vp->node_slot, vp->node_gen);
-			h.prim.id = sg_handle_make(vp->prim_slot, pv->v.gen);
+			h.node.id = sgi_handle_make(vp->node_slot, vp->node_gen);
+			h.prim.id = sgi_handle_make(vp->prim_slot, pv->v.gen);
 			h.triangle = i;
 			h.depth = 0.5f * (clip[2] / clip[3]) + 0.5f;
 			h.distance = t * glm_vec3_norm((float *)ray_d);
@@ -148,21 +148,21 @@ static int by_distance(const void *a, const void *b)
 	return x < y ? -1 : x > y;
 }
 
-static sg_status pick(sg_pipe *p, sg_node root, int x, int y, struct sg_pick *pk, const char *fn)
+static sg_status pick(sg_pipe *p, sg_node root, int x, int y, struct sgi_pick *pk, const char *fn)
 {
-	struct sg_dlist d;
+	struct sgi_dlist d;
 	sg_status st;
 	memset(pk, 0, sizeof *pk); /* the callers free pk->hits on every path */
 	if (!p)
-		return sg_err(SG_EINVAL, "%s: pipe is NULL", fn);
+		return sgi_err(SG_EINVAL, "%s: pipe is NULL", fn);
 	if (!pthread_equal(pthread_self(), p->owner))
-		return sg_err(SG_ETHREAD, "%s: pipe used from a thread other than its creator", fn);
+		return sgi_err(SG_ETHREAD, "%s: pipe used from a thread other than its creator", fn);
 	if (p->in_frame)
-		return sg_err(SG_ESTATE, "%s: a frame is begun and not waited for", fn);
-	if (sg_self()->txn)
-		return sg_err(SG_ESTATE, "%s: inside a transaction", fn);
+		return sgi_err(SG_ESTATE, "%s: a frame is begun and not waited for", fn);
+	if (sgi_self()->txn)
+		return sgi_err(SG_ESTATE, "%s: inside a transaction", fn);
 	if (x < 0 || y < 0 || x >= p->cfg.width || y >= p->cfg.height)
-		return sg_err(SG_EINVAL, "%s: pixel (%d, %d) outside the pipe's %dx%d image", fn, x, y, p->cfg.width,
+		return sgi_err(SG_EINVAL, "%s: pixel (%d, %d) outside the pipe's %dx%d image", fn, x, y, p->cfg.width,
 		              p->cfg.height);
 	pk->sink.prim = pick_prim;
 	pk->sink.mono = 1;
@@ -171,14 +171,14 @@ static sg_status pick(sg_pipe *p, sg_node root, int x, int y, struct sg_pick *pk
 	pk->y = y;
 	memset(&d, 0, sizeof d);
 	d.pin = -1; /* the reader section keeps what it reads alive: no frame outlives it */
-	sg_view_stage(p, &d, root, &pk->sink);
+	sgi_view_stage(p, &d, root, &pk->sink);
 	if (d.status == SG_ESTALE)
-		st = sg_err(SG_ESTALE, "%s: root node is stale or invalid", fn);
+		st = sgi_err(SG_ESTALE, "%s: root node is stale or invalid", fn);
 	else if (d.status != SG_OK || pk->oom)
-		st = sg_err(SG_ENOMEM, "%s: out of memory", fn);
+		st = sgi_err(SG_ENOMEM, "%s: out of memory", fn);
 	else
 		st = SG_OK;
-	sg_dlist_free(&d);
+	sgi_dlist_free(&d);
 	if (st == SG_OK && pk->n > 1)
 		qsort(pk->hits, pk->n, sizeof *pk->hits, by_distance);
 	return st;
@@ -186,31 +186,31 @@ static sg_status pick(sg_pipe *p, sg_node root, int x, int y, struct sg_pick *pk
 
 sg_status sg_pipe_pick(sg_pipe *p, sg_node root, int x, int y, sg_pick_hit *hit)
 {
-	struct sg_pick pk;
+	struct sgi_pick pk;
 	sg_status st;
 	if (!hit)
-		return sg_err(SG_EINVAL, "sg_pipe_pick: hit is NULL");
+		return sgi_err(SG_EINVAL, "sg_pipe_pick: hit is NULL");
 	if ((st = pick(p, root, x, y, &pk, "sg_pipe_pick")) == SG_OK) {
 		if (pk.n)
 			*hit = pk.hits[0];
 		else
-			st = sg_err(SG_ENOENT, "sg_pipe_pick: nothing under pixel (%d, %d)", x, y);
+			st = sgi_err(SG_ENOENT, "sg_pipe_pick: nothing under pixel (%d, %d)", x, y);
 	}
-	sg_free(pk.hits);
+	sgi_free(pk.hits);
 	return st;
 }
 
 sg_status sg_pipe_pick_all(sg_pipe *p, sg_node root, int x, int y, sg_pick_hit *out, size_t cap, size_t *count)
 {
-	struct sg_pick pk;
+	struct sgi_pick pk;
 	sg_status st;
 	if (!count || (cap && !out))
-		return sg_err(SG_EINVAL, "sg_pipe_pick_all: count is NULL, or out is NULL with cap > 0");
+		return sgi_err(SG_EINVAL, "sg_pipe_pick_all: count is NULL, or out is NULL with cap > 0");
 	if ((st = pick(p, root, x, y, &pk, "sg_pipe_pick_all")) == SG_OK) {
 		if (pk.n && cap) /* hits is NULL when nothing was hit */
 			memcpy(out, pk.hits, (pk.n < cap ? pk.n : cap) * sizeof *out);
 		*count = pk.n;
 	}
-	sg_free(pk.hits);
+	sgi_free(pk.hits);
 	return st;
 }

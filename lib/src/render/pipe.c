@@ -45,8 +45,8 @@ void sg_pipe_config_default(sg_pipe_config *c, int width, int height)
 static void *stage_main(void *arg)
 {
 	struct sg_pipe *p = ((void **)arg)[0];
-	struct sg_stage_thread *t = ((void **)arg)[1];
-	sg_free(arg);
+	struct sgi_stage_thread *t = ((void **)arg)[1];
+	sgi_free(arg);
 	pthread_mutex_lock(&t->mtx);
 	for (;;) {
 		while (!t->job && !t->stop)
@@ -68,23 +68,23 @@ static void *stage_main(void *arg)
 	return NULL;
 }
 
-static int stage_start(struct sg_pipe *p, struct sg_stage_thread *t)
+static int stage_start(struct sg_pipe *p, struct sgi_stage_thread *t)
 {
-	void **arg = sg_malloc(2 * sizeof *arg);
+	void **arg = sgi_malloc(2 * sizeof *arg);
 	if (!arg)
 		return -1;
 	arg[0] = p;
 	arg[1] = t;
 	if (pthread_mutex_init(&t->mtx, NULL) || pthread_cond_init(&t->cond, NULL) ||
 	    pthread_create(&t->th, NULL, stage_main, arg)) {
-		sg_free(arg);
+		sgi_free(arg);
 		return -1;
 	}
 	t->started = 1;
 	return 0;
 }
 
-static void stage_post(struct sg_stage_thread *t, void (*job)(struct sg_pipe *, void *), void *a)
+static void stage_post(struct sgi_stage_thread *t, void (*job)(struct sg_pipe *, void *), void *a)
 {
 	pthread_mutex_lock(&t->mtx);
 	while (t->busy)
@@ -96,7 +96,7 @@ static void stage_post(struct sg_stage_thread *t, void (*job)(struct sg_pipe *, 
 	pthread_mutex_unlock(&t->mtx);
 }
 
-static void stage_wait(struct sg_stage_thread *t)
+static void stage_wait(struct sgi_stage_thread *t)
 {
 	if (!t->started)
 		return;
@@ -106,7 +106,7 @@ static void stage_wait(struct sg_stage_thread *t)
 	pthread_mutex_unlock(&t->mtx);
 }
 
-static void stage_stop(struct sg_stage_thread *t)
+static void stage_stop(struct sgi_stage_thread *t)
 {
 	if (!t->started)
 		return;
@@ -125,28 +125,28 @@ static void stage_stop(struct sg_stage_thread *t)
 /* ------------------------------------------------------------ GL context */
 static sg_status gl_create(struct sg_pipe *p)
 {
-	sg_status st = sg_plat_create(&p->plat, p->platform, p->device, p->cfg.width, p->cfg.height, p->buf);
+	sg_status st = sgi_plat_create(&p->plat, p->platform, p->device, p->cfg.width, p->cfg.height, p->buf);
 	if (st)
 		return st;
 	p->glf = &p->plat->gl;
 	p->platform = p->plat->kind;
-	return sg_gl_init(p);
+	return sgi_gl_init(p);
 }
 
 static void gl_destroy(struct sg_pipe *p)
 {
 	if (!p->plat)
 		return;
-	sg_make_current(p);
-	sg_gl_delete_all(p);
-	sg_plat_note_names_left((int)sg_gl_names_alive(p));
-	sg_plat_destroy(p->plat);
+	sgi_make_current(p);
+	sgi_gl_delete_all(p);
+	sgi_plat_note_names_left((int)sgi_gl_names_alive(p));
+	sgi_plat_destroy(p->plat);
 	p->plat = NULL;
 }
 
 /* Several pipes may share one thread (serial, multistage, view-parallel
  * modes): make ours current before any GL call.  Cheap when it already is. */
-void sg_make_current(struct sg_pipe *p) { sg_plat_make_current(p->plat); }
+void sgi_make_current(struct sg_pipe *p) { sgi_plat_make_current(p->plat); }
 
 static void job_gl_create(struct sg_pipe *p, void *a) { *(sg_status *)a = gl_create(p); }
 static void job_gl_destroy(struct sg_pipe *p, void *a)
@@ -159,12 +159,12 @@ static void job_gl_destroy(struct sg_pipe *p, void *a)
 static void on_slot_free(void *arg, int kind, uint32_t idx, uint32_t gen)
 {
 	struct sg_pipe *p = arg;
-	if (kind == SG_K_NODE)
+	if (kind == SGI_K_NODE)
 		return;
 	pthread_mutex_lock(&p->delq_mtx);
 	if (p->ndelq == p->capdelq) {
 		uint32_t nc = p->capdelq ? 2 * p->capdelq : 256;
-		struct sg_delq_item *nq = sg_realloc(p->delq, nc * sizeof *nq);
+		struct sgi_delq_item *nq = sgi_realloc(p->delq, nc * sizeof *nq);
 		if (!nq) {
 			/* Dropping the item leaks nothing for good: the entry is
 			 * rebuilt or deleted when its slot is drawn again, and the
@@ -183,9 +183,9 @@ static void on_slot_free(void *arg, int kind, uint32_t idx, uint32_t gen)
 }
 
 /* -------------------------------------------------------------- frames */
-static void frame_done(struct sg_pipe *p, struct sg_dlist *d, uint64_t render_ns)
+static void frame_done(struct sg_pipe *p, struct sgi_dlist *d, uint64_t render_ns)
 {
-	sg_pin_clear(p->s, d->pin); /* everything this list referenced may go */
+	sgi_pin_clear(p->s, d->pin); /* everything this list referenced may go */
 	p->rstats.frames++;
 	p->rstats.draws = d->draws;
 	p->rstats.culled = d->culled;
@@ -205,29 +205,29 @@ static void frame_done(struct sg_pipe *p, struct sg_dlist *d, uint64_t render_ns
 	pthread_mutex_unlock(&p->stats_mtx);
 }
 
-static void render_list(struct sg_pipe *p, struct sg_dlist *d)
+static void render_list(struct sg_pipe *p, struct sgi_dlist *d)
 {
-	uint64_t t0 = sg_now_ns();
+	uint64_t t0 = sgi_now_ns();
 	int c;
-	sg_make_current(p);
+	sgi_make_current(p);
 	if (d->status == SG_ESTALE) { /* root gone: nothing drawn, keep last image */
-		sg_exec_drain(p);
-		sg_pin_clear(p->s, d->pin);
+		sgi_exec_drain(p);
+		sgi_pin_clear(p->s, d->pin);
 		return;
 	}
 	for (c = 0; c < d->nchan; c++) {
-		sg_render_channel(p, d, c);
+		sgi_render_channel(p, d, c);
 		if (p->cfg.stereo == SG_STEREO_PAIR)
-			sg_publish_image(p, c);
+			sgi_publish_image(p, c);
 	}
 	if (p->cfg.stereo != SG_STEREO_PAIR)
-		sg_publish_image(p, 0);
-	frame_done(p, d, sg_now_ns() - t0);
+		sgi_publish_image(p, 0);
+	frame_done(p, d, sgi_now_ns() - t0);
 }
 
 static void job_view(struct sg_pipe *p, void *a)
 {
-	sg_view_stage(p, a, p->root, &sg_dl_builder);
+	sgi_view_stage(p, a, p->root, &sgi_dl_builder);
 }
 
 static void job_render(struct sg_pipe *p, void *a) { render_list(p, a); }
@@ -239,8 +239,8 @@ static void job_render(struct sg_pipe *p, void *a) { render_list(p, a); }
  */
 static void frame_section_begin(struct sg_pipe *p)
 {
-	if (sg_sync_frame_exclusive()) {
-		p->frame_snap = sg_core_read_begin(p->s);
+	if (sgi_sync_frame_exclusive()) {
+		p->frame_snap = sgi_core_read_begin(p->s);
 		p->frame_locked = 1;
 	}
 }
@@ -249,39 +249,39 @@ static void frame_section_end(struct sg_pipe *p)
 {
 	if (p->frame_locked) {
 		p->frame_locked = 0;
-		sg_core_read_end(p->s);
+		sgi_core_read_end(p->s);
 	}
 }
 
 static sg_status check_owner(struct sg_pipe *p, const char *fn)
 {
 	if (!p)
-		return sg_err(SG_EINVAL, "%s: pipe is NULL", fn);
+		return sgi_err(SG_EINVAL, "%s: pipe is NULL", fn);
 	if (!pthread_equal(pthread_self(), p->owner))
-		return sg_err(SG_ETHREAD, "%s: pipe used from a thread other than its creator", fn);
+		return sgi_err(SG_ETHREAD, "%s: pipe used from a thread other than its creator", fn);
 	return SG_OK;
 }
 
-static sg_status list_status(struct sg_dlist *d, const char *fn)
+static sg_status list_status(struct sgi_dlist *d, const char *fn)
 {
 	if (d->status == SG_ESTALE)
-		return sg_err(SG_ESTALE, "%s: root node is stale or invalid", fn);
+		return sgi_err(SG_ESTALE, "%s: root node is stale or invalid", fn);
 	if (d->status == SG_ENOMEM)
-		return sg_err(SG_ENOMEM, "%s: draw list incomplete (out of memory)", fn);
+		return sgi_err(SG_ENOMEM, "%s: draw list incomplete (out of memory)", fn);
 	return SG_OK;
 }
 
 sg_status sg_pipe_frame_begin(sg_pipe *p, sg_node root)
 {
 	sg_status st;
-	struct sg_dlist *d;
-	struct sg_serial_sink serial;
+	struct sgi_dlist *d;
+	struct sgi_serial_sink serial;
 	if ((st = check_owner(p, "sg_pipe_frame_begin")))
 		return st;
 	if (p->in_frame)
-		return sg_err(SG_ESTATE, "sg_pipe_frame_begin: the previous frame was not waited for");
-	if (sg_self()->txn || sg_self()->rdepth)
-		return sg_err(SG_ESTATE, "sg_pipe_frame_begin: inside a transaction or reader section");
+		return sgi_err(SG_ESTATE, "sg_pipe_frame_begin: the previous frame was not waited for");
+	if (sgi_self()->txn || sgi_self()->rdepth)
+		return sgi_err(SG_ESTATE, "sg_pipe_frame_begin: inside a transaction or reader section");
 	p->in_frame = 1;
 	p->root = root;
 	frame_section_begin(p);
@@ -293,21 +293,21 @@ sg_status sg_pipe_frame_begin(sg_pipe *p, sg_node root)
 	case SG_MODE_SERIAL:
 		/* Draws as it goes; a stereo pair's eyes are published by the
 		 * serial executor after each channel (stage.c). */
-		sg_make_current(p);
-		sg_serial_sink_init(&serial, p);
-		sg_view_stage(p, d, root, &serial.sink);
+		sgi_make_current(p);
+		sgi_serial_sink_init(&serial, p);
+		sgi_view_stage(p, d, root, &serial.sink);
 		if (d->status != SG_ESTALE) {
 			if (p->cfg.stereo != SG_STEREO_PAIR)
-				sg_publish_image(p, 0);
+				sgi_publish_image(p, 0);
 			frame_done(p, d, 0);
 		} else {
-			sg_exec_drain(p);
-			sg_pin_clear(p->s, d->pin);
+			sgi_exec_drain(p);
+			sgi_pin_clear(p->s, d->pin);
 		}
 		p->frame_status = list_status(d, "sg_pipe_frame");
 		break;
 	case SG_MODE_MULTISTAGE:
-		sg_view_stage(p, d, root, &sg_dl_builder);
+		sgi_view_stage(p, d, root, &sgi_dl_builder);
 		render_list(p, d);
 		p->frame_status = list_status(d, "sg_pipe_frame");
 		break;
@@ -329,7 +329,7 @@ sg_status sg_pipe_frame_begin(sg_pipe *p, sg_node root)
 	return SG_OK;
 }
 
-sg_status sg_pipe_frame_at(sg_pipe *p, sg_node root, uint64_t snap)
+sg_status sgi_pipe_frame_at(sg_pipe *p, sg_node root, uint64_t snap)
 {
 	sg_status st;
 	if ((st = check_owner(p, "sg_pipe_frame")))
@@ -346,7 +346,7 @@ sg_status sg_pipe_wait(sg_pipe *p)
 	if ((st = check_owner(p, "sg_pipe_wait")))
 		return st;
 	if (!p->in_frame)
-		return sg_err(SG_ESTATE, "sg_pipe_wait: no frame begun");
+		return sgi_err(SG_ESTATE, "sg_pipe_wait: no frame begun");
 	if (p->cfg.mode == SG_MODE_MULTISTAGE_PARALLEL || p->cfg.mode == SG_MODE_VIEW_PARALLEL) {
 		stage_wait(&p->viewer);
 		stage_wait(&p->renderer);
@@ -373,11 +373,11 @@ sg_status sg_pipe_flush(sg_pipe *p)
 	if ((st = check_owner(p, "sg_pipe_flush")))
 		return st;
 	if (p->in_frame)
-		return sg_err(SG_ESTATE, "sg_pipe_flush: a frame is begun and not waited for");
+		return sgi_err(SG_ESTATE, "sg_pipe_flush: a frame is begun and not waited for");
 	if (p->pending_render < 0)
 		return SG_OK;
-	if (sg_self()->txn || sg_self()->rdepth)
-		return sg_err(SG_ESTATE, "sg_pipe_flush: inside a transaction or reader section");
+	if (sgi_self()->txn || sgi_self()->rdepth)
+		return sgi_err(SG_ESTATE, "sg_pipe_flush: inside a transaction or reader section");
 	frame_section_begin(p); /* rendering, as a frame does */
 	if (p->cfg.mode == SG_MODE_MULTISTAGE_PARALLEL) {
 		stage_post(&p->renderer, job_render, &p->dl[p->pending_render]);
@@ -396,20 +396,20 @@ static sg_status check_config(const sg_pipe_config *c, sg_platform *platform, in
 	int dh = c->display_height ? c->display_height : c->height;
 	const char *drv = getenv("GALLIUM_DRIVER");
 	if (c->width < 1 || c->height < 1 || c->width > 8192 || c->height > 8192)
-		return sg_err(SG_EINVAL, "sg_pipe_create: size %dx%d outside 1..8192", c->width, c->height);
+		return sgi_err(SG_EINVAL, "sg_pipe_create: size %dx%d outside 1..8192", c->width, c->height);
 	if (c->tile_x < 0 || c->tile_y < 0 || c->tile_x + c->width > dw || c->tile_y + c->height > dh ||
 	    dw > 65536 || dh > 65536)
-		return sg_err(SG_EINVAL, "sg_pipe_create: tile does not lie inside the display");
+		return sgi_err(SG_EINVAL, "sg_pipe_create: tile does not lie inside the display");
 	if ((unsigned)c->mode >= SG_MODE_COUNT || (unsigned)c->stereo > SG_STEREO_PAIR ||
 	    (unsigned)c->retained > SG_RETAINED_BUFFERS || (c->passes & ~(uint32_t)SG_PASS_ALL) || c->delete_budget < 0)
-		return sg_err(SG_EINVAL, "sg_pipe_create: bad mode, stereo, retained, passes or budget");
+		return sgi_err(SG_EINVAL, "sg_pipe_create: bad mode, stereo, retained, passes or budget");
 	for (int i = 0; i < 4; i++)
 		if (!isfinite(c->clear[i]))
-			return sg_err(SG_EINVAL, "sg_pipe_create: clear colour is not finite");
+			return sgi_err(SG_EINVAL, "sg_pipe_create: clear colour is not finite");
 	/* Mesa crashes on an unknown driver name instead of failing. */
 	if (drv && strcmp(drv, "llvmpipe") && strcmp(drv, "softpipe"))
-		return sg_err(SG_EGL, "sg_pipe_create: GALLIUM_DRIVER=%s is not llvmpipe or softpipe", drv);
-	return sg_plat_resolve(c, platform, device, "sg_pipe_create");
+		return sgi_err(SG_EGL, "sg_pipe_create: GALLIUM_DRIVER=%s is not llvmpipe or softpipe", drv);
+	return sgi_plat_resolve(c, platform, device, "sg_pipe_create");
 }
 
 static void pipe_free(struct sg_pipe *p)
@@ -417,16 +417,16 @@ static void pipe_free(struct sg_pipe *p)
 	int i;
 	for (i = 0; i < 2; i++) {
 		if (p->dl[i].pin >= 0)
-			sg_pin_release(p->s, p->dl[i].pin);
-		sg_dlist_free(&p->dl[i]);
+			sgi_pin_release(p->s, p->dl[i].pin);
+		sgi_dlist_free(&p->dl[i]);
 		sg_image_free(&p->img[i]);
 	}
-	sg_free(p->delq);
-	sg_free(p->buf);
+	sgi_free(p->delq);
+	sgi_free(p->buf);
 	pthread_mutex_destroy(&p->delq_mtx);
 	pthread_mutex_destroy(&p->img_mtx);
 	pthread_mutex_destroy(&p->stats_mtx);
-	sg_free(p);
+	sgi_free(p);
 }
 
 sg_status sg_pipe_create(sg_scene *s, const sg_pipe_config *cfg, sg_pipe **out)
@@ -436,12 +436,12 @@ sg_status sg_pipe_create(sg_scene *s, const sg_pipe_config *cfg, sg_pipe **out)
 	sg_platform platform;
 	int i, device;
 	if (!s || !cfg || !out)
-		return sg_err(SG_EINVAL, "sg_pipe_create: NULL argument");
+		return sgi_err(SG_EINVAL, "sg_pipe_create: NULL argument");
 	if ((st = check_config(cfg, &platform, &device)))
 		return st;
-	sg_malloc_tune(cfg); /* before the first context: llvmpipe's threads start with it */
-	if (!(p = sg_calloc(1, sizeof *p)))
-		return sg_err(SG_ENOMEM, "sg_pipe_create");
+	sgi_malloc_tune(cfg); /* before the first context: llvmpipe's threads start with it */
+	if (!(p = sgi_calloc(1, sizeof *p)))
+		return sgi_err(SG_ENOMEM, "sg_pipe_create");
 	p->s = s;
 	p->cfg = *cfg;
 	p->platform = platform;
@@ -458,33 +458,33 @@ sg_status sg_pipe_create(sg_scene *s, const sg_pipe_config *cfg, sg_pipe **out)
 	pthread_mutex_init(&p->delq_mtx, NULL);
 	pthread_mutex_init(&p->img_mtx, NULL);
 	pthread_mutex_init(&p->stats_mtx, NULL);
-	if (!(p->buf = sg_malloc((size_t)cfg->width * cfg->height * 4))) {
+	if (!(p->buf = sgi_malloc((size_t)cfg->width * cfg->height * 4))) {
 		pipe_free(p);
-		return sg_err(SG_ENOMEM, "sg_pipe_create");
+		return sgi_err(SG_ENOMEM, "sg_pipe_create");
 	}
 	for (i = 0; i < 2; i++)
-		if ((st = sg_pin_acquire(s, &p->dl[i].pin))) {
+		if ((st = sgi_pin_acquire(s, &p->dl[i].pin))) {
 			pipe_free(p);
 			return st;
 		}
 	if (p->cfg.mode == SG_MODE_MULTISTAGE_PARALLEL || p->cfg.mode == SG_MODE_VIEW_PARALLEL) {
 		if (stage_start(p, &p->viewer)) {
 			pipe_free(p);
-			return sg_err(SG_ENOMEM, "sg_pipe_create: cannot start the view thread");
+			return sgi_err(SG_ENOMEM, "sg_pipe_create: cannot start the view thread");
 		}
 	}
 	if (p->cfg.mode == SG_MODE_MULTISTAGE_PARALLEL) {
 		if (stage_start(p, &p->renderer)) {
 			stage_stop(&p->viewer);
 			pipe_free(p);
-			return sg_err(SG_ENOMEM, "sg_pipe_create: cannot start the render thread");
+			return sgi_err(SG_ENOMEM, "sg_pipe_create: cannot start the render thread");
 		}
 		stage_post(&p->renderer, job_gl_create, &st);
 		stage_wait(&p->renderer);
 	} else
 		st = gl_create(p);
 	if (st == SG_OK)
-		st = sg_listener_add(s, on_slot_free, p);
+		st = sgi_listener_add(s, on_slot_free, p);
 	if (st) {
 		if (p->cfg.mode == SG_MODE_MULTISTAGE_PARALLEL) {
 			stage_post(&p->renderer, job_gl_destroy, NULL);
@@ -512,7 +512,7 @@ sg_status sg_pipe_destroy(sg_pipe *p)
 	stage_wait(&p->viewer);
 	stage_wait(&p->renderer);
 	/* No more notifications: from here the deletion queue is ours alone. */
-	sg_listener_remove(p->s, on_slot_free, p);
+	sgi_listener_remove(p->s, on_slot_free, p);
 	if (p->cfg.mode == SG_MODE_MULTISTAGE_PARALLEL) {
 		stage_post(&p->renderer, job_gl_destroy, NULL);
 		stage_stop(&p->renderer);
@@ -532,7 +532,7 @@ static sg_status copy_image(struct sg_pipe *p, int eye, sg_image *dst, int reuse
 	pthread_mutex_lock(&p->img_mtx);
 	if (!(p->have_img & (1 << eye))) {
 		pthread_mutex_unlock(&p->img_mtx);
-		return sg_err(SG_ENOENT, "%s: no image completed yet", fn);
+		return sgi_err(SG_ENOENT, "%s: no image completed yet", fn);
 	}
 	if (!reuse || !dst->rgba || dst->width != p->cfg.width || dst->height != p->cfg.height) {
 		if (reuse)
@@ -551,22 +551,22 @@ sg_status sg_pipe_read_image(sg_pipe *p, int eye, sg_image *out)
 	if ((st = check_owner(p, "sg_pipe_read_image")))
 		return st;
 	if (!out || eye < 0 || eye > 1 || (eye == 1 && p->cfg.stereo != SG_STEREO_PAIR))
-		return sg_err(SG_EINVAL, "sg_pipe_read_image: out is NULL or eye %d not drawn", eye);
+		return sgi_err(SG_EINVAL, "sg_pipe_read_image: out is NULL or eye %d not drawn", eye);
 	return copy_image(p, eye, out, 0, "sg_pipe_read_image");
 }
 
-sg_status sg_pipe_copy_image(struct sg_pipe *p, sg_image *dst)
+sg_status sgi_pipe_copy_image(struct sg_pipe *p, sg_image *dst)
 {
 	sg_status st;
-	if ((st = check_owner(p, "sg_pipe_copy_image")))
+	if ((st = check_owner(p, "sgi_pipe_copy_image")))
 		return st;
-	return copy_image(p, 0, dst, 1, "sg_pipe_copy_image");
+	return copy_image(p, 0, dst, 1, "sgi_pipe_copy_image");
 }
 
 sg_status sg_pipe_stats_get(sg_pipe *p, sg_pipe_stats *out)
 {
 	if (!p || !out)
-		return sg_err(SG_EINVAL, "sg_pipe_stats_get: NULL argument");
+		return sgi_err(SG_EINVAL, "sg_pipe_stats_get: NULL argument");
 	pthread_mutex_lock(&p->stats_mtx);
 	*out = p->stats;
 	pthread_mutex_unlock(&p->stats_mtx);

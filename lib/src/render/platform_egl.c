@@ -82,7 +82,7 @@ static void probe(void)
 	}
 }
 
-int sg_plat_egl_devices(void)
+int sgi_plat_egl_devices(void)
 {
 	int n;
 	pthread_mutex_lock(&mtx);
@@ -92,7 +92,7 @@ int sg_plat_egl_devices(void)
 	return n;
 }
 
-int sg_plat_egl_device_is_software(int i)
+int sgi_plat_egl_device_is_software(int i)
 {
 	int s;
 	pthread_mutex_lock(&mtx);
@@ -102,7 +102,7 @@ int sg_plat_egl_device_is_software(int i)
 	return s;
 }
 
-int sg_plat_egl_surfaceless(void)
+int sgi_plat_egl_surfaceless(void)
 {
 	int s;
 	pthread_mutex_lock(&mtx);
@@ -112,7 +112,7 @@ int sg_plat_egl_surfaceless(void)
 	return s;
 }
 
-int sg_plat_egl_displays_alive(void)
+int sgi_plat_egl_displays_alive(void)
 {
 	int n;
 	pthread_mutex_lock(&mtx);
@@ -144,9 +144,9 @@ static EGLDisplay display_get(int slot)
 	return d;
 }
 
-static sg_status fbo_create(struct sg_plat *pl, struct egl *e)
+static sg_status fbo_create(struct sgi_plat *pl, struct egl *e)
 {
-	const struct sg_gl *gl = &pl->gl;
+	const struct sgi_gl *gl = &pl->gl;
 	const char *ext;
 	gl->GenFramebuffers(1, &e->fbo);
 	gl->BindFramebuffer(GL_FRAMEBUFFER, e->fbo);
@@ -159,41 +159,41 @@ static sg_status fbo_create(struct sg_plat *pl, struct egl *e)
 	gl->FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, e->rb[1]);
 	gl->BindRenderbuffer(GL_RENDERBUFFER, 0);
 	if (gl->CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE || gl->GetError() != GL_NO_ERROR)
-		return sg_err(SG_EGL, "sg_pipe_create: a %dx%d framebuffer object is not complete", pl->width,
+		return sgi_err(SG_EGL, "sg_pipe_create: a %dx%d framebuffer object is not complete", pl->width,
 		              pl->height);
 	ext = (const char *)gl->GetString(GL_EXTENSIONS);
 	e->invert = ext && has_word(ext, "GL_MESA_pack_invert");
 	if (e->invert)
 		gl->PixelStorei(GL_PACK_INVERT_MESA, GL_TRUE);
-	else if (!(e->row = sg_malloc((size_t)pl->width * 4)))
-		return sg_err(SG_ENOMEM, "sg_pipe_create");
+	else if (!(e->row = sgi_malloc((size_t)pl->width * 4)))
+		return sgi_err(SG_ENOMEM, "sg_pipe_create");
 	return SG_OK;
 }
 
-static void fbo_delete(struct sg_plat *pl, struct egl *e)
+static void fbo_delete(struct sgi_plat *pl, struct egl *e)
 {
-	const struct sg_gl *gl = &pl->gl;
+	const struct sgi_gl *gl = &pl->gl;
 	gl->BindFramebuffer(GL_FRAMEBUFFER, 0);
 	if (e->fbo)
 		gl->DeleteFramebuffers(1, &e->fbo);
 	gl->DeleteRenderbuffers(2, e->rb);
 	/* Counted for the tests: nothing of ours is left in the context. */
-	sg_plat_note_names_left((e->fbo && gl->IsFramebuffer(e->fbo)) + (e->rb[0] && gl->IsRenderbuffer(e->rb[0])) +
+	sgi_plat_note_names_left((e->fbo && gl->IsFramebuffer(e->fbo)) + (e->rb[0] && gl->IsRenderbuffer(e->rb[0])) +
 	                   (e->rb[1] && gl->IsRenderbuffer(e->rb[1])));
 }
 
-static void egl_release(struct sg_plat *pl)
+static void egl_release(struct sgi_plat *pl)
 {
 	struct egl *e = pl->impl;
 	eglMakeCurrent(e->d, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
 }
 
-static void egl_destroy(struct sg_plat *pl)
+static void egl_destroy(struct sgi_plat *pl)
 {
 	struct egl *e = pl->impl;
 	EGLDisplay d = e->d;
 	if (d == EGL_NO_DISPLAY) {
-		sg_free(e);
+		sgi_free(e);
 		pl->impl = NULL;
 		return;
 	}
@@ -205,24 +205,24 @@ static void egl_destroy(struct sg_plat *pl)
 		/* The thread's EGL state (nothing is current in it now). */
 		eglReleaseThread();
 	}
-	sg_free(e->row);
-	sg_free(e);
+	sgi_free(e->row);
+	sgi_free(e);
 	pl->impl = NULL;
 }
 
-static sg_status egl_create(struct sg_plat *pl, int device, unsigned char *buf)
+static sg_status egl_create(struct sgi_plat *pl, int device, unsigned char *buf)
 {
-	struct egl *e = sg_calloc(1, sizeof *e);
+	struct egl *e = sgi_calloc(1, sizeof *e);
 	EGLDisplay d;
 	sg_status st;
 	(void)buf;
 	if (!e)
-		return sg_err(SG_ENOMEM, "sg_pipe_create");
+		return sgi_err(SG_ENOMEM, "sg_pipe_create");
 	e->slot = pl->kind == SG_PLATFORM_EGL_DEVICE ? 1 + device : 0;
 	e->ctx = EGL_NO_CONTEXT;
 	if ((e->d = d = display_get(e->slot)) == EGL_NO_DISPLAY) {
-		sg_free(e);
-		return sg_err(SG_EGL, "sg_pipe_create: cannot initialise the EGL display (%s)",
+		sgi_free(e);
+		return sgi_err(SG_EGL, "sg_pipe_create: cannot initialise the EGL display (%s)",
 		              pl->kind == SG_PLATFORM_EGL_DEVICE ? "device" : "surfaceless");
 	}
 	pl->impl = e;
@@ -230,13 +230,13 @@ static sg_status egl_create(struct sg_plat *pl, int device, unsigned char *buf)
 	if (!eglBindAPI(EGL_OPENGL_API) ||
 	    (e->ctx = eglCreateContext(d, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, NULL)) == EGL_NO_CONTEXT) {
 		egl_destroy(pl);
-		return sg_err(SG_EGL, "sg_pipe_create: eglCreateContext failed (0x%x)", (unsigned)eglGetError());
+		return sgi_err(SG_EGL, "sg_pipe_create: eglCreateContext failed (0x%x)", (unsigned)eglGetError());
 	}
 	if (!eglMakeCurrent(d, EGL_NO_SURFACE, EGL_NO_SURFACE, e->ctx)) {
 		eglDestroyContext(d, e->ctx);
 		e->ctx = EGL_NO_CONTEXT;
 		egl_destroy(pl);
-		return sg_err(SG_EGL, "sg_pipe_create: eglMakeCurrent failed (0x%x)", (unsigned)eglGetError());
+		return sgi_err(SG_EGL, "sg_pipe_create: eglMakeCurrent failed (0x%x)", (unsigned)eglGetError());
 	}
 	if ((st = fbo_create(pl, e))) {
 		egl_destroy(pl);
@@ -245,13 +245,13 @@ static sg_status egl_create(struct sg_plat *pl, int device, unsigned char *buf)
 	return SG_OK;
 }
 
-static void egl_make_current(struct sg_plat *pl)
+static void egl_make_current(struct sgi_plat *pl)
 {
 	struct egl *e = pl->impl;
 	eglMakeCurrent(e->d, EGL_NO_SURFACE, EGL_NO_SURFACE, e->ctx);
 }
 
-static void egl_read_image(struct sg_plat *pl, unsigned char *rgba)
+static void egl_read_image(struct sgi_plat *pl, unsigned char *rgba)
 {
 	struct egl *e = pl->impl;
 	size_t stride = (size_t)pl->width * 4;
@@ -267,14 +267,14 @@ static void egl_read_image(struct sg_plat *pl, unsigned char *rgba)
 	}
 }
 
-static void egl_retarget(struct sg_plat *pl, unsigned char *rgba)
+static void egl_retarget(struct sgi_plat *pl, unsigned char *rgba)
 {
 	(void)pl, (void)rgba; /* read_image copies out of the FBO */
 }
 
 static void *egl_get_proc(const char *name) { return (void *)eglGetProcAddress(name); }
 
-static const struct sg_plat_ops ops = {
+static const struct sgi_plat_ops ops = {
 	.name = "EGL",
 	.create = egl_create,
 	.make_current = egl_make_current,
@@ -284,4 +284,4 @@ static const struct sg_plat_ops ops = {
 	.retarget = egl_retarget,
 	.get_proc = egl_get_proc,
 };
-const struct sg_plat_ops *const sg_plat_egl = &ops;
+const struct sgi_plat_ops *const sgi_plat_egl = &ops;

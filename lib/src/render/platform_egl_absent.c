@@ -4,8 +4,8 @@
  */
 #include "platform.h"
 
-const struct sg_plat_ops *const sg_plat_egl = NULL;
-int sg_plat_egl_devices(void) { return -1; }
-int sg_plat_egl_device_is_software(int i) { return (void)i, 0; }
-int sg_plat_egl_surfaceless(void) { return 0; }
-int sg_plat_egl_displays_alive(void) { return 0; }
+const struct sgi_plat_ops *const sgi_plat_egl = NULL;
+int sgi_plat_egl_devices(void) { return -1; }
+int sgi_plat_egl_device_is_software(int i) { return (void)i, 0; }
+int sgi_plat_egl_surfaceless(void) { return 0; }
+int sgi_plat_egl_displays_alive(void) { return 0; }

@@ -13,20 +13,20 @@ struct osm {
 	unsigned char *buf; /* the buffer it draws into */
 };
 
-static sg_status osm_create(struct sg_plat *pl, int device, unsigned char *buf)
+static sg_status osm_create(struct sgi_plat *pl, int device, unsigned char *buf)
 {
-	struct osm *o = sg_calloc(1, sizeof *o);
+	struct osm *o = sgi_calloc(1, sizeof *o);
 	(void)device;
 	if (!o)
-		return sg_err(SG_ENOMEM, "sg_pipe_create");
+		return sgi_err(SG_ENOMEM, "sg_pipe_create");
 	if (!(o->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, NULL))) {
-		sg_free(o);
-		return sg_err(SG_EGL, "sg_pipe_create: OSMesaCreateContextExt failed");
+		sgi_free(o);
+		return sgi_err(SG_EGL, "sg_pipe_create: OSMesaCreateContextExt failed");
 	}
 	if (!OSMesaMakeCurrent(o->ctx, buf, GL_UNSIGNED_BYTE, pl->width, pl->height)) {
 		OSMesaDestroyContext(o->ctx);
-		sg_free(o);
-		return sg_err(SG_EGL, "sg_pipe_create: OSMesaMakeCurrent failed");
+		sgi_free(o);
+		return sgi_err(SG_EGL, "sg_pipe_create: OSMesaMakeCurrent failed");
 	}
 	/* Rows top-down, as sg_image has them. */
 	OSMesaPixelStore(OSMESA_Y_UP, 0);
@@ -35,36 +35,36 @@ static sg_status osm_create(struct sg_plat *pl, int device, unsigned char *buf)
 	return SG_OK;
 }
 
-static void osm_make_current(struct sg_plat *pl)
+static void osm_make_current(struct sgi_plat *pl)
 {
 	struct osm *o = pl->impl;
 	OSMesaMakeCurrent(o->ctx, o->buf, GL_UNSIGNED_BYTE, pl->width, pl->height);
 }
 
-static void osm_release(struct sg_plat *pl)
+static void osm_release(struct sgi_plat *pl)
 {
 	(void)pl;
 	OSMesaMakeCurrent(NULL, NULL, 0, 0, 0);
 }
 
-static void osm_destroy(struct sg_plat *pl)
+static void osm_destroy(struct sgi_plat *pl)
 {
 	struct osm *o = pl->impl;
 	pl->gl.Finish();
 	/* Released before it is destroyed, in the thread that used it. */
 	OSMesaMakeCurrent(NULL, NULL, 0, 0, 0);
 	OSMesaDestroyContext(o->ctx);
-	sg_free(o);
+	sgi_free(o);
 	pl->impl = NULL;
 }
 
-static void osm_read_image(struct sg_plat *pl, unsigned char *rgba)
+static void osm_read_image(struct sgi_plat *pl, unsigned char *rgba)
 {
 	(void)rgba; /* the buffer it drew into */
 	pl->gl.Finish();
 }
 
-static void osm_retarget(struct sg_plat *pl, unsigned char *rgba)
+static void osm_retarget(struct sgi_plat *pl, unsigned char *rgba)
 {
 	struct osm *o = pl->impl;
 	if (o->buf == rgba)
@@ -75,7 +75,7 @@ static void osm_retarget(struct sg_plat *pl, unsigned char *rgba)
 
 static void *osm_get_proc(const char *name) { return (void *)OSMesaGetProcAddress(name); }
 
-static const struct sg_plat_ops ops = {
+static const struct sgi_plat_ops ops = {
 	.name = "OSMesa",
 	.create = osm_create,
 	.make_current = osm_make_current,
@@ -85,4 +85,4 @@ static const struct sg_plat_ops ops = {
 	.retarget = osm_retarget,
 	.get_proc = osm_get_proc,
 };
-const struct sg_plat_ops *const sg_plat_osmesa = &ops;
+const struct sgi_plat_ops *const sgi_plat_osmesa = &ops;

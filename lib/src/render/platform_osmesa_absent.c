@@ -4,4 +4,4 @@
  */
 #include "platform.h"
 
-const struct sg_plat_ops *const sg_plat_osmesa = NULL;
+const struct sgi_plat_ops *const sgi_plat_osmesa = NULL;

@@ -18,9 +18,9 @@ static const uint16_t prop_off[] = {
 #define NFIELD 10
 _Static_assert(SG_PROP_ALL == (1u << NFIELD) - 1, "every property has its place in the packing");
 _Static_assert(sizeof(sg_shading) == 4 && sizeof(int) == 4 && sizeof(float) == 4, "4-byte scalars");
-_Static_assert(4 + NCOLOUR * 16 + (NFIELD - NCOLOUR) * 4 <= SG_PROPS_PACKED_BYTES, "room for every field");
+_Static_assert(4 + NCOLOUR * 16 + (NFIELD - NCOLOUR) * 4 <= SGI_PROPS_PACKED_BYTES, "room for every field");
 
-uint32_t sg_props_pack(struct sg_props_packed *dst, const sg_props *pr)
+uint32_t sgi_props_pack(struct sgi_props_packed *dst, const sg_props *pr)
 {
 	unsigned char *o = dst->v;
 	int i;
@@ -40,7 +40,7 @@ uint32_t sg_props_pack(struct sg_props_packed *dst, const sg_props *pr)
 	return (uint32_t)(4 + (o - dst->v));
 }
 
-uint32_t sg_props_unpack(sg_props *out, const sg_props *base, const unsigned char *src)
+uint32_t sgi_props_unpack(sg_props *out, const sg_props *base, const unsigned char *src)
 {
 	const unsigned char *in = src + 4;
 	uint32_t set;

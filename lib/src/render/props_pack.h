@@ -2,12 +2,12 @@
  * props_pack.h — a node's render properties as the view stage copies them
  * into a draw list.  The format is the renderer's (its size is set by
  * draw-list entries, render.h); the core only stores one packing in each
- * node version (sg_node_ver.pprops), filled by sg_node_set_props through
+ * node version (sgi_node_ver.pprops), filled by sg_node_set_props through
  * seal.c.  This header and props_pack.c depend on nothing but the public
  * sg_props, so the core's one arrow into the renderer ends here.
  */
-#ifndef SG_PROPS_PACK_H
-#define SG_PROPS_PACK_H
+#ifndef SGI_PROPS_PACK_H
+#define SGI_PROPS_PACK_H
 
 #include <stdint.h>
 
@@ -17,15 +17,15 @@
  * (four colours of 16 bytes, then six 4-byte scalars).  The room past the
  * largest packing (92 bytes) lets the copy move whole draw-list entries
  * (render/view.c). */
-#define SG_PROPS_PACKED_BYTES 112
-struct sg_props_packed {
+#define SGI_PROPS_PACKED_BYTES 112
+struct sgi_props_packed {
 	uint32_t set;
-	unsigned char v[SG_PROPS_PACKED_BYTES - 4];
+	unsigned char v[SGI_PROPS_PACKED_BYTES - 4];
 };
 /* Packs pr; returns the bytes used, the mask's 4 included. */
-uint32_t sg_props_pack(struct sg_props_packed *dst, const sg_props *pr);
+uint32_t sgi_props_pack(struct sgi_props_packed *dst, const sg_props *pr);
 /* out = base with the fields packed at src over it (src: a packing's
  * bytes, wherever they were copied to); returns the bytes read. */
-uint32_t sg_props_unpack(sg_props *out, const sg_props *base, const unsigned char *src);
+uint32_t sgi_props_unpack(sg_props *out, const sg_props *base, const unsigned char *src);
 
 #endif

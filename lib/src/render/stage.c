@@ -33,7 +33,7 @@ static void default_light(struct sg_pipe *p)
 	p->glf->PopMatrix();
 }
 
-sg_status sg_gl_init(struct sg_pipe *p)
+sg_status sgi_gl_init(struct sg_pipe *p)
 {
 	p->glf->Enable(GL_DEPTH_TEST);
 	p->glf->DepthFunc(GL_LESS);
@@ -46,7 +46,7 @@ sg_status sg_gl_init(struct sg_pipe *p)
 	p->glf->MatrixMode(GL_MODELVIEW);
 	default_light(p);
 	memset(&p->gl, 0, sizeof p->gl);
-	return p->glf->GetError() == GL_NO_ERROR ? SG_OK : sg_err(SG_EGL, "sg_pipe_create: GL setup failed");
+	return p->glf->GetError() == GL_NO_ERROR ? SG_OK : sgi_err(SG_EGL, "sg_pipe_create: GL setup failed");
 }
 
 /* ------------------------------------------------------------ state */
@@ -94,7 +94,7 @@ static void apply_props(struct sg_pipe *p, const sg_props *pr)
 	p->gl.valid = 1;
 }
 
-static void apply_lights(struct sg_pipe *p, const struct sg_params *pa, const float *m)
+static void apply_lights(struct sg_pipe *p, const struct sgi_params *pa, const float *m)
 {
 	int i;
 	p->glf->PushMatrix();
@@ -131,7 +131,7 @@ static void apply_lights(struct sg_pipe *p, const struct sg_params *pa, const fl
 	p->glf->PopMatrix();
 }
 
-static void apply_fog(struct sg_pipe *p, const struct sg_params *pa)
+static void apply_fog(struct sg_pipe *p, const struct sgi_params *pa)
 {
 	static const GLint mode[] = {GL_LINEAR, GL_EXP, GL_EXP2};
 	if (!pa) {
@@ -146,7 +146,7 @@ static void apply_fog(struct sg_pipe *p, const struct sg_params *pa)
 	p->glf->Enable(GL_FOG);
 }
 
-static void apply_clip(struct sg_pipe *p, const struct sg_params *pa, const float *m)
+static void apply_clip(struct sg_pipe *p, const struct sgi_params *pa, const float *m)
 {
 	int i;
 	if (!pa) {
@@ -167,13 +167,13 @@ static void apply_clip(struct sg_pipe *p, const struct sg_params *pa, const floa
 	p->glf->PopMatrix();
 }
 
-static void draw(struct sg_pipe *p, uint32_t slot, const struct sg_prim_ver *pv, const struct sg_tex_ver *tv)
+static void draw(struct sg_pipe *p, uint32_t slot, const struct sgi_prim_ver *pv, const struct sgi_tex_ver *tv)
 {
-	const struct sg_cache_prim *c = sg_cache_prim_get(p, slot, pv);
+	const struct sgi_cache_prim *c = sgi_cache_prim_get(p, slot, pv);
 	int colors = pv->a[SG_ATTR_COLOR] != NULL;
 	if (!c)
 		return;
-	sg_cache_tex_bind(p, pv->tex ? tv : NULL, pv->tex ? pv->tex - 1 : 0);
+	sgi_cache_tex_bind(p, pv->tex ? tv : NULL, pv->tex ? pv->tex - 1 : 0);
 	if (colors != p->gl.color_material) {
 		if (colors)
 			p->glf->Enable(GL_COLOR_MATERIAL);
@@ -181,7 +181,7 @@ static void draw(struct sg_pipe *p, uint32_t slot, const struct sg_prim_ver *pv,
 			p->glf->Disable(GL_COLOR_MATERIAL);
 		p->gl.color_material = colors;
 	}
-	sg_cache_prim_call(p, c, pv);
+	sgi_cache_prim_call(p, c, pv);
 	if (colors) { /* the list left its last vertex colour current */
 		p->gl.props = NULL;
 		p->gl.color_dirty = 1;
@@ -201,57 +201,57 @@ static void set_normalize(struct sg_pipe *p, int on)
 		p->glf->Disable(GL_NORMALIZE);
 }
 
-static uint32_t exec_entry(struct sg_pipe *p, struct sg_dlist *d, const struct sg_dl_entry *e)
+static uint32_t exec_entry(struct sg_pipe *p, struct sgi_dlist *d, const struct sgi_dl_entry *e)
 {
 	switch (e->op) {
-	case OP_PROJECTION:
+	case SGI_OP_PROJECTION:
 		p->glf->MatrixMode(GL_PROJECTION);
 		p->glf->LoadMatrixf(d->mat[e->value]);
 		p->glf->MatrixMode(GL_MODELVIEW);
 		break;
-	case OP_MATRIX:
+	case SGI_OP_MATRIX:
 		p->glf->LoadMatrixf(d->mat[e->value]);
 		set_normalize(p, e->aux != NULL);
 		break;
-	case OP_XLATE: {
+	case SGI_OP_XLATE: {
 		float m[16];
-		memcpy(m, d->mat[e->value & ~SG_DL_SCALES], 12 * sizeof *m);
+		memcpy(m, d->mat[e->value & ~SGI_DL_SCALES], 12 * sizeof *m);
 		memcpy(m + 12, e->col, sizeof e->col);
 		p->glf->LoadMatrixf(m);
-		set_normalize(p, (e->value & SG_DL_SCALES) != 0);
+		set_normalize(p, (e->value & SGI_DL_SCALES) != 0);
 		break;
 	}
-	case OP_PROPS:
+	case SGI_OP_PROPS:
 		apply_props(p, &d->props[e->value]);
 		break;
-	case OP_PROPS_SET: {
+	case SGI_OP_PROPS_SET: {
 		/* A local copy: not a list address for apply_props to remember. */
 		sg_props pr;
-		uint32_t len = sg_props_unpack(&pr, &d->props[e->value],
-		                               (const unsigned char *)e + offsetof(struct sg_dl_entry, pack));
+		uint32_t len = sgi_props_unpack(&pr, &d->props[e->value],
+		                               (const unsigned char *)e + offsetof(struct sgi_dl_entry, pack));
 		p->gl.props = NULL;
 		apply_props(p, &pr);
 		p->gl.props = NULL;
-		return (uint32_t)SG_DL_PROPS_ENTRIES(len);
+		return (uint32_t)SGI_DL_PROPS_ENTRIES(len);
 	}
-	case OP_DRAW:
+	case SGI_OP_DRAW:
 		draw(p, e->value, e->data, e->aux);
 		break;
-	case OP_LIGHTS:
+	case SGI_OP_LIGHTS:
 		apply_lights(p, e->data, d->mat[e->value]);
 		break;
-	case OP_LIGHTS_OFF:
+	case SGI_OP_LIGHTS_OFF:
 		default_light(p);
 		break;
-	case OP_FOG:
+	case SGI_OP_FOG:
 		apply_fog(p, e->data);
 		break;
-	case OP_CLIP:
+	case SGI_OP_CLIP:
 		apply_clip(p, e->data, e->data ? d->mat[e->value] : NULL);
 		break;
-	case OP_CALLBACK: {
-		const struct sg_node_ver *n = e->data;
-		sg_node h = {sg_handle_make(e->value, n->v.gen)};
+	case SGI_OP_CALLBACK: {
+		const struct sgi_node_ver *n = e->data;
+		sg_node h = {sgi_handle_make(e->value, n->v.gen)};
 		if (e->aux) /* has_cb: n->ext is set */
 			n->ext->render_post(h, n->ext->render_user);
 		else
@@ -262,11 +262,11 @@ static uint32_t exec_entry(struct sg_pipe *p, struct sg_dlist *d, const struct s
 	return 1;
 }
 
-static void begin_channel(struct sg_pipe *p, struct sg_dlist *d, int ch)
+static void begin_channel(struct sg_pipe *p, struct sgi_dlist *d, int ch)
 {
 	int anaglyph = p->cfg.stereo == SG_STEREO_ANAGLYPH;
 	if (ch == 0)
-		sg_exec_drain(p);
+		sgi_exec_drain(p);
 	p->glf->Viewport(0, 0, p->cfg.width, p->cfg.height);
 	if (anaglyph)
 		p->glf->ColorMask(ch == 0, ch == 1, ch == 1, GL_TRUE);
@@ -294,11 +294,11 @@ static void begin_channel(struct sg_pipe *p, struct sg_dlist *d, int ch)
 	p->glf->Disable(GL_NORMALIZE);
 }
 
-static void render_rest(struct sg_pipe *p, struct sg_dlist *d, int c)
+static void render_rest(struct sg_pipe *p, struct sgi_dlist *d, int c)
 {
-	struct sg_dl_chan *ch = &d->ch[c];
+	struct sgi_dl_chan *ch = &d->ch[c];
 	uint32_t i;
-	const struct sg_params *lights = NULL;
+	const struct sgi_params *lights = NULL;
 	if (ch->ntrans) {
 		/* Transparent pass: back to front, blended, depth-tested but not
 		 * depth-written so that farther transparent surfaces show through. */
@@ -313,7 +313,7 @@ static void render_rest(struct sg_pipe *p, struct sg_dlist *d, int c)
 			p->glf->MatrixMode(GL_MODELVIEW);
 		}
 		for (i = 0; i < ch->ntrans; i++) {
-			const struct sg_dl_sorted *t = &ch->trans[i];
+			const struct sgi_dl_sorted *t = &ch->trans[i];
 			if (t->lights != lights) {
 				if (t->lights)
 					apply_lights(p, t->lights, d->mat[t->lights_mat]);
@@ -343,9 +343,9 @@ static void render_rest(struct sg_pipe *p, struct sg_dlist *d, int c)
 	}
 }
 
-void sg_render_channel(struct sg_pipe *p, struct sg_dlist *d, int c)
+void sgi_render_channel(struct sg_pipe *p, struct sgi_dlist *d, int c)
 {
-	struct sg_dl_chan *ch = &d->ch[c];
+	struct sgi_dl_chan *ch = &d->ch[c];
 	uint32_t i;
 	begin_channel(p, d, c);
 	for (i = 0; i < ch->opaque.n;)
@@ -362,14 +362,14 @@ void sg_render_channel(struct sg_pipe *p, struct sg_dlist *d, int c)
  * OSMesa); on EGL the frame is read back into it from the FBO.
  * Readers copy the image out under img_mtx.
  */
-void sg_publish_image(struct sg_pipe *p, int eye)
+void sgi_publish_image(struct sg_pipe *p, int eye)
 {
 	sg_image *im = &p->img[eye];
 	unsigned char *next;
-	sg_plat_read_image(p->plat, p->buf); /* waits for the frame */
+	sgi_plat_read_image(p->plat, p->buf); /* waits for the frame */
 	pthread_mutex_lock(&p->img_mtx);
 	next = im->rgba;
-	if (!next && !(next = sg_malloc((size_t)p->cfg.width * p->cfg.height * 4))) {
+	if (!next && !(next = sgi_malloc((size_t)p->cfg.width * p->cfg.height * 4))) {
 		pthread_mutex_unlock(&p->img_mtx);
 		p->rstats.errors++;
 		return;
@@ -380,7 +380,7 @@ void sg_publish_image(struct sg_pipe *p, int eye)
 	p->buf = next;
 	p->have_img |= 1 << eye;
 	pthread_mutex_unlock(&p->img_mtx);
-	sg_plat_retarget(p->plat, p->buf);
+	sgi_plat_retarget(p->plat, p->buf);
 }
 
 /* ---------------------------------------------------- serial executor */
@@ -390,26 +390,26 @@ void sg_publish_image(struct sg_pipe *p, int eye)
  * transparent and 2D passes when its traversal ends; a stereo pair's eyes
  * are published after each channel (the other images by the caller).
  */
-static struct sg_pipe *serial_pipe(struct sg_view_sink *k) { return ((struct sg_serial_sink *)k)->p; }
+static struct sg_pipe *serial_pipe(struct sgi_view_sink *k) { return ((struct sgi_serial_sink *)k)->p; }
 
-static uint32_t serial_entry(struct sg_view_sink *k, struct sg_dlist *d, const struct sg_dl_entry *e)
+static uint32_t serial_entry(struct sgi_view_sink *k, struct sgi_dlist *d, const struct sgi_dl_entry *e)
 {
 	return exec_entry(serial_pipe(k), d, e);
 }
 
-static void serial_begin(struct sg_view_sink *k, struct sg_dlist *d, int ch) { begin_channel(serial_pipe(k), d, ch); }
+static void serial_begin(struct sgi_view_sink *k, struct sgi_dlist *d, int ch) { begin_channel(serial_pipe(k), d, ch); }
 
-static void serial_end(struct sg_view_sink *k, struct sg_dlist *d, int ch)
+static void serial_end(struct sgi_view_sink *k, struct sgi_dlist *d, int ch)
 {
 	struct sg_pipe *p = serial_pipe(k);
 	if (d->status != SG_OK)
 		return;
 	render_rest(p, d, ch);
 	if (p->cfg.stereo == SG_STEREO_PAIR)
-		sg_publish_image(p, ch);
+		sgi_publish_image(p, ch);
 }
 
-void sg_serial_sink_init(struct sg_serial_sink *k, struct sg_pipe *p)
+void sgi_serial_sink_init(struct sgi_serial_sink *k, struct sg_pipe *p)
 {
 	memset(k, 0, sizeof *k);
 	k->sink.entry = serial_entry;

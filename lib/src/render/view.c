@@ -23,12 +23,12 @@
 
 #include "render.h"
 
-#define SG_VIEW_MAX_DEPTH 1024
+#define SGI_VIEW_MAX_DEPTH 1024
 
 /* Four floats, for the frustum test's plane-parallel arithmetic (GCC and
  * Clang vectors: SSE here, whatever the target has elsewhere). */
-typedef float sg_v4f __attribute__((vector_size(16)));
-typedef int32_t sg_v4i __attribute__((vector_size(16)));
+typedef float sgi_v4f __attribute__((vector_size(16)));
+typedef int32_t sgi_v4i __attribute__((vector_size(16)));
 
 struct camera {
 	mat4 view;      /* camera frame -> eye */
@@ -36,7 +36,7 @@ struct camera {
 	vec4 planes[6]; /* camera frame, inward normals */
 	/* The same planes by component, two groups of four: planes 0-3, then
 	 * 4-5 and two that everything is inside. */
-	sg_v4f px[2], py[2], pz[2], pw[2];
+	sgi_v4f px[2], py[2], pz[2], pw[2];
 	float eye[3];   /* camera frame */
 	float tan_half, ortho_h; /* for LOD by pixels */
 	int ortho;
@@ -46,19 +46,19 @@ struct camera {
 
 struct vctx {
 	struct sg_pipe *p;
-	struct sg_dlist *d;
-	struct sg_dl_chan *ch;
+	struct sgi_dlist *d;
+	struct sgi_dl_chan *ch;
 	sg_scene *s;
 	uint64_t snap;
 	int chan;                 /* 0 mono/left, 1 right */
 	uint32_t chan_bit;
 	uint32_t last_props[2];   /* last props emitted to opaque / overlay */
-	const struct sg_node_ver *last_pend[2]; /* and whose were set over them */
+	const struct sgi_node_ver *last_pend[2]; /* and whose were set over them */
 	uint32_t last_mat[2];
-	struct sg_view_sink *sink;
+	struct sgi_view_sink *sink;
 	int exec;                 /* sink->entry: opaque entries go to it, not the list */
 	int picking;              /* sink->prim: primitives go to it, nothing is drawn */
-	const struct sg_params *lights; /* lights in effect (NULL: default) */
+	const struct sgi_params *lights; /* lights in effect (NULL: default) */
 	uint32_t lights_mat;
 	int oom;
 };
@@ -85,7 +85,7 @@ static inline void mulv_sat(const vec4 *m, const float *v, float *out)
 	if (finite_n(r, 4))
 		glm_vec4_copy(r, out);
 	else
-		sg_mat4_mulv_sat((const float *)m, v, out);
+		sgi_mat4_mulv_sat((const float *)m, v, out);
 }
 
 static inline void mul_sat(const vec4 *a, const vec4 *b, vec4 *out)
@@ -95,7 +95,7 @@ static inline void mul_sat(const vec4 *a, const vec4 *b, vec4 *out)
 	if (finite_n((const float *)r, 16))
 		glm_mat4_copy(r, out);
 	else
-		sg_mat4_mul_sat((const float *)a, (const float *)b, (float *)out);
+		sgi_mat4_mul_sat((const float *)a, (const float *)b, (float *)out);
 }
 
 struct level {
@@ -105,7 +105,7 @@ struct level {
 	int rigid;             /* model keeps lengths: no renormalizing */
 	uint32_t mask;
 	uint32_t props;        /* index of effective props, or their base if pend */
-	const struct sg_node_ver *pend; /* a node whose props go over props, not merged yet */
+	const struct sgi_node_ver *pend; /* a node whose props go over props, not merged yet */
 	uint32_t mat;          /* modelview index, UINT32_MAX until emitted */
 	int xlate;             /* model and mv are up's but for their last column */
 	struct level *up;      /* the level that holds xlate's other columns */
@@ -136,7 +136,7 @@ static const sg_props default_props = {
  * (callgrind, sgbench --plain 10k leaves). */
 static uint32_t add_matrix(struct vctx *v, const float *m)
 {
-	uint32_t i = sg_dl_add_matrix(v->d, m);
+	uint32_t i = sgi_dl_add_matrix(v->d, m);
 	if (i == UINT32_MAX)
 		v->oom = 1;
 	return i;
@@ -144,7 +144,7 @@ static uint32_t add_matrix(struct vctx *v, const float *m)
 
 static uint32_t add_props(struct vctx *v, const sg_props *pr)
 {
-	uint32_t i = sg_dl_new_props(v->d);
+	uint32_t i = sgi_dl_new_props(v->d);
 	if (i == UINT32_MAX)
 		v->oom = 1;
 	else
@@ -155,27 +155,27 @@ static uint32_t add_props(struct vctx *v, const sg_props *pr)
 /* Where the next k entries of l go: the list, or tmp (room for k) in
  * the serial executor's opaque pass (done() hands them to it); NULL without
  * memory. */
-static inline struct sg_dl_entry *entry_slots(struct vctx *v, struct sg_dl_vec *l, uint32_t k,
-                                              struct sg_dl_entry *tmp)
+static inline struct sgi_dl_entry *entry_slots(struct vctx *v, struct sgi_dl_vec *l, uint32_t k,
+                                              struct sgi_dl_entry *tmp)
 {
-	struct sg_dl_entry *e;
+	struct sgi_dl_entry *e;
 	if (v->exec && l == &v->ch->opaque)
 		return tmp;
-	if (!(e = sg_dl_push(l, k)))
+	if (!(e = sgi_dl_push(l, k)))
 		v->oom = 1;
 	return e;
 }
 
-static inline void done(struct vctx *v, struct sg_dl_entry *e, struct sg_dl_entry *tmp)
+static inline void done(struct vctx *v, struct sgi_dl_entry *e, struct sgi_dl_entry *tmp)
 {
 	if (e == tmp)
 		v->sink->entry(v->sink, v->d, tmp);
 }
 
-static inline void emit(struct vctx *v, struct sg_dl_vec *l, uint32_t op, uint32_t value, const void *data,
+static inline void emit(struct vctx *v, struct sgi_dl_vec *l, uint32_t op, uint32_t value, const void *data,
                         const void *aux)
 {
-	struct sg_dl_entry tmp, *e = entry_slots(v, l, 1, &tmp);
+	struct sgi_dl_entry tmp, *e = entry_slots(v, l, 1, &tmp);
 	if (!e)
 		return;
 	e->op = op;
@@ -267,15 +267,15 @@ static void setup_camera(struct vctx *v, const sg_camera3d *c, struct camera *ca
  * packed entry.  UINT32_MAX without memory. */
 static uint32_t level_props(struct vctx *v, struct level *lv)
 {
-	struct sg_dlist *d = v->d;
+	struct sgi_dlist *d = v->d;
 	uint32_t i;
 	if (!lv->pend)
 		return lv->props;
-	if ((i = sg_dl_new_props(d)) == UINT32_MAX) {
+	if ((i = sgi_dl_new_props(d)) == UINT32_MAX) {
 		v->oom = 1;
 		return UINT32_MAX;
 	}
-	sg_props_unpack(&d->props[i], &d->props[lv->props], (const unsigned char *)&lv->pend->pprops);
+	sgi_props_unpack(&d->props[i], &d->props[lv->props], (const unsigned char *)&lv->pend->pprops);
 	lv->props = i;
 	lv->pend = NULL;
 	return lv->props;
@@ -293,17 +293,17 @@ static inline uint32_t level_matrix(struct vctx *v, struct level *lv, int overla
 static int scales(const struct level *lv) { return !lv->rigid; }
 
 /* A primitive's texture, if it has a live one. */
-static const struct sg_tex_ver *prim_tex(struct vctx *v, const struct sg_prim_ver *pv)
+static const struct sgi_tex_ver *prim_tex(struct vctx *v, const struct sgi_prim_ver *pv)
 {
-	const struct sg_ver *tv;
+	const struct sgi_ver *tv;
 	if (!pv->tex)
 		return NULL;
-	tv = sg_read_ver(v->s, SG_K_TEX, pv->tex - 1, v->snap);
+	tv = sgi_read_ver(v->s, SGI_K_TEX, pv->tex - 1, v->snap);
 	return tv && !tv->dead && tv->gen == pv->tex_gen ? CTEX(tv) : NULL;
 }
 
 /* The opacity of props (index), with pend's over them if pend. */
-static float draw_opacity(const struct vctx *v, uint32_t props, const struct sg_node_ver *pend)
+static float draw_opacity(const struct vctx *v, uint32_t props, const struct sgi_node_ver *pend)
 {
 	return pend && (pend->pprops.set & SG_PROP_OPACITY) ? pend->opacity : v->d->props[props].opacity;
 }
@@ -311,62 +311,62 @@ static float draw_opacity(const struct vctx *v, uint32_t props, const struct sg_
 /* One draw of the opaque (k 0) or 2D (k 1) pass: the props (index props,
  * with pend's over them if pend) and the modelview (matrix mat, or, with
  * col, mat with col for its last column) where they change, then the draw. */
-static void emit_draw(struct vctx *v, int k, uint32_t props, const struct sg_node_ver *pend, uint32_t mat,
-                      const float *col, int scaled, uint32_t slot, const struct sg_prim_ver *pv,
-                      const struct sg_tex_ver *tex)
+static void emit_draw(struct vctx *v, int k, uint32_t props, const struct sgi_node_ver *pend, uint32_t mat,
+                      const float *col, int scaled, uint32_t slot, const struct sgi_prim_ver *pv,
+                      const struct sgi_tex_ver *tex)
 {
-	struct sg_dl_vec *l = k ? &v->ch->overlay : &v->ch->opaque;
+	struct sgi_dl_vec *l = k ? &v->ch->overlay : &v->ch->opaque;
 	if (v->last_props[k] != props || v->last_pend[k] != pend) {
 		if (pend) {
 			/* Only the fields the node sets, copied into the list as
 			 * the version packed them, in whole entries. */
-			struct sg_dl_entry tmp[SG_DL_PROPS_MAX], *e;
+			struct sgi_dl_entry tmp[SGI_DL_PROPS_MAX], *e;
 			const unsigned char *src = (const unsigned char *)&pend->pprops;
-			uint32_t j, ne = SG_DL_PROPS_ENTRIES(pend->props_len);
+			uint32_t j, ne = SGI_DL_PROPS_ENTRIES(pend->props_len);
 			if (!(e = entry_slots(v, l, ne, tmp)))
 				return;
-			e->op = OP_PROPS_SET;
+			e->op = SGI_OP_PROPS_SET;
 			e->value = props;
 			memcpy(e->pack, src, sizeof e->pack);
 			for (j = 1; j < ne; j++)
 				memcpy(&e[j], src + sizeof e->pack + (j - 1) * sizeof *e, sizeof *e);
 			done(v, e, tmp);
 		} else {
-			emit(v, l, OP_PROPS, props, NULL, NULL);
+			emit(v, l, SGI_OP_PROPS, props, NULL, NULL);
 		}
 		v->last_props[k] = props;
 		v->last_pend[k] = pend;
 	}
 	if (col) {
-		struct sg_dl_entry tmp, *e = entry_slots(v, l, 1, &tmp);
+		struct sgi_dl_entry tmp, *e = entry_slots(v, l, 1, &tmp);
 		if (!e)
 			return;
-		e->op = OP_XLATE;
-		e->value = mat | (scaled ? SG_DL_SCALES : 0);
+		e->op = SGI_OP_XLATE;
+		e->value = mat | (scaled ? SGI_DL_SCALES : 0);
 		memcpy(e->col, col, sizeof e->col);
 		done(v, e, &tmp);
 		v->last_mat[k] = UINT32_MAX;
 	} else if (v->last_mat[k] != mat) {
-		emit(v, l, OP_MATRIX, mat, NULL, scaled ? (const void *)1 : NULL);
+		emit(v, l, SGI_OP_MATRIX, mat, NULL, scaled ? (const void *)1 : NULL);
 		v->last_mat[k] = mat;
 	}
 	v->d->draws++;
-	emit(v, l, OP_DRAW, slot, pv, tex);
+	emit(v, l, SGI_OP_DRAW, slot, pv, tex);
 }
 
-static void emit_prim(struct vctx *v, struct level *lv, uint32_t slot, const struct sg_prim_ver *pv, int overlay)
+static void emit_prim(struct vctx *v, struct level *lv, uint32_t slot, const struct sgi_prim_ver *pv, int overlay)
 {
-	const struct sg_tex_ver *tex;
+	const struct sgi_tex_ver *tex;
 	float opacity = draw_opacity(v, lv->props, lv->pend);
 	uint32_t m;
 	if (!pv->a[SG_ATTR_POSITION])
 		return; /* nothing to draw yet */
 	tex = prim_tex(v, pv);
 	if (!overlay && opacity < 1.0f) {
-		struct sg_dl_chan *ch = v->ch;
-		struct sg_dl_sorted *t;
+		struct sgi_dl_chan *ch = v->ch;
+		struct sgi_dl_sorted *t;
 		vec4 c = {0, 0, 0, 1}, e;
-		if (sg_dl_grow((void **)&ch->trans, &ch->captrans, ch->ntrans + 1, sizeof *ch->trans)) {
+		if (sgi_dl_grow((void **)&ch->trans, &ch->captrans, ch->ntrans + 1, sizeof *ch->trans)) {
 			v->oom = 1;
 			return;
 		}
@@ -406,14 +406,14 @@ static void emit_prim(struct vctx *v, struct level *lv, uint32_t slot, const str
 }
 
 /* Child to draw of a switch or LOD node; -1 for none, -2 for all. */
-static int choose(struct vctx *v, const struct sg_node_ver *n, uint32_t idx, struct level *lv)
+static int choose(struct vctx *v, const struct sgi_node_ver *n, uint32_t idx, struct level *lv)
 {
-	const struct sg_node_ext *x = sg_node_ext(n); /* switch and LOD nodes only */
+	const struct sgi_node_ext *x = sgi_node_ext(n); /* switch and LOD nodes only */
 	if (n->kind == SG_NODE_SWITCH) {
 		if (x->switch_cb) {
 			sg_view_info info = {(const float *)lv->mv, lv->cam ? (const float *)lv->cam->proj : NULL, v->chan,
 			                     v->d->frame};
-			return x->switch_cb((sg_node){sg_handle_make(idx, n->v.gen)}, &info, x->switch_user);
+			return x->switch_cb((sg_node){sgi_handle_make(idx, n->v.gen)}, &info, x->switch_user);
 		}
 		return x->switch_index;
 	}
@@ -446,11 +446,11 @@ static int choose(struct vctx *v, const struct sg_node_ver *n, uint32_t idx, str
  * from leaf to leaf, and a mispredicted branch costs more than the sums. */
 static inline int sphere_test(const struct camera *cam, const float *w, float r)
 {
-	sg_v4f x = {w[0], w[0], w[0], w[0]}, y = {w[1], w[1], w[1], w[1]}, z = {w[2], w[2], w[2], w[2]};
-	sg_v4f d0 = cam->px[0] * x + cam->py[0] * y + cam->pz[0] * z + cam->pw[0];
-	sg_v4f d1 = cam->px[1] * x + cam->py[1] * y + cam->pz[1] * z + cam->pw[1];
-	sg_v4f lo = {-r, -r, -r, -r}, hi = {r, r, r, r};
-	sg_v4i out = (d0 < lo) | (d1 < lo), across = (d0 < hi) | (d1 < hi);
+	sgi_v4f x = {w[0], w[0], w[0], w[0]}, y = {w[1], w[1], w[1], w[1]}, z = {w[2], w[2], w[2], w[2]};
+	sgi_v4f d0 = cam->px[0] * x + cam->py[0] * y + cam->pz[0] * z + cam->pw[0];
+	sgi_v4f d1 = cam->px[1] * x + cam->py[1] * y + cam->pz[1] * z + cam->pw[1];
+	sgi_v4f lo = {-r, -r, -r, -r}, hi = {r, r, r, r};
+	sgi_v4i out = (d0 < lo) | (d1 < lo), across = (d0 < hi) | (d1 < hi);
 	if (out[0] | out[1] | out[2] | out[3])
 		return -1;
 	return !(across[0] | across[1] | across[2] | across[3]);
@@ -474,39 +474,39 @@ static void visit(struct vctx *v, uint32_t idx, struct level *parent, int depth)
  * heads are followed (the snapshot's version is nearly always the head);
  * everything read here is published and kept alive by the reader section,
  * and a wrong guess costs only a useless prefetch. */
-#define SG_VIEW_PREFETCH 16
+#define SGI_VIEW_PREFETCH 16
 static void prefetch_children(struct vctx *v, const uint32_t *ids, uint32_t c)
 {
-	const struct sg_node_ver *h[SG_VIEW_PREFETCH];
-	struct sg_pool *np = &v->s->pools[SG_K_NODE], *pp = &v->s->pools[SG_K_PRIM];
-	uint32_t i, n = c < SG_VIEW_PREFETCH ? c : SG_VIEW_PREFETCH;
+	const struct sgi_node_ver *h[SGI_VIEW_PREFETCH];
+	struct sgi_pool *np = &v->s->pools[SGI_K_NODE], *pp = &v->s->pools[SGI_K_PRIM];
+	uint32_t i, n = c < SGI_VIEW_PREFETCH ? c : SGI_VIEW_PREFETCH;
 	uint32_t nn = atomic_load_explicit(&np->nslots, memory_order_acquire);
 	uint32_t pn = atomic_load_explicit(&pp->nslots, memory_order_acquire);
 	for (i = 0; i < n; i++) {
-		const char *x = ids[i] < nn ? (const char *)atomic_load_explicit(sg_pool_head(np, ids[i]),
+		const char *x = ids[i] < nn ? (const char *)atomic_load_explicit(sgi_pool_head(np, ids[i]),
 		                                                                 memory_order_acquire)
 		                            : NULL;
 		/* A tombstone's fields are not the object's: skip it. */
-		h[i] = x && !((const struct sg_ver *)x)->dead ? (const struct sg_node_ver *)x : NULL;
+		h[i] = x && !((const struct sgi_ver *)x)->dead ? (const struct sgi_node_ver *)x : NULL;
 		if (h[i]) {
-			/* The three lines visit() reads (sg_node_ver). */
+			/* The three lines visit() reads (sgi_node_ver). */
 			__builtin_prefetch(x);
 			__builtin_prefetch(x + 64);
 			__builtin_prefetch(x + 128);
 		}
 	}
 	for (i = 0; i < n; i++) {
-		const struct sg_ver *x;
-		const struct sg_ids *k = h[i] ? h[i]->children : NULL;
+		const struct sgi_ver *x;
+		const struct sgi_ids *k = h[i] ? h[i]->children : NULL;
 		if (k) {
 			/* A group's own child list, header to last id (a
 			 * leaf; a longer list's first node). */
 			__builtin_prefetch(k);
-			__builtin_prefetch(sg_ids_leaf(k) + k->n - 1);
+			__builtin_prefetch(sgi_ids_leaf(k) + k->n - 1);
 		}
 		if (!h[i] || h[i]->nprim != 1 || h[i]->prim0 >= pn)
 			continue;
-		x = atomic_load_explicit(sg_pool_head(pp, h[i]->prim0), memory_order_acquire);
+		x = atomic_load_explicit(sgi_pool_head(pp, h[i]->prim0), memory_order_acquire);
 		if (x)
 			__builtin_prefetch(x);
 	}
@@ -524,15 +524,15 @@ static void prefetch_children(struct vctx *v, const uint32_t *ids, uint32_t c)
  */
 static int visit_leaf(struct vctx *v, uint32_t idx, struct level *parent, int depth)
 {
-	const struct sg_ver *ver = sg_read_ver(v->s, SG_K_NODE, idx, v->snap), *pver;
-	const struct sg_node_ver *n, *pend;
-	const struct sg_prim_ver *pv;
+	const struct sgi_ver *ver = sgi_read_ver(v->s, SGI_K_NODE, idx, v->snap), *pver;
+	const struct sgi_node_ver *n, *pend;
+	const struct sgi_prim_ver *pv;
 	uint32_t mask, passes, props, m;
 	vec4 t, col;
-	if (!ver || ver->dead || depth >= SG_VIEW_MAX_DEPTH || v->picking || parent->overlay)
+	if (!ver || ver->dead || depth >= SGI_VIEW_MAX_DEPTH || v->picking || parent->overlay)
 		return 0;
-	n = CNODE(ver);
-	if (!n->xlate || n->nprim != 1 || n->params || n->has_cb || sg_ids_count(n->children))
+	n = SGI_CNODE(ver);
+	if (!n->xlate || n->nprim != 1 || n->params || n->has_cb || sgi_ids_count(n->children))
 		return 0;
 	mask = parent->mask & n->mask;
 	passes = mask & v->p->cfg.passes & SG_PASS_ALL;
@@ -562,7 +562,7 @@ static int visit_leaf(struct vctx *v, uint32_t idx, struct level *parent, int de
 	}
 	if (draw_opacity(v, props, pend) < 1.0f)
 		return 0; /* the transparent pass wants the whole matrix */
-	pver = sg_read_ver(v->s, SG_K_PRIM, n->prim0, v->snap);
+	pver = sgi_read_ver(v->s, SGI_K_PRIM, n->prim0, v->snap);
 	if (!pver || pver->dead)
 		return 1;
 	pv = CPRIM(pver);
@@ -575,32 +575,32 @@ static int visit_leaf(struct vctx *v, uint32_t idx, struct level *parent, int de
 	return 1;
 }
 
-static void visit_prim(struct vctx *v, struct level *lv, const struct sg_node_ver *n, uint32_t idx, int overlay,
+static void visit_prim(struct vctx *v, struct level *lv, const struct sgi_node_ver *n, uint32_t idx, int overlay,
                        uint32_t pi)
 {
-	const struct sg_ver *pv = sg_read_ver(v->s, SG_K_PRIM, pi, v->snap);
+	const struct sgi_ver *pv = sgi_read_ver(v->s, SGI_K_PRIM, pi, v->snap);
 	if (!pv || pv->dead)
 		return;
 	if (!v->picking) {
 		emit_prim(v, lv, pi, CPRIM(pv), overlay);
 	} else if (lv->cam && !overlay) {
-		struct sg_view_prim vp = {(const float *)lv->model, (const float *)lv->cam->pv, idx, n->v.gen, pi,
+		struct sgi_view_prim vp = {(const float *)lv->model, (const float *)lv->cam->pv, idx, n->v.gen, pi,
 		                          CPRIM(pv)};
 		v->sink->prim(v->sink, &vp);
 	}
 }
 
 /* A node of more than 32 primitives: its list leaf by leaf. */
-static __attribute__((noinline)) void visit_prim_runs(struct vctx *v, struct level *lv, const struct sg_node_ver *n,
+static __attribute__((noinline)) void visit_prim_runs(struct vctx *v, struct level *lv, const struct sgi_node_ver *n,
                                                       uint32_t idx, int overlay)
 {
-	struct sg_ids_it it;
-	const struct sg_ids *l;
+	struct sgi_ids_it it;
+	const struct sgi_ids *l;
 	uint32_t i;
-	sg_ids_it_init(&it, n->prims);
-	while ((l = sg_ids_it_next(&it)))
+	sgi_ids_it_init(&it, n->prims);
+	while ((l = sgi_ids_it_next(&it)))
 		for (i = 0; i < l->n; i++)
-			visit_prim(v, lv, n, idx, overlay, sg_ids_leaf(l)[i]);
+			visit_prim(v, lv, n, idx, overlay, sgi_ids_leaf(l)[i]);
 }
 
 static void visit_run(struct vctx *v, const uint32_t *ids, uint32_t c, struct level *lv, int depth)
@@ -614,46 +614,46 @@ static void visit_run(struct vctx *v, const uint32_t *ids, uint32_t c, struct le
 
 /* A list of more than one leaf (over 32 children): leaf by leaf, each a
  * contiguous run.  Apart, so that the common group's frame stays small. */
-static __attribute__((noinline)) void visit_runs(struct vctx *v, const struct sg_ids *t, struct level *lv, int depth)
+static __attribute__((noinline)) void visit_runs(struct vctx *v, const struct sgi_ids *t, struct level *lv, int depth)
 {
-	struct sg_ids_it it;
-	const struct sg_ids *l;
-	sg_ids_it_init(&it, t);
-	while ((l = sg_ids_it_next(&it)))
-		visit_run(v, sg_ids_leaf(l), l->n, lv, depth);
+	struct sgi_ids_it it;
+	const struct sgi_ids *l;
+	sgi_ids_it_init(&it, t);
+	while ((l = sgi_ids_it_next(&it)))
+		visit_run(v, sgi_ids_leaf(l), l->n, lv, depth);
 }
 
-static void visit_children(struct vctx *v, const struct sg_node_ver *n, uint32_t idx, struct level *lv,
+static void visit_children(struct vctx *v, const struct sgi_node_ver *n, uint32_t idx, struct level *lv,
                            int depth)
 {
-	const struct sg_ids *t = n->children;
+	const struct sgi_ids *t = n->children;
 	int pick = choose(v, n, idx, lv);
 	if (pick == -1 || !t)
 		return;
 	if (pick >= 0) {
 		if ((uint32_t)pick < t->total)
-			visit(v, sg_ids_at(t, (uint32_t)pick), lv, depth + 1);
+			visit(v, sgi_ids_at(t, (uint32_t)pick), lv, depth + 1);
 		return;
 	}
 	if (!t->level)
-		visit_run(v, sg_ids_leaf(t), t->n, lv, depth);
+		visit_run(v, sgi_ids_leaf(t), t->n, lv, depth);
 	else
 		visit_runs(v, t, lv, depth);
 }
 
 /* A level's transform: its camera's, the parent's, or the parent's with the
  * node's local transform (a translation: only the last column). */
-static inline void level_transform(struct vctx *v, const struct sg_node_ver *n, struct level *parent,
+static inline void level_transform(struct vctx *v, const struct sgi_node_ver *n, struct level *parent,
                                    struct level *lv, struct camera *cam)
 {
 	int overlay = lv->overlay;
-	if (n->params && (n->params->has & SG_HAS_CAM3D) && !overlay) {
+	if (n->params && (n->params->has & SGI_HAS_CAM3D) && !overlay) {
 		setup_camera(v, &n->params->cam3d, cam);
 		lv->cam = cam;
 		lv->has_cam = 1;
 		lv->inside = 0;
 		memcpy(lv->model, n->local, sizeof lv->model);
-		emit(v, &v->ch->opaque, OP_PROJECTION, cam->proj_idx, NULL, NULL);
+		emit(v, &v->ch->opaque, SGI_OP_PROJECTION, cam->proj_idx, NULL, NULL);
 		v->ch->proj = cam->proj_idx;
 		v->last_mat[0] = UINT32_MAX;
 	} else if (n->identity) {
@@ -697,7 +697,7 @@ static inline void level_transform(struct vctx *v, const struct sg_node_ver *n, 
 
 /* Hierarchical culling on the bounding sphere, in the camera frame: 0 if
  * the subtree is outside (counted), else 1, lv->inside set. */
-static inline int level_cull(struct vctx *v, const struct sg_node_ver *n, struct level *lv)
+static inline int level_cull(struct vctx *v, const struct sgi_node_ver *n, struct level *lv)
 {
 	if (lv->cam && !lv->inside && !lv->overlay && !n->empty) {
 		vec4 c4 = {n->center[0], n->center[1], n->center[2], 1}, w;
@@ -716,24 +716,24 @@ static inline int level_cull(struct vctx *v, const struct sg_node_ver *n, struct
 /* What a node's parameters set for its subtree: lights, fog, clip planes. */
 enum { SET_LIGHTS = 1, SET_FOG = 2, SET_CLIP = 4 };
 
-static int params_begin(struct vctx *v, const struct sg_node_ver *n, struct level *lv)
+static int params_begin(struct vctx *v, const struct sgi_node_ver *n, struct level *lv)
 {
-	const struct sg_params *pa = n->params;
+	const struct sgi_params *pa = n->params;
 	int set = 0;
 	if (!pa || lv->overlay)
 		return 0;
-	if (pa->has & SG_HAS_LIGHTS) {
+	if (pa->has & SGI_HAS_LIGHTS) {
 		v->lights = pa;
 		v->lights_mat = level_matrix(v, lv, 0);
-		emit(v, &v->ch->opaque, OP_LIGHTS, v->lights_mat, pa, NULL);
+		emit(v, &v->ch->opaque, SGI_OP_LIGHTS, v->lights_mat, pa, NULL);
 		set |= SET_LIGHTS;
 	}
-	if (pa->has & SG_HAS_FOG) {
-		emit(v, &v->ch->opaque, OP_FOG, 0, pa, NULL);
+	if (pa->has & SGI_HAS_FOG) {
+		emit(v, &v->ch->opaque, SGI_OP_FOG, 0, pa, NULL);
 		set |= SET_FOG;
 	}
-	if (pa->has & SG_HAS_CLIP) {
-		emit(v, &v->ch->opaque, OP_CLIP, level_matrix(v, lv, 0), pa, NULL);
+	if (pa->has & SGI_HAS_CLIP) {
+		emit(v, &v->ch->opaque, SGI_OP_CLIP, level_matrix(v, lv, 0), pa, NULL);
 		set |= SET_CLIP;
 	}
 	return set;
@@ -741,41 +741,41 @@ static int params_begin(struct vctx *v, const struct sg_node_ver *n, struct leve
 
 /* Lights, fog and clip planes end with the subtree: back to what was in
  * effect above it. */
-static void params_end(struct vctx *v, int set, const struct sg_params *lights, uint32_t lights_mat)
+static void params_end(struct vctx *v, int set, const struct sgi_params *lights, uint32_t lights_mat)
 {
 	if (set & SET_LIGHTS) {
 		v->lights = lights;
 		v->lights_mat = lights_mat;
 		if (lights)
-			emit(v, &v->ch->opaque, OP_LIGHTS, lights_mat, lights, NULL);
+			emit(v, &v->ch->opaque, SGI_OP_LIGHTS, lights_mat, lights, NULL);
 		else
-			emit(v, &v->ch->opaque, OP_LIGHTS_OFF, 0, NULL, NULL);
+			emit(v, &v->ch->opaque, SGI_OP_LIGHTS_OFF, 0, NULL, NULL);
 	}
 	if (set & SET_FOG)
-		emit(v, &v->ch->opaque, OP_FOG, 0, NULL, NULL);
+		emit(v, &v->ch->opaque, SGI_OP_FOG, 0, NULL, NULL);
 	if (set & SET_CLIP)
-		emit(v, &v->ch->opaque, OP_CLIP, 0, NULL, NULL);
+		emit(v, &v->ch->opaque, SGI_OP_CLIP, 0, NULL, NULL);
 }
 
 static void visit(struct vctx *v, uint32_t idx, struct level *parent, int depth)
 {
-	const struct sg_ver *ver = sg_read_ver(v->s, SG_K_NODE, idx, v->snap);
-	const struct sg_node_ver *n;
+	const struct sgi_ver *ver = sgi_read_ver(v->s, SGI_K_NODE, idx, v->snap);
+	const struct sgi_node_ver *n;
 	struct level lv;
 	struct camera cam;
 	uint32_t passes, i, c;
 	const uint32_t *prims;
 	int overlay, set, more;
-	const struct sg_params *saved_lights = v->lights;
+	const struct sgi_params *saved_lights = v->lights;
 	uint32_t saved_lights_mat = v->lights_mat;
 	sg_view_info info;
 	if (!ver || ver->dead)
 		return;
-	if (depth >= SG_VIEW_MAX_DEPTH) {
+	if (depth >= SGI_VIEW_MAX_DEPTH) {
 		v->d->errors++;
 		return;
 	}
-	n = CNODE(ver);
+	n = SGI_CNODE(ver);
 	lv.mask = parent->mask & n->mask;
 	passes = lv.mask & v->p->cfg.passes & SG_PASS_ALL;
 	if (!(lv.mask & v->chan_bit) || !passes)
@@ -798,9 +798,9 @@ static void visit(struct vctx *v, uint32_t idx, struct level *parent, int depth)
 	info.projection = lv.cam ? (const float *)lv.cam->proj : NULL;
 	info.channel = v->chan;
 	info.frame = v->d->frame;
-	/* has_cb: n->ext is set (sg_node_seal). */
+	/* has_cb: n->ext is set (sgi_node_seal). */
 	if (n->has_cb && n->ext->view_pre &&
-	    n->ext->view_pre((sg_node){sg_handle_make(idx, n->v.gen)}, &info, n->ext->view_user) == SG_CB_PRUNE)
+	    n->ext->view_pre((sg_node){sgi_handle_make(idx, n->v.gen)}, &info, n->ext->view_user) == SG_CB_PRUNE)
 		return;
 
 	if (n->pprops.set) {
@@ -812,9 +812,9 @@ static void visit(struct vctx *v, uint32_t idx, struct level *parent, int depth)
 	}
 	set = params_begin(v, n, &lv);
 	if (n->has_cb && n->ext->render_pre && !v->picking)
-		emit(v, overlay ? &v->ch->overlay : &v->ch->opaque, OP_CALLBACK, idx, n, NULL);
+		emit(v, overlay ? &v->ch->overlay : &v->ch->opaque, SGI_OP_CALLBACK, idx, n, NULL);
 
-	prims = sg_node_prims(n, &c, &more);
+	prims = sgi_node_prims(n, &c, &more);
 	if (more)
 		visit_prim_runs(v, &lv, n, idx, overlay);
 	for (i = 0; i < c; i++)
@@ -822,10 +822,10 @@ static void visit(struct vctx *v, uint32_t idx, struct level *parent, int depth)
 	visit_children(v, n, idx, &lv, depth);
 
 	if (n->has_cb && n->ext->render_post && !v->picking)
-		emit(v, overlay ? &v->ch->overlay : &v->ch->opaque, OP_CALLBACK, idx, n, (const void *)1);
+		emit(v, overlay ? &v->ch->overlay : &v->ch->opaque, SGI_OP_CALLBACK, idx, n, (const void *)1);
 	params_end(v, set, saved_lights, saved_lights_mat);
 	if (n->has_cb && n->ext->view_post)
-		n->ext->view_post((sg_node){sg_handle_make(idx, n->v.gen)}, &info, n->ext->view_user);
+		n->ext->view_post((sg_node){sgi_handle_make(idx, n->v.gen)}, &info, n->ext->view_user);
 }
 
 /* A channel's top level: identity, default mask and props, no camera. */
@@ -841,11 +841,11 @@ static void top_level(struct level *top)
 }
 
 /* Channel c's traversal from the root (version rv, slot ridx). */
-static void view_channel(struct vctx *v, const struct sg_ver *rv, uint32_t ridx, int c)
+static void view_channel(struct vctx *v, const struct sgi_ver *rv, uint32_t ridx, int c)
 {
-	struct sg_dlist *d = v->d;
-	struct sg_dl_chan *ch = &d->ch[c];
-	const struct sg_params *pa = CNODE(rv)->params;
+	struct sgi_dlist *d = v->d;
+	struct sgi_dl_chan *ch = &d->ch[c];
+	const struct sgi_params *pa = SGI_CNODE(rv)->params;
 	sg_camera2d c2 = {0, 1, 0, 1};
 	struct level top;
 	mat4 o;
@@ -859,28 +859,28 @@ static void view_channel(struct vctx *v, const struct sg_ver *rv, uint32_t ridx,
 	v->lights_mat = 0;
 	top_level(&top);
 	/* The 2D projection: the root's 2D camera, else the unit square. */
-	if (pa && (pa->has & SG_HAS_CAM2D))
+	if (pa && (pa->has & SGI_HAS_CAM2D))
 		c2 = pa->cam2d;
 	glm_ortho(c2.xmin, c2.xmax, c2.ymin, c2.ymax, -1, 1, o);
 	ch->proj2d = add_matrix(v, (float *)o);
 	if (v->sink->channel_begin)
 		v->sink->channel_begin(v->sink, d, c);
 	visit(v, ridx, &top, 0);
-	sg_dl_sort_trans(ch);
+	sgi_dl_sort_trans(ch);
 	if (v->sink->channel_end)
 		v->sink->channel_end(v->sink, d, c);
 }
 
-void sg_view_stage(struct sg_pipe *p, struct sg_dlist *d, sg_node root, struct sg_view_sink *k)
+void sgi_view_stage(struct sg_pipe *p, struct sgi_dlist *d, sg_node root, struct sgi_view_sink *k)
 {
 	sg_scene *s = p->s;
 	struct vctx v;
-	uint64_t t0 = sg_now_ns();
-	uint32_t ridx = sg_handle_idx(root.id);
-	const struct sg_ver *rv;
+	uint64_t t0 = sgi_now_ns();
+	uint32_t ridx = sgi_handle_idx(root.id);
+	const struct sgi_ver *rv;
 	int c;
 
-	sg_dlist_reset(d);
+	sgi_dlist_reset(d);
 	d->nchan = k->mono || p->cfg.stereo == SG_STEREO_MONO ? 1 : 2;
 	memcpy(d->clear, p->cfg.clear, sizeof d->clear);
 	memset(&v, 0, sizeof v);
@@ -894,7 +894,7 @@ void sg_view_stage(struct sg_pipe *p, struct sg_dlist *d, sg_node root, struct s
 	 * the reader section and no writer can commit until the frame ends: take
 	 * its snapshot, not a section of our own (a second shared lock from this
 	 * thread could queue behind a waiting writer and deadlock). */
-	v.snap = p->frame_locked ? p->frame_snap : sg_core_read_begin(s);
+	v.snap = p->frame_locked ? p->frame_snap : sgi_core_read_begin(s);
 	/* A wall draws every tile from one snapshot, older than ours perhaps:
 	 * the wall holds a pin on it until this frame has its own (wall.c). */
 	if (d->want)
@@ -902,23 +902,23 @@ void sg_view_stage(struct sg_pipe *p, struct sg_dlist *d, sg_node root, struct s
 	d->seq = v.snap;
 	/* Inside the section: see reclaim.c for why the reclaimer sees it. */
 	if (d->pin >= 0)
-		sg_pin_set(s, d->pin, v.snap);
+		sgi_pin_set(s, d->pin, v.snap);
 
 	if (add_props(&v, &default_props) == UINT32_MAX) /* index 0, which every level starts from */
 		goto out;
-	rv = sg_read_ver(s, SG_K_NODE, ridx, v.snap);
-	if (!root.id || !rv || rv->dead || rv->gen != sg_handle_gen(root.id)) {
+	rv = sgi_read_ver(s, SGI_K_NODE, ridx, v.snap);
+	if (!root.id || !rv || rv->dead || rv->gen != sgi_handle_gen(root.id)) {
 		d->status = SG_ESTALE;
 		goto out;
 	}
-	if (CNODE(rv)->params && (CNODE(rv)->params->has & SG_HAS_BG))
-		memcpy(d->clear, CNODE(rv)->params->background, sizeof d->clear);
+	if (SGI_CNODE(rv)->params && (SGI_CNODE(rv)->params->has & SGI_HAS_BG))
+		memcpy(d->clear, SGI_CNODE(rv)->params->background, sizeof d->clear);
 	for (c = 0; c < d->nchan; c++)
 		view_channel(&v, rv, ridx, c);
 out:
 	if (!p->frame_locked)
-		sg_core_read_end(s);
+		sgi_core_read_end(s);
 	if (v.oom)
 		d->status = SG_ENOMEM;
-	d->view_ns = sg_now_ns() - t0;
+	d->view_ns = sgi_now_ns() - t0;
 }

@@ -5,7 +5,7 @@
  * The view stage traverses: camera, transforms, hierarchical culling, LOD,
  * switch, masks, view callbacks.  What becomes of what it finds visible is
  * the sink's:
- *   - the draw-list builder (multistage modes, sg_dl_builder in dlist.c):
+ *   - the draw-list builder (multistage modes, sgi_dl_builder in dlist.c):
  *     no hooks, the traversal lists everything through dlist.h's inline
  *     emit calls — no indirect call per leaf;
  *   - the serial executor (stage.c): executes each opaque-pass entry as it
@@ -15,38 +15,38 @@
  * The hooks run per channel, except `entry` (serial: one per GL call
  * anyway) and `prim` (picking, off the frame path).
  */
-#ifndef SG_VIEW_H
-#define SG_VIEW_H
+#ifndef SGI_VIEW_H
+#define SGI_VIEW_H
 
 #include "dlist.h"
 
 struct sg_pipe;
 
 /* A primitive the 3D passes would draw, as a picker sees it. */
-struct sg_view_prim {
+struct sgi_view_prim {
 	const float *model;      /* node frame -> camera frame */
 	const float *proj_view;  /* camera frame -> clip */
 	uint32_t node_slot, node_gen, prim_slot;
-	const struct sg_prim_ver *pv;
+	const struct sgi_prim_ver *pv;
 };
 
-struct sg_view_sink {
+struct sgi_view_sink {
 	/* Each entry of a channel's opaque pass instead of listing it; returns
-	 * how many entries it took (OP_PROPS_SET may take several).  NULL:
+	 * how many entries it took (SGI_OP_PROPS_SET may take several).  NULL:
 	 * listed. */
-	uint32_t (*entry)(struct sg_view_sink *k, struct sg_dlist *d, const struct sg_dl_entry *e);
+	uint32_t (*entry)(struct sgi_view_sink *k, struct sgi_dlist *d, const struct sgi_dl_entry *e);
 	/* Each primitive of the 3D passes instead of listing it; render
 	 * callbacks are not listed either.  NULL: listed. */
-	void (*prim)(struct sg_view_sink *k, const struct sg_view_prim *vp);
+	void (*prim)(struct sgi_view_sink *k, const struct sgi_view_prim *vp);
 	/* Around each channel's traversal (after its transparent draws are
 	 * sorted); NULL: nothing to do. */
-	void (*channel_begin)(struct sg_view_sink *k, struct sg_dlist *d, int ch);
-	void (*channel_end)(struct sg_view_sink *k, struct sg_dlist *d, int ch);
+	void (*channel_begin)(struct sgi_view_sink *k, struct sgi_dlist *d, int ch);
+	void (*channel_end)(struct sgi_view_sink *k, struct sgi_dlist *d, int ch);
 	int mono;                /* one channel whatever the pipe's stereo (picking) */
 };
 
 /* The draw-list builder (dlist.c): every hook NULL. */
-extern struct sg_view_sink sg_dl_builder;
+extern struct sgi_view_sink sgi_dl_builder;
 
 /*
  * Fills d from the graph below root at the snapshot the call takes, into
@@ -55,6 +55,6 @@ extern struct sg_view_sink sg_dl_builder;
  * d->status: SG_ESTALE for a stale root, SG_ENOMEM if something could not
  * be listed.
  */
-void sg_view_stage(struct sg_pipe *p, struct sg_dlist *d, sg_node root, struct sg_view_sink *k);
+void sgi_view_stage(struct sg_pipe *p, struct sgi_dlist *d, sg_node root, struct sgi_view_sink *k);
 
 #endif

@@ -109,9 +109,9 @@ static sg_status tile_open(struct tile *t)
 static sg_status tile_frame(struct tile *t, int cmd)
 {
 	struct sg_wall *w = t->w;
-	sg_status st = cmd == CMD_FLUSH ? sg_pipe_flush(t->pipe) : sg_pipe_frame_at(t->pipe, w->root, w->snap);
+	sg_status st = cmd == CMD_FLUSH ? sg_pipe_flush(t->pipe) : sgi_pipe_frame_at(t->pipe, w->root, w->snap);
 	if (st == SG_OK) {
-		st = sg_pipe_copy_image(t->pipe, t->img);
+		st = sgi_pipe_copy_image(t->pipe, t->img);
 		if (st == SG_ENOENT) /* a latency mode's first frame: nothing yet */
 			st = SG_OK;
 	}
@@ -169,7 +169,7 @@ static sg_status run_tiles(struct sg_wall *w, int cmd)
 	 * per thread, and the tile's was set in its own. */
 	for (i = 0; cmd != CMD_QUIT && i < w->n; i++)
 		if (w->t[i].st && !st)
-			st = sg_err_relay(w->t[i].st, w->t[i].msg);
+			st = sgi_err_relay(w->t[i].st, w->t[i].msg);
 	pthread_mutex_unlock(&w->mtx);
 	return st;
 }
@@ -183,7 +183,7 @@ static void stop_tiles(struct sg_wall *w, int started)
 			pthread_join(w->t[i].th, NULL);
 }
 
-static const struct sg_cluster_hooks *hooks(struct sg_wall *w) { return w->cfg.cluster ? w->cfg.cluster->hooks : NULL; }
+static const struct sgi_cluster_hooks *hooks(struct sg_wall *w) { return w->cfg.cluster ? w->cfg.cluster->hooks : NULL; }
 
 /* Bad geometry, latency or stereo, or a cluster that cannot take this
  * wall: a message and its status; SG_OK otherwise. */
@@ -196,27 +196,27 @@ static sg_status check_wall_config(const sg_wall_config *cfg)
 	if (cfg->cols < 1 || cfg->rows < 1 || cfg->cols > 256 || cfg->rows > 256 || cfg->cols * cfg->rows > 256 ||
 	    cfg->tile_width < 1 || cfg->tile_height < 1 || cfg->tile_width > 8192 || cfg->tile_height > 8192 ||
 	    cfg->cols * cfg->tile_width > 65536 || cfg->rows * cfg->tile_height > 65536)
-		return sg_err(SG_EINVAL, "sg_wall_create: bad wall geometry %dx%d tiles of %dx%d (at most 256 tiles, "
+		return sgi_err(SG_EINVAL, "sg_wall_create: bad wall geometry %dx%d tiles of %dx%d (at most 256 tiles, "
 		              "8192 pixels a tile side, 65536 a wall side)", cfg->cols, cfg->rows, cfg->tile_width,
 		              cfg->tile_height);
 	if (cfg->latency < 0 || cfg->latency > SG_WALL_LATENCY_MAX)
-		return sg_err(SG_EINVAL, "sg_wall_create: latency %d (0 to %d)", cfg->latency, SG_WALL_LATENCY_MAX);
+		return sgi_err(SG_EINVAL, "sg_wall_create: latency %d (0 to %d)", cfg->latency, SG_WALL_LATENCY_MAX);
 	if (cfg->pipe.stereo == SG_STEREO_PAIR)
-		return sg_err(SG_EINVAL, "sg_wall_create: stereo pairs are not supported on a wall (use anaglyph)");
+		return sgi_err(SG_EINVAL, "sg_wall_create: stereo pairs are not supported on a wall (use anaglyph)");
 	/* Every rank has the same walls, so every rank answers the same here. */
 	if (cfg->cluster && (cfg->cluster->pipelined || (cfg->latency > 0 && cfg->cluster->walls > 0)))
-		return sg_err(SG_EBUSY, "sg_wall_create: a wall with latency > 0 must be its cluster's only wall "
+		return sgi_err(SG_EBUSY, "sg_wall_create: a wall with latency > 0 must be its cluster's only wall "
 		                        "(its collectives in flight are the cluster's)");
 	return SG_OK;
 }
 
 static void wall_free(struct sg_wall *w)
 {
-	sg_free(w->set_seq);
-	sg_free(w->t);
-	sg_free(w->imgs);
-	sg_free(w->ids);
-	sg_free(w);
+	sgi_free(w->set_seq);
+	sgi_free(w->t);
+	sgi_free(w->imgs);
+	sgi_free(w->ids);
+	sgi_free(w);
 }
 
 /* The wall and its tables for this rank's tiles (no pipe yet); NULL
@@ -225,7 +225,7 @@ static struct sg_wall *wall_alloc(sg_scene *s, const sg_wall_config *cfg)
 {
 	struct sg_wall *w;
 	int i, id;
-	if (!(w = sg_calloc(1, sizeof *w)))
+	if (!(w = sgi_calloc(1, sizeof *w)))
 		return NULL;
 	w->s = s;
 	w->cfg = *cfg;
@@ -237,13 +237,13 @@ static struct sg_wall *wall_alloc(sg_scene *s, const sg_wall_config *cfg)
 	}
 	for (id = w->rank; id < cfg->cols * cfg->rows; id += w->ranks)
 		w->n++;
-	w->t = sg_calloc(w->n ? (size_t)w->n : 1, sizeof *w->t);
+	w->t = sgi_calloc(w->n ? (size_t)w->n : 1, sizeof *w->t);
 	w->sets = cfg->cluster ? cfg->latency + 1 : 1;
-	w->imgs = sg_calloc(w->n ? (size_t)(w->n * w->sets) : 1, sizeof *w->imgs);
-	w->ids = sg_calloc(w->n ? (size_t)w->n : 1, sizeof *w->ids);
-	w->set_seq = sg_calloc((size_t)w->sets, sizeof *w->set_seq);
+	w->imgs = sgi_calloc(w->n ? (size_t)(w->n * w->sets) : 1, sizeof *w->imgs);
+	w->ids = sgi_calloc(w->n ? (size_t)w->n : 1, sizeof *w->ids);
+	w->set_seq = sgi_calloc((size_t)w->sets, sizeof *w->set_seq);
 	w->pipelined = cfg->pipe.mode == SG_MODE_MULTISTAGE_PARALLEL || cfg->pipe.mode == SG_MODE_VIEW_PARALLEL;
-	if (!w->t || !w->imgs || !w->ids || !w->set_seq || sg_pin_acquire(s, &w->pin) != SG_OK) {
+	if (!w->t || !w->imgs || !w->ids || !w->set_seq || sgi_pin_acquire(s, &w->pin) != SG_OK) {
 		wall_free(w);
 		return NULL;
 	}
@@ -277,14 +277,14 @@ static sg_status open_tiles(struct sg_wall *w, int *started)
 		w->ndone = 0;
 		pthread_mutex_unlock(&w->mtx);
 		if (pthread_create(&w->t[i].th, NULL, tile_main, &w->t[i]) != 0)
-			return sg_err(SG_ENOMEM, "sg_wall_create: no thread for tile %d", w->t[i].id);
+			return sgi_err(SG_ENOMEM, "sg_wall_create: no thread for tile %d", w->t[i].id);
 		(*started)++;
 		pthread_mutex_lock(&w->mtx);
 		while (w->ndone == 0)
 			pthread_cond_wait(&w->done, &w->mtx);
 		st = w->t[i].st;
 		if (st)
-			sg_err_relay(st, w->t[i].msg);
+			sgi_err_relay(st, w->t[i].msg);
 		pthread_mutex_unlock(&w->mtx);
 	}
 	return st;
@@ -296,11 +296,11 @@ sg_status sg_wall_create(sg_scene *s, const sg_wall_config *cfg, sg_wall **out)
 	sg_status st;
 	int i, started;
 	if (!s || !cfg || !out)
-		return sg_err(SG_EINVAL, "sg_wall_create: NULL argument");
+		return sgi_err(SG_EINVAL, "sg_wall_create: NULL argument");
 	if ((st = check_wall_config(cfg)))
 		return st;
 	if (!(w = wall_alloc(s, cfg)))
-		return sg_err(SG_ENOMEM, "sg_wall_create: no memory or no pin for the wall");
+		return sgi_err(SG_ENOMEM, "sg_wall_create: no memory or no pin for the wall");
 	st = open_tiles(w, &started);
 	if (cfg->cluster) {
 		sg_status bs = hooks(w)->barrier(cfg->cluster, "sg_wall_create");
@@ -309,7 +309,7 @@ sg_status sg_wall_create(sg_scene *s, const sg_wall_config *cfg, sg_wall **out)
 	}
 	if (st) {
 		stop_tiles(w, started);
-		sg_pin_release(s, w->pin);
+		sgi_pin_release(s, w->pin);
 		pthread_mutex_destroy(&w->mtx);
 		pthread_cond_destroy(&w->go);
 		pthread_cond_destroy(&w->done);
@@ -337,7 +337,7 @@ sg_status sg_wall_destroy(sg_wall *w)
 	if (!w)
 		return SG_OK;
 	if (!pthread_equal(pthread_self(), w->owner))
-		return sg_err(SG_ETHREAD, "sg_wall_destroy: wall used from a thread other than its creator");
+		return sgi_err(SG_ETHREAD, "sg_wall_destroy: wall used from a thread other than its creator");
 	if (w->cfg.cluster) {
 		/* Collective: every rank completes what its last frames posted. */
 		while (w->posted && !st)
@@ -351,38 +351,38 @@ sg_status sg_wall_destroy(sg_wall *w)
 	stop_tiles(w, w->n);
 	for (i = 0; i < w->n * w->sets; i++)
 		sg_image_free(&w->imgs[i]);
-	sg_pin_release(w->s, w->pin);
+	sgi_pin_release(w->s, w->pin);
 	sg_image_free(&w->img);
 	pthread_mutex_destroy(&w->mtx);
 	pthread_cond_destroy(&w->go);
 	pthread_cond_destroy(&w->done);
-	sg_free(w->t);
-	sg_free(w->imgs);
-	sg_free(w->ids);
-	sg_free(w->set_seq);
-	sg_free(w);
+	sgi_free(w->t);
+	sgi_free(w->imgs);
+	sgi_free(w->ids);
+	sgi_free(w->set_seq);
+	sgi_free(w);
 	return st;
 }
 
 static sg_status local_snapshot(struct sg_wall *w, uint64_t *snap)
 {
 	/* Inside a reader section, as reclaim.c requires of a new pin. */
-	*snap = sg_core_read_begin(w->s);
-	sg_pin_set(w->s, w->pin, *snap);
-	sg_core_read_end(w->s);
+	*snap = sgi_core_read_begin(w->s);
+	sgi_pin_set(w->s, w->pin, *snap);
+	sgi_core_read_end(w->s);
 	return SG_OK;
 }
 
-static struct sg_wall_geom geom(const struct sg_wall *w)
+static struct sgi_wall_geom geom(const struct sg_wall *w)
 {
-	struct sg_wall_geom g = {w->cfg.cols, w->cfg.rows, w->cfg.tile_width, w->cfg.tile_height};
+	struct sgi_wall_geom g = {w->cfg.cols, w->cfg.rows, w->cfg.tile_width, w->cfg.tile_height};
 	return g;
 }
 
 /* The wall image, in this process. */
 static sg_status assemble_local(struct sg_wall *w)
 {
-	struct sg_wall_geom g = geom(w);
+	struct sgi_wall_geom g = geom(w);
 	sg_status st;
 	int i;
 	if (!w->img.rgba && (st = sg_image_alloc(&w->img, g.cols * g.tile_width, g.rows * g.tile_height)) != SG_OK)
@@ -399,7 +399,7 @@ static sg_status assemble_local(struct sg_wall *w)
  * (with the tiles, when gathering). */
 static sg_status post(struct sg_wall *w)
 {
-	struct sg_wall_geom g = geom(w);
+	struct sgi_wall_geom g = geom(w);
 	sg_status st = hooks(w)->gather_post(w->cfg.cluster, &g, &w->imgs[w->cur * w->n], w->ids, w->n,
 	                                     w->cfg.gather);
 	w->posted += st == SG_OK;
@@ -411,7 +411,7 @@ static sg_status post(struct sg_wall *w)
  * image.  *swap_ns: the wait (may be NULL). */
 static sg_status finish(struct sg_wall *w, uint64_t *swap_ns)
 {
-	struct sg_wall_geom g = geom(w);
+	struct sgi_wall_geom g = geom(w);
 	int set = (w->cur - w->posted + w->sets) % w->sets;
 	uint64_t ns = 0;
 	sg_status st = SG_OK;
@@ -445,25 +445,25 @@ sg_status sg_wall_frame(sg_wall *w, sg_node root)
 	sg_status st = SG_OK, rs, rs2;
 	int i;
 	if (!w)
-		return sg_err(SG_EINVAL, "sg_wall_frame: wall is NULL");
+		return sgi_err(SG_EINVAL, "sg_wall_frame: wall is NULL");
 	if (!pthread_equal(pthread_self(), w->owner))
-		return sg_err(SG_ETHREAD, "sg_wall_frame: wall used from a thread other than its creator");
-	if (sg_self()->txn || sg_self()->rdepth)
-		return sg_err(SG_ESTATE, "sg_wall_frame: inside a transaction or reader section");
-	t0 = sg_now_ns();
+		return sgi_err(SG_ETHREAD, "sg_wall_frame: wall used from a thread other than its creator");
+	if (sgi_self()->txn || sgi_self()->rdepth)
+		return sgi_err(SG_ESTATE, "sg_wall_frame: inside a transaction or reader section");
+	t0 = sgi_now_ns();
 	st = w->cfg.cluster ? hooks(w)->frame_sync(w->cfg.cluster, w->s, w->pin, w->sets - 1, &w->snap)
 	                    : local_snapshot(w, &w->snap);
 	if (st) {
-		sg_pin_clear(w->s, w->pin); /* a failed agreement may have set it */
+		sgi_pin_clear(w->s, w->pin); /* a failed agreement may have set it */
 		return st;
 	}
-	t1 = sg_now_ns();
+	t1 = sgi_now_ns();
 	w->root = root;
 	for (i = 0; i < w->n; i++)
 		w->t[i].img = &w->imgs[w->cur * w->n + i];
 	rs = run_tiles(w, CMD_FRAME);
-	sg_pin_clear(w->s, w->pin); /* every tile pinned S itself by now */
-	t2 = sg_now_ns();
+	sgi_pin_clear(w->s, w->pin); /* every tile pinned S itself by now */
+	t2 = sgi_now_ns();
 	/* What the images just copied show: this snapshot, or in a latency
 	 * mode the one before (none on the first frame). */
 	if (!w->pipelined)
@@ -492,7 +492,7 @@ sg_status sg_wall_frame(sg_wall *w, sg_node root)
 		w->cur = (w->cur + 1) % w->sets;
 	} else if (!(st = post(w)))
 		st = finish(w, &swap_ns);
-	t3 = sg_now_ns();
+	t3 = sgi_now_ns();
 	w->st.frames++;
 	w->st.sync_ns = t1 - t0;
 	w->st.render_ns = t2 - t1;
@@ -507,11 +507,11 @@ sg_status sg_wall_flush(sg_wall *w)
 {
 	sg_status st = SG_OK;
 	if (!w)
-		return sg_err(SG_EINVAL, "sg_wall_flush: wall is NULL");
+		return sgi_err(SG_EINVAL, "sg_wall_flush: wall is NULL");
 	if (!pthread_equal(pthread_self(), w->owner))
-		return sg_err(SG_ETHREAD, "sg_wall_flush: wall used from a thread other than its creator");
-	if (sg_self()->txn || sg_self()->rdepth)
-		return sg_err(SG_ESTATE, "sg_wall_flush: inside a transaction or reader section");
+		return sgi_err(SG_ETHREAD, "sg_wall_flush: wall used from a thread other than its creator");
+	if (sgi_self()->txn || sgi_self()->rdepth)
+		return sgi_err(SG_ESTATE, "sg_wall_flush: inside a transaction or reader section");
 	/* A local wall in a latency mode: the frame still in the tiles'
 	 * pipes is completed and becomes the wall image. */
 	if (!w->cfg.cluster && w->pipelined && w->have_inflight) {
@@ -531,9 +531,9 @@ sg_status sg_wall_read_image(sg_wall *w, sg_image *out)
 {
 	sg_status st;
 	if (!w || !out)
-		return sg_err(SG_EINVAL, "sg_wall_read_image: NULL argument");
+		return sgi_err(SG_EINVAL, "sg_wall_read_image: NULL argument");
 	if (!w->have_img)
-		return sg_err(SG_ENOENT, "sg_wall_read_image: no wall image here (before a frame, not rank 0, or no gather)");
+		return sgi_err(SG_ENOENT, "sg_wall_read_image: no wall image here (before a frame, not rank 0, or no gather)");
 	if ((st = sg_image_alloc(out, w->img.width, w->img.height)) != SG_OK)
 		return st;
 	memcpy(out->rgba, w->img.rgba, (size_t)w->img.width * w->img.height * 4);
@@ -543,7 +543,7 @@ sg_status sg_wall_read_image(sg_wall *w, sg_image *out)
 sg_status sg_wall_stats_get(sg_wall *w, sg_wall_stats *out)
 {
 	if (!w || !out)
-		return sg_err(SG_EINVAL, "sg_wall_stats_get: NULL argument");
+		return sgi_err(SG_EINVAL, "sg_wall_stats_get: NULL argument");
 	*out = w->st;
 	return SG_OK;
 }
