@@ -16,13 +16,6 @@
 
 #include "internal.h"
 
-void sgi_box_empty(struct sgi_box *b)
-{
-	b->min[0] = b->min[1] = b->min[2] = FLT_MAX;
-	b->max[0] = b->max[1] = b->max[2] = -FLT_MAX;
-	b->empty = 1;
-}
-
 void sgi_box_add_point(struct sgi_box *b, const float p[3])
 {
 	int i;

@@ -20,6 +20,7 @@
 #ifndef SGI_INTERNAL_H
 #define SGI_INTERNAL_H
 
+#include <float.h>
 #include <pthread.h>
 #include <stdarg.h>
 #include <stdatomic.h>
@@ -548,8 +549,15 @@ void sgi_listener_remove(sg_scene *s, sgi_slot_free_cb fn, void *arg);
 uint64_t sgi_core_read_begin(sg_scene *s);
 void sgi_core_read_end(sg_scene *s);
 
-/* Geometry helpers (bounds.c). */
-void sgi_box_empty(struct sgi_box *b);
+/* Geometry helpers (bounds.c).  The empty box is inline: the kinds'
+ * defaults (kind.c) start from it, and bounds.c reads those defaults, so
+ * a call would tie the two files into a circle. */
+static inline void sgi_box_empty(struct sgi_box *b)
+{
+	b->min[0] = b->min[1] = b->min[2] = FLT_MAX;
+	b->max[0] = b->max[1] = b->max[2] = -FLT_MAX;
+	b->empty = 1;
+}
 void sgi_box_add_point(struct sgi_box *b, const float p[3]);
 void sgi_box_add_box(struct sgi_box *b, const struct sgi_box *o);
 void sgi_box_add_transformed(struct sgi_box *b, const struct sgi_box *o, const float m[16]);

@@ -215,7 +215,7 @@ void sgi_cache_tex_bind(struct sg_pipe *p, const struct sgi_tex_ver *tv, uint32_
 		return;
 	}
 	c = &p->tc[slot];
-	if (c->key_id != tv->key_id || c->gen != tv->v.gen) {
+	if (!sgi_cache_key_matches(c->key_id, c->gen, tv->key_id, tv->v.gen)) {
 		tex_delete(p, c);
 		p->glf->GenTextures(1, &c->name);
 		note_name(p, c->name);
@@ -226,7 +226,7 @@ void sgi_cache_tex_bind(struct sg_pipe *p, const struct sgi_tex_ver *tv, uint32_
 	}
 	p->glf->BindTexture(GL_TEXTURE_2D, c->name);
 	p->gl.tex_name = c->name;
-	if (c->key_data != tv->key_data) {
+	if (!sgi_cache_key_matches(c->key_data, c->gen, tv->key_data, tv->v.gen)) {
 		/* Same texture object, new texels or parameters. */
 		const sg_texture_params *tp = &tv->params;
 		GLint minf = tp->mipmap ? (tp->min_filter == SG_FILTER_LINEAR ? GL_LINEAR_MIPMAP_LINEAR : GL_NEAREST_MIPMAP_NEAREST)
@@ -257,7 +257,7 @@ struct sgi_cache_prim *sgi_cache_prim_get(struct sg_pipe *p, uint32_t slot, cons
 		return NULL;
 	}
 	c = &p->pc[slot];
-	if (c->key != pv->key || c->gen != pv->v.gen || c->mode != p->cfg.retained) {
+	if (!sgi_cache_key_matches(c->key, c->gen, pv->key, pv->v.gen) || c->mode != p->cfg.retained) {
 		/* Stale (paper 4.3): the object changed since we built it. */
 		prim_delete(p, c);
 		if (prim_build(p, c, pv) != 0) {
