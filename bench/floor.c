@@ -566,6 +566,108 @@ static int parse_long(const char *name, const char *s, long lo, long hi,
 	return 0;
 }
 
+enum {
+	OPT_LEAVES = 256, OPT_THREADS, OPT_FRAMES, OPT_WIDTH, OPT_HEIGHT, OPT_MODE, OPT_COLOUR, OPT_PLATFORM,
+	OPT_PNG, OPT_START_AT, OPT_SECONDS, OPT_TILE, OPT_TAG,
+};
+
+static int parse_platform(const char *v, struct options *o)
+{
+	if (strcmp(v, "osmesa") == 0)
+		o->platform = SG_PLATFORM_OSMESA;
+	else if (strcmp(v, "egl") == 0)
+		o->platform = SG_PLATFORM_EGL_SURFACELESS;
+	else if (strncmp(v, "egl-device", 10) == 0 && (!v[10] || v[10] == ':')) {
+		o->platform = SG_PLATFORM_EGL_DEVICE;
+		o->device = v[10] ? atoi(v + 11) : -1;
+	} else if (strcmp(v, "auto") == 0)
+		o->platform = SG_PLATFORM_AUTO;
+	else {
+		fprintf(stderr, "floor: --platform osmesa|egl|egl-device[:N]|auto, not '%s'\n", v);
+		return -1;
+	}
+	return 0;
+}
+
+static int parse_seconds(const char *name, const char *v, double *out)
+{
+	char *end;
+	double x = strtod(v, &end);
+	if (*end || !(x > 0)) {
+		fprintf(stderr, "floor: --%s wants a positive number of seconds\n", name);
+		return -1;
+	}
+	*out = x;
+	return 0;
+}
+
+/* --tile COLS ROWS INDEX: v is COLS, argv[i + 1] and argv[i + 2] the rest. */
+static int parse_tile(const char *v, int argc, char **argv, int i, struct options *o)
+{
+	if (i + 2 >= argc || sscanf(v, "%d", &o->tile_cols) != 1 || sscanf(argv[i + 1], "%d", &o->tile_rows) != 1 ||
+	    sscanf(argv[i + 2], "%d", &o->tile) != 1 || o->tile_cols < 1 || o->tile_rows < 1 || o->tile < 0 ||
+	    o->tile >= o->tile_cols * o->tile_rows) {
+		fprintf(stderr, "floor: --tile COLS ROWS INDEX, INDEX < COLS*ROWS\n");
+		return -1;
+	}
+	optind += 2;
+	return 0;
+}
+
+static int parse_int(const char *name, const char *v, long lo, long hi, int *out)
+{
+	char a[32];
+	long x;
+	snprintf(a, sizeof a, "--%s", name);
+	if (parse_long(a, v, lo, hi, &x))
+		return -1;
+	*out = (int)x;
+	return 0;
+}
+
+/* One option c with value v (argv[i] is v). */
+static int parse_one(int c, const char *name, const char *v, int argc, char **argv, int i, struct options *o)
+{
+	int n;
+	switch (c) {
+	case OPT_LEAVES:
+		if (parse_int(name, v, 1, 100000000L, &n))
+			return -1;
+		o->leaves = n;
+		return 0;
+	case OPT_THREADS: return parse_int(name, v, 1, 256, &o->threads);
+	case OPT_FRAMES: return parse_int(name, v, 1, 1000000, &o->frames);
+	case OPT_WIDTH: return parse_int(name, v, 1, 16384, &o->width);
+	case OPT_HEIGHT: return parse_int(name, v, 1, 16384, &o->height);
+	case OPT_MODE:
+		if (strcmp(v, "dl") == 0 || strcmp(v, "vbo") == 0) {
+			o->mode = v[0] == 'd' ? MODE_DL : MODE_VBO;
+			return 0;
+		}
+		fprintf(stderr, "floor: --mode is dl or vbo, not '%s'\n", v);
+		return -1;
+	case OPT_COLOUR:
+		if (strcmp(v, "material") == 0 || strcmp(v, "colormaterial") == 0) {
+			o->colormaterial = v[0] == 'c';
+			return 0;
+		}
+		fprintf(stderr, "floor: --colour is material or colormaterial, not '%s'\n", v);
+		return -1;
+	case OPT_PLATFORM: return parse_platform(v, o);
+	case OPT_PNG: o->png = v; return 0;
+	case OPT_START_AT: return parse_seconds(name, v, &o->start_at);
+	case OPT_SECONDS: return parse_seconds(name, v, &o->seconds);
+	case OPT_TILE: return parse_tile(v, argc, argv, i, o);
+	case OPT_TAG:
+		if (bj_tag_add(o->tags, &o->ntags, v)) {
+			fprintf(stderr, "floor: --tag KEY=VALUE, at most %d\n", BJ_MAX_TAGS);
+			return -1;
+		}
+		return 0;
+	}
+	return -1;
+}
+
 static int parse_args(int argc, char **argv, struct options *o)
 {
 	*o = (struct options){.leaves = 1000, .threads = 1, .frames = 50,
@@ -573,17 +675,16 @@ static int parse_args(int argc, char **argv, struct options *o)
 			      .tile_cols = 1, .tile_rows = 1,
 			      .platform = SG_PLATFORM_OSMESA, .device = -1};
 	static const struct option longs[] = {
-		{"help", no_argument, NULL, 'h'},           {"verbose", no_argument, NULL, 'v'},
-		{"leaves", required_argument, NULL, 0},     {"threads", required_argument, NULL, 0},
-		{"frames", required_argument, NULL, 0},     {"width", required_argument, NULL, 0},
-		{"height", required_argument, NULL, 0},     {"mode", required_argument, NULL, 0},
-		{"colour", required_argument, NULL, 0},     {"platform", required_argument, NULL, 0},
-		{"png", required_argument, NULL, 0},        {"start-at", required_argument, NULL, 0},
-		{"seconds", required_argument, NULL, 0},    {"tile", required_argument, NULL, 0},
-		{"tag", required_argument, NULL, 0},        {NULL, 0, NULL, 0},
+		{"help", no_argument, NULL, 'h'},                 {"verbose", no_argument, NULL, 'v'},
+		{"leaves", required_argument, NULL, OPT_LEAVES},  {"threads", required_argument, NULL, OPT_THREADS},
+		{"frames", required_argument, NULL, OPT_FRAMES},  {"width", required_argument, NULL, OPT_WIDTH},
+		{"height", required_argument, NULL, OPT_HEIGHT},  {"mode", required_argument, NULL, OPT_MODE},
+		{"colour", required_argument, NULL, OPT_COLOUR},  {"platform", required_argument, NULL, OPT_PLATFORM},
+		{"png", required_argument, NULL, OPT_PNG},        {"start-at", required_argument, NULL, OPT_START_AT},
+		{"seconds", required_argument, NULL, OPT_SECONDS}, {"tile", required_argument, NULL, OPT_TILE},
+		{"tag", required_argument, NULL, OPT_TAG},        {NULL, 0, NULL, 0},
 	};
-	int c, li, i;
-	char a[32];
+	int c, li;
 	/* "+": no permutation, so that --tile can take its other values. */
 	while ((c = getopt_long(argc, argv, "+hv", longs, &li)) != -1) {
 		if (c == 'h') {
@@ -594,92 +695,10 @@ static int parse_args(int argc, char **argv, struct options *o)
 			o->verbose = 1;
 			continue;
 		}
-		if (c != 0)
+		if (c < OPT_LEAVES)
 			return -1; /* getopt_long said why */
-		snprintf(a, sizeof a, "--%s", longs[li].name);
-		const char *v = optarg;
-		i = optind - 1; /* argv[i] is v: --tile reads on from there */
-		long x;
-		if (strcmp(a, "--leaves") == 0) {
-			if (parse_long(a, v, 1, 100000000L, &x))
-				return -1;
-			o->leaves = x;
-		} else if (strcmp(a, "--threads") == 0) {
-			if (parse_long(a, v, 1, 256, &x))
-				return -1;
-			o->threads = (int)x;
-		} else if (strcmp(a, "--frames") == 0) {
-			if (parse_long(a, v, 1, 1000000, &x))
-				return -1;
-			o->frames = (int)x;
-		} else if (strcmp(a, "--width") == 0) {
-			if (parse_long(a, v, 1, 16384, &x))
-				return -1;
-			o->width = (int)x;
-		} else if (strcmp(a, "--height") == 0) {
-			if (parse_long(a, v, 1, 16384, &x))
-				return -1;
-			o->height = (int)x;
-		} else if (strcmp(a, "--mode") == 0) {
-			if (strcmp(v, "dl") == 0) {
-				o->mode = MODE_DL;
-			} else if (strcmp(v, "vbo") == 0) {
-				o->mode = MODE_VBO;
-			} else {
-				fprintf(stderr, "floor: --mode is dl or vbo, "
-						"not '%s'\n", v);
-				return -1;
-			}
-		} else if (strcmp(a, "--colour") == 0) {
-			if (strcmp(v, "material") == 0) {
-				o->colormaterial = 0;
-			} else if (strcmp(v, "colormaterial") == 0) {
-				o->colormaterial = 1;
-			} else {
-				fprintf(stderr, "floor: --colour is material or colormaterial, not '%s'\n", v);
-				return -1;
-			}
-		} else if (strcmp(a, "--platform") == 0) {
-			if (strcmp(v, "osmesa") == 0)
-				o->platform = SG_PLATFORM_OSMESA;
-			else if (strcmp(v, "egl") == 0)
-				o->platform = SG_PLATFORM_EGL_SURFACELESS;
-			else if (strncmp(v, "egl-device", 10) == 0 && (!v[10] || v[10] == ':')) {
-				o->platform = SG_PLATFORM_EGL_DEVICE;
-				o->device = v[10] ? atoi(v + 11) : -1;
-			} else if (strcmp(v, "auto") == 0)
-				o->platform = SG_PLATFORM_AUTO;
-			else {
-				fprintf(stderr, "floor: --platform osmesa|egl|egl-device[:N]|auto, not '%s'\n", v);
-				return -1;
-			}
-		} else if (strcmp(a, "--png") == 0) {
-			o->png = v;
-		} else if (strcmp(a, "--start-at") == 0 || strcmp(a, "--seconds") == 0) {
-			char *end;
-			double x = strtod(v, &end);
-			if (*end || !(x > 0)) {
-				fprintf(stderr, "floor: %s wants a positive number of seconds\n", a);
-				return -1;
-			}
-			if (a[2] == 's' && a[3] == 't')
-				o->start_at = x;
-			else
-				o->seconds = x;
-		} else if (strcmp(a, "--tile") == 0) {
-			if (i + 2 >= argc || sscanf(v, "%d", &o->tile_cols) != 1 ||
-			    sscanf(argv[i + 1], "%d", &o->tile_rows) != 1 || sscanf(argv[i + 2], "%d", &o->tile) != 1 ||
-			    o->tile_cols < 1 || o->tile_rows < 1 || o->tile < 0 || o->tile >= o->tile_cols * o->tile_rows) {
-				fprintf(stderr, "floor: --tile COLS ROWS INDEX, INDEX < COLS*ROWS\n");
-				return -1;
-			}
-			optind += 2;
-		} else if (strcmp(a, "--tag") == 0) {
-			if (bj_tag_add(o->tags, &o->ntags, v)) {
-				fprintf(stderr, "floor: --tag KEY=VALUE, at most %d\n", BJ_MAX_TAGS);
-				return -1;
-			}
-		}
+		if (parse_one(c, longs[li].name, optarg, argc, argv, optind - 1, o))
+			return -1;
 	}
 	if (optind < argc) {
 		fprintf(stderr, "floor: unexpected argument %s\n", argv[optind]);

@@ -19,7 +19,7 @@
 #ifndef SGI_CHANGESET_H
 #define SGI_CHANGESET_H
 
-#define CS_MAGIC 0x53474353u /* "SGCS" */
+#define SGI_CS_MAGIC 0x53474353u /* "SGCS" */
 
 enum { REF_NONE = 0, REF_SAME = 1, REF_INLINE = 2, REF_DIFF = 3 };
 

@@ -128,7 +128,7 @@ static void cs_begin(struct sgi_cs *cs, int committed)
 {
 	sgi_cs_free(cs);
 	cs->committed = committed;
-	put_u32(cs, CS_MAGIC);
+	put_u32(cs, SGI_CS_MAGIC);
 	put_u32(cs, (uint32_t)committed);
 	put_u32(cs, 0);
 }

@@ -290,7 +290,7 @@ struct sgi_tex_ver {
 	struct sgi_blob *owners; /* ids of prims using it (bounds-free, for destroy) */
 };
 
-/* Downcasts from a version to its kind's struct. */
+/* nprim's value when the prims are in the list only (more than one). */
 #define SGI_NODE_PRIMS_OUT 0xff
 
 /* The node's prim ids: the sealed copy when there is one (a leaf's single
@@ -312,12 +312,13 @@ static inline const uint32_t *sgi_node_prims(const struct sgi_node_ver *n, uint3
 	return sgi_ids_leaf(n->prims);
 }
 
+/* Downcasts from a version to its kind's struct. */
 #define SGI_NODE(v) ((struct sgi_node_ver *)(v))
 #define SGI_PRIM(v) ((struct sgi_prim_ver *)(v))
 #define SGI_TEX(v) ((struct sgi_tex_ver *)(v))
 #define SGI_CNODE(v) ((const struct sgi_node_ver *)(v))
-#define CPRIM(v) ((const struct sgi_prim_ver *)(v))
-#define CTEX(v) ((const struct sgi_tex_ver *)(v))
+#define SGI_CPRIM(v) ((const struct sgi_prim_ver *)(v))
+#define SGI_CTEX(v) ((const struct sgi_tex_ver *)(v))
 
 /* ---------------------------------------------------------- slots/pools */
 #define SGI_NIL UINT32_MAX

@@ -60,7 +60,11 @@ static void life_end(void *p)
 	sgi_life_unref(l);
 }
 
-static void life_init(void) { pthread_key_create(&life_key, life_end); }
+/* Without a key (the process ran out of them) no thread gets a life, and
+ * locking answers SG_ENOMEM: a key never made must not be used, since an
+ * unset pthread_key_t may name another library's key. */
+static int life_key_ok;
+static void life_init(void) { life_key_ok = pthread_key_create(&life_key, life_end) == 0; }
 
 struct sgi_life *sgi_self_life(void)
 {
@@ -68,7 +72,7 @@ struct sgi_life *sgi_self_life(void)
 	if (my_life)
 		return my_life;
 	pthread_once(&life_once, life_init);
-	if (!(l = sgi_malloc(sizeof *l)))
+	if (!life_key_ok || !(l = sgi_malloc(sizeof *l)))
 		return NULL;
 	atomic_init(&l->alive, 1);
 	atomic_init(&l->refs, 1); /* the thread's own */

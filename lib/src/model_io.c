@@ -334,7 +334,7 @@ static sg_status scan_gltf(const struct mio *io, const struct mio_file *f, struc
 		}
 		p--;
 	}
-	c->other = sat_add(c->other, bytes / MIO_VERTEX_BYTES + 1);
+	c->other = sat_add(c->other, bytes / SGI_MIO_VERTEX_BYTES + 1);
 	return SG_OK;
 }
 
@@ -347,7 +347,7 @@ sg_status mio_check_counts(const struct mio *io, uint64_t vertices, uint64_t fac
 	if (faces > io->lim.faces)
 		return sgi_err(SG_EIO, "sg_model_load: %s %llu faces, over limit faces %llu", what,
 		              (unsigned long long)faces, (unsigned long long)io->lim.faces);
-	mem = sat_add(io->bytes, sat_add(sat_mul(vertices, MIO_VERTEX_BYTES), sat_mul(faces, MIO_FACE_BYTES)));
+	mem = sat_add(io->bytes, sat_add(sat_mul(vertices, SGI_MIO_VERTEX_BYTES), sat_mul(faces, SGI_MIO_FACE_BYTES)));
 	if (mem > io->lim.memory)
 		return sgi_err(SG_ENOMEM, "sg_model_load: %s would need about %llu bytes, over limit memory %llu", what,
 		              (unsigned long long)mem, (unsigned long long)io->lim.memory);

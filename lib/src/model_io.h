@@ -19,8 +19,8 @@
 /* Estimated bytes per vertex and per face of one load, all copies
  * together: Assimp's mesh and its post-processing (join, smooth normals,
  * pre-transform), the library's copies and the primitives' arrays. */
-#define MIO_VERTEX_BYTES 128u
-#define MIO_FACE_BYTES 64u
+#define SGI_MIO_VERTEX_BYTES 128u
+#define SGI_MIO_FACE_BYTES 64u
 
 struct mesh { /* one triangle mesh, as Assimp gave it, then with its levels */
 	float *pos, *nrm; /* nv * 3 */

@@ -223,7 +223,7 @@ static sg_status do_prim_rel(struct sgi_txn *tx, sg_node n, sg_prim p, int add)
 	if ((st = sgi_w_check(tx, SGI_K_NODE, n.id, fn, &ni)) || (st = sgi_w_check(tx, SGI_K_PRIM, p.id, fn, &pi)) ||
 	    (st = sgi_w_lockcheck(tx, ni, fn)))
 		return st;
-	has = rel_find(SGI_CNODE(sgi_w_peek(tx, SGI_K_NODE, ni))->prims, pi, CPRIM(sgi_w_peek(tx, SGI_K_PRIM, pi))->owners,
+	has = rel_find(SGI_CNODE(sgi_w_peek(tx, SGI_K_NODE, ni))->prims, pi, SGI_CPRIM(sgi_w_peek(tx, SGI_K_PRIM, pi))->owners,
 	               ni, &key);
 	if (add && has)
 		return sgi_err(SG_EEXIST, "%s: node already holds this primitive", fn);

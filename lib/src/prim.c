@@ -18,7 +18,7 @@ static const char *const attr_name[SG_ATTR_COUNT] = {"positions", "normals", "co
  * subtree lock over any owner forbids changing it. */
 static sg_status owners_check(struct sgi_txn *tx, uint32_t idx, const char *fn)
 {
-	const struct sgi_ids *o = CPRIM(sgi_w_peek(tx, SGI_K_PRIM, idx))->owners;
+	const struct sgi_ids *o = SGI_CPRIM(sgi_w_peek(tx, SGI_K_PRIM, idx))->owners;
 	sg_status st;
 	SGI_IDS_EACH(o, x, {
 		if ((st = sgi_w_subcheck(tx, x, fn)))
@@ -76,7 +76,7 @@ static sg_status do_destroy(struct sgi_txn *tx, sg_prim p)
 	sg_status st = SG_OK;
 	if ((st = sgi_w_check(tx, SGI_K_PRIM, p.id, fn, &idx)))
 		return st;
-	owners = sgi_ids_ref(CPRIM(sgi_w_peek(tx, SGI_K_PRIM, idx))->owners);
+	owners = sgi_ids_ref(SGI_CPRIM(sgi_w_peek(tx, SGI_K_PRIM, idx))->owners);
 	c = sgi_ids_count(owners);
 	SGI_IDS_EACH(owners, o, {
 		if (!st)
@@ -212,7 +212,7 @@ static sg_status do_edit_array(struct sgi_txn *tx, sg_prim p, sg_attrib a, uint3
 	sg_status st;
 	if ((st = sgi_w_check(tx, SGI_K_PRIM, p.id, fn, &idx)) || (st = owners_check(tx, idx, fn)))
 		return st;
-	cur = CPRIM(sgi_w_peek(tx, SGI_K_PRIM, idx))->a[a];
+	cur = SGI_CPRIM(sgi_w_peek(tx, SGI_K_PRIM, idx))->a[a];
 	if (!cur)
 		return sgi_err(SG_ENOENT, "%s: primitive has no %s", fn, attr_name[a]);
 	if (first > cur->count || count > cur->count - first)
@@ -267,7 +267,7 @@ sg_status sg_prim_set_texture(sg_scene *s, sg_prim p, sg_texture t) { SGI_WRITER
 		if (st_)                                                    \
 			return st_;                                         \
 		if (!(st_ = sgi_r_get(&rd, SGI_K_PRIM, (p).id, (fn), &v_))) { \
-			const struct sgi_prim_ver *pv = CPRIM(v_);           \
+			const struct sgi_prim_ver *pv = SGI_CPRIM(v_);           \
 			__VA_ARGS__;                                        \
 		}                                                           \
 		sgi_r_leave(&rd);                                            \

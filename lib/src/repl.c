@@ -330,7 +330,7 @@ static sg_status scan(sg_scene *s, const unsigned char *buf, size_t len, uint32_
 	struct rec x;
 	uint32_t i;
 	sg_status st = SG_OK;
-	if (get_u32(&r) != CS_MAGIC)
+	if (get_u32(&r) != SGI_CS_MAGIC)
 		return malformed("bad magic");
 	*committed = get_u32(&r);
 	*nrec = get_u32(&r);

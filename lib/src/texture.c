@@ -151,7 +151,7 @@ sg_status sg_texture_set_params(sg_scene *s, sg_texture t, const sg_texture_para
 		if (st_)                                                    \
 			return st_;                                         \
 		if (!(st_ = sgi_r_get(&rd, SGI_K_TEX, (t).id, (fn), &v_))) {  \
-			const struct sgi_tex_ver *tv = CTEX(v_);             \
+			const struct sgi_tex_ver *tv = SGI_CTEX(v_);             \
 			__VA_ARGS__;                                        \
 		}                                                           \
 		sgi_r_leave(&rd);                                            \

@@ -340,7 +340,7 @@ static void child_box(void *arg, uint32_t idx, struct sgi_box *acc)
 static void node_box(struct sgi_txn *tx, const struct sgi_node_ver *n, struct sgi_box *out)
 {
 	sgi_box_empty(out);
-	SGI_IDS_EACH(n->prims, x, sgi_box_add_box(out, &CPRIM(sgi_w_peek(tx, SGI_K_PRIM, x))->box));
+	SGI_IDS_EACH(n->prims, x, sgi_box_add_box(out, &SGI_CPRIM(sgi_w_peek(tx, SGI_K_PRIM, x))->box));
 	if (n->children) {
 		const struct sgi_box *cb;
 		sgi_ids_fix(n->children, child_box, tx);
@@ -439,7 +439,7 @@ static sg_status propagate_bounds(struct sgi_txn *tx)
 			if ((sl->flags & SGI_CH_XFORM) && wl_push_parents(&w, tx, n->parents))
 				goto nomem;
 		} else if (tx->t[i].kind == SGI_K_PRIM && (sl->flags & SGI_CH_BOUNDS) && !v->dead) {
-			if (wl_push_ids(&w, tx, CPRIM(v)->owners))
+			if (wl_push_ids(&w, tx, SGI_CPRIM(v)->owners))
 				goto nomem;
 		}
 	}

@@ -299,7 +299,7 @@ static const struct sgi_tex_ver *prim_tex(struct vctx *v, const struct sgi_prim_
 	if (!pv->tex)
 		return NULL;
 	tv = sgi_read_ver(v->s, SGI_K_TEX, pv->tex - 1, v->snap);
-	return tv && !tv->dead && tv->gen == pv->tex_gen ? CTEX(tv) : NULL;
+	return tv && !tv->dead && tv->gen == pv->tex_gen ? SGI_CTEX(tv) : NULL;
 }
 
 /* The opacity of props (index), with pend's over them if pend. */
@@ -565,7 +565,7 @@ static int visit_leaf(struct vctx *v, uint32_t idx, struct level *parent, int de
 	pver = sgi_read_ver(v->s, SGI_K_PRIM, n->prim0, v->snap);
 	if (!pver || pver->dead)
 		return 1;
-	pv = CPRIM(pver);
+	pv = SGI_CPRIM(pver);
 	if (!pv->a[SG_ATTR_POSITION])
 		return 1;
 	if ((m = level_matrix(v, parent, 0)) == UINT32_MAX)
@@ -582,10 +582,10 @@ static void visit_prim(struct vctx *v, struct level *lv, const struct sgi_node_v
 	if (!pv || pv->dead)
 		return;
 	if (!v->picking) {
-		emit_prim(v, lv, pi, CPRIM(pv), overlay);
+		emit_prim(v, lv, pi, SGI_CPRIM(pv), overlay);
 	} else if (lv->cam && !overlay) {
 		struct sgi_view_prim vp = {(const float *)lv->model, (const float *)lv->cam->pv, idx, n->v.gen, pi,
-		                          CPRIM(pv)};
+		                          SGI_CPRIM(pv)};
 		v->sink->prim(v->sink, &vp);
 	}
 }
