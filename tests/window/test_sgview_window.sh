@@ -28,7 +28,18 @@ bad() { echo "FAIL $1"; fail=$((fail + 1)); }
 cat >"$tmp/session.sh" <<'SESSION'
 set -u
 v=$1 model=$2 d=$3
-shot() { sleep 1.2; xwd -root -silent >"$d/$1.xwd"; }
+# shot NAME [LINE]: waits (15 s at most) until sgview has said LINE, which
+# it flushes only after the frame that followed the event was shown, then
+# lets the X server draw it.  A fixed wait alone lost the race on a loaded
+# machine: the key was handled after the screenshot.
+shot() {
+	local n=0
+	if [ -n "${2:-}" ]; then
+		while ! grep -q "$2" "$d/out" && [ $n -lt 150 ]; do sleep 0.1; n=$((n + 1)); done
+	fi
+	sleep 1.2
+	xwd -root -silent >"$d/$1.xwd"
+}
 "$v" --window --size 320x240 --frames 20000 -q "$model" >"$d/out" 2>"$d/err" &
 pid=$!
 wid=$(timeout 20 xdotool search --sync --name '^sgview$' | head -1)
@@ -36,15 +47,15 @@ wid=$(timeout 20 xdotool search --sync --name '^sgview$' | head -1)
 xdotool windowfocus --sync "$wid"
 shot a                                   # mono, overlay on
 xdotool mousemove --window "$wid" 160 120 click 4 click 4 click 4 click 4
-shot b                                   # zoomed in
+shot b "zoom 0.66"                       # zoomed in
 xdotool key s
-shot c                                   # anaglyph
+shot c "key s: stereo anaglyph"          # anaglyph
 xdotool mousemove --window "$wid" 160 120 mousedown 1 mousemove --window "$wid" 220 120 mouseup 1
-shot d                                   # orbited
+shot d "view azimuth -30"                # orbited
 xdotool key o
-shot e                                   # overlay off
+shot e "key o: overlay off"              # overlay off
 xdotool key m
-shot f                                   # next mode
+shot f "key m: mode parallel"            # next mode
 xdotool key q
 wait $pid
 echo $? >"$d/rc"
