@@ -124,6 +124,20 @@ static int put_body(struct sgi_cs *cs, const struct sgi_ver *v, const struct sgi
 	return r;
 }
 
+/* A record's head (changeset.h): kind, created, dead, a pad byte, the
+ * slot's index, its generation now, its flags. */
+static void put_head(struct sgi_cs *cs, uint8_t kind, uint8_t created, uint8_t dead, uint32_t idx,
+                     struct sgi_slot *sl, uint32_t flags)
+{
+	put_u8(cs, kind);
+	put_u8(cs, created);
+	put_u8(cs, dead);
+	put_u8(cs, 0);
+	put_u32(cs, idx);
+	put_u32(cs, atomic_load_explicit(&sl->gen, memory_order_relaxed));
+	put_u32(cs, flags);
+}
+
 static void cs_begin(struct sgi_cs *cs, int committed)
 {
 	sgi_cs_free(cs);
@@ -153,13 +167,7 @@ int sgi_cs_encode_commit(struct sgi_txn *tx, struct sgi_cs *cs)
 			                                   memory_order_relaxed);
 		if (!v)
 			continue;
-		put_u8(cs, tx->t[i].kind);
-		put_u8(cs, sl->created);
-		put_u8(cs, v->dead);
-		put_u8(cs, 0);
-		put_u32(cs, tx->t[i].idx);
-		put_u32(cs, atomic_load_explicit(&sl->gen, memory_order_relaxed));
-		put_u32(cs, sl->flags);
+		put_head(cs, tx->t[i].kind, sl->created, v->dead, tx->t[i].idx, sl, sl->flags);
 		if (!v->dead)
 			put_body(cs, v, cur);
 		n++;
@@ -180,13 +188,7 @@ void sgi_cs_encode_abort(struct sgi_txn *tx, struct sgi_cs *cs)
 		struct sgi_slot *sl = sgi_pool_slot(&tx->s->pools[tx->t[i].kind], tx->t[i].idx);
 		if (!sl->created)
 			continue;
-		put_u8(cs, tx->t[i].kind);
-		put_u8(cs, 1);
-		put_u8(cs, 1);
-		put_u8(cs, 0);
-		put_u32(cs, tx->t[i].idx);
-		put_u32(cs, atomic_load_explicit(&sl->gen, memory_order_relaxed));
-		put_u32(cs, 0);
+		put_head(cs, tx->t[i].kind, 1, 1, tx->t[i].idx, sl, 0);
 		n++;
 	}
 	cs_count(cs, n);
