@@ -176,7 +176,11 @@ static void test_bad_files_create_nothing(void **st)
 		assert_int_equal(sg_model_load(scene, NULL, NULL, &n, NULL), SG_EINVAL);
 		assert_int_equal(sg_model_load(NULL, src[0], NULL, &n, NULL), SG_EINVAL);
 	}
-	rmdir(dir);
+	snprintf(path, sizeof path, "%s/empty.obj", dir);
+	unlink(path);
+	snprintf(path, sizeof path, "%s/garbage.stl", dir);
+	unlink(path);
+	assert_int_equal(rmdir(dir), 0);
 	/* The pure failures, once more, counted: they create nothing. */
 	counts(&before);
 	assert_int_equal(sg_model_load(scene, "/nonexistent/model.obj", NULL, &n, NULL), SG_EIO);
@@ -244,7 +248,7 @@ static void test_not_regular_files(void **st)
 	unlink(sock);
 	unlink(fifo);
 	unlink(gltf);
-	rmdir(dir);
+	assert_int_equal(rmdir(dir), 0);
 }
 
 /* Declared counts over the limits, by format: refused before Assimp
@@ -327,7 +331,7 @@ static void test_declared_counts_bounded(void **st)
 	}
 	counts(&after);
 	assert_int_equal(before, after);
-	rmdir(dir);
+	assert_int_equal(rmdir(dir), 0);
 }
 
 /* Assimp 5.2.5 aborts on its own assertion for this PLY (found by
@@ -348,7 +352,7 @@ static void test_assimp_failures_contained(void **st)
 	write_file(path, stl, strlen(stl));
 	assert_int_equal(sg_model_load(scene, path, NULL, &n, NULL), SG_EIO);
 	unlink(path);
-	rmdir(dir);
+	assert_int_equal(rmdir(dir), 0);
 	counts(&after);
 	assert_int_equal(before, after);
 	/* The importer's process does not stay behind. */
@@ -389,7 +393,7 @@ static void test_large_model_loads(void **st)
 	OK(sg_model_load(scene, path, NULL, &n, &inf));
 	assert_int_equal(inf.triangles, 2 * (G - 1) * (G - 1));
 	unlink(path);
-	rmdir(dir);
+	assert_int_equal(rmdir(dir), 0);
 }
 
 /* Normalising must give finite, non-zero state: coordinates of +-3e38
@@ -427,7 +431,7 @@ static void test_normalise_extremes(void **st)
 	unlink(path);
 	snprintf(path, sizeof path, "%s/huge.obj", dir);
 	unlink(path);
-	rmdir(dir);
+	assert_int_equal(rmdir(dir), 0);
 }
 
 int main(void)
