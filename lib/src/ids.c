@@ -46,7 +46,7 @@
 #define IDS_LEAF 32
 #define IDS_INNER 32
 
-struct ebox { float min[3], max[3]; }; /* an entry's box; min > max: empty */
+struct ebox { float min[3], max[3]; }; /* an entry's box; empty: as sgi_box_empty */
 
 /* Offsets from data (byte 12 of a node, which malloc aligns to 16). */
 #define IDS_HDR offsetof(struct sgi_ids, data)
@@ -141,6 +141,21 @@ static void mark(struct sgi_ids *t, uint32_t i)
 		*dirty(t) |= (uint64_t)1 << i;
 }
 
+/*
+ * Copying or freeing an inner node writes the count of each of its up to
+ * 32 subtrees, each in its own allocation.  In a list of 100k those are
+ * cold (3,125 leaves of a children list are 4 MB), and one locked add
+ * waits for its line before the next starts: 32 misses in a row were most
+ * of what a commit that moves one child of such a group adds to one of a
+ * group of 100.  Asking for all the lines first lets the misses overlap.
+ */
+static void prefetch_kids(const struct sgi_ids *t)
+{
+	uint32_t j;
+	for (j = 0; j < t->n; j++)
+		__builtin_prefetch(kids(t)[j], 1, 3);
+}
+
 struct sgi_ids *sgi_ids_ref(const struct sgi_ids *t)
 {
 	/* Relaxed: the caller holds a reference, so t cannot die. */
@@ -155,9 +170,11 @@ void sgi_ids_unref(struct sgi_ids *t)
 	/* acq_rel: the last holder sees every other holder's reads done. */
 	if (!t || atomic_fetch_sub_explicit(&t->refs, 1, memory_order_acq_rel) != 1)
 		return;
-	if (t->level)
+	if (t->level) {
+		prefetch_kids(t);
 		for (i = 0; i < t->n; i++)
 			sgi_ids_unref(kids(t)[i]);
+	}
 	sgi_free(t);
 }
 
@@ -169,6 +186,7 @@ static struct sgi_ids *inner_with(const struct sgi_ids *t, uint32_t i, struct sg
 	uint32_t j, m = t->n;
 	if (!c)
 		return NULL;
+	prefetch_kids(t);
 	for (j = 0; j < m && j < n; j++) {
 		kids(c)[j] = j == i ? k : sgi_ids_ref(kids(t)[j]);
 		keys(c)[j] = ckeys(t)[j];
@@ -448,6 +466,7 @@ static int edit(const struct sgi_ids *t, uint64_t key, int remove, struct sgi_id
 		return 0;
 	} else if ((c = node_new(t->level, n - 1, boxed_of(t)))) {
 		uint32_t j, o = 0;
+		prefetch_kids(t);
 		for (j = 0; j < n; j++) {
 			if (j == i)
 				continue;
@@ -570,6 +589,32 @@ uint32_t sgi_ids_at(const struct sgi_ids *t, uint32_t i)
 uint64_t sgi_ids_last_key(const struct sgi_ids *t) { return t ? ckeys(t)[t->n - 1] : 0; }
 
 /* --------------------------------------------------------------- boxes */
+/* The union of n entry boxes into u, one min/max pass over the array: the
+ * box pass sums every entry of each node it sums again, and two calls of
+ * sgi_box_add_point per entry were half of the instructions of a commit
+ * that moves one child of a group of 100k (callgrind).  An entry has
+ * min <= max on every axis, or is empty with min FLT_MAX and max -FLT_MAX
+ * (what sgi_box_empty leaves), which no min or max picks: the same floats
+ * as adding both corners of every non-empty entry, without a branch. */
+static void ebox_union(const struct ebox *e, uint32_t n, struct sgi_box *u)
+{
+	float lo[3], hi[3];
+	uint32_t i;
+	int a;
+	memcpy(lo, u->min, sizeof lo);
+	memcpy(hi, u->max, sizeof hi);
+	for (i = 0; i < n; i++)
+		for (a = 0; a < 3; a++) {
+			lo[a] = e[i].min[a] < lo[a] ? e[i].min[a] : lo[a];
+			hi[a] = e[i].max[a] > hi[a] ? e[i].max[a] : hi[a];
+		}
+	if (lo[0] <= hi[0]) {
+		memcpy(u->min, lo, sizeof lo);
+		memcpy(u->max, hi, sizeof hi);
+		u->empty = 0;
+	}
+}
+
 void sgi_ids_fix(struct sgi_ids *t, sgi_ids_box_fn fn, void *arg)
 {
 	struct sgi_box *u;
@@ -585,10 +630,10 @@ void sgi_ids_fix(struct sgi_ids *t, sgi_ids_box_fn fn, void *arg)
 		/* Only the entries added or touched are summed again: a
 		 * leaf costs one child's transform, an inner node one
 		 * subtree's pass, whatever the list's length. */
-		uint64_t m = *dirty(t);
-		for (i = 0; i < t->n; i++) {
-			struct ebox *e = &eboxes(t)[i];
-			if (m >> i & 1) {
+		uint64_t m = *dirty(t) & all_bits(t->n);
+		for (; m; m &= m - 1) {
+			struct ebox *e = &eboxes(t)[i = (uint32_t)__builtin_ctzll(m)];
+			{
 				struct sgi_box b;
 				if (t->level) {
 					sgi_ids_fix(kids(t)[i], fn, arg);
@@ -599,14 +644,9 @@ void sgi_ids_fix(struct sgi_ids *t, sgi_ids_box_fn fn, void *arg)
 				}
 				memcpy(e->min, b.min, sizeof e->min);
 				memcpy(e->max, b.max, sizeof e->max);
-				if (b.empty)
-					e->min[0] = 1, e->max[0] = 0;
-			}
-			if (e->min[0] <= e->max[0]) {
-				sgi_box_add_point(u, e->min);
-				sgi_box_add_point(u, e->max);
 			}
 		}
+		ebox_union(eboxes(t), t->n, u);
 		*dirty(t) = 0;
 	}
 	t->flags &= (uint8_t)~SGI_IDS_STALE;
