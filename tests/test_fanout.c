@@ -347,6 +347,108 @@ static void test_faults_on_huge_lists(void **state)
 	fan_free(&f);
 }
 
+/*
+ * Appends in one transaction write in place into the right edge that the
+ * first one copied (ids.c, "In place").  An abort leaves the group as the
+ * last commit made it; an append that fails — at each of its allocations
+ * in turn, a new leaf and a new inner node for full ones included, over
+ * more than an inner node's 1,024 entries — leaves the transaction's own
+ * list as it was (count and last child), and the commit of what succeeded
+ * is exact.  The same for a primitive's users.
+ */
+#define APPENDS 1100
+
+/* The group's child count and the parents of the child being added: a
+ * failed append that wrote in place would show in the count. */
+static void counts(sg_scene *s, sg_node g, sg_node x, size_t *nc, size_t *np)
+{
+	sg_node par[2];
+	OK(sg_node_get_children(s, g, NULL, 0, nc));
+	OK(sg_node_get_parents(s, x, par, 2, np));
+}
+
+static void test_appends_in_one_txn(void **state)
+{
+	sg_scene *s = *state;
+	sg_node g, *kid = malloc(APPENDS * sizeof *kid);
+	sg_prim q = quad(s, 0.5f), p;
+	struct fan f = {0};
+	size_t cap = K + APPENDS + 1, i;
+	uint64_t d0;
+	assert_non_null(kid);
+	OK(sg_node_create(s, &g));
+	build_fan(s, g, q, &f, K);
+	d0 = fan_digest(s, g, cap);
+	OK(sg_txn_begin(s));
+	for (i = 0; i < 100; i++) {
+		float t[3] = {-5, (float)i, 0};
+		OK(sg_node_add_child(s, g, child_at(s, q, t)));
+	}
+	OK(sg_txn_abort(s));
+	assert_true(fan_digest(s, g, cap) == d0);
+	check_fan(s, g, &f, 0.5f);
+
+	OK(sg_txn_begin(s));
+	for (i = 0; i < APPENDS; i++) {
+		float t[3] = {(float)(i % COLS), -3, 0};
+		kid[i] = child_at(s, q, t);
+		fan_push(&f, kid[i], t);
+	}
+	for (i = 0; i < APPENDS; i++) {
+		size_t c0, c1, np;
+		long n;
+		counts(s, g, kid[i], &c0, &np);
+		for (n = 0;; n++) {
+			sg_status st;
+			sgi_fault_fail_after(n);
+			st = sg_node_add_child(s, g, kid[i]);
+			sgi_fault_fail_after(-1);
+			if (st == SG_OK)
+				break;
+			assert_int_equal(st, SG_ENOMEM);
+			counts(s, g, kid[i], &c1, &np);
+			if (c1 != c0 || np)
+				fail_msg("append %zu failed at allocation %ld and changed the lists", i, n);
+			assert_true(n < 100);
+		}
+	}
+	OK(sg_txn_commit(s));
+	check_links(s, g, &f, 0.5f);
+
+	/* The fan-in: the new children take a new primitive p, in one
+	 * transaction, under faults. */
+	OK(sg_prim_create(s, SG_QUADS, &p));
+	OK(sg_txn_begin(s));
+	for (i = 0; i < APPENDS; i++) {
+		size_t np;
+		sg_prim got[2];
+		long n;
+		for (n = 0;; n++) {
+			sg_status st;
+			sgi_fault_fail_after(n);
+			st = sg_node_add_prim(s, kid[i], p);
+			sgi_fault_fail_after(-1);
+			if (st == SG_OK)
+				break;
+			assert_int_equal(st, SG_ENOMEM);
+			assert_true(n < 100);
+			OK(sg_node_get_prims(s, kid[i], got, 2, &np));
+			assert_int_equal(np, 1);
+		}
+	}
+	OK(sg_txn_commit(s));
+	for (i = 0; i < APPENDS; i++) {
+		size_t np;
+		sg_prim got[3];
+		OK(sg_node_get_prims(s, kid[i], got, 3, &np));
+		assert_int_equal(np, 2);
+		assert_true(got[1].id == p.id);
+	}
+	OK(sg_prim_destroy(s, p));
+	free(kid);
+	fan_free(&f);
+}
+
 /* ---------------------------------------------------- readers, writers */
 struct rw { sg_scene *s; sg_node g; sg_prim q; _Atomic int stop; _Atomic long frames; };
 
@@ -362,15 +464,21 @@ static void *writer(void *a)
 	long count = K;
 	while (!atomic_load(&w->stop)) {
 		TOK(sg_txn_begin(w->s));
-		if (n < 256 && (n == 0 || sgt_rand_below(&seed, 2))) {
-			float t[3] = {(float)sgt_rand_below(&seed, COLS), -2, 0};
-			sg_node c;
-			TOK(sg_node_create(w->s, &c));
-			TOK(sg_node_set_translate(w->s, c, t));
-			TOK(sg_node_add_prim(w->s, c, w->q));
-			TOK(sg_node_add_child(w->s, w->g, c));
-			mine[n++] = c;
-			count++;
+		if (n <= 256 - 3 && (n == 0 || sgt_rand_below(&seed, 2))) {
+			/* Up to three: the second and third append in place to
+			 * the path the first copied (ids.c), next to readers of
+			 * the version that shares the rest of it. */
+			uint32_t m = 1 + sgt_rand_below(&seed, 3), j;
+			for (j = 0; j < m; j++) {
+				float t[3] = {(float)sgt_rand_below(&seed, COLS), -2, 0};
+				sg_node c;
+				TOK(sg_node_create(w->s, &c));
+				TOK(sg_node_set_translate(w->s, c, t));
+				TOK(sg_node_add_prim(w->s, c, w->q));
+				TOK(sg_node_add_child(w->s, w->g, c));
+				mine[n++] = c;
+				count++;
+			}
 		} else {
 			uint32_t i = sgt_rand_below(&seed, (uint32_t)n);
 			TOK(sg_node_remove_child(w->s, w->g, mine[i]));
@@ -549,6 +657,7 @@ int main(void)
 		cmocka_unit_test_setup_teardown(test_fan_out, sgt_setup_scene, sgt_teardown_scene),
 		cmocka_unit_test_setup_teardown(test_fan_in, sgt_setup_scene, sgt_teardown_scene),
 		cmocka_unit_test_setup_teardown(test_faults_on_huge_lists, sgt_setup_scene, sgt_teardown_scene),
+		cmocka_unit_test_setup_teardown(test_appends_in_one_txn, sgt_setup_scene, sgt_teardown_scene),
 		cmocka_unit_test_setup_teardown(test_readers_see_one_snapshot, sgt_setup_scene, sgt_teardown_scene),
 		cmocka_unit_test_setup_teardown(test_frames_see_one_snapshot, sgt_setup_scene, sgt_teardown_scene),
 	};

@@ -20,12 +20,15 @@
  *
  * Reclamation invariant (the argument that old versions stay readable):
  *   1. A node is immutable once it is reachable from a published version.
- *      Operations only write nodes they allocated in the same call, and the
- *      box pass (sgi_ids_fix) only writes boxed nodes still marked stale,
- *      which are exactly the ones made by the open transaction: the commit
- *      sums every children list it changed before it publishes (txn.c's
- *      propagate_bounds pushes each node whose list differs from its
- *      head's).  Other lists have no boxes; their stale mark is never read.
+ *      Operations write nodes they allocated in the same call, or (push,
+ *      mark: "In place" below) nodes that the writable list they are given
+ *      alone holds, a count of 1 on each from its root, which no published
+ *      version can reach; and the box pass (sgi_ids_fix) only writes boxed
+ *      nodes still marked stale, which are exactly ones made by the open
+ *      transaction: the commit sums every children list it changed before
+ *      it publishes (txn.c's propagate_bounds pushes each node whose list
+ *      differs from its head's).  Other lists have no boxes; their stale
+ *      mark is never read.
  *   2. refs counts the versions and inner nodes that point at a node.
  *      Sharing a subtree takes a reference; a node is freed when the last
  *      holder goes, and then drops its subtrees' references.
@@ -53,10 +56,17 @@ struct ebox { float min[3], max[3]; }; /* an entry's box; empty: as sgi_box_empt
 static size_t leaf_keys_off(uint32_t n) { return ((IDS_HDR + (size_t)n * 4 + 7) & ~(size_t)7) - IDS_HDR; }
 #define IDS_KIDS_OFF (((IDS_HDR + 7) & ~(size_t)7) - IDS_HDR)
 
+/* Entries a node has room for: its count, or all of a node's (a roomy
+ * node, on the right edge of a long list, see "In place" below). */
+static uint32_t room(const struct sgi_ids *t)
+{
+	return t->flags & SGI_IDS_ROOMY ? (t->level ? IDS_INNER : IDS_LEAF) : t->n;
+}
+
 static uint64_t *keys(struct sgi_ids *t)
 {
-	return (uint64_t *)(t->data + (t->level ? IDS_KIDS_OFF + (size_t)t->n * sizeof(struct sgi_ids *)
-	                                        : leaf_keys_off(t->n)));
+	return (uint64_t *)(t->data + (t->level ? IDS_KIDS_OFF + (size_t)room(t) * sizeof(struct sgi_ids *)
+	                                        : leaf_keys_off(room(t))));
 }
 static const uint64_t *ckeys(const struct sgi_ids *t) { return keys((struct sgi_ids *)t); }
 static uint32_t *ids(struct sgi_ids *t) { return (uint32_t *)t->data; }
@@ -73,30 +83,32 @@ static struct sgi_ids **kids(const struct sgi_ids *t) { return (struct sgi_ids *
  */
 #define IDS_SMALL 8
 static int boxed(const struct sgi_ids *t) { return (t->flags & SGI_IDS_BOXED) != 0; }
-static int eboxed(const struct sgi_ids *t) { return boxed(t) && (t->level || t->n > IDS_SMALL); }
-static struct sgi_box *bbox(const struct sgi_ids *t) { return (struct sgi_box *)(ckeys(t) + t->n); }
+static int eboxed(const struct sgi_ids *t) { return boxed(t) && (t->level || room(t) > IDS_SMALL); }
+static struct sgi_box *bbox(const struct sgi_ids *t) { return (struct sgi_box *)(ckeys(t) + room(t)); }
 static struct ebox *eboxes(const struct sgi_ids *t) { return (struct ebox *)(bbox(t) + 1); }
 static uint64_t *dirty(const struct sgi_ids *t)
 {
-	uintptr_t p = (uintptr_t)(eboxes(t) + t->n);
+	uintptr_t p = (uintptr_t)(eboxes(t) + room(t));
 	return (uint64_t *)((p + 7) & ~(uintptr_t)7);
 }
 static uint64_t all_bits(uint32_t n) { return n < 64 ? ((uint64_t)1 << n) - 1 : ~(uint64_t)0; }
 
-static struct sgi_ids *node_new(uint8_t level, uint32_t n, uint8_t box)
+/* A node of n entries, with room for all a node may have if roomy. */
+static struct sgi_ids *node_alloc(uint8_t level, uint32_t n, uint8_t box, int roomy)
 {
-	size_t bytes = IDS_HDR + (level ? IDS_KIDS_OFF + (size_t)n * (sizeof(struct sgi_ids *) + 8)
-	                                : leaf_keys_off(n) + (size_t)n * 8);
+	uint32_t r = roomy ? (level ? IDS_INNER : IDS_LEAF) : n;
+	size_t bytes = IDS_HDR + (level ? IDS_KIDS_OFF + (size_t)r * (sizeof(struct sgi_ids *) + 8)
+	                                : leaf_keys_off(r) + (size_t)r * 8);
 	struct sgi_ids *t;
 	if (box)
 		bytes += sizeof(struct sgi_box);
-	if (box && (level || n > IDS_SMALL))
-		bytes += (size_t)n * sizeof(struct ebox) + 8 + 8;
+	if (box && (level || r > IDS_SMALL))
+		bytes += (size_t)r * sizeof(struct ebox) + 8 + 8;
 	if (!(t = sgi_malloc(bytes)))
 		return NULL;
 	atomic_init(&t->refs, 1);
 	t->level = level;
-	t->flags = (uint8_t)(SGI_IDS_STALE | (box ? SGI_IDS_BOXED : 0));
+	t->flags = (uint8_t)(SGI_IDS_STALE | (box ? SGI_IDS_BOXED : 0) | (roomy ? SGI_IDS_ROOMY : 0));
 	t->n = (uint16_t)n;
 	t->total = 0;
 	if (box)
@@ -106,9 +118,14 @@ static struct sgi_ids *node_new(uint8_t level, uint32_t n, uint8_t box)
 	return t;
 }
 
+static struct sgi_ids *node_new(uint8_t level, uint32_t n, uint8_t box) { return node_alloc(level, n, box, 0); }
+
 const struct sgi_box *sgi_ids_box(const struct sgi_ids *t) { return t && boxed(t) ? bbox(t) : NULL; }
 
 static uint8_t boxed_of(const struct sgi_ids *t) { return (uint8_t)((t->flags & SGI_IDS_BOXED) != 0); }
+/* A copy keeps its source's room, so that a removal or a box mark on a
+ * long list's right edge leaves appends room to write in place. */
+static int roomy_of(const struct sgi_ids *t) { return (t->flags & SGI_IDS_ROOMY) != 0; }
 
 /* Entries [from, from + c) of src's boxes and dirty bits to [to, ...) of
  * dst's, if dst keeps them (from a small leaf: all to sum again). */
@@ -180,9 +197,9 @@ void sgi_ids_unref(struct sgi_ids *t)
 
 /* An inner node like t with subtree i replaced by k (n kids), or with k
  * appended (n + 1); references taken on the shared subtrees, k's given. */
-static struct sgi_ids *inner_with(const struct sgi_ids *t, uint32_t i, struct sgi_ids *k, uint32_t n)
+static struct sgi_ids *inner_with(const struct sgi_ids *t, uint32_t i, struct sgi_ids *k, uint32_t n, int roomy)
 {
-	struct sgi_ids *c = node_new(t->level, n, boxed_of(t));
+	struct sgi_ids *c = node_alloc(t->level, n, boxed_of(t), roomy);
 	uint32_t j, m = t->n;
 	if (!c)
 		return NULL;
@@ -204,9 +221,9 @@ static struct sgi_ids *inner_with(const struct sgi_ids *t, uint32_t i, struct sg
 }
 
 /* ------------------------------------------------------------- append */
-static struct sgi_ids *leaf_one(uint32_t id, uint64_t key, uint8_t boxed)
+static struct sgi_ids *leaf_one(uint32_t id, uint64_t key, uint8_t boxed, int roomy)
 {
-	struct sgi_ids *c = node_new(0, 1, boxed);
+	struct sgi_ids *c = node_alloc(0, 1, boxed, roomy);
 	if (!c)
 		return NULL;
 	ids(c)[0] = id;
@@ -217,21 +234,23 @@ static struct sgi_ids *leaf_one(uint32_t id, uint64_t key, uint8_t boxed)
 }
 
 /* *out: t's new version (a reference), *split: a new right sibling at t's
- * level when t had no room (then *out is t itself). */
-static int app(const struct sgi_ids *t, uint32_t id, uint64_t key, struct sgi_ids **out, struct sgi_ids **split)
+ * level when t had no room (then *out is t itself).  roomy: the new nodes
+ * get room for in-place appends. */
+static int app(const struct sgi_ids *t, uint32_t id, uint64_t key, int roomy, struct sgi_ids **out,
+               struct sgi_ids **split)
 {
 	struct sgi_ids *k, *s, *c;
 	*split = NULL;
 	if (t->level == 0) {
 		uint32_t n = t->n;
 		if (n == IDS_LEAF) {
-			if (!(c = leaf_one(id, key, boxed_of(t))))
+			if (!(c = leaf_one(id, key, boxed_of(t), roomy)))
 				return -1;
 			*out = sgi_ids_ref(t);
 			*split = c;
 			return 0;
 		}
-		if (!(c = node_new(0, n + 1, boxed_of(t))))
+		if (!(c = node_alloc(0, n + 1, boxed_of(t), roomy)))
 			return -1;
 		leaf_copy(c, 0, t, 0, n);
 		ids(c)[n] = id;
@@ -241,18 +260,18 @@ static int app(const struct sgi_ids *t, uint32_t id, uint64_t key, struct sgi_id
 		*out = c;
 		return 0;
 	}
-	if (app(kids(t)[t->n - 1], id, key, &k, &s))
+	if (app(kids(t)[t->n - 1], id, key, roomy, &k, &s))
 		return -1;
 	if (!s) {
-		c = inner_with(t, t->n - 1, k, t->n);
+		c = inner_with(t, t->n - 1, k, t->n, roomy);
 	} else if (t->n < IDS_INNER) {
 		sgi_ids_unref(k); /* t's own last subtree, unchanged */
-		if ((c = inner_with(t, t->n, s, t->n + 1)))
+		if ((c = inner_with(t, t->n, s, t->n + 1, roomy)))
 			keys(c)[t->n] = key;
 		k = s;
 	} else {
 		sgi_ids_unref(k);
-		if (!(c = node_new(t->level, 1, boxed_of(t)))) {
+		if (!(c = node_alloc(t->level, 1, boxed_of(t), roomy))) {
 			sgi_ids_unref(s);
 			return -1;
 		}
@@ -361,7 +380,7 @@ out:
  * whose first key is `key`.  Takes both references (dropped on failure). */
 static struct sgi_ids *root_of_two(uint8_t level, uint8_t boxed, struct sgi_ids *nt, struct sgi_ids *s, uint64_t key)
 {
-	struct sgi_ids *r = node_new(level, 2, boxed);
+	struct sgi_ids *r = node_alloc(level, 2, boxed, 1); /* a long list's right edge */
 	if (!r) {
 		sgi_ids_unref(nt);
 		sgi_ids_unref(s);
@@ -380,9 +399,11 @@ static struct sgi_ids *root_of_two(uint8_t level, uint8_t boxed, struct sgi_ids 
 int sgi_ids_append(const struct sgi_ids *t, uint32_t id, uint64_t key, int boxed, struct sgi_ids **out)
 {
 	struct sgi_ids *nt, *s, *r;
+	int roomy;
 	if (!t)
-		return (*out = leaf_one(id, key, (uint8_t)(boxed != 0))) ? 0 : -1;
-	if (app(t, id, key, &nt, &s))
+		return (*out = leaf_one(id, key, (uint8_t)(boxed != 0), 0)) ? 0 : -1;
+	roomy = t->total >= IDS_LEAF; /* more than a leaf after this append */
+	if (app(t, id, key, roomy, &nt, &s))
 		return -1;
 	if (!s) {
 		*out = nt;
@@ -396,7 +417,7 @@ int sgi_ids_append(const struct sgi_ids *t, uint32_t id, uint64_t key, int boxed
 		if (rebuild(t, &c))
 			return -1;
 		r = NULL;
-		if (app(c, id, key, &nt, &s) == 0 && !s) {
+		if (app(c, id, key, roomy, &nt, &s) == 0 && !s) {
 			r = nt;
 		} else if (s) { /* c was built full on its right edge */
 			r = root_of_two((uint8_t)(c->level + 1), boxed_of(t), nt, s, key);
@@ -410,6 +431,93 @@ int sgi_ids_append(const struct sgi_ids *t, uint32_t id, uint64_t key, int boxed
 	if (!(r = root_of_two((uint8_t)(t->level + 1), boxed_of(t), nt, s, key)))
 		return -1;
 	*out = r;
+	return 0;
+}
+
+/*
+ * In place.  Building a scene appends to one list again and again in one
+ * transaction (a primitive's owners: every leaf of the benchmark scene
+ * uses the one box), and each append used to copy the path to the right
+ * edge that the call before it had just made, only to free that copy: a
+ * 1M-leaf build spent a sixth of its time there and a seventh in malloc's
+ * merging of the freed chunks.  So an append to a list of more than one
+ * leaf makes its right edge roomy (room for all entries a node may have;
+ * the layout above is laid out by room(), not by n), and the next append
+ * to it writes into those nodes instead of copying them when nothing but
+ * the caller's list holds them: a count of 1 on every node from the root
+ * down, read with acquire (after every other holder's release).  That is
+ * invariant 1 kept: a node that one unpublished list alone holds is
+ * reachable from no published version (a version holds its list's root,
+ * and a node's holders are its parents), so no reader can see the write;
+ * such nodes were made by this transaction, still stale, and the write
+ * marks the entries it adds for the box pass as a copy would.
+ *
+ * A failed call changes nothing: every node an in-place append needs (a
+ * new leaf, and a node per level up to the lowest one with room) is
+ * allocated before any is written.
+ */
+static int push_in_place(struct sgi_ids *t, uint32_t id, uint64_t key)
+{
+	struct sgi_ids *path[SGI_IDS_DEPTH + 1], *c = NULL, *up;
+	int d, top, lv;
+	for (d = 0;; d++) {
+		if (!(t->flags & SGI_IDS_ROOMY) || atomic_load_explicit(&t->refs, memory_order_acquire) != 1)
+			return 1;
+		path[d] = t;
+		if (!t->level)
+			break;
+		t = kids(t)[t->n - 1];
+	}
+	/* The lowest node on the path with room takes the entry (the leaf)
+	 * or a new subtree of one entry (an inner node). */
+	for (top = d; top >= 0 && path[top]->n == room(path[top]); top--)
+		;
+	if (top < 0)
+		return 1; /* the root is full: a new root, as app() makes it */
+	for (lv = 0; top < d && lv < path[top]->level; lv++) {
+		if (!lv) {
+			up = leaf_one(id, key, boxed_of(t), 1);
+		} else if ((up = node_alloc((uint8_t)lv, 1, boxed_of(t), 1))) {
+			kids(up)[0] = c;
+			keys(up)[0] = key;
+			up->total = c->total;
+			mark(up, 0);
+		}
+		if (!up) {
+			sgi_ids_unref(c);
+			return -1;
+		}
+		c = up;
+	}
+	/* Nothing fails from here. */
+	up = path[top];
+	if (c) {
+		kids(up)[up->n] = c;
+	} else {
+		ids(up)[up->n] = id;
+	}
+	keys(up)[up->n] = key;
+	up->n++;
+	for (d = top; d >= 0; d--) {
+		t = path[d];
+		keys(t)[t->n - 1] = key;
+		t->total++;
+		t->flags |= SGI_IDS_STALE;
+		mark(t, t->n - 1u);
+	}
+	return 0;
+}
+
+int sgi_ids_push(struct sgi_ids **t, uint32_t id, uint64_t key, int boxed)
+{
+	struct sgi_ids *nt;
+	int r = *t ? push_in_place(*t, id, key) : 1;
+	if (r <= 0)
+		return r;
+	if (sgi_ids_append(*t, id, key, boxed, &nt))
+		return -1;
+	sgi_ids_unref(*t);
+	*t = nt;
 	return 0;
 }
 
@@ -444,7 +552,7 @@ static int edit(const struct sgi_ids *t, uint64_t key, int remove, struct sgi_id
 			*out = NULL;
 			return 0;
 		}
-		if (!(c = node_new(0, remove ? n - 1 : n, boxed_of(t))))
+		if (!(c = node_alloc(0, remove ? n - 1 : n, boxed_of(t), roomy_of(t))))
 			return -1;
 		if (!remove) {
 			leaf_copy(c, 0, t, 0, n);
@@ -460,11 +568,11 @@ static int edit(const struct sgi_ids *t, uint64_t key, int remove, struct sgi_id
 	if ((r = edit(kids(t)[i], key, remove, &k)))
 		return r;
 	if (k) {
-		c = inner_with(t, i, k, n);
+		c = inner_with(t, i, k, n, roomy_of(t));
 	} else if (n == 1) {
 		*out = NULL;
 		return 0;
-	} else if ((c = node_new(t->level, n - 1, boxed_of(t)))) {
+	} else if ((c = node_alloc(t->level, n - 1, boxed_of(t), roomy_of(t)))) {
 		uint32_t j, o = 0;
 		prefetch_kids(t);
 		for (j = 0; j < n; j++) {
@@ -504,9 +612,46 @@ int sgi_ids_remove(const struct sgi_ids *t, uint64_t key, struct sgi_ids **out)
 	return 0;
 }
 
-int sgi_ids_touch(const struct sgi_ids *t, uint64_t key, struct sgi_ids **out)
+/* Marks the path to key in place when only *t holds it (as push_in_place
+ * decides; a commit touches each new child of a group once, and the
+ * copies would make the right edge that appends write into unroomy);
+ * 2 when it does not. */
+static int touch_in_place(struct sgi_ids *t, uint64_t key)
 {
-	return t ? edit(t, key, 0, out) : 1;
+	struct sgi_ids *path[SGI_IDS_DEPTH + 1];
+	uint32_t at[SGI_IDS_DEPTH + 1], i;
+	int d;
+	for (d = 0;; d++) {
+		if (atomic_load_explicit(&t->refs, memory_order_acquire) != 1)
+			return 2;
+		if ((i = lower(ckeys(t), t->n, key)) == t->n)
+			return 1;
+		path[d] = t;
+		at[d] = i;
+		if (!t->level)
+			break;
+		t = kids(t)[i];
+	}
+	if (ckeys(t)[i] != key)
+		return 1;
+	for (; d >= 0; d--) {
+		mark(path[d], at[d]);
+		path[d]->flags |= SGI_IDS_STALE;
+	}
+	return 0;
+}
+
+int sgi_ids_mark(struct sgi_ids **t, uint64_t key)
+{
+	struct sgi_ids *nt;
+	int r = *t ? touch_in_place(*t, key) : 1;
+	if (r != 2)
+		return r;
+	if ((r = edit(*t, key, 0, &nt)))
+		return r;
+	sgi_ids_unref(*t);
+	*t = nt;
+	return 0;
 }
 
 /* ------------------------------------------------------------ reading */

@@ -104,7 +104,7 @@ struct sgi_ids {
 	 * malloc chunk instead of 48. */
 	_Alignas(4) unsigned char data[];
 };
-enum { SGI_IDS_STALE = 1, SGI_IDS_BOXED = 2 };
+enum { SGI_IDS_STALE = 1, SGI_IDS_BOXED = 2, SGI_IDS_ROOMY = 4 }; /* ROOMY: ids.c, "In place" */
 
 struct sgi_ids *sgi_ids_ref(const struct sgi_ids *t);
 void sgi_ids_unref(struct sgi_ids *t);
@@ -112,13 +112,20 @@ static inline uint32_t sgi_ids_count(const struct sgi_ids *t) { return t ? t->to
 static inline const uint32_t *sgi_ids_leaf(const struct sgi_ids *leaf) { return (const uint32_t *)leaf->data; }
 const uint64_t *sgi_ids_leaf_keys(const struct sgi_ids *leaf);
 /* New lists in *out (NULL: empty); 0, -1 when out of memory, 1 when key
- * is not there (remove, touch).  The source list is unchanged.  append
- * wants a key above every key of the list (boxed: a new list sums its
- * entries' boxes, as children lists do); touch marks the entry for the box
- * pass to sum again, copying the path to it. */
+ * is not there (remove).  The source list is unchanged.  append wants a
+ * key above every key of the list (boxed: a new list sums its entries'
+ * boxes, as children lists do). */
 int sgi_ids_append(const struct sgi_ids *t, uint32_t id, uint64_t key, int boxed, struct sgi_ids **out);
+/* Appends to the writable list *t: in place where only *t holds the nodes
+ * it writes (ids.c, "In place"), else as sgi_ids_append, replacing *t.
+ * 0, or -1 out of memory with *t unchanged. */
+int sgi_ids_push(struct sgi_ids **t, uint32_t id, uint64_t key, int boxed);
 int sgi_ids_remove(const struct sgi_ids *t, uint64_t key, struct sgi_ids **out);
-int sgi_ids_touch(const struct sgi_ids *t, uint64_t key, struct sgi_ids **out);
+/* Marks key's entry of the writable list *t for the box pass to sum
+ * again: in place where only *t holds the path to it, else on a copy of
+ * the path that replaces *t.  0, 1 (no such key) or -1 (out of memory),
+ * *t unchanged unless 0. */
+int sgi_ids_mark(struct sgi_ids **t, uint64_t key);
 /* Linear: the first entry naming id (for short lists: the other end of a
  * relation is searched by key). */
 int sgi_ids_find(const struct sgi_ids *t, uint32_t id, uint64_t *key);

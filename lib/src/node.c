@@ -120,16 +120,31 @@ static int rel_find(const struct sgi_ids *a, uint32_t a_id, const struct sgi_ids
 }
 
 /* Both ends of a new relation, or neither (0; -1 out of memory); a boxed
- * list sums its entries' bounds (children). */
+ * list sums its entries' bounds (children).  The shorter end is copied
+ * first, which may fail and changes nothing; the longer one is appended to
+ * in place where it can (sgi_ids_push: a transaction adding many children
+ * to one group or many users to one primitive copies its path once), which
+ * changes it only when it succeeds, and then the copy is swapped in. */
 static int rel_add(struct sgi_ids **a, uint32_t a_id, int a_boxed, struct sgi_ids **b, uint32_t b_id, uint64_t key)
 {
-	struct sgi_ids *na = NULL, *nb = NULL;
-	if (sgi_ids_append(*a, a_id, key, a_boxed, &na) || sgi_ids_append(*b, b_id, key, 0, &nb)) {
-		sgi_ids_unref(na);
-		return -1;
+	struct sgi_ids *ns = NULL;
+	if (sgi_ids_count(*a) > sgi_ids_count(*b)) {
+		if (sgi_ids_append(*b, b_id, key, 0, &ns))
+			return -1;
+		if (sgi_ids_push(a, a_id, key, a_boxed)) {
+			sgi_ids_unref(ns);
+			return -1;
+		}
+		swap_ids(b, ns);
+	} else {
+		if (sgi_ids_append(*a, a_id, key, a_boxed, &ns))
+			return -1;
+		if (sgi_ids_push(b, b_id, key, 0)) {
+			sgi_ids_unref(ns);
+			return -1;
+		}
+		swap_ids(a, ns);
 	}
-	swap_ids(a, na);
-	swap_ids(b, nb);
 	return 0;
 }
 

@@ -390,19 +390,9 @@ static int wl_push_parents(struct worklist *w, struct sgi_txn *tx, const struct 
 	while ((l = sgi_ids_it_next(&it)))
 		for (i = 0; i < l->n; i++) {
 			struct sgi_node_ver *pe = SGI_NODE(sgi_w_edit(tx, SGI_K_NODE, sgi_ids_leaf(l)[i]));
-			struct sgi_ids *nt;
-			if (!pe)
+			/* 1: not a child there, nothing of it to sum. */
+			if (!pe || sgi_ids_mark(&pe->children, sgi_ids_leaf_keys(l)[i]) < 0)
 				return -1;
-			switch (sgi_ids_touch(pe->children, sgi_ids_leaf_keys(l)[i], &nt)) {
-			case 0:
-				sgi_ids_unref(pe->children);
-				pe->children = nt;
-				break;
-			case 1: /* not a child there: nothing of it to sum */
-				break;
-			default:
-				return -1;
-			}
 			if (wl_push(w, tx, sgi_ids_leaf(l)[i]) != 0)
 				return -1;
 		}
