@@ -123,9 +123,7 @@ static struct sgi_ids *node_new(uint8_t level, uint32_t n, uint8_t box) { return
 const struct sgi_box *sgi_ids_box(const struct sgi_ids *t) { return t && boxed(t) ? bbox(t) : NULL; }
 
 static uint8_t boxed_of(const struct sgi_ids *t) { return (uint8_t)((t->flags & SGI_IDS_BOXED) != 0); }
-/* A copy keeps its source's room, so that a removal or a box mark on a
- * long list's right edge leaves appends room to write in place. */
-static int roomy_of(const struct sgi_ids *t) { return (t->flags & SGI_IDS_ROOMY) != 0; }
+
 
 /* Entries [from, from + c) of src's boxes and dirty bits to [to, ...) of
  * dst's, if dst keeps them (from a small leaf: all to sum again). */
@@ -378,9 +376,10 @@ out:
 
 /* A new root over an append's two halves: the old tree nt and the split s,
  * whose first key is `key`.  Takes both references (dropped on failure). */
-static struct sgi_ids *root_of_two(uint8_t level, uint8_t boxed, struct sgi_ids *nt, struct sgi_ids *s, uint64_t key)
+static struct sgi_ids *root_of_two(uint8_t level, uint8_t boxed, int roomy, struct sgi_ids *nt, struct sgi_ids *s,
+                                   uint64_t key)
 {
-	struct sgi_ids *r = node_alloc(level, 2, boxed, 1); /* a long list's right edge */
+	struct sgi_ids *r = node_alloc(level, 2, boxed, roomy);
 	if (!r) {
 		sgi_ids_unref(nt);
 		sgi_ids_unref(s);
@@ -396,13 +395,11 @@ static struct sgi_ids *root_of_two(uint8_t level, uint8_t boxed, struct sgi_ids 
 	return r;
 }
 
-int sgi_ids_append(const struct sgi_ids *t, uint32_t id, uint64_t key, int boxed, struct sgi_ids **out)
+static int append(const struct sgi_ids *t, uint32_t id, uint64_t key, int boxed, int roomy, struct sgi_ids **out)
 {
 	struct sgi_ids *nt, *s, *r;
-	int roomy;
 	if (!t)
 		return (*out = leaf_one(id, key, (uint8_t)(boxed != 0), 0)) ? 0 : -1;
-	roomy = t->total >= IDS_LEAF; /* more than a leaf after this append */
 	if (app(t, id, key, roomy, &nt, &s))
 		return -1;
 	if (!s) {
@@ -420,7 +417,7 @@ int sgi_ids_append(const struct sgi_ids *t, uint32_t id, uint64_t key, int boxed
 		if (app(c, id, key, roomy, &nt, &s) == 0 && !s) {
 			r = nt;
 		} else if (s) { /* c was built full on its right edge */
-			r = root_of_two((uint8_t)(c->level + 1), boxed_of(t), nt, s, key);
+			r = root_of_two((uint8_t)(c->level + 1), boxed_of(t), roomy, nt, s, key);
 		}
 		sgi_ids_unref(c);
 		if (!r)
@@ -428,10 +425,15 @@ int sgi_ids_append(const struct sgi_ids *t, uint32_t id, uint64_t key, int boxed
 		*out = r;
 		return 0;
 	}
-	if (!(r = root_of_two((uint8_t)(t->level + 1), boxed_of(t), nt, s, key)))
+	if (!(r = root_of_two((uint8_t)(t->level + 1), boxed_of(t), roomy, nt, s, key)))
 		return -1;
 	*out = r;
 	return 0;
+}
+
+int sgi_ids_append(const struct sgi_ids *t, uint32_t id, uint64_t key, int boxed, struct sgi_ids **out)
+{
+	return append(t, id, key, boxed, 0, out);
 }
 
 /*
@@ -440,12 +442,13 @@ int sgi_ids_append(const struct sgi_ids *t, uint32_t id, uint64_t key, int boxed
  * uses the one box), and each append used to copy the path to the right
  * edge that the call before it had just made, only to free that copy: a
  * 1M-leaf build spent a sixth of its time there and a seventh in malloc's
- * merging of the freed chunks.  So an append to a list of more than one
- * leaf makes its right edge roomy (room for all entries a node may have;
- * the layout above is laid out by room(), not by n), and the next append
- * to it writes into those nodes instead of copying them when nothing but
- * the caller's list holds them: a count of 1 on every node from the root
- * down, read with acquire (after every other holder's release).  That is
+ * merging of the freed chunks.  So the second append to a list of more
+ * than one leaf in one transaction copies its right edge roomy (room for
+ * all the entries a node may have; the layout above is laid out by room(),
+ * not by n), and the appends after it write into those nodes instead of
+ * copying them when nothing but the caller's list holds them: a count of 1
+ * on every node from the root down, read with acquire (after every other
+ * holder's release).  A lone edit copies exact nodes, as before.  That is
  * invariant 1 kept: a node that one unpublished list alone holds is
  * reachable from no published version (a version holds its list's root,
  * and a node's holders are its parents), so no reader can see the write;
@@ -514,7 +517,11 @@ int sgi_ids_push(struct sgi_ids **t, uint32_t id, uint64_t key, int boxed)
 	int r = *t ? push_in_place(*t, id, key) : 1;
 	if (r <= 0)
 		return r;
-	if (sgi_ids_append(*t, id, key, boxed, &nt))
+	/* The copy gets room when this list was copied before in the same
+	 * transaction (its root is its own): a second append to it is
+	 * likely a third.  A single edit copies exactly what it needs. */
+	if (append(*t, id, key, boxed,
+	           *t && (*t)->total >= IDS_LEAF && atomic_load_explicit(&(*t)->refs, memory_order_acquire) == 1, &nt))
 		return -1;
 	sgi_ids_unref(*t);
 	*t = nt;
@@ -552,7 +559,7 @@ static int edit(const struct sgi_ids *t, uint64_t key, int remove, struct sgi_id
 			*out = NULL;
 			return 0;
 		}
-		if (!(c = node_alloc(0, remove ? n - 1 : n, boxed_of(t), roomy_of(t))))
+		if (!(c = node_new(0, remove ? n - 1 : n, boxed_of(t))))
 			return -1;
 		if (!remove) {
 			leaf_copy(c, 0, t, 0, n);
@@ -568,11 +575,11 @@ static int edit(const struct sgi_ids *t, uint64_t key, int remove, struct sgi_id
 	if ((r = edit(kids(t)[i], key, remove, &k)))
 		return r;
 	if (k) {
-		c = inner_with(t, i, k, n, roomy_of(t));
+		c = inner_with(t, i, k, n, 0);
 	} else if (n == 1) {
 		*out = NULL;
 		return 0;
-	} else if ((c = node_alloc(t->level, n - 1, boxed_of(t), roomy_of(t)))) {
+	} else if ((c = node_new(t->level, n - 1, boxed_of(t)))) {
 		uint32_t j, o = 0;
 		prefetch_kids(t);
 		for (j = 0; j < n; j++) {
