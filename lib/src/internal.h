@@ -208,7 +208,9 @@ struct sgi_node_ver {
 	uint8_t empty;           /* box.empty */
 	uint8_t has_cb;          /* some callback is set */
 	uint8_t nprim;           /* prims' count if <= 1, else SGI_NODE_PRIMS_OUT */
-	uint8_t xlate;           /* local only translates (by local[12..14]) */
+	uint8_t xlate;           /* SGI_XLATE: local only translates (by local[12..14]);
+	                            | SGI_XLATE_LEAF: and no children, params or
+	                            callbacks, one primitive (the view's plain leaf) */
 	uint32_t prim0;          /* prims' first id when nprim == 1 */
 	float center[3], radius; /* bounding sphere, node frame */
 	float local[16];         /* T*R*S*M, kept current */
@@ -289,6 +291,9 @@ struct sgi_tex_ver {
 	sgi_cache_key key_id, key_data; /* context cache keys (cache_key.h) */
 	struct sgi_blob *owners; /* ids of prims using it (bounds-free, for destroy) */
 };
+
+/* xlate's bits (sgi_node_seal). */
+enum { SGI_XLATE = 1, SGI_XLATE_LEAF = 2 };
 
 /* nprim's value when the prims are in the list only (more than one). */
 #define SGI_NODE_PRIMS_OUT 0xff

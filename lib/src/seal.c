@@ -11,10 +11,13 @@ void sgi_node_seal(struct sgi_node_ver *n)
 	n->has_cb = x->view_pre || x->view_post || x->render_pre || x->render_post || x->switch_cb;
 	n->nprim = c <= 1 ? (uint8_t)c : SGI_NODE_PRIMS_OUT;
 	n->prim0 = c ? sgi_ids_at(n->prims, 0) : UINT32_MAX;
-	n->xlate = 1;
+	n->xlate = SGI_XLATE;
 	for (int i = 0; i < 16; i++)
 		if (i < 12 || i == 15)
 			n->xlate &= n->local[i] == (i % 5 == 0 ? 1.0f : 0.0f);
+	/* The view stage's common leaf in one compare of line 0. */
+	if (n->xlate && c == 1 && !sgi_ids_count(n->children) && !n->params && !n->has_cb)
+		n->xlate |= SGI_XLATE_LEAF;
 }
 
 void sgi_node_props_store(struct sgi_node_ver *n, const sg_props *pr)

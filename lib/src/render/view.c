@@ -30,6 +30,16 @@
 typedef float sgi_v4f __attribute__((vector_size(16)));
 typedef int32_t sgi_v4i __attribute__((vector_size(16)));
 
+/* Any lane of a comparison's result set: two 8-byte halves or'ed, where
+ * or'ing the four lanes took each out on its own (callgrind: 5-8 more
+ * instructions a test). */
+static inline int any_v4i(sgi_v4i m)
+{
+	uint64_t h[2];
+	memcpy(h, &m, sizeof h);
+	return (h[0] | h[1]) != 0;
+}
+
 struct camera {
 	mat4 view;      /* camera frame -> eye */
 	mat4 proj;
@@ -61,6 +71,13 @@ struct vctx {
 	const struct sgi_params *lights; /* lights in effect (NULL: default) */
 	uint32_t lights_mat;
 	int oom;
+	/* The primitive the last leaf drew (most leaves share a few): its
+	 * version and texture at snap, read once while leaves repeat it.
+	 * Exact, as the snapshot is one for the whole traversal; pv NULL:
+	 * nothing to draw (gone, dead, no positions).  UINT32_MAX: none yet. */
+	uint32_t leaf_prim;
+	const struct sgi_prim_ver *leaf_pv;
+	const struct sgi_tex_ver *leaf_tex;
 };
 
 /*
@@ -78,12 +95,16 @@ static inline int finite_n(const float *v, int n)
 	return ok;
 }
 
-static inline void mulv_sat(const vec4 *m, const float *v, float *out)
+/* Inlined with its check in one vector compare: out of line it cost a
+ * translated leaf 31 instructions a call (callgrind, 10k leaves). */
+static inline __attribute__((always_inline)) void mulv_sat(const vec4 *m, const float *v, float *out)
 {
-	vec4 r;
-	glm_mat4_mulv((vec4 *)m, (float *)v, r);
-	if (finite_n(r, 4))
-		glm_vec4_copy(r, out);
+	sgi_v4f r;
+	sgi_v4i bad;
+	glm_mat4_mulv((vec4 *)m, (float *)v, (float *)&r);
+	bad = r - r != 0; /* true for inf and NaN */
+	if (!any_v4i(bad))
+		memcpy(out, &r, sizeof r);
 	else
 		sgi_mat4_mulv_sat((const float *)m, v, out);
 }
@@ -265,12 +286,10 @@ static void setup_camera(struct vctx *v, const sg_camera3d *c, struct camera *ca
  * merged into the list the first time something needs the index (its
  * children's own props, a transparent draw); drawing needs only the
  * packed entry.  UINT32_MAX without memory. */
-static uint32_t level_props(struct vctx *v, struct level *lv)
+static __attribute__((noinline)) uint32_t level_props_merge(struct vctx *v, struct level *lv)
 {
 	struct sgi_dlist *d = v->d;
 	uint32_t i;
-	if (!lv->pend)
-		return lv->props;
 	if ((i = sgi_dl_new_props(d)) == UINT32_MAX) {
 		v->oom = 1;
 		return UINT32_MAX;
@@ -279,6 +298,13 @@ static uint32_t level_props(struct vctx *v, struct level *lv)
 	lv->props = i;
 	lv->pend = NULL;
 	return lv->props;
+}
+
+/* Inline: every leaf with props of its own asks, and only its first
+ * sibling finds something to merge. */
+static inline uint32_t level_props(struct vctx *v, struct level *lv)
+{
+	return lv->pend ? level_props_merge(v, lv) : lv->props;
 }
 
 /* ------------------------------------------------------------ emitting */
@@ -310,48 +336,80 @@ static float draw_opacity(const struct vctx *v, uint32_t props, const struct sgi
 
 /* One draw of the opaque (k 0) or 2D (k 1) pass: the props (index props,
  * with pend's over them if pend) and the modelview (matrix mat, or, with
- * col, mat with col for its last column) where they change, then the draw. */
-static void emit_draw(struct vctx *v, int k, uint32_t props, const struct sgi_node_ver *pend, uint32_t mat,
-                      const float *col, int scaled, uint32_t slot, const struct sgi_prim_ver *pv,
-                      const struct sgi_tex_ver *tex)
+ * col, mat with col for its last column) where they change, then the draw.
+ * The entries are counted first and pushed at once: one growth check, one
+ * count update for the draw's three or four entries (the emit path was a
+ * quarter of the view stage's instructions per leaf, callgrind).  The
+ * serial executor's opaque entries go one by one through tmp instead. */
+static inline __attribute__((always_inline)) void emit_draw(struct vctx *v, int k, uint32_t props, const struct sgi_node_ver *pend, uint32_t mat,
+                             const float *col, int scaled, uint32_t slot, const struct sgi_prim_ver *pv,
+                             const struct sgi_tex_ver *tex)
 {
 	struct sgi_dl_vec *l = k ? &v->ch->overlay : &v->ch->opaque;
-	if (v->last_props[k] != props || v->last_pend[k] != pend) {
+	int new_props = v->last_props[k] != props || v->last_pend[k] != pend;
+	int new_mat = col || v->last_mat[k] != mat;
+	uint32_t np = !new_props ? 0 : pend ? SGI_DL_PROPS_ENTRIES(pend->props_len) : 1;
+	struct sgi_dl_entry tmp[SGI_DL_PROPS_MAX], *e;
+	int one = v->exec && !k; /* each entry to the executor as it is made */
+	if (!one) {
+		if (!(e = sgi_dl_push(l, np + (uint32_t)new_mat + 1))) {
+			v->oom = 1;
+			return;
+		}
+	} else {
+		e = tmp;
+	}
+	if (new_props) {
 		if (pend) {
 			/* Only the fields the node sets, copied into the list as
 			 * the version packed them, in whole entries. */
-			struct sgi_dl_entry tmp[SGI_DL_PROPS_MAX], *e;
 			const unsigned char *src = (const unsigned char *)&pend->pprops;
-			uint32_t j, ne = SGI_DL_PROPS_ENTRIES(pend->props_len);
-			if (!(e = entry_slots(v, l, ne, tmp)))
-				return;
+			uint32_t j;
 			e->op = SGI_OP_PROPS_SET;
 			e->value = props;
 			memcpy(e->pack, src, sizeof e->pack);
-			for (j = 1; j < ne; j++)
+			/* Whole entries, not the whole packing: its tail is in a
+			 * line no one else reads (a fixed 112-byte copy took one more
+			 * miss a leaf: 1.26x slower, side by side). */
+			for (j = 1; j < np; j++)
 				memcpy(&e[j], src + sizeof e->pack + (j - 1) * sizeof *e, sizeof *e);
-			done(v, e, tmp);
 		} else {
-			emit(v, l, SGI_OP_PROPS, props, NULL, NULL);
+			e->op = SGI_OP_PROPS;
+			e->value = props;
+			e->data = e->aux = NULL;
 		}
+		if (one)
+			done(v, e, tmp);
+		else
+			e += np;
 		v->last_props[k] = props;
 		v->last_pend[k] = pend;
 	}
 	if (col) {
-		struct sgi_dl_entry tmp, *e = entry_slots(v, l, 1, &tmp);
-		if (!e)
-			return;
 		e->op = SGI_OP_XLATE;
 		e->value = mat | (scaled ? SGI_DL_SCALES : 0);
 		memcpy(e->col, col, sizeof e->col);
-		done(v, e, &tmp);
 		v->last_mat[k] = UINT32_MAX;
-	} else if (v->last_mat[k] != mat) {
-		emit(v, l, SGI_OP_MATRIX, mat, NULL, scaled ? (const void *)1 : NULL);
+	} else if (new_mat) {
+		e->op = SGI_OP_MATRIX;
+		e->value = mat;
+		e->data = NULL;
+		e->aux = scaled ? (const void *)1 : NULL;
 		v->last_mat[k] = mat;
 	}
+	if (new_mat) {
+		if (one)
+			done(v, e, tmp);
+		else
+			e++;
+	}
 	v->d->draws++;
-	emit(v, l, SGI_OP_DRAW, slot, pv, tex);
+	e->op = SGI_OP_DRAW;
+	e->value = slot;
+	e->data = pv;
+	e->aux = tex;
+	if (one)
+		done(v, e, tmp);
 }
 
 static void emit_prim(struct vctx *v, struct level *lv, uint32_t slot, const struct sgi_prim_ver *pv, int overlay)
@@ -451,9 +509,9 @@ static inline int sphere_test(const struct camera *cam, const float *w, float r)
 	sgi_v4f d1 = cam->px[1] * x + cam->py[1] * y + cam->pz[1] * z + cam->pw[1];
 	sgi_v4f lo = {-r, -r, -r, -r}, hi = {r, r, r, r};
 	sgi_v4i out = (d0 < lo) | (d1 < lo), across = (d0 < hi) | (d1 < hi);
-	if (out[0] | out[1] | out[2] | out[3])
+	if (any_v4i(out))
 		return -1;
-	return !(across[0] | across[1] | across[2] | across[3]);
+	return !any_v4i(across);
 }
 
 static float max_scale(mat4 m, int *rigid)
@@ -504,8 +562,8 @@ static void prefetch_children(struct vctx *v, const uint32_t *ids, uint32_t c)
 			__builtin_prefetch(k);
 			__builtin_prefetch(sgi_ids_leaf(k) + k->n - 1);
 		}
-		if (!h[i] || h[i]->nprim != 1 || h[i]->prim0 >= pn)
-			continue;
+		if (!h[i] || h[i]->nprim != 1 || h[i]->prim0 >= pn || h[i]->prim0 == v->leaf_prim)
+			continue; /* (the last leaf's primitive is read already) */
 		x = atomic_load_explicit(sgi_pool_head(pp, h[i]->prim0), memory_order_acquire);
 		if (x)
 			__builtin_prefetch(x);
@@ -522,17 +580,17 @@ static void prefetch_children(struct vctx *v, const uint32_t *ids, uint32_t c)
  * 0, having changed nothing that matters, for any other node; visit()
  * takes those.
  */
-static int visit_leaf(struct vctx *v, uint32_t idx, struct level *parent, int depth)
+static int visit_leaf(struct vctx *v, uint32_t idx, struct level *parent)
 {
 	const struct sgi_ver *ver = sgi_read_ver(v->s, SGI_K_NODE, idx, v->snap), *pver;
 	const struct sgi_node_ver *n, *pend;
 	const struct sgi_prim_ver *pv;
 	uint32_t mask, passes, props, m;
 	vec4 t, col;
-	if (!ver || ver->dead || depth >= SGI_VIEW_MAX_DEPTH || v->picking || parent->overlay)
+	if (!ver || ver->dead)
 		return 0;
 	n = SGI_CNODE(ver);
-	if (!n->xlate || n->nprim != 1 || n->params || n->has_cb || sgi_ids_count(n->children))
+	if (n->xlate != (SGI_XLATE | SGI_XLATE_LEAF))
 		return 0;
 	mask = parent->mask & n->mask;
 	passes = mask & v->p->cfg.passes & SG_PASS_ALL;
@@ -562,16 +620,19 @@ static int visit_leaf(struct vctx *v, uint32_t idx, struct level *parent, int de
 	}
 	if (draw_opacity(v, props, pend) < 1.0f)
 		return 0; /* the transparent pass wants the whole matrix */
-	pver = sgi_read_ver(v->s, SGI_K_PRIM, n->prim0, v->snap);
-	if (!pver || pver->dead)
-		return 1;
-	pv = SGI_CPRIM(pver);
-	if (!pv->a[SG_ATTR_POSITION])
+	if (n->prim0 != v->leaf_prim) {
+		pver = sgi_read_ver(v->s, SGI_K_PRIM, n->prim0, v->snap);
+		pv = pver && !pver->dead ? SGI_CPRIM(pver) : NULL;
+		v->leaf_prim = n->prim0;
+		v->leaf_pv = pv && pv->a[SG_ATTR_POSITION] ? pv : NULL;
+		v->leaf_tex = v->leaf_pv ? prim_tex(v, pv) : NULL;
+	}
+	if (!(pv = v->leaf_pv))
 		return 1;
 	if ((m = level_matrix(v, parent, 0)) == UINT32_MAX)
 		return 1;
 	mulv_sat(parent->mv, t, col);
-	emit_draw(v, 0, props, pend, m, col, scales(parent), n->prim0, pv, prim_tex(v, pv));
+	emit_draw(v, 0, props, pend, m, col, scales(parent), n->prim0, pv, v->leaf_tex);
 	return 1;
 }
 
@@ -606,9 +667,11 @@ static __attribute__((noinline)) void visit_prim_runs(struct vctx *v, struct lev
 static void visit_run(struct vctx *v, const uint32_t *ids, uint32_t c, struct level *lv, int depth)
 {
 	uint32_t i;
+	/* What would send every child to visit() anyway, once per run. */
+	int leaves = !v->picking && !lv->overlay && depth + 1 < SGI_VIEW_MAX_DEPTH;
 	prefetch_children(v, ids, c);
 	for (i = 0; i < c; i++)
-		if (!visit_leaf(v, ids[i], lv, depth + 1))
+		if (!leaves || !visit_leaf(v, ids[i], lv))
 			visit(v, ids[i], lv, depth + 1);
 }
 
@@ -890,6 +953,7 @@ void sgi_view_stage(struct sg_pipe *p, struct sgi_dlist *d, sg_node root, struct
 	v.sink = k;
 	v.exec = k->entry != NULL;
 	v.picking = k->prim != NULL;
+	v.leaf_prim = UINT32_MAX;
 	/* Under an exclusive frame section (pipe.c) the caller's thread holds
 	 * the reader section and no writer can commit until the frame ends: take
 	 * its snapshot, not a section of our own (a second shared lock from this
