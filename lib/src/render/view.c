@@ -533,7 +533,7 @@ static void visit(struct vctx *v, uint32_t idx, struct level *parent, int depth)
  * everything read here is published and kept alive by the reader section,
  * and a wrong guess costs only a useless prefetch. */
 #define SGI_VIEW_PREFETCH 16
-static void prefetch_children(struct vctx *v, const uint32_t *ids, uint32_t c)
+static void prefetch_children(struct vctx *v, const uint32_t *ids, uint32_t c, int cull)
 {
 	const struct sgi_node_ver *h[SGI_VIEW_PREFETCH];
 	struct sgi_pool *np = &v->s->pools[SGI_K_NODE], *pp = &v->s->pools[SGI_K_PRIM];
@@ -544,18 +544,25 @@ static void prefetch_children(struct vctx *v, const uint32_t *ids, uint32_t c)
 		const char *x = ids[i] < nn ? (const char *)atomic_load_explicit(sgi_pool_head(np, ids[i]),
 		                                                                 memory_order_acquire)
 		                            : NULL;
-		/* A tombstone's fields are not the object's: skip it. */
-		h[i] = x && !((const struct sgi_ver *)x)->dead ? (const struct sgi_node_ver *)x : NULL;
-		if (h[i]) {
-			/* The three lines visit() reads (sgi_node_ver). */
+		h[i] = (const struct sgi_node_ver *)x;
+		if (x) {
+			/* The lines visit() reads (sgi_node_ver); a plain leaf
+			 * that needs no culling reads only lines 0 and 2. */
 			__builtin_prefetch(x);
-			__builtin_prefetch(x + 64);
+			if (cull)
+				__builtin_prefetch(x + 64);
 			__builtin_prefetch(x + 128);
 		}
 	}
 	for (i = 0; i < n; i++) {
 		const struct sgi_ver *x;
-		const struct sgi_ids *k = h[i] ? h[i]->children : NULL;
+		const struct sgi_ids *k;
+		/* A tombstone's fields are not the object's: skip it. */
+		if (h[i] && h[i]->v.dead)
+			h[i] = NULL;
+		if (h[i] && !cull && h[i]->xlate != (SGI_XLATE | SGI_XLATE_LEAF))
+			__builtin_prefetch((const char *)h[i] + 64);
+		k = h[i] ? h[i]->children : NULL;
 		if (k) {
 			/* A group's own child list, header to last id (a
 			 * leaf; a longer list's first node). */
@@ -669,7 +676,7 @@ static void visit_run(struct vctx *v, const uint32_t *ids, uint32_t c, struct le
 	uint32_t i;
 	/* What would send every child to visit() anyway, once per run. */
 	int leaves = !v->picking && !lv->overlay && depth + 1 < SGI_VIEW_MAX_DEPTH;
-	prefetch_children(v, ids, c);
+	prefetch_children(v, ids, c, lv->cam && !lv->inside);
 	for (i = 0; i < c; i++)
 		if (!leaves || !visit_leaf(v, ids[i], lv))
 			visit(v, ids[i], lv, depth + 1);
