@@ -121,7 +121,10 @@ int boxes_build(sg_scene *s, struct boxes *b, long n, int width, int height)
 	cam.up[1] = 1;
 	cam.fovy_deg = 45;
 	cam.znear = 0.1f;
-	cam.zfar = 1000;
+	/* The floor's far plane (floor.c), unless it would clip the grid: from
+	 * about 600k leaves on, d passes 1000 and a far plane at 1000 culled
+	 * every leaf, so that the scale series' 1M point drew nothing. */
+	cam.zfar = b->d + 1 > 1000 ? (float)(2 * b->d) : 1000;
 	cam.eye_sep = 0.5f;
 	cam.focal = (float)(0.8 * b->d); /* the grid lies behind the zero-parallax plane */
 	TRY(sg_node_set_camera3d(s, b->root, &cam));
