@@ -341,9 +341,11 @@ static float draw_opacity(const struct vctx *v, uint32_t props, const struct sgi
  * count update for the draw's three or four entries (the emit path was a
  * quarter of the view stage's instructions per leaf, callgrind).  The
  * serial executor's opaque entries go one by one through tmp instead. */
-static inline __attribute__((always_inline)) void emit_draw(struct vctx *v, int k, uint32_t props, const struct sgi_node_ver *pend, uint32_t mat,
-                             const float *col, int scaled, uint32_t slot, const struct sgi_prim_ver *pv,
-                             const struct sgi_tex_ver *tex)
+static inline __attribute__((always_inline)) void emit_draw(struct vctx *v, int k, uint32_t props,
+                                                            const struct sgi_node_ver *pend, uint32_t mat,
+                                                            const float *col, int scaled, uint32_t slot,
+                                                            const struct sgi_prim_ver *pv,
+                                                            const struct sgi_tex_ver *tex)
 {
 	struct sgi_dl_vec *l = k ? &v->ch->overlay : &v->ch->opaque;
 	int new_props = v->last_props[k] != props || v->last_pend[k] != pend;
