@@ -3,7 +3,8 @@
  * from the scene (lit shapes, texture, transparency order, LOD, 2D overlay,
  * red-blue stereo, a 2x2 wall against one pipe, every processing mode and
  * both retained paths drawing the same image, properties carried packed or
- * merged drawing the same image).
+ * merged drawing the same image, the view stage's plain leaf and the node
+ * that is one but for a child).
  */
 #include "sgt_render.h"
 
@@ -74,6 +75,47 @@ static void expect_every_mode(const sg_image *ref, sg_node root)
 				fail_msg("mode %d retained %d: %ld pixels differ (by up to %d)", m, r, nd, md);
 			sg_image_free(&im);
 		}
+}
+
+/* The view stage draws a translated node over one primitive as a plain
+ * leaf, without a level of its own, and keeps the last leaf's primitive
+ * for the frame: a node that is such a leaf but for a child must draw the
+ * child too, once it gets one, and leaves over different primitives each
+ * draw their own. */
+static void test_leaf_and_not_quite(void **st)
+{
+	sg_node root, a, b, c;
+	sg_pipe_config cf;
+	sg_image im;
+	const unsigned char *px;
+	(void)st;
+	OK(sg_node_create(scene, &root));
+	sgt_camera(scene, root, 0, 0, 6);
+	a = sgt_node_at(scene, root, -1.6f, 0, 0);
+	sgt_diffuse(scene, a, 1, 0, 0, 1);
+	OK(sg_node_add_prim(scene, a, sgt_box_prim(scene, NULL)));
+	c = sgt_node_at(scene, root, 0, 0, 0);
+	sgt_diffuse(scene, c, 0, 0, 1, 1);
+	OK(sg_node_add_prim(scene, c, sgt_box_prim(scene, NULL)));
+	cfg_init(&cf, SG_MODE_MULTISTAGE);
+	im = sgt_render(scene, root, &cf);
+	px = sgt_px(&im, 160 + 82, 120);
+	assert_true(px[0] == 0 && px[1] == 0 && px[2] == 0); /* nothing on the right yet */
+	sg_image_free(&im);
+	/* a, drawn as a plain leaf so far, gets a child on the right. */
+	b = sgt_node_at(scene, a, 3.2f, 0, 0);
+	sgt_diffuse(scene, b, 0, 1, 0, 1);
+	OK(sg_node_add_prim(scene, b, sgt_box_prim(scene, NULL)));
+	im = sgt_render(scene, root, &cf);
+	px = sgt_px(&im, 160 - 82, 120);
+	assert_true(px[0] > 100 && px[1] < 40 && px[2] < 40);
+	px = sgt_px(&im, 160, 120);
+	assert_true(px[2] > 100 && px[0] < 40 && px[1] < 40);
+	px = sgt_px(&im, 160 + 82, 120);
+	if (!(px[1] > 100 && px[0] < 40 && px[2] < 40))
+		fail_msg("the child of a translated one-primitive node: got %d %d %d, want green", px[0], px[1], px[2]);
+	expect_every_mode(&im, root);
+	sg_image_free(&im);
 }
 
 static void test_modes_and_retained_agree(void **st)
@@ -422,6 +464,7 @@ int main(void)
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_lit_golden),
 		cmocka_unit_test(test_modes_and_retained_agree),
+		cmocka_unit_test(test_leaf_and_not_quite),
 		cmocka_unit_test(test_props_carried_as_merged),
 		cmocka_unit_test(test_texture),
 		cmocka_unit_test(test_transparency_back_to_front),
