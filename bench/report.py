@@ -363,16 +363,16 @@ if scale_pts:
     for n in scale_pts:
         w(f"| {n} | " + " | ".join(fmt(med(f"scale-{n}", b, k), 3 if k == "build_s" else 2) for b in backends for k, _ in keys) + " |")
 w("\n## Targets of the large-scene issue\n")
-w("| target | measured | met |")
-w("|---|---|---|")
+w("| target | platform | measured | met |")
+w("|---|---|---|---|")
 for b in backends:
     if 100 in edit_ks and 100000 in edit_ks:
         for key, name in EDIT_OPS[:5]:
-            target(f"{b}: {name}, K = 100k / K = 100 (<= 2)", ratio(edit_med(b, 100000, key), edit_med(b, 100, key)), lambda v: v <= 2)
+            target(f"{b}: {name}, K = 100k / K = 100 (<= 2)", ratio(edit_med(b, 100000, key), edit_med(b, 100, key)), lambda v: v <= 2, "-")
     if 100000 in scale_pts and 1000000 in scale_pts:
-        target(f"{b}: build of 1M leaves / of 100k (<= 10)", ratio(med("scale-1000000", b, "build_s"), med("scale-100000", b, "build_s")), lambda v: v <= 10)
-        target(f"{b}: build of 1M leaves, s (<= 15)", med("scale-1000000", b, "build_s"), lambda v: v <= 15)
-        target(f"{b}: heap bytes per node, 1M leaves (<= 256)", med("scale-1000000", b, "heap_bytes_per_node"), lambda v: v <= 256)
+        target(f"{b}: build of 1M leaves / of 100k (<= 10)", ratio(med("scale-1000000", b, "build_s"), med("scale-100000", b, "build_s")), lambda v: v <= 10, "-")
+        target(f"{b}: build of 1M leaves, s (<= 15)", med("scale-1000000", b, "build_s"), lambda v: v <= 15, "-")
+        target(f"{b}: heap bytes per node, 1M leaves (<= 256)", med("scale-1000000", b, "heap_bytes_per_node"), lambda v: v <= 256, "-")
     for n in (10000, 1000000):
         if n in scale_pts:
             target(f"{b}: view ns per visible leaf, {n} leaves (<= 27)", med(f"scale-{n}", b, "view_ns_per_leaf_p50"), lambda v: v <= 27)
