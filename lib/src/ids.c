@@ -785,18 +785,16 @@ void sgi_ids_fix(struct sgi_ids *t, sgi_ids_box_fn fn, void *arg)
 		uint64_t m = *dirty(t) & all_bits(t->n);
 		for (; m; m &= m - 1) {
 			struct ebox *e = &eboxes(t)[i = (uint32_t)__builtin_ctzll(m)];
-			{
-				struct sgi_box b;
-				if (t->level) {
-					sgi_ids_fix(kids(t)[i], fn, arg);
-					b = *bbox(kids(t)[i]);
-				} else {
-					sgi_box_empty(&b);
-					fn(arg, ids(t)[i], &b);
-				}
-				memcpy(e->min, b.min, sizeof e->min);
-				memcpy(e->max, b.max, sizeof e->max);
+			struct sgi_box b;
+			if (t->level) {
+				sgi_ids_fix(kids(t)[i], fn, arg);
+				b = *bbox(kids(t)[i]);
+			} else {
+				sgi_box_empty(&b);
+				fn(arg, ids(t)[i], &b);
 			}
+			memcpy(e->min, b.min, sizeof e->min);
+			memcpy(e->max, b.max, sizeof e->max);
 		}
 		ebox_union(eboxes(t), t->n, u);
 		*dirty(t) = 0;
