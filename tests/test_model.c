@@ -5,7 +5,8 @@
  * create nothing; files that are not regular files (refused at once),
  * declared counts over the limits per format (refused before Assimp
  * allocates), a file that makes Assimp abort (its process ends, not
- * ours), and a large well-formed model that loads.
+ * ours), a large well-formed model that loads, and loads that fork
+ * beside the scene's reclaimer thread.
  */
 #include <math.h>
 #include <signal.h>
@@ -434,6 +435,48 @@ static void test_normalise_extremes(void **st)
 	assert_int_equal(rmdir(dir), 0);
 }
 
+/* A load right after sg_scene_create, and one while the reclaimer frees
+ * what the last transaction superseded.  The child is a fork of this
+ * process; under GCC 12's ASan (no fork handlers in its allocator) a fork
+ * that caught the reclaimer inside malloc left the child waiting for ever
+ * on a lock (CI: "Assimp took more than 120 s"; here about 1 load in 300
+ * on a loaded 2-core machine).  The fork gate keeps the reclaimer out of
+ * the allocator at the fork.  The chance of catching it is small per
+ * load, so this is a guard, not the proof (six runs of it without the gate
+ * all passed; tsan/README.md has the measurement that shows the gate
+ * works): none of many loads may fail, each within a deadline short
+ * enough to tell a hang from a slow load. */
+static void test_loads_beside_the_reclaimer(void **st)
+{
+	sg_model_options o;
+	sg_node n, k[256];
+	int i, j;
+	(void)st;
+	sg_model_options_default(&o);
+	o.limits.seconds = 20;
+	for (i = 0; i < 120; i++) {
+		sg_scene *s;
+		OK(sg_scene_create(NULL, &s));
+		if (sg_model_load(s, MODELS "/OBJ/box.obj", &o, &n, NULL) != SG_OK)
+			fail_msg("load %d right after create: %s", i, sg_errmsg());
+		if (i % 4) { /* the new thread's first steps are the wider window */
+			OK(sg_scene_destroy(s));
+			continue;
+		}
+		OK(sg_txn_begin(s));
+		for (j = 0; j < 256; j++)
+			OK(sg_node_create(s, &k[j]));
+		OK(sg_txn_commit(s));
+		OK(sg_txn_begin(s));
+		for (j = 0; j < 256; j++)
+			OK(sg_node_destroy(s, k[j]));
+		OK(sg_txn_commit(s));
+		if (sg_model_load(s, MODELS "/OBJ/box.obj", &o, &n, NULL) != SG_OK)
+			fail_msg("load %d beside the reclaimer: %s", i, sg_errmsg());
+		OK(sg_scene_destroy(s));
+	}
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -446,6 +489,7 @@ int main(void)
 		cmocka_unit_test(test_assimp_failures_contained),
 		cmocka_unit_test(test_large_model_loads),
 		cmocka_unit_test(test_normalise_extremes),
+		cmocka_unit_test(test_loads_beside_the_reclaimer),
 	};
 	return cmocka_run_group_tests(tests, sgt_group_setup, sgt_group_teardown);
 }

@@ -26,6 +26,7 @@
 #include <stdatomic.h>
 #include <stdint.h>
 #include <string.h>
+#include <sys/types.h>
 
 #include "sg/sg.h"
 #include "cache_key.h"
@@ -424,6 +425,7 @@ struct sgi_reclaim {
 	uint64_t retired, processed; /* under mtx */
 	int sleeping;              /* under mtx: waiting for work, wants a signal */
 	int hurry;                 /* under mtx: quiesce waiters (no batching) */
+	int started;               /* under mtx: the thread is inside the fork gate */
 	_Atomic uint64_t pins[SGI_MAX_PINS]; /* UINT64_MAX: idle */
 	uint8_t pin_used[SGI_MAX_PINS];      /* under mtx */
 	struct sgi_listener *listeners;      /* under mtx */
@@ -531,6 +533,13 @@ static inline const struct sgi_ver *sgi_read_ver(sg_scene *s, int kind, uint32_t
 		v = v->older;
 	return v;
 }
+
+/* Fork gate (fork_gate.c): a library thread on its own schedule allocates
+ * only between enter and leave, and leaves only to block; sgi_fork forks
+ * with no such thread inside the allocator. */
+void sgi_fork_gate_enter(void);
+void sgi_fork_gate_leave(void);
+pid_t sgi_fork(void);
 
 /* Reclaimer (reclaim.c). */
 int sgi_reclaim_start(sg_scene *s);

@@ -16,8 +16,10 @@
  * deadline, bounds what it accepts by the limits, and checks it again.
  *
  * The child calls only malloc, Assimp and write after fork.  glibc's
- * malloc (and the sanitizers' allocators) are made fork-safe by their
- * atfork handlers; no lock of the library is taken in the child.
+ * malloc is made fork-safe by its atfork handlers; GCC 12's ASan allocator
+ * has none, so the fork goes through the library's fork gate (fork_gate.c),
+ * which keeps the scene's reclaimer out of the allocator at that moment.
+ * No lock of the library is taken in the child.
  *
  * Wire format (native byte order: the same machine): a header {status,
  * message, mesh count}, then per mesh {nv, ni, colour[4]} followed by
@@ -260,7 +262,7 @@ sg_status mio_import(struct mio *io, const char *path, unsigned flags, struct me
 	double deadline = now() + io->lim.seconds;
 	if (pipe2(fds, O_CLOEXEC) != 0)
 		return sgi_err(SG_EIO, "sg_model_load: pipe: %s", strerror(errno));
-	if ((pid = fork()) < 0) {
+	if ((pid = sgi_fork()) < 0) {
 		int e = errno;
 		close(fds[0]);
 		close(fds[1]);

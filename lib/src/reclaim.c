@@ -39,6 +39,16 @@
  * commits gather for SGI_RECLAIM_BATCH_MS (or until SGI_RECLAIM_BATCH_MAX
  * entries wait, or someone quiesces) before one grace period covers them
  * all.  Versions then live at most that much longer than they must.
+ *
+ * The fork gate (fork_gate.c).  This thread runs on its own schedule from
+ * sg_scene_create on, and frees at any moment, so it is the one thread a
+ * model load's fork could catch inside the allocator.  It therefore holds
+ * the gate's read side whenever it runs and lets go only to block: the
+ * condition waits below and the grace period, none of which allocates.
+ * Its first steps (the thread's start, its first touch of thread-local
+ * storage) and its last (the thread's exit) are covered by the creating
+ * and the joining thread, which hold the read side until the thread is
+ * inside the gate, or gone.
  */
 #include <errno.h>
 #include <sched.h>
@@ -133,6 +143,16 @@ static void deadline_ms(struct timespec *ts, long ms)
 	}
 }
 
+/* Blocks outside the fork gate (see the header); ts NULL: no deadline. */
+static int wait_ungated(pthread_cond_t *c, pthread_mutex_t *m, const struct timespec *ts)
+{
+	int r;
+	sgi_fork_gate_leave();
+	r = ts ? pthread_cond_timedwait(c, m, ts) : pthread_cond_wait(c, m);
+	sgi_fork_gate_enter();
+	return r;
+}
+
 /* Under rc->mtx: may the batch keep growing (see the header)? */
 static int batching(const struct sgi_reclaim *rc)
 {
@@ -144,13 +164,16 @@ static void *reclaimer(void *arg)
 	sg_scene *s = arg;
 	struct sgi_reclaim *rc = &s->rc;
 	struct sgi_retired *wait = NULL, *regp = NULL;
+	sgi_fork_gate_enter();
 	pthread_mutex_lock(&rc->mtx);
+	rc->started = 1;
+	pthread_cond_broadcast(&rc->idle_cond);
 	for (;;) {
 		struct sgi_retired *fresh;
 		uint64_t done;
 		while (rc->running && !rc->queue && !wait && !regp) {
 			rc->sleeping = 1;
-			pthread_cond_wait(&rc->cond, &rc->mtx);
+			wait_ungated(&rc->cond, &rc->mtx, NULL);
 			rc->sleeping = 0;
 		}
 		if (!rc->running && !rc->queue && !wait && !regp)
@@ -160,7 +183,7 @@ static void *reclaimer(void *arg)
 			 * someone quiesces. */
 			struct timespec ts;
 			deadline_ms(&ts, SGI_RECLAIM_BATCH_MS);
-			while (batching(rc) && pthread_cond_timedwait(&rc->cond, &rc->mtx, &ts) == 0)
+			while (batching(rc) && wait_ungated(&rc->cond, &rc->mtx, &ts) == 0)
 				;
 		}
 		fresh = rc->queue;
@@ -170,7 +193,9 @@ static void *reclaimer(void *arg)
 		append(&fresh, regp);
 		regp = NULL;
 		if (fresh) {
+			sgi_fork_gate_leave();
 			sgi_sync_grace_period(s->sync);
+			sgi_fork_gate_enter();
 			append(&wait, fresh);
 		}
 		done = process(s, &wait, &regp);
@@ -184,10 +209,11 @@ static void *reclaimer(void *arg)
 			 * poll rather than make every frame signal us. */
 			struct timespec ts;
 			deadline_ms(&ts, 1);
-			pthread_cond_timedwait(&rc->cond, &rc->mtx, &ts);
+			wait_ungated(&rc->cond, &rc->mtx, &ts);
 		}
 	}
 	pthread_mutex_unlock(&rc->mtx);
+	sgi_fork_gate_leave();
 	return NULL;
 }
 
@@ -204,8 +230,18 @@ int sgi_reclaim_start(sg_scene *s)
 	if (pthread_cond_init(&rc->idle_cond, NULL) != 0)
 		goto fail_cond;
 	rc->running = 1;
-	if (pthread_create(&rc->thread, NULL, reclaimer, s) != 0)
+	rc->started = 0;
+	/* The thread's start runs under our hold of the gate (see the header). */
+	sgi_fork_gate_enter();
+	if (pthread_create(&rc->thread, NULL, reclaimer, s) != 0) {
+		sgi_fork_gate_leave();
 		goto fail_idle;
+	}
+	pthread_mutex_lock(&rc->mtx);
+	while (!rc->started)
+		pthread_cond_wait(&rc->idle_cond, &rc->mtx);
+	pthread_mutex_unlock(&rc->mtx);
+	sgi_fork_gate_leave();
 	return 0;
 fail_idle:
 	pthread_cond_destroy(&rc->idle_cond);
@@ -224,7 +260,10 @@ void sgi_reclaim_stop(sg_scene *s)
 	rc->running = 0;
 	pthread_cond_broadcast(&rc->cond);
 	pthread_mutex_unlock(&rc->mtx);
+	/* The thread's exit runs under our hold of the gate (see the header). */
+	sgi_fork_gate_enter();
 	pthread_join(rc->thread, NULL);
+	sgi_fork_gate_leave();
 	while ((l = rc->listeners)) {
 		rc->listeners = l->next;
 		sgi_free(l);

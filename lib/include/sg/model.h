@@ -22,7 +22,13 @@
  * in a child process (fork): an Assimp assertion, crash, endless loop or
  * leak on a malformed file ends that process, not the caller's, and the
  * call answers SG_EIO; the child's address space may grow by at most
- * opts.limits.memory and it is killed after opts.limits.seconds.  The
+ * opts.limits.memory and it is killed after opts.limits.seconds.  (The
+ * child is a fork of the calling process.  glibc's malloc is safe across
+ * fork; an allocator without fork handlers, such as GCC 12's ASan, is not,
+ * when another thread is inside it at that moment.  The scene's own
+ * reclaimer is kept out of it for the fork; threads the library does not
+ * own are not, and a load beside them under such an allocator can end in
+ * SG_EIO at the deadline, never in a hang.)  The
  * meshes come back through a pipe and are checked again (counts, finite
  * values, indices in range) before anything is created.  Only regular files are
  * read: a FIFO, device, socket or directory answers SG_EIO at once (the
