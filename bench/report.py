@@ -175,6 +175,14 @@ def within_rep(num, den, b, k):
     q = [r[k] / d[r["rep"]] for r in by.get((num, b), []) if k in r and d.get(r.get("rep"))]
     return (statistics.median(q), min(q), max(q), len(q)) if q else None
 
+def across_rep(sc, b, den, k):
+    """b's value over backend den's in scenario sc, repetition by repetition
+    (scripts/compare runs every backend back to back): (median, low, high,
+    pairs).  None without pairs."""
+    d = {r["rep"]: r[k] for r in by.get((sc, den), []) if k in r and "rep" in r}
+    q = [r[k] / d[r["rep"]] for r in by.get((sc, b), []) if k in r and d.get(r.get("rep"))]
+    return (statistics.median(q), min(q), max(q), len(q)) if q else None
+
 def machine():
     cpu = "?"
     try:
@@ -265,7 +273,11 @@ for b in backends[1:]:
         target_paired(name, pr, lambda v: v >= 0.95)
     else: # records from before the pairing: the ratio of medians
         target(name, ratio(med("writers-2", b, "fps"), med("writers-0", b, "fps")), lambda v: v >= 0.95)
-    target(f"{b}: frames/s, no writers / mutex's (>= 0.98)", ratio(med("read-only", b, "fps"), med("read-only", "mutex", "fps")), lambda v: v >= 0.98)
+    name, pr = f"{b}: frames/s, no writers / mutex's (>= 0.98)", across_rep("read-only", b, "mutex", "fps")
+    if pr:
+        target_paired(name, pr, lambda v: v >= 0.98)
+    else: # records without repetitions: the ratio of medians
+        target(name, ratio(med("read-only", b, "fps"), med("read-only", "mutex", "fps")), lambda v: v >= 0.98)
 for b in backends:
     target_paired(f"{b}: a user's program (bench/plain) / sgbench, frame time, 10k leaves (<= 1.05)",
                   within_rep("user-plain", "user-sgbench", b, "frame_ms_p50"), lambda v: v <= 1.05)
