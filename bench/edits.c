@@ -5,6 +5,15 @@
  * up to kmax.  One JSON object per K, each figure the median of `reps`
  * calls, each call its own commit; it measures, never judges.
  *
+ * The scenes of every K are built first and then timed in turns, a block
+ * of calls on one K after a block on the next: a target divides the
+ * figure at K = 100k by the one at K = 100, and this machine's speed
+ * drifts by up to 3x over seconds (the same binary gave 2.0 and 6.0 us for
+ * one add_child at K = 1,000 in runs a minute apart), so K after K would
+ * divide one speed by another.  A block is short against the drift and
+ * long against the cache: the group of K = 100 is warm again after a
+ * block's first calls, as it was when timed alone.
+ *
  *   add_child_us / remove_child_us  a leaf added to / removed from the group
  *   add_prim_us / remove_prim_us    a node taking / dropping the primitive
  *   txn_child_us                    a transaction moving one of the group's
@@ -55,120 +64,161 @@ static sg_status quad(sg_scene *s, sg_prim *p)
 	return st ? st : sg_prim_set_array(s, *p, SG_ATTR_POSITION, pos, 4, SG_COPY, NULL, NULL);
 }
 
-static int one_k(long k, int reps, const char *const *tags, int ntags)
-{
-	struct bj j;
-	sg_scene *s = NULL;
-	sg_node g, *kid = calloc((size_t)k, sizeof *kid), *x = calloc((size_t)reps, sizeof *x);
+#define EDITS_BLOCK 100 /* calls per turn */
+
+enum { F_ADD_CHILD, F_REMOVE_CHILD, F_ADD_PRIM, F_REMOVE_PRIM, F_TXN_CHILD, F_TXN_HOT, F_COUNT };
+static const char *const field[F_COUNT] = {"add_child_us", "remove_child_us", "add_prim_us",
+                                           "remove_prim_us", "txn_child_us", "txn_child_hot_us"};
+
+/* One K's scene: a group g of k children holding q, k other nodes holding
+ * p (the fan-in), and reps spare nodes x to add and remove. */
+struct ek {
+	long k;
+	sg_scene *s;
+	sg_node g, *kid, *x;
 	sg_prim q, p;
-	double *ac = calloc((size_t)reps, sizeof(double)), *rc = calloc((size_t)reps, sizeof(double));
-	double *ap = calloc((size_t)reps, sizeof(double)), *rp = calloc((size_t)reps, sizeof(double));
-	double *tc = calloc((size_t)reps, sizeof(double)), t0, build, m[6];
+	double build;
+	double *t[F_COUNT];
+};
+
+static void ek_free(struct ek *e)
+{
+	int f;
+	if (e->s)
+		sg_scene_destroy(e->s);
+	free(e->kid);
+	free(e->x);
+	for (f = 0; f < F_COUNT; f++)
+		free(e->t[f]);
+}
+
+static int ek_build(struct ek *e, long k, int reps)
+{
+	double t0;
 	long i;
-	int r = -1;
-	if (!kid || !x || !ac || !rc || !ap || !rp || !tc)
-		goto fail;
-	TRY(sg_scene_create(NULL, &s));
+	int f;
+	memset(e, 0, sizeof *e);
+	e->k = k;
+	e->kid = calloc((size_t)k, sizeof *e->kid);
+	e->x = calloc((size_t)reps, sizeof *e->x);
+	for (f = 0; f < F_COUNT; f++)
+		if (!(e->t[f] = calloc((size_t)reps, sizeof(double))))
+			return -1;
+	if (!e->kid || !e->x)
+		return -1;
+	TRY(sg_scene_create(NULL, &e->s));
 	t0 = now_s();
-	TRY(sg_node_create(s, &g));
-	TRY(quad(s, &q));
-	TRY(quad(s, &p));
-	/* The group's children hold q; K other nodes hold p (the fan-in). */
+	TRY(sg_node_create(e->s, &e->g));
+	TRY(quad(e->s, &e->q));
+	TRY(quad(e->s, &e->p));
 	for (i = 0; i < k; i++) {
 		float t[3] = {(float)(i % 1000), (float)(i / 1000), 0};
 		sg_node u;
 		if (i % 1024 == 0)
-			TRY(sg_txn_begin(s));
-		TRY(sg_node_create(s, &kid[i]));
-		TRY(sg_node_set_translate(s, kid[i], t));
-		TRY(sg_node_add_prim(s, kid[i], q));
-		TRY(sg_node_add_child(s, g, kid[i]));
-		TRY(sg_node_create(s, &u));
-		TRY(sg_node_add_prim(s, u, p));
+			TRY(sg_txn_begin(e->s));
+		TRY(sg_node_create(e->s, &e->kid[i]));
+		TRY(sg_node_set_translate(e->s, e->kid[i], t));
+		TRY(sg_node_add_prim(e->s, e->kid[i], e->q));
+		TRY(sg_node_add_child(e->s, e->g, e->kid[i]));
+		TRY(sg_node_create(e->s, &u));
+		TRY(sg_node_add_prim(e->s, u, e->p));
 		if (i % 1024 == 1023 || i == k - 1)
-			TRY(sg_txn_commit(s));
+			TRY(sg_txn_commit(e->s));
 	}
-	build = now_s() - t0;
+	e->build = now_s() - t0;
 	for (i = 0; i < reps; i++) {
 		float t[3] = {(float)(i % 1000) + 0.25f, (float)(i % 100), 0};
-		TRY(sg_node_create(s, &x[i]));
-		TRY(sg_node_set_translate(s, x[i], t));
-		TRY(sg_node_add_prim(s, x[i], q));
+		TRY(sg_node_create(e->s, &e->x[i]));
+		TRY(sg_node_set_translate(e->s, e->x[i], t));
+		TRY(sg_node_add_prim(e->s, e->x[i], e->q));
 	}
-	sg_scene_quiesce(s);
-	for (i = 0; i < reps; i++) {
-		double a = now_s(), b, c, d, e;
-		TRY(sg_node_add_child(s, g, x[i]));
+	sg_scene_quiesce(e->s);
+	return 0;
+fail:
+	return -1;
+}
+
+/* Calls i0 .. i1-1 of every figure on one K. */
+static int ek_block(struct ek *e, long i0, long i1)
+{
+	sg_scene *s = e->s;
+	long i, k = e->k;
+	for (i = i0; i < i1; i++) {
+		double a = now_s(), b, c, d, x;
+		TRY(sg_node_add_child(s, e->g, e->x[i]));
 		b = now_s();
-		TRY(sg_node_remove_child(s, g, x[i]));
+		TRY(sg_node_remove_child(s, e->g, e->x[i]));
 		c = now_s();
-		TRY(sg_node_add_prim(s, x[i], p));
+		TRY(sg_node_add_prim(s, e->x[i], e->p));
 		d = now_s();
-		TRY(sg_node_remove_prim(s, x[i], p));
-		e = now_s();
-		ac[i] = b - a;
-		rc[i] = c - b;
-		ap[i] = d - c;
-		rp[i] = e - d;
+		TRY(sg_node_remove_prim(s, e->x[i], e->p));
+		x = now_s();
+		e->t[F_ADD_CHILD][i] = b - a;
+		e->t[F_REMOVE_CHILD][i] = c - b;
+		e->t[F_ADD_PRIM][i] = d - c;
+		e->t[F_REMOVE_PRIM][i] = x - d;
 	}
-	for (i = 0; i < reps; i++) {
+	for (i = i0; i < i1; i++) {
 		/* Inside the grid, so that the group's bounds need not grow. */
 		float t[3] = {(float)((i * 7919) % 1000) * 0.5f, 0.5f, 0};
 		double a = now_s();
 		TRY(sg_txn_begin(s));
-		TRY(sg_node_set_translate(s, kid[(i * 7919) % k], t));
+		TRY(sg_node_set_translate(s, e->kid[(i * 7919) % k], t));
 		TRY(sg_txn_commit(s));
-		tc[i] = now_s() - a;
+		e->t[F_TXN_CHILD][i] = now_s() - a;
 	}
 	/* The same on the first 100 children only: their versions stay in
 	 * cache, as every child's does at K = 100, so the difference from
 	 * txn_child_us is what cold memory costs, not the lists. */
-	m[0] = median_us(ac, reps);
-	m[1] = median_us(rc, reps);
-	m[2] = median_us(ap, reps);
-	m[3] = median_us(rp, reps);
-	m[4] = median_us(tc, reps);
-	for (i = 0; i < reps; i++) {
+	for (i = i0; i < i1; i++) {
 		float t[3] = {(float)(i % 100) * 0.5f, 0.25f, 0};
 		double a = now_s();
 		TRY(sg_txn_begin(s));
-		TRY(sg_node_set_translate(s, kid[(i * 7919) % (k < 100 ? k : 100)], t));
+		TRY(sg_node_set_translate(s, e->kid[(i * 7919) % (k < 100 ? k : 100)], t));
 		TRY(sg_txn_commit(s));
-		tc[i] = now_s() - a;
+		e->t[F_TXN_HOT][i] = now_s() - a;
 	}
-	m[5] = median_us(tc, reps);
-	bj_begin(&j, stdout, tags, ntags);
-	bj_str(&j, "backend", sg_backend_name());
-	bj_str(&j, "scenario", "edits");
-	bj_int(&j, "k", k);
-	bj_int(&j, "reps", reps);
-	bj_num(&j, "build_s", build);
-	bj_num(&j, "add_child_us", m[0]);
-	bj_num(&j, "remove_child_us", m[1]);
-	bj_num(&j, "add_prim_us", m[2]);
-	bj_num(&j, "remove_prim_us", m[3]);
-	bj_num(&j, "txn_child_us", m[4]);
-	bj_num(&j, "txn_child_hot_us", m[5]);
-	bj_end(&j);
-	r = 0;
+	return 0;
 fail:
-	if (s)
-		sg_scene_destroy(s);
-	free(kid);
-	free(x);
-	free(ac);
-	free(rc);
-	free(ap);
-	free(rp);
-	free(tc);
-	return r;
+	return -1;
 }
 
 int edits_run(long kmin, long kmax, int reps, const char *const *tags, int ntags)
 {
-	long k;
+	struct ek *e;
+	long k, i0;
+	int n = 0, i, f, r = 1;
 	for (k = kmin; k <= kmax; k *= 10)
-		if (one_k(k, reps, tags, ntags))
-			return 1;
-	return 0;
+		n++;
+	if (!n || !(e = calloc((size_t)n, sizeof *e)))
+		return 1;
+	for (i = 0, k = kmin; i < n; i++, k *= 10)
+		if (ek_build(&e[i], k, reps))
+			goto out;
+	/* In turns, the first K of a round rotated (see the header). */
+	for (i0 = 0; i0 < reps; i0 += EDITS_BLOCK) {
+		long i1 = i0 + EDITS_BLOCK < reps ? i0 + EDITS_BLOCK : reps;
+		for (i = 0; i < n; i++)
+			if (ek_block(&e[(i + i0 / EDITS_BLOCK) % n], i0, i1))
+				goto out;
+	}
+	for (i = 0; i < n; i++) {
+		struct bj j;
+		bj_begin(&j, stdout, tags, ntags);
+		bj_str(&j, "backend", sg_backend_name());
+		bj_str(&j, "scenario", "edits");
+		bj_int(&j, "k", e[i].k);
+		bj_int(&j, "reps", reps);
+		bj_int(&j, "block", EDITS_BLOCK);
+		bj_num(&j, "build_s", e[i].build);
+		for (f = 0; f < F_COUNT; f++)
+			bj_num(&j, field[f], median_us(e[i].t[f], reps));
+		bj_end(&j);
+	}
+	r = 0;
+out:
+	for (i = 0; i < n; i++)
+		ek_free(&e[i]);
+	free(e);
+	return r;
 }
