@@ -167,21 +167,21 @@ def paired(sc, b, k):
             q.append(r[k] / (sum(f) / len(f)))
     return (statistics.median(q), min(q), max(q), len(q)) if q else None
 
-def within_rep(num, den, b, k):
-    """num's value over den's for backend b, repetition by repetition (the
-    compare script runs them back to back): (median, low, high, pairs).
-    None without pairs."""
-    d = {r["rep"]: r[k] for r in by.get((den, b), []) if k in r and "rep" in r}
-    q = [r[k] / d[r["rep"]] for r in by.get((num, b), []) if k in r and d.get(r.get("rep"))]
+def rep_ratio(num, den, k):
+    """The value of records num over den's, both (scenario, backend),
+    repetition by repetition (scripts/compare runs them back to back):
+    (median, low, high, pairs).  None without pairs."""
+    d = {r["rep"]: r[k] for r in by.get(den, []) if k in r and "rep" in r}
+    q = [r[k] / d[r["rep"]] for r in by.get(num, []) if k in r and d.get(r.get("rep"))]
     return (statistics.median(q), min(q), max(q), len(q)) if q else None
 
+def within_rep(num, den, b, k):
+    """Scenario num over scenario den, for backend b."""
+    return rep_ratio((num, b), (den, b), k)
+
 def across_rep(sc, b, den, k):
-    """b's value over backend den's in scenario sc, repetition by repetition
-    (scripts/compare runs every backend back to back): (median, low, high,
-    pairs).  None without pairs."""
-    d = {r["rep"]: r[k] for r in by.get((sc, den), []) if k in r and "rep" in r}
-    q = [r[k] / d[r["rep"]] for r in by.get((sc, b), []) if k in r and d.get(r.get("rep"))]
-    return (statistics.median(q), min(q), max(q), len(q)) if q else None
+    """Backend b over backend den, in scenario sc."""
+    return rep_ratio((sc, b), (sc, den), k)
 
 def machine():
     cpu = "?"
