@@ -196,22 +196,28 @@ enum { SGI_HAS_CAM3D = 1, SGI_HAS_CAM2D = 2, SGI_HAS_LIGHTS = 4, SGI_HAS_BG = 8,
        SGI_HAS_CLIP = 32 };
 
 /*
- * Hot fields first: versions start on a cache line (sgi_malloc_lines) and
- * all the view stage reads of an ordinary node — a leaf with its own
- * colour, say — lies in the first three lines: header, mask and flags,
- * lists, bounding sphere, matrix, packed properties.  The sealed fields summarise
- * colder ones, so that the common case never touches those; names,
- * transform components and the user value are writers' and getters'.
+ * Lines by reader: versions start on a cache line (sgi_malloc_lines).
+ * - Line 0 is all the view stage reads of the common leaf (a translation
+ *   over one primitive, drawn whole inside the frustum): header, mask, the
+ *   sealed summary of the rest, and the translation column.  The leaf's
+ *   packed properties go into the draw list by address (render/dlist.h),
+ *   so the view never reads them; the render stage does, in line 3.
+ * - Line 1: the matrix, read only for a node that does more than translate.
+ * - Line 2: what groups and culled leaves read: bounding sphere, parameters,
+ *   the primitive list past one, the bounds.
+ * - Line 3: the packed properties (a colour's 36 bytes in this one line).
+ * The sealed fields summarise colder ones, so that the common case never
+ * touches those; names, transform components and the user value are
+ * writers' and getters' (sgi_node_ext).
  */
 struct sgi_node_ver {
 	struct sgi_ver v;
 	uint32_t mask;
 	uint8_t kind;            /* sg_node_kind */
-	uint8_t lod_mode;
-	uint8_t lod_count;
 	uint8_t identity;        /* local is the identity (skip it when drawing) */
-	struct sgi_ids *children, *prims;
-	struct sgi_params *params; /* NULL when none */
+	uint8_t psets;           /* sealed: SGI_PSETS_* (pprops.set, summarised) */
+	uint8_t lod_mode;
+	struct sgi_ids *children;
 	/* Sealed by the commit that publishes the version (sgi_node_seal). */
 	uint8_t empty;           /* box.empty */
 	uint8_t has_cb;          /* some callback is set */
@@ -220,19 +226,28 @@ struct sgi_node_ver {
 	                            | SGI_XLATE_LEAF: and no children, params or
 	                            callbacks, one primitive (the view's plain leaf) */
 	uint32_t prim0;          /* prims' first id when nprim == 1 */
-	float center[3], radius; /* bounding sphere, node frame */
+	float col[4];            /* local[12..15], the translation column, loaded
+	                            whole (a column built from three floats and a
+	                            1 is a store-forwarding stall) */
+	/* line 1 */
 	float local[16];         /* T*R*S*M, kept current */
-	/* The props as set, packed by sg_node_set_props: the only copy
+	/* line 2 */
+	float center[3], radius; /* bounding sphere, node frame */
+	struct sgi_params *params; /* NULL when none */
+	struct sgi_ids *prims;
+	struct sgi_box box;       /* bounds, node frame */
+	uint8_t lod_count;
+	/* line 3: the props as set, packed by sg_node_set_props: the only copy
 	 * (sg_node_get_props unpacks it; a field not set reads as 0). */
 	float opacity;           /* props' opacity, if they set it */
 	uint32_t props_len;      /* bytes of pprops used */
 	struct sgi_props_packed pprops;
-	/* colder: bounds, what most nodes set */
-	struct sgi_box box;       /* bounds, node frame */
-	struct sgi_node_ext *ext; /* the rest; NULL: all defaults (sgi_node_ext) */
 	/* cold */
+	struct sgi_node_ext *ext; /* the rest; NULL: all defaults (sgi_node_ext) */
 	struct sgi_ids *parents;
 };
+/* What a node's own props set, sealed into line 0 (the view's tests). */
+enum { SGI_PSETS_ANY = 1, SGI_PSETS_OPACITY = 2 };
 
 /*
  * What few nodes set — callbacks, switch and LOD parameters, rotation,

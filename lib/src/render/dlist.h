@@ -3,12 +3,12 @@
  * stage, and the emit calls that fill them.
  *
  * A list is opcode/value/data entries, one set of passes per stereo
- * channel.  Transforms and small state are copied into the list, its
+ * channel.  Transforms and merged state are copied into the list, its
  * arenas (matrices, merged properties) or the entries themselves (a
- * translated leaf's column, a node's packed properties): frame accurate by
- * construction.  Heavy payload is a pointer to an immutable primitive
+ * translated leaf's column).  What a version holds — a primitive, a node's
+ * packed properties, a node's callbacks — is a pointer into that immutable
  * version, kept alive by the list's pin until the render stage is done with
- * it.  A list's size is bounded by the scene's: at most a few entries per
+ * it: frame accurate by construction, and the view stage need not read it.  A list's size is bounded by the scene's: at most a few entries per
  * node and primitive visited.
  *
  * The emit calls are inline: the view stage calls them per leaf, and a
@@ -36,9 +36,9 @@ enum sgi_op {
 	SGI_OP_XLATE,       /* value: matrix index, | SGI_DL_SCALES if it scales; col: the
 	                   modelview is that matrix with this last column (a
 	                   translated leaf: a quarter of a matrix in the list) */
-	SGI_OP_PROPS_SET,   /* value: props index; pack on: a node's props over it, as
-	                   sgi_props_pack packed them, running on into as many
-	                   entries as they need (SGI_DL_PROPS_ENTRIES) */
+	SGI_OP_PROPS_SET,   /* value: props index; data: a node version's pprops, its
+	                   props over those (the view stage never reads them:
+	                   they lie in a line of their own, internal.h) */
 };
 #define SGI_DL_SCALES 0x80000000u /* matrix indices stay below it (sgi_dl_add_matrix) */
 
@@ -48,15 +48,9 @@ struct sgi_dl_entry {
 	union {
 		struct { const void *data, *aux; };
 		float col[4]; /* SGI_OP_XLATE */
-		unsigned char pack[16]; /* SGI_OP_PROPS_SET */
 	};
 };
-/* SGI_OP_PROPS_SET: the entries, the first included, that len packed bytes take. */
-#define SGI_DL_PROPS_ENTRIES(len) \
-	(((len) + sizeof(struct sgi_dl_entry) - sizeof(((struct sgi_dl_entry *)0)->pack) - 1) / sizeof(struct sgi_dl_entry) + 1)
-#define SGI_DL_PROPS_MAX 5
-_Static_assert(16 + (SGI_DL_PROPS_MAX - 1) * 24 == SGI_PROPS_PACKED_BYTES && sizeof(struct sgi_dl_entry) == 24,
-               "a packing's whole-entry copy stays inside it");
+_Static_assert(sizeof(struct sgi_dl_entry) == 24, "a leaf's draw is three entries of 24 bytes");
 
 /* A transparent draw, sorted back to front by its eye-space depth. */
 struct sgi_dl_sorted {

@@ -18,7 +18,7 @@ static const uint16_t prop_off[] = {
 #define NFIELD 10
 _Static_assert(SG_PROP_ALL == (1u << NFIELD) - 1, "every property has its place in the packing");
 _Static_assert(sizeof(sg_shading) == 4 && sizeof(int) == 4 && sizeof(float) == 4, "4-byte scalars");
-_Static_assert(4 + NCOLOUR * 16 + (NFIELD - NCOLOUR) * 4 <= SGI_PROPS_PACKED_BYTES, "room for every field");
+_Static_assert(4 + NCOLOUR * 16 + (NFIELD - NCOLOUR) * 4 == SGI_PROPS_PACKED_BYTES, "room for every field, and no more");
 
 uint32_t sgi_props_pack(struct sgi_props_packed *dst, const sg_props *pr)
 {
@@ -36,7 +36,7 @@ uint32_t sgi_props_pack(struct sgi_props_packed *dst, const sg_props *pr)
 			memcpy(o, (const char *)pr + prop_off[i], 4);
 			o += 4;
 		}
-	memset(o, 0, (size_t)(dst->v + sizeof dst->v - o)); /* copied whole, never read */
+	memset(o, 0, (size_t)(dst->v + sizeof dst->v - o)); /* hashed whole (kind.c's digest) */
 	return (uint32_t)(4 + (o - dst->v));
 }
 

@@ -14,10 +14,10 @@
 #include "sg/params.h"
 
 /* The set mask, then the values of the fields set, in sg_props order
- * (four colours of 16 bytes, then six 4-byte scalars).  The room past the
- * largest packing (92 bytes) lets the copy move whole draw-list entries
- * (render/view.c). */
-#define SGI_PROPS_PACKED_BYTES 112
+ * (four colours of 16 bytes, then six 4-byte scalars): 92 bytes when every
+ * field is set.  Draw lists refer to a version's packing by address
+ * (render/dlist.h), so it needs no room past that. */
+#define SGI_PROPS_PACKED_BYTES 92
 struct sgi_props_packed {
 	uint32_t set;
 	unsigned char v[SGI_PROPS_PACKED_BYTES - 4];

@@ -201,7 +201,7 @@ static void set_normalize(struct sg_pipe *p, int on)
 		p->glf->Disable(GL_NORMALIZE);
 }
 
-static uint32_t exec_entry(struct sg_pipe *p, struct sgi_dlist *d, const struct sgi_dl_entry *e)
+static void exec_entry(struct sg_pipe *p, struct sgi_dlist *d, const struct sgi_dl_entry *e)
 {
 	switch (e->op) {
 	case SGI_OP_PROJECTION:
@@ -227,12 +227,11 @@ static uint32_t exec_entry(struct sg_pipe *p, struct sgi_dlist *d, const struct 
 	case SGI_OP_PROPS_SET: {
 		/* A local copy: not a list address for apply_props to remember. */
 		sg_props pr;
-		uint32_t len = sgi_props_unpack(&pr, &d->props[e->value],
-		                               (const unsigned char *)e + offsetof(struct sgi_dl_entry, pack));
+		sgi_props_unpack(&pr, &d->props[e->value], e->data);
 		p->gl.props = NULL;
 		apply_props(p, &pr);
 		p->gl.props = NULL;
-		return (uint32_t)SGI_DL_PROPS_ENTRIES(len);
+		break;
 	}
 	case SGI_OP_DRAW:
 		draw(p, e->value, e->data, e->aux);
@@ -259,7 +258,21 @@ static uint32_t exec_entry(struct sg_pipe *p, struct sgi_dlist *d, const struct 
 		break;
 	}
 	}
-	return 1;
+}
+
+/* A node's packed props are first read here: the view stage lists them by
+ * address (dlist.h).  Requested a few draws ahead, their lines are in when
+ * reached (a draw is three or four entries; each costs llvmpipe far more
+ * than a miss). */
+#define SGI_EXEC_AHEAD 12
+static void exec_list(struct sg_pipe *p, struct sgi_dlist *d, const struct sgi_dl_vec *l)
+{
+	uint32_t i;
+	for (i = 0; i < l->n; i++) {
+		if (i + SGI_EXEC_AHEAD < l->n && l->e[i + SGI_EXEC_AHEAD].op == SGI_OP_PROPS_SET)
+			__builtin_prefetch(l->e[i + SGI_EXEC_AHEAD].data);
+		exec_entry(p, d, &l->e[i]);
+	}
 }
 
 static void begin_channel(struct sg_pipe *p, struct sgi_dlist *d, int ch)
@@ -336,8 +349,7 @@ static void render_rest(struct sg_pipe *p, struct sgi_dlist *d, int c)
 		p->glf->MatrixMode(GL_PROJECTION);
 		p->glf->LoadMatrixf(d->mat[ch->proj2d]);
 		p->glf->MatrixMode(GL_MODELVIEW);
-		for (i = 0; i < ch->overlay.n;)
-			i += exec_entry(p, d, &ch->overlay.e[i]);
+		exec_list(p, d, &ch->overlay);
 		p->glf->Disable(GL_BLEND);
 		p->glf->Enable(GL_DEPTH_TEST);
 	}
@@ -346,10 +358,8 @@ static void render_rest(struct sg_pipe *p, struct sgi_dlist *d, int c)
 void sgi_render_channel(struct sg_pipe *p, struct sgi_dlist *d, int c)
 {
 	struct sgi_dl_chan *ch = &d->ch[c];
-	uint32_t i;
 	begin_channel(p, d, c);
-	for (i = 0; i < ch->opaque.n;)
-		i += exec_entry(p, d, &ch->opaque.e[i]);
+	exec_list(p, d, &ch->opaque);
 	render_rest(p, d, c);
 }
 
@@ -392,9 +402,9 @@ void sgi_publish_image(struct sg_pipe *p, int eye)
  */
 static struct sg_pipe *serial_pipe(struct sgi_view_sink *k) { return ((struct sgi_serial_sink *)k)->p; }
 
-static uint32_t serial_entry(struct sgi_view_sink *k, struct sgi_dlist *d, const struct sgi_dl_entry *e)
+static void serial_entry(struct sgi_view_sink *k, struct sgi_dlist *d, const struct sgi_dl_entry *e)
 {
-	return exec_entry(serial_pipe(k), d, e);
+	exec_entry(serial_pipe(k), d, e);
 }
 
 static void serial_begin(struct sgi_view_sink *k, struct sgi_dlist *d, int ch) { begin_channel(serial_pipe(k), d, ch); }

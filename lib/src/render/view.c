@@ -331,7 +331,7 @@ static const struct sgi_tex_ver *prim_tex(struct vctx *v, const struct sgi_prim_
 /* The opacity of props (index), with pend's over them if pend. */
 static float draw_opacity(const struct vctx *v, uint32_t props, const struct sgi_node_ver *pend)
 {
-	return pend && (pend->pprops.set & SG_PROP_OPACITY) ? pend->opacity : v->d->props[props].opacity;
+	return pend && (pend->psets & SGI_PSETS_OPACITY) ? pend->opacity : v->d->props[props].opacity;
 }
 
 /* One draw of the opaque (k 0) or 2D (k 1) pass: the props (index props,
@@ -350,40 +350,28 @@ static inline __attribute__((always_inline)) void emit_draw(struct vctx *v, int 
 	struct sgi_dl_vec *l = k ? &v->ch->overlay : &v->ch->opaque;
 	int new_props = v->last_props[k] != props || v->last_pend[k] != pend;
 	int new_mat = col || v->last_mat[k] != mat;
-	uint32_t np = !new_props ? 0 : pend ? SGI_DL_PROPS_ENTRIES(pend->props_len) : 1;
-	struct sgi_dl_entry tmp[SGI_DL_PROPS_MAX], *e;
+	struct sgi_dl_entry tmp, *e;
 	int one = v->exec && !k; /* each entry to the executor as it is made */
 	if (!one) {
-		if (!(e = sgi_dl_push(l, np + (uint32_t)new_mat + 1))) {
+		if (!(e = sgi_dl_push(l, (uint32_t)new_props + (uint32_t)new_mat + 1))) {
 			v->oom = 1;
 			return;
 		}
 	} else {
-		e = tmp;
+		e = &tmp;
 	}
 	if (new_props) {
-		if (pend) {
-			/* Only the fields the node sets, copied into the list as
-			 * the version packed them, in whole entries. */
-			const unsigned char *src = (const unsigned char *)&pend->pprops;
-			uint32_t j;
-			e->op = SGI_OP_PROPS_SET;
-			e->value = props;
-			memcpy(e->pack, src, sizeof e->pack);
-			/* Whole entries, not the whole packing: its tail is in a
-			 * line no one else reads (a fixed 112-byte copy took one more
-			 * miss a leaf: 1.26x slower, side by side). */
-			for (j = 1; j < np; j++)
-				memcpy(&e[j], src + sizeof e->pack + (j - 1) * sizeof *e, sizeof *e);
-		} else {
-			e->op = SGI_OP_PROPS;
-			e->value = props;
-			e->data = e->aux = NULL;
-		}
+		/* The node's own fields by address: its packing is in a line
+		 * the view stage does not read (internal.h); copying them
+		 * here cost that line's miss per leaf. */
+		e->op = pend ? SGI_OP_PROPS_SET : SGI_OP_PROPS;
+		e->value = props;
+		e->data = pend ? &pend->pprops : NULL;
+		e->aux = NULL;
 		if (one)
-			done(v, e, tmp);
+			done(v, e, &tmp);
 		else
-			e += np;
+			e++;
 		v->last_props[k] = props;
 		v->last_pend[k] = pend;
 	}
@@ -401,7 +389,7 @@ static inline __attribute__((always_inline)) void emit_draw(struct vctx *v, int 
 	}
 	if (new_mat) {
 		if (one)
-			done(v, e, tmp);
+			done(v, e, &tmp);
 		else
 			e++;
 	}
@@ -411,7 +399,7 @@ static inline __attribute__((always_inline)) void emit_draw(struct vctx *v, int 
 	e->data = pv;
 	e->aux = tex;
 	if (one)
-		done(v, e, tmp);
+		done(v, e, &tmp);
 }
 
 static void emit_prim(struct vctx *v, struct level *lv, uint32_t slot, const struct sgi_prim_ver *pv, int overlay)
@@ -548,12 +536,12 @@ static void prefetch_children(struct vctx *v, const uint32_t *ids, uint32_t c, i
 		                            : NULL;
 		h[i] = (const struct sgi_node_ver *)x;
 		if (x) {
-			/* The lines visit() reads (sgi_node_ver); a plain leaf
-			 * that needs no culling reads only lines 0 and 2. */
+			/* The lines visit() reads (sgi_node_ver): a plain leaf
+			 * reads line 0 alone, and line 2 (its sphere) where it
+			 * needs culling. */
 			__builtin_prefetch(x);
 			if (cull)
-				__builtin_prefetch(x + 64);
-			__builtin_prefetch(x + 128);
+				__builtin_prefetch(x + 128);
 		}
 	}
 	for (i = 0; i < n; i++) {
@@ -562,8 +550,14 @@ static void prefetch_children(struct vctx *v, const uint32_t *ids, uint32_t c, i
 		/* A tombstone's fields are not the object's: skip it. */
 		if (h[i] && h[i]->v.dead)
 			h[i] = NULL;
-		if (h[i] && !cull && h[i]->xlate != (SGI_XLATE | SGI_XLATE_LEAF))
-			__builtin_prefetch((const char *)h[i] + 64);
+		if (h[i] && h[i]->xlate != (SGI_XLATE | SGI_XLATE_LEAF)) {
+			/* Any other node reads its parameters (line 2), and
+			 * the matrix (line 1) unless it only translates. */
+			if (!cull)
+				__builtin_prefetch((const char *)h[i] + 128);
+			if (!h[i]->xlate && !h[i]->identity)
+				__builtin_prefetch((const char *)h[i] + 64);
+		}
 		k = h[i] ? h[i]->children : NULL;
 		if (k) {
 			/* A group's own child list, header to last id (a
@@ -607,7 +601,7 @@ static int visit_leaf(struct vctx *v, uint32_t idx, struct level *parent)
 		return 1; /* not drawn here, as visit() finds */
 	if (passes == SG_PASS_2D)
 		return 0;
-	memcpy(t, &n->local[12], sizeof t);
+	memcpy(t, n->col, sizeof t);
 	if (parent->cam && !parent->inside && !n->empty) {
 		mat4 model;
 		vec4 c4 = {n->center[0], n->center[1], n->center[2], 1}, w;
@@ -619,7 +613,7 @@ static int visit_leaf(struct vctx *v, uint32_t idx, struct level *parent)
 			return 1;
 		}
 	}
-	if (n->pprops.set) {
+	if (n->psets) {
 		if ((props = level_props(v, parent)) == UINT32_MAX)
 			return 1;
 		pend = n;
@@ -738,13 +732,13 @@ static inline void level_transform(struct vctx *v, const struct sgi_node_ver *n,
 		lv->up = parent->up;
 	} else if (n->xlate) {
 		/* A translation (most leaves): only the last column changes, and
-		 * lengths are the parent's.  The column is local[12..15] (xlate
-		 * means local[15] is 1), copied whole: built from three floats and
-		 * a 1, t was two 8-byte stores read back as one 16-byte load, which
-		 * store forwarding cannot serve (a stall perf put at 11% of visit;
-		 * the misses on the children's versions hide most of it). */
+		 * lengths are the parent's.  The column is col (xlate means its
+		 * w is 1), copied whole: built from three floats and a 1, t was
+		 * two 8-byte stores read back as one 16-byte load, which store
+		 * forwarding cannot serve (a stall perf put at 11% of visit; the
+		 * misses on the children's versions hide most of it). */
 		vec4 t;
-		memcpy(t, &n->local[12], sizeof t);
+		memcpy(t, n->col, sizeof t);
 		memcpy(lv->model, parent->model, sizeof lv->model);
 		memcpy(lv->mv, parent->mv, sizeof lv->mv);
 		mulv_sat(parent->model, t, lv->model[3]);
@@ -875,7 +869,7 @@ static void visit(struct vctx *v, uint32_t idx, struct level *parent, int depth)
 	    n->ext->view_pre((sg_node){sgi_handle_make(idx, n->v.gen)}, &info, n->ext->view_user) == SG_CB_PRUNE)
 		return;
 
-	if (n->pprops.set) {
+	if (n->psets) {
 		/* Over the parent's effective props, merged once for all its
 		 * children that set their own. */
 		if ((lv.props = level_props(v, parent)) == UINT32_MAX)

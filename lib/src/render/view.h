@@ -31,10 +31,9 @@ struct sgi_view_prim {
 };
 
 struct sgi_view_sink {
-	/* Each entry of a channel's opaque pass instead of listing it; returns
-	 * how many entries it took (SGI_OP_PROPS_SET may take several).  NULL:
+	/* Each entry of a channel's opaque pass instead of listing it.  NULL:
 	 * listed. */
-	uint32_t (*entry)(struct sgi_view_sink *k, struct sgi_dlist *d, const struct sgi_dl_entry *e);
+	void (*entry)(struct sgi_view_sink *k, struct sgi_dlist *d, const struct sgi_dl_entry *e);
 	/* Each primitive of the 3D passes instead of listing it; render
 	 * callbacks are not listed either.  NULL: listed. */
 	void (*prim)(struct sgi_view_sink *k, const struct sgi_view_prim *vp);
