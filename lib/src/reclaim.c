@@ -143,13 +143,21 @@ static void deadline_ms(struct timespec *ts, long ms)
 	}
 }
 
-/* Blocks outside the fork gate (see the header); ts NULL: no deadline. */
+/* Blocks outside the fork gate (see the header); ts NULL: no deadline.
+ * The gate is taken again before m, never under it: every thread takes
+ * the gate first, so there is one lock order.  (Re-entered under m, the
+ * read side cannot deadlock either, as glibc's rwlock prefers readers,
+ * but TSan's lock-order check does not know that, and reports it.)  The
+ * callers test their conditions again after a wait, so m's release here
+ * costs at most a wasted signal. */
 static int wait_ungated(pthread_cond_t *c, pthread_mutex_t *m, const struct timespec *ts)
 {
 	int r;
 	sgi_fork_gate_leave();
 	r = ts ? pthread_cond_timedwait(c, m, ts) : pthread_cond_wait(c, m);
+	pthread_mutex_unlock(m);
 	sgi_fork_gate_enter();
+	pthread_mutex_lock(m);
 	return r;
 }
 
