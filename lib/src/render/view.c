@@ -560,10 +560,11 @@ static void prefetch_children(struct vctx *v, const uint32_t *ids, uint32_t c, i
 		}
 		k = h[i] ? h[i]->children : NULL;
 		if (k) {
-			/* A group's own child list, header to last id (a
-			 * leaf; a longer list's first node). */
+			/* A group's own child list: its header and first 8
+			 * ids (a fan-out-8 leaf whole), without waiting on the
+			 * header's count to know where the ids end. */
 			__builtin_prefetch(k);
-			__builtin_prefetch(sgi_ids_leaf(k) + k->n - 1);
+			__builtin_prefetch(sgi_ids_leaf(k) + 7);
 		}
 		if (!h[i] || h[i]->nprim != 1 || h[i]->prim0 >= pn || h[i]->prim0 == v->leaf_prim)
 			continue; /* (the last leaf's primitive is read already) */
