@@ -12,10 +12,9 @@
 
 #include "internal.h"
 
-/* Fills n's sealed fields (internal.h: empty, has_cb, nprim, prim0, xlate)
- * from the rest.  Every node version a
- * reader can see went through here: txn.c's commit, before the publishing
- * store. */
+/* Fills n's sealed fields (internal.h: psets, empty, has_cb, nprim,
+ * prim0, xlate, col) from the rest.  Every node version a reader can see
+ * went through here: txn.c's commit, before the publishing store. */
 void sgi_node_seal(struct sgi_node_ver *n);
 
 /* Stores pr (checked) as n's properties: packed at once, the packing being
