@@ -240,7 +240,6 @@ struct sgi_node_ver {
 	/* line 3: the props as set, packed by sg_node_set_props: the only copy
 	 * (sg_node_get_props unpacks it; a field not set reads as 0). */
 	float opacity;           /* props' opacity, if they set it */
-	uint32_t props_len;      /* bytes of pprops used */
 	struct sgi_props_packed pprops;
 	/* cold */
 	struct sgi_node_ext *ext; /* the rest; NULL: all defaults (sgi_node_ext) */

@@ -19,7 +19,6 @@ static void node_init(struct sgi_ver *v)
 	n->kind = SG_NODE_GROUP;
 	n->mask = SG_MASK_DEFAULT;
 	memcpy(n->local, ident, sizeof ident);
-	n->props_len = 4; /* sgi_props_pack of none: the mask alone */
 	n->identity = 1;
 	sgi_box_empty(&n->box);
 }

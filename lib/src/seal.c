@@ -12,7 +12,8 @@ void sgi_node_seal(struct sgi_node_ver *n)
 	n->nprim = c <= 1 ? (uint8_t)c : SGI_NODE_PRIMS_OUT;
 	n->prim0 = c ? sgi_ids_at(n->prims, 0) : UINT32_MAX;
 	memcpy(n->col, n->local + 12, sizeof n->col);
-	n->psets = (uint8_t)((n->pprops.set ? SGI_PSETS_ANY : 0) | (n->pprops.set & SG_PROP_OPACITY ? SGI_PSETS_OPACITY : 0));
+	n->psets = (uint8_t)((n->pprops.set ? SGI_PSETS_ANY : 0) |
+	                     (n->pprops.set & SG_PROP_OPACITY ? SGI_PSETS_OPACITY : 0));
 	n->xlate = SGI_XLATE;
 	for (int i = 0; i < 16; i++)
 		if (i < 12 || i == 15)
@@ -24,7 +25,7 @@ void sgi_node_seal(struct sgi_node_ver *n)
 
 void sgi_node_props_store(struct sgi_node_ver *n, const sg_props *pr)
 {
-	n->props_len = sgi_props_pack(&n->pprops, pr);
+	sgi_props_pack(&n->pprops, pr);
 	n->opacity = (pr->set & SG_PROP_OPACITY) ? pr->opacity : 0;
 }
 

@@ -8,8 +8,9 @@
  * translated leaf's column).  What a version holds — a primitive, a node's
  * packed properties, a node's callbacks — is a pointer into that immutable
  * version, kept alive by the list's pin until the render stage is done with
- * it: frame accurate by construction, and the view stage need not read it.  A list's size is bounded by the scene's: at most a few entries per
- * node and primitive visited.
+ * it: frame accurate by construction, and the view stage need not read it.
+ * A list's size is bounded by the scene's: at most a few entries per node
+ * and primitive visited.
  *
  * The emit calls are inline: the view stage calls them per leaf, and a
  * call into another file there would cost what it draws.  An arena grows
