@@ -86,6 +86,7 @@ sg_test(test_overlap_rcu LABELS stress RUN test_overlap ARGS rcu)
 sg_test(test_overlap_mutex LABELS stress RUN test_overlap ARGS mutex)
 sg_test(test_memory LABELS stress)
 sg_test(test_fanout LABELS stress)
+sg_test(test_recycle LABELS stress)
 
 # Outside the suite on purpose: scripts/planted-race runs it under TSan and
 # passes only if TSan reports the race planted in it.

@@ -8,4 +8,7 @@
 void sgi_fault_fail_after(long n);
 /* How many allocations failed since the last sgi_fault_fail_after. */
 long sgi_fault_hits(void);
+/* The allocation point itself: nonzero when this allocation is to fail
+ * (for allocators of the library's own, recycle.c). */
+int sgi_fault_due(void);
 #endif

@@ -45,6 +45,7 @@
 #include <stdlib.h>
 
 #include "internal.h"
+#include "recycle.h"
 
 #define IDS_LEAF 32
 #define IDS_INNER 32
@@ -93,18 +94,39 @@ static uint64_t *dirty(const struct sgi_ids *t)
 }
 static uint64_t all_bits(uint32_t n) { return n < 64 ? ((uint64_t)1 << n) - 1 : ~(uint64_t)0; }
 
-/* A node of n entries, with room for all a node may have if roomy. */
-static struct sgi_ids *node_alloc(uint8_t level, uint32_t n, uint8_t box, int roomy)
+static uint8_t boxed_of(const struct sgi_ids *t) { return (uint8_t)((t->flags & SGI_IDS_BOXED) != 0); }
+
+/* The bytes of a node of room r. */
+static size_t node_bytes(uint8_t level, uint32_t r, uint8_t box)
 {
-	uint32_t r = roomy ? (level ? IDS_INNER : IDS_LEAF) : n;
 	size_t bytes = IDS_HDR + (level ? IDS_KIDS_OFF + (size_t)r * (sizeof(struct sgi_ids *) + 8)
 	                                : leaf_keys_off(r) + (size_t)r * 8);
-	struct sgi_ids *t;
 	if (box)
 		bytes += sizeof(struct sgi_box);
 	if (box && (level || r > IDS_SMALL))
 		bytes += (size_t)r * sizeof(struct ebox) + 8 + 8;
-	if (!(t = sgi_malloc(bytes)))
+	return bytes;
+}
+
+/* Full nodes come from and go back to the recycle bins: they are what a
+ * path copy makes at every commit on a long list (recycle.h).  Smaller
+ * ones are a list's tail or a short list, made once and kept. */
+static int node_bin(uint8_t level, uint32_t r, uint8_t box)
+{
+	_Static_assert(IDS_LEAF == IDS_INNER, "one full size for both");
+	if (r != IDS_LEAF)
+		return -1;
+	return (level ? SGI_BIN_IDS_INNER : SGI_BIN_IDS_LEAF) + (box ? SGI_BIN_IDS_LEAF_BOXED : 0);
+}
+
+/* A node of n entries, with room for all a node may have if roomy. */
+static struct sgi_ids *node_alloc(uint8_t level, uint32_t n, uint8_t box, int roomy)
+{
+	uint32_t r = roomy ? (level ? IDS_INNER : IDS_LEAF) : n;
+	size_t bytes = node_bytes(level, r, box);
+	int bin = node_bin(level, r, box);
+	struct sgi_ids *t;
+	if (!(t = bin < 0 ? sgi_malloc(bytes) : sgi_recycle_get((enum sgi_bin)bin, bytes)))
 		return NULL;
 	atomic_init(&t->refs, 1);
 	t->level = level;
@@ -118,11 +140,20 @@ static struct sgi_ids *node_alloc(uint8_t level, uint32_t n, uint8_t box, int ro
 	return t;
 }
 
+static void node_free(struct sgi_ids *t)
+{
+	uint8_t box = boxed_of(t);
+	int bin = node_bin(t->level, room(t), box);
+	if (bin < 0)
+		sgi_free(t);
+	else
+		sgi_recycle_put((enum sgi_bin)bin, t, node_bytes(t->level, room(t), box));
+}
+
 static struct sgi_ids *node_new(uint8_t level, uint32_t n, uint8_t box) { return node_alloc(level, n, box, 0); }
 
 const struct sgi_box *sgi_ids_box(const struct sgi_ids *t) { return t && boxed(t) ? bbox(t) : NULL; }
 
-static uint8_t boxed_of(const struct sgi_ids *t) { return (uint8_t)((t->flags & SGI_IDS_BOXED) != 0); }
 
 
 /* Entries [from, from + c) of src's boxes and dirty bits to [to, ...) of
@@ -190,7 +221,7 @@ void sgi_ids_unref(struct sgi_ids *t)
 		for (i = 0; i < t->n; i++)
 			sgi_ids_unref(kids(t)[i]);
 	}
-	sgi_free(t);
+	node_free(t);
 }
 
 /* An inner node like t with subtree i replaced by k (n kids), or with k

@@ -524,6 +524,8 @@ void sgi_pool_release(struct sgi_pool *p, uint32_t idx);     /* W: destroy commi
 void sgi_pool_return(struct sgi_pool *p, uint32_t idx);      /* reclaimer */
 
 /* Version lifecycle (ver.c). */
+/* Uninitialized room for a version of kind (freed by sgi_ver_free). */
+struct sgi_ver *sgi_ver_alloc(int kind);
 struct sgi_ver *sgi_ver_new(int kind);
 struct sgi_ver *sgi_ver_clone(const struct sgi_ver *v);
 void sgi_ver_free(struct sgi_ver *v);

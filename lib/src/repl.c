@@ -237,7 +237,7 @@ static int get_body(struct rd *r, int kind, const struct sgi_ver *cur, struct sg
 	/* Bytes in a message are not aligned: read the kind as a byte. */
 	if (!raw || raw[offsetof(struct sgi_ver, kind)] != kind)
 		return -1;
-	if (!(v = sgi_malloc_lines(d->size)))
+	if (!(v = sgi_ver_alloc(kind)))
 		return -2;
 	memcpy(v, raw, d->size);
 	v->older = NULL;

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 
 #include "internal.h"
+#include "recycle.h"
 
 void sg_scene_config_default(sg_scene_config *cfg)
 {
@@ -109,5 +110,9 @@ sg_status sg_scene_destroy(sg_scene *s)
 		sgi_life_unref(s->held[i].life);
 	sgi_free(s->held);
 	sgi_free(s);
+	/* The bins are the process's: what this scene's commits left there
+	 * goes back to malloc, as its versions did (another scene's writer
+	 * only misses once). */
+	sgi_recycle_drain();
 	return SG_OK;
 }

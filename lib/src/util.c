@@ -34,7 +34,7 @@ void sgi_fault_fail_after(long n)
 }
 long sgi_fault_hits(void) { return atomic_load(&fail_hits); }
 
-static int should_fail(void)
+int sgi_fault_due(void)
 {
 	long c = atomic_load_explicit(&fail_countdown, memory_order_relaxed);
 	if (c < 0)
@@ -49,14 +49,14 @@ static int should_fail(void)
 	return 0;
 }
 
-void *sgi_malloc(size_t n) { return should_fail() ? NULL : malloc(n); }
-void *sgi_calloc(size_t m, size_t n) { return should_fail() ? NULL : calloc(m, n); }
+void *sgi_malloc(size_t n) { return sgi_fault_due() ? NULL : malloc(n); }
+void *sgi_calloc(size_t m, size_t n) { return sgi_fault_due() ? NULL : calloc(m, n); }
 void *sgi_malloc_lines(size_t n)
 {
 	/* aligned_alloc wants a size that is a multiple of the alignment. */
-	return should_fail() ? NULL : aligned_alloc(64, (n + 63) & ~(size_t)63);
+	return sgi_fault_due() ? NULL : aligned_alloc(64, (n + 63) & ~(size_t)63);
 }
-void *sgi_realloc(void *p, size_t n) { return should_fail() ? NULL : realloc(p, n); }
+void *sgi_realloc(void *p, size_t n) { return sgi_fault_due() ? NULL : realloc(p, n); }
 void sgi_free(void *p) { free(p); }
 
 /* -------------------------------------------------------------- errors */

@@ -11,6 +11,7 @@
 #include <stdlib.h>
 
 #include "kind.h"
+#include "recycle.h"
 
 static void params_ref(struct sgi_params *p)
 {
@@ -79,10 +80,18 @@ void sgi_ref_drop(int type, void *p)
 		sgi_ids_unref(p);
 }
 
+/* Node versions are what every commit copies: they come from and go back
+ * to a recycle bin (recycle.h); the other kinds' are rare. */
+struct sgi_ver *sgi_ver_alloc(int kind)
+{
+	size_t bytes = sgi_kinds[kind].size;
+	return kind == SGI_K_NODE ? sgi_recycle_get(SGI_BIN_NODE_VER, bytes) : sgi_malloc_lines(bytes);
+}
+
 struct sgi_ver *sgi_ver_new(int kind)
 {
 	const struct sgi_kind_desc *d = &sgi_kinds[kind];
-	struct sgi_ver *v = sgi_malloc_lines(d->size);
+	struct sgi_ver *v = sgi_ver_alloc(kind);
 	if (!v)
 		return NULL;
 	memset(v, 0, d->size);
@@ -95,7 +104,7 @@ struct sgi_ver *sgi_ver_new(int kind)
 struct sgi_ver *sgi_ver_clone(const struct sgi_ver *src)
 {
 	const struct sgi_kind_desc *d = &sgi_kinds[src->kind];
-	struct sgi_ver *v = sgi_malloc_lines(d->size);
+	struct sgi_ver *v = sgi_ver_alloc(src->kind);
 	int i;
 	if (!v)
 		return NULL;
@@ -115,5 +124,8 @@ void sgi_ver_free(struct sgi_ver *v)
 	d = &sgi_kinds[v->kind];
 	for (i = 0; i < d->nrefs; i++)
 		sgi_ref_drop(d->refs[i].type, sgi_ref_get(v, &d->refs[i]));
-	sgi_free(v);
+	if (v->kind == SGI_K_NODE)
+		sgi_recycle_put(SGI_BIN_NODE_VER, v, d->size);
+	else
+		sgi_free(v);
 }

@@ -1,0 +1,125 @@
+/*
+ * recycle.c — the bins of recycle.h: one Treiber stack each.
+ *
+ * Invariant (why the pop is safe without tags or hazard pointers): a
+ * block in a bin is reachable only from the stack, and only the holder of
+ * the bin's pop lock removes blocks.  So while the holder reads top's
+ * next, top stays in the stack and its next does not change (a pusher
+ * writes next only before it publishes the block); if top is not the same
+ * block at the compare-and-swap, the swap fails and the pop reads again.
+ * The classic ABA (another popper taking top, and its next, away and
+ * pushing top back) needs a second popper, which the lock excludes.  A
+ * pusher that loses its race to a pop and a push of the same block only
+ * links to that block, which is the top again: ABA is harmless on the push
+ * side.  Pops only try the lock: a busy bin is a miss (malloc), never a
+ * wait.
+ *
+ * Memory order: a push is a release, a pop an acquire, so whatever the
+ * freeing thread did with the block (the reclaimer reading a version)
+ * happens before the popping thread writes it again.
+ *
+ * Under AddressSanitizer a block in a bin is poisoned past its link, so
+ * that a use after free of a recycled block still reports as one.
+ */
+#include <pthread.h>
+#include <stdatomic.h>
+#include <stdlib.h>
+
+#include "recycle.h"
+#include "fault.h"
+
+#if defined(__SANITIZE_ADDRESS__)
+#define SGI_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SGI_ASAN 1
+#endif
+#endif
+#ifdef SGI_ASAN
+#include <sanitizer/asan_interface.h>
+#define POISON(p, n) ASAN_POISON_MEMORY_REGION(p, n)
+#define UNPOISON(p, n) ASAN_UNPOISON_MEMORY_REGION(p, n)
+#else
+#define POISON(p, n) ((void)(p), (void)(n))
+#define UNPOISON(p, n) ((void)(p), (void)(n))
+#endif
+
+struct item {
+	struct item *next;
+};
+
+struct bin {
+	_Atomic(struct item *) top;
+	atomic_long count; /* about how many it holds: only bounds it */
+	pthread_mutex_t pop;
+};
+
+#define BIN {NULL, 0, PTHREAD_MUTEX_INITIALIZER}
+static struct bin bins[SGI_BIN_COUNT] = {BIN, BIN, BIN, BIN, BIN};
+_Static_assert(SGI_BIN_COUNT == 5, "one initializer per bin");
+
+/* Node versions start on a cache line (sgi_malloc_lines). */
+static int lined(enum sgi_bin b) { return b == SGI_BIN_NODE_VER; }
+
+void *sgi_recycle_get(enum sgi_bin b, size_t bytes)
+{
+	struct bin *x = &bins[b];
+	struct item *h = NULL;
+	if (sgi_fault_due())
+		return NULL;
+	/* Relaxed peek: an empty bin costs neither the lock nor a fence. */
+	if (atomic_load_explicit(&x->top, memory_order_relaxed) && pthread_mutex_trylock(&x->pop) == 0) {
+		/* Acquire, on success and failure alike: pairs with the push
+		 * that published the block whose next is read. */
+		h = atomic_load_explicit(&x->top, memory_order_acquire);
+		while (h && !atomic_compare_exchange_weak_explicit(&x->top, &h, h->next, memory_order_acquire,
+		                                                   memory_order_acquire))
+			;
+		pthread_mutex_unlock(&x->pop);
+	}
+	if (h) {
+		atomic_fetch_sub_explicit(&x->count, 1, memory_order_relaxed);
+		UNPOISON((char *)h + sizeof *h, bytes - sizeof *h);
+		return h;
+	}
+	return lined(b) ? aligned_alloc(64, (bytes + 63) & ~(size_t)63) : malloc(bytes);
+}
+
+void sgi_recycle_put(enum sgi_bin b, void *p, size_t bytes)
+{
+	struct bin *x = &bins[b];
+	struct item *it = p, *h;
+	if (!p)
+		return;
+	if (atomic_load_explicit(&x->count, memory_order_relaxed) >= SGI_RECYCLE_CAP) {
+		free(p);
+		return;
+	}
+	atomic_fetch_add_explicit(&x->count, 1, memory_order_relaxed);
+	POISON((char *)p + sizeof *it, bytes - sizeof *it);
+	h = atomic_load_explicit(&x->top, memory_order_relaxed);
+	do
+		it->next = h;
+	/* Release: the block's last reads and its link before it is seen. */
+	while (!atomic_compare_exchange_weak_explicit(&x->top, &h, it, memory_order_release, memory_order_relaxed));
+}
+
+void sgi_recycle_drain(void)
+{
+	int b;
+	for (b = 0; b < SGI_BIN_COUNT; b++) {
+		struct bin *x = &bins[b];
+		struct item *h, *next;
+		pthread_mutex_lock(&x->pop);
+		/* Acquire: as a pop's, for every block taken at once. */
+		h = atomic_exchange_explicit(&x->top, NULL, memory_order_acquire);
+		pthread_mutex_unlock(&x->pop);
+		for (; h; h = next) {
+			next = h->next;
+			atomic_fetch_sub_explicit(&x->count, 1, memory_order_relaxed);
+			free(h); /* free() takes poisoned blocks back whole */
+		}
+	}
+}
+
+long sgi_recycle_held(enum sgi_bin b) { return atomic_load_explicit(&bins[b].count, memory_order_relaxed); }
