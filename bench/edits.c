@@ -19,6 +19,10 @@
  *   txn_child_us                    a transaction moving one of the group's
  *                                   children (its bounds change the group's)
  *   txn_child_hot_us                the same on the first 100 children only
+ *   txn_child_wide_us               the same on any child of kmax / K groups
+ *                                   of K children each, one scene: every
+ *                                   K's children as many (kmax) and as
+ *                                   cold, so that K alone differs
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -66,16 +70,19 @@ static sg_status quad(sg_scene *s, sg_prim *p)
 
 #define EDITS_BLOCK 100 /* calls per turn */
 
-enum { F_ADD_CHILD, F_REMOVE_CHILD, F_ADD_PRIM, F_REMOVE_PRIM, F_TXN_CHILD, F_TXN_HOT, F_COUNT };
-static const char *const field[F_COUNT] = {"add_child_us", "remove_child_us", "add_prim_us",
-                                           "remove_prim_us", "txn_child_us", "txn_child_hot_us"};
+enum { F_ADD_CHILD, F_REMOVE_CHILD, F_ADD_PRIM, F_REMOVE_PRIM, F_TXN_CHILD, F_TXN_HOT, F_TXN_WIDE, F_COUNT };
+static const char *const field[F_COUNT] = {"add_child_us",   "remove_child_us", "add_prim_us",      "remove_prim_us",
+                                           "txn_child_us",   "txn_child_hot_us", "txn_child_wide_us"};
 
 /* One K's scene: a group g of k children holding q, k other nodes holding
- * p (the fan-in), and reps spare nodes x to add and remove. */
+ * p (the fan-in), and reps spare nodes x to add and remove.  And the wide
+ * scene: wn children in groups of k (the first scene itself when k is
+ * kmax). */
 struct ek {
 	long k;
-	sg_scene *s;
-	sg_node g, *kid, *x;
+	sg_scene *s, *ws;
+	sg_node g, *kid, *x, *wkid;
+	long wn;
 	sg_prim q, p;
 	double build;
 	double *t[F_COUNT];
@@ -84,15 +91,48 @@ struct ek {
 static void ek_free(struct ek *e)
 {
 	int f;
+	if (e->ws && e->ws != e->s)
+		sg_scene_destroy(e->ws);
 	if (e->s)
 		sg_scene_destroy(e->s);
+	if (e->wkid != e->kid)
+		free(e->wkid);
 	free(e->kid);
 	free(e->x);
 	for (f = 0; f < F_COUNT; f++)
 		free(e->t[f]);
 }
 
-static int ek_build(struct ek *e, long k, int reps)
+/* Children kid[0 .. n) of a new group each, k to a group, on a grid, each
+ * holding q; and, if fan is set, as many nodes holding fan (the fan-in).
+ * *g: the last group. */
+static int children(sg_scene *s, sg_node *g, sg_node *kid, long n, long k, sg_prim q, const sg_prim *fan)
+{
+	long i;
+	for (i = 0; i < n; i++) {
+		float t[3] = {(float)(i % k % 1000), (float)(i % k / 1000), 0};
+		sg_node u;
+		if (i % 1024 == 0)
+			TRY(sg_txn_begin(s));
+		if (i % k == 0)
+			TRY(sg_node_create(s, g));
+		TRY(sg_node_create(s, &kid[i]));
+		TRY(sg_node_set_translate(s, kid[i], t));
+		TRY(sg_node_add_prim(s, kid[i], q));
+		TRY(sg_node_add_child(s, *g, kid[i]));
+		if (fan) {
+			TRY(sg_node_create(s, &u));
+			TRY(sg_node_add_prim(s, u, *fan));
+		}
+		if (i % 1024 == 1023 || i == n - 1)
+			TRY(sg_txn_commit(s));
+	}
+	return 0;
+fail:
+	return -1;
+}
+
+static int ek_build(struct ek *e, long k, long kmax, int reps)
 {
 	double t0;
 	long i;
@@ -108,24 +148,26 @@ static int ek_build(struct ek *e, long k, int reps)
 		return -1;
 	TRY(sg_scene_create(NULL, &e->s));
 	t0 = now_s();
-	TRY(sg_node_create(e->s, &e->g));
 	TRY(quad(e->s, &e->q));
 	TRY(quad(e->s, &e->p));
-	for (i = 0; i < k; i++) {
-		float t[3] = {(float)(i % 1000), (float)(i / 1000), 0};
-		sg_node u;
-		if (i % 1024 == 0)
-			TRY(sg_txn_begin(e->s));
-		TRY(sg_node_create(e->s, &e->kid[i]));
-		TRY(sg_node_set_translate(e->s, e->kid[i], t));
-		TRY(sg_node_add_prim(e->s, e->kid[i], e->q));
-		TRY(sg_node_add_child(e->s, e->g, e->kid[i]));
-		TRY(sg_node_create(e->s, &u));
-		TRY(sg_node_add_prim(e->s, u, e->p));
-		if (i % 1024 == 1023 || i == k - 1)
-			TRY(sg_txn_commit(e->s));
-	}
+	if (children(e->s, &e->g, e->kid, k, k, e->q, &e->p))
+		return -1;
 	e->build = now_s() - t0;
+	e->ws = e->s;
+	e->wkid = e->kid;
+	e->wn = k;
+	if (k < kmax) {
+		sg_node wg;
+		sg_prim wq;
+		e->wn = kmax / k * k;
+		if (!(e->wkid = calloc((size_t)e->wn, sizeof *e->wkid)))
+			return -1;
+		TRY(sg_scene_create(NULL, &e->ws));
+		TRY(quad(e->ws, &wq));
+		if (children(e->ws, &wg, e->wkid, e->wn, k, wq, NULL))
+			return -1;
+		sg_scene_quiesce(e->ws);
+	}
 	for (i = 0; i < reps; i++) {
 		float t[3] = {(float)(i % 1000) + 0.25f, (float)(i % 100), 0};
 		TRY(sg_node_create(e->s, &e->x[i]));
@@ -178,6 +220,14 @@ static int ek_block(struct ek *e, long i0, long i1)
 		TRY(sg_txn_commit(s));
 		e->t[F_TXN_HOT][i] = now_s() - a;
 	}
+	for (i = i0; i < i1; i++) {
+		float t[3] = {(float)((i * 7919) % k % 1000) * 0.5f, 0.5f, 0};
+		double a = now_s();
+		TRY(sg_txn_begin(e->ws));
+		TRY(sg_node_set_translate(e->ws, e->wkid[(i * 7919) % e->wn], t));
+		TRY(sg_txn_commit(e->ws));
+		e->t[F_TXN_WIDE][i] = now_s() - a;
+	}
 	return 0;
 fail:
 	return -1;
@@ -186,14 +236,14 @@ fail:
 int edits_run(long kmin, long kmax, int reps, const char *const *tags, int ntags)
 {
 	struct ek *e;
-	long k, i0;
+	long k, i0, klast = kmin;
 	int n = 0, i, f, r = 1;
 	for (k = kmin; k <= kmax; k *= 10)
-		n++;
+		n++, klast = k;
 	if (!n || !(e = calloc((size_t)n, sizeof *e)))
 		return 1;
 	for (i = 0, k = kmin; i < n; i++, k *= 10)
-		if (ek_build(&e[i], k, reps))
+		if (ek_build(&e[i], k, klast, reps))
 			goto out;
 	/* In turns, the first K of a round rotated (see the header). */
 	for (i0 = 0; i0 < reps; i0 += EDITS_BLOCK) {

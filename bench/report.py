@@ -342,7 +342,8 @@ for pl in plats or [p0]:
 # time and heap per node (every sgbench run reports them).
 EDIT_OPS = [("add_child_us", "add child"), ("remove_child_us", "remove child"), ("add_prim_us", "add prim"),
             ("remove_prim_us", "remove prim"), ("txn_child_us", "txn: move a child"),
-            ("txn_child_hot_us", "txn: move a warm child")]
+            ("txn_child_hot_us", "txn: move a warm child"),
+            ("txn_child_wide_us", "txn: move a child, scene of as many children")]
 def edit_med(b, k, key):
     v = [r[key] for r in by.get(("edits", b), []) if r.get("k") == k and key in r]
     return statistics.median(v) if v else None
@@ -350,7 +351,9 @@ edit_ks = sorted({r["k"] for r in rows if r["scenario"] == "edits"})
 if edit_ks:
     w("\n## Edits against list length (us per call, one commit each)\n")
     w("A group of K children (add/remove child, a transaction moving one child) and a primitive of K users "
-      "(add/remove prim); medians of single calls (bench/edits.c).\n")
+      "(add/remove prim); medians of single calls (bench/edits.c). The last column moves a child of one of the "
+      "kmax / K groups of K children in one scene (kmax: the largest K), so that every K's children are as many and as cold and "
+      "only the list's length differs.\n")
     hdr = ["backend", "K"] + [n for _, n in EDIT_OPS]
     w("| " + " | ".join(hdr) + " |")
     w("|" + "---|" * len(hdr))
@@ -379,7 +382,7 @@ w("| target | platform | measured | met |")
 w("|---|---|---|---|")
 for b in backends:
     if 100 in edit_ks and 100000 in edit_ks:
-        for key, name in EDIT_OPS[:5]:
+        for key, name in EDIT_OPS[:5] + EDIT_OPS[6:]:
             target(f"{b}: {name}, K = 100k / K = 100 (<= 2)", ratio(edit_med(b, 100000, key), edit_med(b, 100, key)), lambda v: v <= 2, "-")
     if 100000 in scale_pts and 1000000 in scale_pts:
         target(f"{b}: build of 1M leaves / of 100k (<= 10)", ratio(med("scale-1000000", b, "build_s"), med("scale-100000", b, "build_s")), lambda v: v <= 10, "-")
