@@ -50,7 +50,7 @@ struct item {
 
 struct bin {
 	_Atomic(struct item *) top;
-	atomic_long count; /* about how many it holds: only bounds it */
+	atomic_long count; /* blocks in it, plus places taken by puts in flight */
 	pthread_mutex_t pop;
 };
 
@@ -91,11 +91,13 @@ void sgi_recycle_put(enum sgi_bin b, void *p, size_t bytes)
 	struct item *it = p, *h;
 	if (!p)
 		return;
-	if (atomic_load_explicit(&x->count, memory_order_relaxed) >= SGI_RECYCLE_CAP) {
+	/* A place is taken before the block goes in, so that the bin never
+	 * holds more than the cap, however many threads put at once. */
+	if (atomic_fetch_add_explicit(&x->count, 1, memory_order_relaxed) >= SGI_RECYCLE_CAP) {
+		atomic_fetch_sub_explicit(&x->count, 1, memory_order_relaxed);
 		free(p);
 		return;
 	}
-	atomic_fetch_add_explicit(&x->count, 1, memory_order_relaxed);
 	POISON((char *)p + sizeof *it, bytes - sizeof *it);
 	h = atomic_load_explicit(&x->top, memory_order_relaxed);
 	do

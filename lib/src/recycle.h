@@ -42,8 +42,8 @@ void *sgi_recycle_get(enum sgi_bin b, size_t bytes);
 void sgi_recycle_put(enum sgi_bin b, void *p, size_t bytes);
 /* Frees every block the bins hold. */
 void sgi_recycle_drain(void);
-/* About how many blocks bin b holds (exact when no other thread uses it):
- * for tests. */
+/* How many blocks bin b holds (exact when no thread is using it, never
+ * above SGI_RECYCLE_CAP): for tests. */
 long sgi_recycle_held(enum sgi_bin b);
 
 #endif
