@@ -114,9 +114,11 @@ static size_t node_bytes(uint8_t level, uint32_t r, uint8_t box)
 static int node_bin(uint8_t level, uint32_t r, uint8_t box)
 {
 	_Static_assert(IDS_LEAF == IDS_INNER, "one full size for both");
+	_Static_assert(SGI_BIN_IDS_LEAF_BOXED == SGI_BIN_IDS_LEAF + 2 && SGI_BIN_IDS_INNER_BOXED == SGI_BIN_IDS_INNER + 2,
+	               "a boxed bin is its plain one's plus 2");
 	if (r != IDS_LEAF)
 		return -1;
-	return (level ? SGI_BIN_IDS_INNER : SGI_BIN_IDS_LEAF) + (box ? SGI_BIN_IDS_LEAF_BOXED : 0);
+	return (level ? SGI_BIN_IDS_INNER : SGI_BIN_IDS_LEAF) + (box ? 2 : 0);
 }
 
 /* A node of n entries, with room for all a node may have if roomy. */
@@ -153,8 +155,6 @@ static void node_free(struct sgi_ids *t)
 static struct sgi_ids *node_new(uint8_t level, uint32_t n, uint8_t box) { return node_alloc(level, n, box, 0); }
 
 const struct sgi_box *sgi_ids_box(const struct sgi_ids *t) { return t && boxed(t) ? bbox(t) : NULL; }
-
-
 
 /* Entries [from, from + c) of src's boxes and dirty bits to [to, ...) of
  * dst's, if dst keeps them (from a small leaf: all to sum again). */

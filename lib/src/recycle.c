@@ -25,6 +25,7 @@
 #include <stdatomic.h>
 #include <stdlib.h>
 
+#include "internal.h"
 #include "recycle.h"
 #include "fault.h"
 
@@ -65,8 +66,6 @@ void *sgi_recycle_get(enum sgi_bin b, size_t bytes)
 {
 	struct bin *x = &bins[b];
 	struct item *h = NULL;
-	if (sgi_fault_due())
-		return NULL;
 	/* Relaxed peek: an empty bin costs neither the lock nor a fence. */
 	if (atomic_load_explicit(&x->top, memory_order_relaxed) && pthread_mutex_trylock(&x->pop) == 0) {
 		/* Acquire, on success and failure alike: pairs with the push
@@ -77,12 +76,18 @@ void *sgi_recycle_get(enum sgi_bin b, size_t bytes)
 			;
 		pthread_mutex_unlock(&x->pop);
 	}
-	if (h) {
-		atomic_fetch_sub_explicit(&x->count, 1, memory_order_relaxed);
-		UNPOISON((char *)h + sizeof *h, bytes - sizeof *h);
-		return h;
+	/* A miss is an allocation of util.c's, which the injector counts. */
+	if (!h)
+		return lined(b) ? sgi_malloc_lines(bytes) : sgi_malloc(bytes);
+	atomic_fetch_sub_explicit(&x->count, 1, memory_order_relaxed);
+	UNPOISON((char *)h + sizeof *h, bytes - sizeof *h);
+	/* So is a hit: a fault-injected test fails the same calls whatever
+	 * the bins hold.  The block goes back as it came. */
+	if (sgi_fault_due()) {
+		sgi_recycle_put(b, h, bytes);
+		return NULL;
 	}
-	return lined(b) ? aligned_alloc(64, (bytes + 63) & ~(size_t)63) : malloc(bytes);
+	return h;
 }
 
 void sgi_recycle_put(enum sgi_bin b, void *p, size_t bytes)
