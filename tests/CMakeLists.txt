@@ -77,6 +77,7 @@ sg_test(test_txn LABELS unit)
 sg_test(test_locks LABELS unit)
 sg_test(test_fault LABELS unit)
 sg_test(test_repl LABELS unit)
+sg_test(test_ids LABELS unit)
 sg_test(test_concurrency LABELS stress)
 sg_test(test_keys LABELS stress)
 # Each backend's half of the overlap test is its own ctest entry, skipped

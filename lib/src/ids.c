@@ -96,6 +96,26 @@ static uint64_t all_bits(uint32_t n) { return n < 64 ? ((uint64_t)1 << n) - 1 : 
 
 static uint8_t boxed_of(const struct sgi_ids *t) { return (uint8_t)((t->flags & SGI_IDS_BOXED) != 0); }
 
+/*
+ * One entry inline.  A list of one unboxed entry whose key is below 2^31
+ * is the odd pointer (key << 33 | id << 1 | 1): no node, no count, nothing
+ * to free, and nothing a reader can see change, as the value is the list.
+ * It is made only where a list is made from nothing (append, push); a
+ * list that grows from it becomes a node of two, and one that shrinks to
+ * one entry stays a node.  Every function here takes it: those that copy a
+ * list read it through a leaf of one built on the stack, which they never
+ * keep (a leaf of one entry is copied, never shared).  A larger key, a
+ * boxed list or a 32-bit pointer gets a node, as before.
+ */
+#define ONE_KEY_LIMIT ((uint64_t)1 << 31)
+static int one_fits(uint64_t key, int boxed) { return !boxed && key < ONE_KEY_LIMIT && UINTPTR_MAX == UINT64_MAX; }
+static struct sgi_ids *one_make(uint32_t id, uint64_t key)
+{
+	return (struct sgi_ids *)(uintptr_t)(key << 33 | (uint64_t)id << 1 | 1);
+}
+static uint32_t one_id(const struct sgi_ids *t) { return (uint32_t)((uint64_t)(uintptr_t)t >> 1); }
+static uint64_t one_key(const struct sgi_ids *t) { return (uint64_t)(uintptr_t)t >> 33; }
+
 /* The bytes of a node of room r. */
 static size_t node_bytes(uint8_t level, uint32_t r, uint8_t box)
 {
@@ -154,7 +174,10 @@ static void node_free(struct sgi_ids *t)
 
 static struct sgi_ids *node_new(uint8_t level, uint32_t n, uint8_t box) { return node_alloc(level, n, box, 0); }
 
-const struct sgi_box *sgi_ids_box(const struct sgi_ids *t) { return t && boxed(t) ? bbox(t) : NULL; }
+const struct sgi_box *sgi_ids_box(const struct sgi_ids *t)
+{
+	return t && !sgi_ids_inline(t) && boxed(t) ? bbox(t) : NULL;
+}
 
 /* Entries [from, from + c) of src's boxes and dirty bits to [to, ...) of
  * dst's, if dst keeps them (from a small leaf: all to sum again). */
@@ -181,6 +204,23 @@ static void leaf_copy(struct sgi_ids *dst, uint32_t to, const struct sgi_ids *sr
 	box_copy(dst, to, src, from, c);
 }
 
+/* An inline list as a leaf of one in buf (24 bytes, 8-aligned); any
+ * other list as it is. */
+static const struct sgi_ids *one_leaf(unsigned char *buf, const struct sgi_ids *t)
+{
+	struct sgi_ids *l = (struct sgi_ids *)(void *)buf;
+	if (!sgi_ids_inline(t))
+		return t;
+	atomic_init(&l->refs, 1);
+	l->level = 0;
+	l->flags = 0;
+	l->n = 1;
+	l->total = 1;
+	ids(l)[0] = one_id(t);
+	keys(l)[0] = one_key(t);
+	return l;
+}
+
 static void mark(struct sgi_ids *t, uint32_t i)
 {
 	if (eboxed(t))
@@ -205,7 +245,7 @@ static void prefetch_kids(const struct sgi_ids *t)
 struct sgi_ids *sgi_ids_ref(const struct sgi_ids *t)
 {
 	/* Relaxed: the caller holds a reference, so t cannot die. */
-	if (t)
+	if (t && !sgi_ids_inline(t))
 		atomic_fetch_add_explicit(&((struct sgi_ids *)t)->refs, 1, memory_order_relaxed);
 	return (struct sgi_ids *)t;
 }
@@ -214,7 +254,7 @@ void sgi_ids_unref(struct sgi_ids *t)
 {
 	uint32_t i;
 	/* acq_rel: the last holder sees every other holder's reads done. */
-	if (!t || atomic_fetch_sub_explicit(&t->refs, 1, memory_order_acq_rel) != 1)
+	if (!t || sgi_ids_inline(t) || atomic_fetch_sub_explicit(&t->refs, 1, memory_order_acq_rel) != 1)
 		return;
 	if (t->level) {
 		prefetch_kids(t);
@@ -429,6 +469,10 @@ static struct sgi_ids *root_of_two(uint8_t level, uint8_t boxed, int roomy, stru
 static int append(const struct sgi_ids *t, uint32_t id, uint64_t key, int boxed, int roomy, struct sgi_ids **out)
 {
 	struct sgi_ids *nt, *s, *r;
+	if (!t && one_fits(key, boxed)) {
+		*out = one_make(id, key);
+		return 0;
+	}
 	if (!t)
 		return (*out = leaf_one(id, key, (uint8_t)(boxed != 0), 0)) ? 0 : -1;
 	if (app(t, id, key, roomy, &nt, &s))
@@ -464,7 +508,8 @@ static int append(const struct sgi_ids *t, uint32_t id, uint64_t key, int boxed,
 
 int sgi_ids_append(const struct sgi_ids *t, uint32_t id, uint64_t key, int boxed, struct sgi_ids **out)
 {
-	return append(t, id, key, boxed, 0, out);
+	_Alignas(8) unsigned char one[24];
+	return append(t ? one_leaf(one, t) : NULL, id, key, boxed, 0, out);
 }
 
 /*
@@ -545,9 +590,16 @@ static int push_in_place(struct sgi_ids *t, uint32_t id, uint64_t key)
 int sgi_ids_push(struct sgi_ids **t, uint32_t id, uint64_t key, int boxed)
 {
 	struct sgi_ids *nt;
-	int r = *t ? push_in_place(*t, id, key) : 1;
+	_Alignas(8) unsigned char one[24];
+	int r = *t && !sgi_ids_inline(*t) ? push_in_place(*t, id, key) : 1;
 	if (r <= 0)
 		return r;
+	if (*t && sgi_ids_inline(*t)) {
+		if (append(one_leaf(one, *t), id, key, boxed, 0, &nt))
+			return -1;
+		*t = nt;
+		return 0;
+	}
 	/* The copy gets room when this list was copied before in the same
 	 * transaction (its root is its own): a second append to it is
 	 * likely a third.  A single edit copies exactly what it needs. */
@@ -638,6 +690,12 @@ int sgi_ids_remove(const struct sgi_ids *t, uint64_t key, struct sgi_ids **out)
 	int e;
 	if (!t)
 		return 1;
+	if (sgi_ids_inline(t)) {
+		if (one_key(t) != key)
+			return 1;
+		*out = NULL;
+		return 0;
+	}
 	if ((e = edit(t, key, 1, &r)))
 		return e;
 	/* An inner root of one subtree is that subtree. */
@@ -682,7 +740,10 @@ static int touch_in_place(struct sgi_ids *t, uint64_t key)
 int sgi_ids_mark(struct sgi_ids **t, uint64_t key)
 {
 	struct sgi_ids *nt;
-	int r = *t ? touch_in_place(*t, key) : 1;
+	int r;
+	if (*t && sgi_ids_inline(*t)) /* unboxed: no box to sum */
+		return one_key(*t) == key ? 0 : 1;
+	r = *t ? touch_in_place(*t, key) : 1;
 	if (r != 2)
 		return r;
 	if ((r = edit(*t, key, 0, &nt)))
@@ -697,7 +758,7 @@ void sgi_ids_it_init(struct sgi_ids_it *it, const struct sgi_ids *t)
 {
 	it->d = t ? 0 : -1;
 	if (t) {
-		it->st[0] = t;
+		it->st[0] = one_leaf(it->one, t);
 		it->at[0] = 0;
 	}
 }
@@ -740,6 +801,13 @@ int sgi_ids_find(const struct sgi_ids *t, uint32_t id, uint64_t *key)
 
 int sgi_ids_find_key(const struct sgi_ids *t, uint64_t key, uint32_t *id)
 {
+	if (t && sgi_ids_inline(t)) {
+		if (one_key(t) != key)
+			return 0;
+		if (id)
+			*id = one_id(t);
+		return 1;
+	}
 	while (t) {
 		uint32_t i = lower(ckeys(t), t->n, key);
 		if (i == t->n)
@@ -758,6 +826,8 @@ int sgi_ids_find_key(const struct sgi_ids *t, uint64_t key, uint32_t *id)
 
 uint32_t sgi_ids_at(const struct sgi_ids *t, uint32_t i)
 {
+	if (t && sgi_ids_inline(t))
+		return i == 0 ? one_id(t) : SGI_NIL;
 	while (t && t->level) {
 		uint32_t j;
 		for (j = 0; j < t->n && i >= kids(t)[j]->total; j++)
@@ -769,7 +839,10 @@ uint32_t sgi_ids_at(const struct sgi_ids *t, uint32_t i)
 	return t && i < t->n ? sgi_ids_leaf(t)[i] : SGI_NIL;
 }
 
-uint64_t sgi_ids_last_key(const struct sgi_ids *t) { return t ? ckeys(t)[t->n - 1] : 0; }
+uint64_t sgi_ids_last_key(const struct sgi_ids *t)
+{
+	return !t ? 0 : sgi_ids_inline(t) ? one_key(t) : ckeys(t)[t->n - 1];
+}
 
 /* --------------------------------------------------------------- boxes */
 /* The union of n entry boxes into u, one min/max pass over the array: the
@@ -802,7 +875,7 @@ void sgi_ids_fix(struct sgi_ids *t, sgi_ids_box_fn fn, void *arg)
 {
 	struct sgi_box *u;
 	uint32_t i;
-	if (!t || !(t->flags & SGI_IDS_STALE) || !boxed(t))
+	if (!t || sgi_ids_inline(t) || !(t->flags & SGI_IDS_STALE) || !boxed(t))
 		return;
 	u = bbox(t);
 	sgi_box_empty(u);

@@ -100,16 +100,26 @@ struct sgi_ids {
 	/* A leaf's uint32 ids[n] right after the 12-byte header, then
 	 * (8-aligned) uint64 keys[n]; an inner node's subtree pointers[n] from
 	 * byte 16, then their largest keys[n].  Then, in a children list, the
-	 * boxes (ids.c).  No padding before the ids: a one-entry leaf — a
-	 * node's parent or primitive, most lists — is 24 bytes, a 32-byte
-	 * malloc chunk instead of 48. */
+	 * boxes (ids.c).  No padding before the ids: a one-entry leaf (a
+	 * list shrunk to one; one made with one entry is inline, below) is
+	 * 24 bytes, a 32-byte malloc chunk instead of 48. */
 	_Alignas(4) unsigned char data[];
 };
 enum { SGI_IDS_STALE = 1, SGI_IDS_BOXED = 2, SGI_IDS_ROOMY = 4 }; /* ROOMY: ids.c, "In place" */
 
+/*
+ * A list of one entry is no node at all: the pointer itself, odd, holds
+ * the id and the key (ids.c, "One entry inline").  Most lists are a node's
+ * one parent or one primitive, and a 32-byte node each was an eighth of
+ * the heap of a scene of a million leaves.  Only the functions below read
+ * a list; a leaf that the iterator hands out is always a real node (an
+ * inline list's is built in the iterator).  Boxed lists are never inline.
+ */
+static inline int sgi_ids_inline(const struct sgi_ids *t) { return ((uintptr_t)t & 1) != 0; }
+
 struct sgi_ids *sgi_ids_ref(const struct sgi_ids *t);
 void sgi_ids_unref(struct sgi_ids *t);
-static inline uint32_t sgi_ids_count(const struct sgi_ids *t) { return t ? t->total : 0; }
+static inline uint32_t sgi_ids_count(const struct sgi_ids *t) { return !t ? 0 : sgi_ids_inline(t) ? 1 : t->total; }
 static inline const uint32_t *sgi_ids_leaf(const struct sgi_ids *leaf) { return (const uint32_t *)leaf->data; }
 const uint64_t *sgi_ids_leaf_keys(const struct sgi_ids *leaf);
 /* New lists in *out (NULL: empty); 0, -1 when out of memory, 1 when key
@@ -140,6 +150,7 @@ struct sgi_ids_it {
 	const struct sgi_ids *st[SGI_IDS_DEPTH + 1];
 	uint16_t at[SGI_IDS_DEPTH + 1];
 	int d;
+	_Alignas(8) unsigned char one[24]; /* an inline list's leaf */
 };
 void sgi_ids_it_init(struct sgi_ids_it *it, const struct sgi_ids *t);
 const struct sgi_ids *sgi_ids_it_next(struct sgi_ids_it *it);
