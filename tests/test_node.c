@@ -449,6 +449,22 @@ static void test_transforms(void **state)
 	OK(sg_node_get_local_matrix(s, n, l));
 	expect_local(t, (float[4]){0, 0, 0, 1}, (float[3]){1, 1, 1}, id, e);
 	assert_true(sgt_mat_close(l, e, 1e-6f));
+	/* A translation alone is T bit for bit (bounds.c takes it without the
+	 * general products), -0 as +0 as those products' sums give it, the
+	 * extremes kept. */
+	{
+		float tz[3] = {-0.0f, FLT_MAX, -FLT_MIN}, T[16];
+		sg_node m;
+		OK(sg_node_create(s, &m));
+		OK(sg_node_set_translate(s, m, tz));
+		OK(sg_node_get_local_matrix(s, m, l));
+		memcpy(T, id, sizeof T);
+		T[12] = 0.0f;
+		T[13] = FLT_MAX;
+		T[14] = -FLT_MIN;
+		assert_memory_equal(l, T, sizeof T);
+		OK(sg_node_destroy(s, m));
+	}
 	/* Rotation by axis-angle: 90 degrees about z (axis need not be unit). */
 	OK(sg_node_set_translate(s, n, zero3));
 	OK(sg_node_set_rotate(s, n, (float)M_PI / 2, axis));

@@ -83,6 +83,13 @@ void sgi_box_add_transformed(struct sgi_box *b, const struct sgi_box *o, const f
 	sgi_box_add_point(b, hi);
 }
 
+static void compose_done(struct sgi_node_ver *n, mat4 t)
+{
+	mat4 id = GLM_MAT4_IDENTITY_INIT;
+	memcpy(n->local, t, sizeof n->local);
+	n->identity = memcmp(t, id, sizeof id) == 0;
+}
+
 void sgi_node_compose_local(struct sgi_node_ver *n)
 {
 	mat4 t, r, m;
@@ -93,6 +100,18 @@ void sgi_node_compose_local(struct sgi_node_ver *n)
 	/* No block: every other factor is the identity, so local is T alone
 	 * and its last column is the translation (internal.h). */
 	memcpy(tr, n->ext ? x->t : n->local + 12, sizeof tr);
+	if (!n->ext && tr[0] - tr[0] == 0 && tr[1] - tr[1] == 0 && tr[2] - tr[2] == 0) {
+		/* T itself: for a finite translation each entry of the
+		 * products below is one exact term, so they give T bit for
+		 * bit, but that their sums make a -0 +0 (so does + 0 here).
+		 * A translation is most edits, and the two products in double
+		 * were a twentieth of the commit that moves one child (perf).
+		 * Not finite, the products' saturation decides. */
+		vec3 z = {tr[0] + 0.0f, tr[1] + 0.0f, tr[2] + 0.0f};
+		glm_translate_make(t, z);
+		compose_done(n, t);
+		return;
+	}
 	glm_translate_make(t, tr);
 	glm_vec4_copy((float *)x->r, q);
 	glm_quat_mat4(q, r);
@@ -103,9 +122,5 @@ void sgi_node_compose_local(struct sgi_node_ver *n)
 	sgi_mat4_mul_sat((float *)t, (float *)s, (float *)t);
 	memcpy(m, x->m, sizeof m);
 	sgi_mat4_mul_sat((float *)t, (float *)m, (float *)t);
-	memcpy(n->local, t, sizeof t);
-	{
-		mat4 id = GLM_MAT4_IDENTITY_INIT;
-		n->identity = memcmp(t, id, sizeof t) == 0;
-	}
+	compose_done(n, t);
 }
