@@ -131,8 +131,14 @@ for r in rows:
 # The baseline first: every ratio is to it.
 backends.sort(key=lambda b: (b != "mutex", b != "rcu", b))
 
+# A run whose window ended before any frame did has no frame figures: its
+# zeros are not a measurement (a 1M-leaf frame on a slow machine outlasted
+# the window once, and its view cost of 0 ns read as a target met).
+def per_frame(k):
+    return k == "fps" or k.startswith(("frame_", "view_", "render_"))
+
 def med(sc, b, k):
-    v = [r[k] for r in by.get((sc, b), []) if k in r]
+    v = [r[k] for r in by.get((sc, b), []) if k in r and not (per_frame(k) and r.get("frames", 1) == 0)]
     return statistics.median(v) if v else None
 
 def fmt(x, d=2):
