@@ -135,7 +135,7 @@ backends.sort(key=lambda b: (b != "mutex", b != "rcu", b))
 # zeros are not a measurement (a 1M-leaf frame on a slow machine outlasted
 # the window once, and its view cost of 0 ns read as a target met).
 def per_frame(k):
-    return k == "fps" or k.startswith(("frame_", "view_", "render_"))
+    return k.startswith(("fps", "frame_", "view_", "render_"))
 
 def med(sc, b, k):
     v = [r[k] for r in by.get((sc, b), []) if k in r and not (per_frame(k) and r.get("frames", 1) == 0)]

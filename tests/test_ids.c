@@ -155,6 +155,20 @@ static void test_diff(void **state)
 	sgi_ids_unref(c);
 }
 
+/* kid has one parent, p, and one primitive, q. */
+static void one_link(sg_scene *s, sg_node kid, sg_node p, sg_prim q)
+{
+	sg_node par[2];
+	sg_prim pri[2];
+	size_t c;
+	OK(sg_node_get_parents(s, kid, par, 2, &c));
+	assert_int_equal(c, 1);
+	assert_true(sgt_same(par[0], p));
+	OK(sg_node_get_prims(s, kid, pri, 2, &c));
+	assert_int_equal(c, 1);
+	assert_int_equal(pri[0].id, q.id);
+}
+
 /* A scene's relations on both sides of the key that no longer fits:
  * children, parents, primitives and owners agree in every getter. */
 static void test_keys_cross_the_line(void **state)
@@ -178,12 +192,7 @@ static void test_keys_cross_the_line(void **state)
 	assert_int_equal(c, N);
 	for (i = 0; i < N; i++) {
 		assert_true(sgt_same(out[i], kid[i]));
-		OK(sg_node_get_parents(s, kid[i], out, 2, &c));
-		assert_int_equal(c, 1);
-		assert_true(sgt_same(out[0], g));
-		OK(sg_node_get_prims(s, kid[i], pout, 2, &c));
-		assert_int_equal(c, 1);
-		assert_int_equal(pout[0].id, q.id);
+		one_link(s, kid[i], g, q);
 	}
 	/* A second parent and a second primitive on one inline and one node
 	 * list each, then both removed again. */
@@ -201,12 +210,7 @@ static void test_keys_cross_the_line(void **state)
 		assert_int_equal(c, 2);
 		OK(sg_node_remove_child(s, g, kid[i]));
 		OK(sg_node_remove_prim(s, kid[i], q));
-		OK(sg_node_get_parents(s, kid[i], out, 3, &c));
-		assert_int_equal(c, 1);
-		assert_true(sgt_same(out[0], h));
-		OK(sg_node_get_prims(s, kid[i], pout, 2, &c));
-		assert_int_equal(c, 1);
-		assert_int_equal(pout[0].id, r.id);
+		one_link(s, kid[i], h, r);
 		OK(sg_node_remove_child(s, h, kid[i]));
 		OK(sg_node_get_parents(s, kid[i], out, 3, &c));
 		assert_int_equal(c, 0);

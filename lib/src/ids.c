@@ -102,10 +102,11 @@ static uint8_t boxed_of(const struct sgi_ids *t) { return (uint8_t)((t->flags & 
  * to free, and nothing a reader can see change, as the value is the list.
  * It is made only where a list is made from nothing (append, push); a
  * list that grows from it becomes a node of two, and one that shrinks to
- * one entry stays a node.  Every function here takes it: those that copy a
- * list read it through a leaf of one built on the stack, which they never
- * keep (a leaf of one entry is copied, never shared).  A larger key, a
- * boxed list or a 32-bit pointer gets a node, as before.
+ * one entry stays a node.  Every function here takes it, most by reading
+ * it through a leaf of one built on the stack (one_leaf; the iterator
+ * builds its own), which they never keep: a leaf of one entry is copied,
+ * never shared.  A larger key, a boxed list or a 32-bit pointer gets a
+ * node, as before.
  */
 #define ONE_KEY_LIMIT ((uint64_t)1 << 31)
 static int one_fits(uint64_t key, int boxed) { return !boxed && key < ONE_KEY_LIMIT && UINTPTR_MAX == UINT64_MAX; }
@@ -204,11 +205,12 @@ static void leaf_copy(struct sgi_ids *dst, uint32_t to, const struct sgi_ids *sr
 	box_copy(dst, to, src, from, c);
 }
 
-/* An inline list as a leaf of one in buf (24 bytes, 8-aligned); any
- * other list as it is. */
+/* An inline list as a leaf of one in buf (SGI_IDS_ONE_BYTES, 8-aligned);
+ * any other list, NULL included, as it is. */
 static const struct sgi_ids *one_leaf(unsigned char *buf, const struct sgi_ids *t)
 {
 	struct sgi_ids *l = (struct sgi_ids *)(void *)buf;
+	_Static_assert(IDS_HDR + 4 + 8 == SGI_IDS_ONE_BYTES && (IDS_HDR + 4) % 8 == 0, "a leaf of one: header, id, key");
 	if (!sgi_ids_inline(t))
 		return t;
 	atomic_init(&l->refs, 1);
@@ -508,8 +510,8 @@ static int append(const struct sgi_ids *t, uint32_t id, uint64_t key, int boxed,
 
 int sgi_ids_append(const struct sgi_ids *t, uint32_t id, uint64_t key, int boxed, struct sgi_ids **out)
 {
-	_Alignas(8) unsigned char one[24];
-	return append(t ? one_leaf(one, t) : NULL, id, key, boxed, 0, out);
+	_Alignas(8) unsigned char one[SGI_IDS_ONE_BYTES];
+	return append(one_leaf(one, t), id, key, boxed, 0, out);
 }
 
 /*
@@ -590,21 +592,16 @@ static int push_in_place(struct sgi_ids *t, uint32_t id, uint64_t key)
 int sgi_ids_push(struct sgi_ids **t, uint32_t id, uint64_t key, int boxed)
 {
 	struct sgi_ids *nt;
-	_Alignas(8) unsigned char one[24];
-	int r = *t && !sgi_ids_inline(*t) ? push_in_place(*t, id, key) : 1;
+	_Alignas(8) unsigned char one[SGI_IDS_ONE_BYTES];
+	const struct sgi_ids *src = one_leaf(one, *t);
+	int r = src && src == *t ? push_in_place(*t, id, key) : 1;
 	if (r <= 0)
 		return r;
-	if (*t && sgi_ids_inline(*t)) {
-		if (append(one_leaf(one, *t), id, key, boxed, 0, &nt))
-			return -1;
-		*t = nt;
-		return 0;
-	}
 	/* The copy gets room when this list was copied before in the same
 	 * transaction (its root is its own): a second append to it is
 	 * likely a third.  A single edit copies exactly what it needs. */
-	if (append(*t, id, key, boxed,
-	           *t && (*t)->total >= IDS_LEAF && atomic_load_explicit(&(*t)->refs, memory_order_acquire) == 1, &nt))
+	if (append(src, id, key, boxed,
+	           src && src->total >= IDS_LEAF && atomic_load_explicit(&src->refs, memory_order_acquire) == 1, &nt))
 		return -1;
 	sgi_ids_unref(*t);
 	*t = nt;
@@ -687,16 +684,11 @@ static int edit(const struct sgi_ids *t, uint64_t key, int remove, struct sgi_id
 int sgi_ids_remove(const struct sgi_ids *t, uint64_t key, struct sgi_ids **out)
 {
 	struct sgi_ids *r;
+	_Alignas(8) unsigned char one[SGI_IDS_ONE_BYTES];
 	int e;
 	if (!t)
 		return 1;
-	if (sgi_ids_inline(t)) {
-		if (one_key(t) != key)
-			return 1;
-		*out = NULL;
-		return 0;
-	}
-	if ((e = edit(t, key, 1, &r)))
+	if ((e = edit(one_leaf(one, t), key, 1, &r)))
 		return e;
 	/* An inner root of one subtree is that subtree. */
 	while (r && r->level && r->n == 1) {
@@ -801,13 +793,8 @@ int sgi_ids_find(const struct sgi_ids *t, uint32_t id, uint64_t *key)
 
 int sgi_ids_find_key(const struct sgi_ids *t, uint64_t key, uint32_t *id)
 {
-	if (t && sgi_ids_inline(t)) {
-		if (one_key(t) != key)
-			return 0;
-		if (id)
-			*id = one_id(t);
-		return 1;
-	}
+	_Alignas(8) unsigned char one[SGI_IDS_ONE_BYTES];
+	t = one_leaf(one, t);
 	while (t) {
 		uint32_t i = lower(ckeys(t), t->n, key);
 		if (i == t->n)
@@ -826,8 +813,8 @@ int sgi_ids_find_key(const struct sgi_ids *t, uint64_t key, uint32_t *id)
 
 uint32_t sgi_ids_at(const struct sgi_ids *t, uint32_t i)
 {
-	if (t && sgi_ids_inline(t))
-		return i == 0 ? one_id(t) : SGI_NIL;
+	_Alignas(8) unsigned char one[SGI_IDS_ONE_BYTES];
+	t = one_leaf(one, t);
 	while (t && t->level) {
 		uint32_t j;
 		for (j = 0; j < t->n && i >= kids(t)[j]->total; j++)

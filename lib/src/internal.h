@@ -116,6 +116,9 @@ enum { SGI_IDS_STALE = 1, SGI_IDS_BOXED = 2, SGI_IDS_ROOMY = 4 }; /* ROOMY: ids.
  * inline list's is built in the iterator).  Boxed lists are never inline.
  */
 static inline int sgi_ids_inline(const struct sgi_ids *t) { return ((uintptr_t)t & 1) != 0; }
+/* Room for an inline list read as a leaf of one: the 12-byte header, its
+ * id, then its key 8-aligned. */
+#define SGI_IDS_ONE_BYTES 24
 
 struct sgi_ids *sgi_ids_ref(const struct sgi_ids *t);
 void sgi_ids_unref(struct sgi_ids *t);
@@ -150,7 +153,7 @@ struct sgi_ids_it {
 	const struct sgi_ids *st[SGI_IDS_DEPTH + 1];
 	uint16_t at[SGI_IDS_DEPTH + 1];
 	int d;
-	_Alignas(8) unsigned char one[24]; /* an inline list's leaf */
+	_Alignas(8) unsigned char one[SGI_IDS_ONE_BYTES]; /* an inline list's leaf */
 };
 void sgi_ids_it_init(struct sgi_ids_it *it, const struct sgi_ids *t);
 const struct sgi_ids *sgi_ids_it_next(struct sgi_ids_it *it);
