@@ -148,7 +148,10 @@ static void sequence(struct ctx *c)
 	cam.znear = 0.1f;
 	cam.zfar = 50;
 	memset(&props, 0, sizeof props);
-	props.set = SG_PROP_DIFFUSE | SG_PROP_OPACITY;
+	/* Past the small version's packing (internal.h): the call moves the
+	 * writable version to a full block, one more allocation to fail. */
+	props.set = SG_PROP_DIFFUSE | SG_PROP_SPECULAR | SG_PROP_SHININESS | SG_PROP_OPACITY;
+	props.shininess = 8;
 	props.opacity = 0.5f;
 	memset(&light, 0, sizeof light);
 	light.type = SG_LIGHT_DIRECTIONAL;

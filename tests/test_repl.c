@@ -124,6 +124,26 @@ static void test_calls_replicate(void **state)
 	OK(sg_node_set_mask(p.a, a, 6));
 	OK(sg_node_set_user(p.a, a, 42));
 	pair_sync(&p);
+	{
+		/* A packing past the small class travels in a full version, and
+		 * shrinking it brings the replica's back (internal.h). */
+		sg_props big = {.set = SG_PROP_ALL & ~(uint32_t)SG_PROP_SHADING, .ambient = {0.5f, 0, 0, 1},
+		                .diffuse = {0, 0.5f, 0, 1}, .specular = {0, 0, 0.5f, 1}, .emission = {0.1f, 0.1f, 0.1f, 1},
+		                .shininess = 10, .opacity = 0.5f, .line_width = 2, .point_size = 4, .lighting = 1},
+		        got;
+		OK(sg_node_set_props(p.a, root, &big));
+		pair_sync(&p);
+		OK(sg_node_get_props(p.b, root, &got));
+		assert_memory_equal(&got, &big, sizeof got);
+		big.specular[1] = 0.25f; /* past the small class's bytes: digested too */
+		OK(sg_node_set_props(p.a, root, &big));
+		assert_true(sgi_repl_digest(p.a) != sgi_repl_digest(p.b));
+		pair_sync(&p);
+		OK(sg_node_set_props(p.a, root, &props));
+		pair_sync(&p);
+		OK(sg_node_get_props(p.b, root, &got));
+		assert_memory_equal(&got, &props, sizeof got);
+	}
 	OK(sg_prim_create(p.a, SG_TRIANGLES, &pr));
 	OK(sg_prim_set_array(p.a, pr, SG_ATTR_POSITION, tri, 3, SG_COPY, NULL, NULL));
 	OK(sg_node_add_prim(p.a, a, pr));

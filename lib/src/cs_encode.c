@@ -24,8 +24,10 @@ static int put(struct sgi_cs *cs, const void *p, size_t n)
 		cs->buf = nb;
 		cs->cap = nc;
 	}
-	if (n)
+	if (n && p)
 		memcpy(cs->buf + cs->len, p, n);
+	else if (n) /* p NULL: n zeros */
+		memset(cs->buf + cs->len, 0, n);
 	cs->len += n;
 	return 0;
 }
@@ -104,11 +106,13 @@ static int put_node_ext(struct sgi_cs *cs, const struct sgi_node_ext *x, const s
 	return put_u8(cs, REF_INLINE) | put(cs, x, sgi_node_ext_desc.size);
 }
 
-/* The version's bytes, then each reference in its kind's order (kind.h). */
+/* The version's bytes, zero-padded to its kind's size (the reader needs
+ * no length before it), then each reference in its kind's order (kind.h). */
 static int put_body(struct sgi_cs *cs, const struct sgi_ver *v, const struct sgi_ver *cur)
 {
 	const struct sgi_kind_desc *d = &sgi_kinds[v->kind];
-	int r = put(cs, v, d->size), i;
+	size_t bytes = sgi_ver_bytes(v);
+	int r = put(cs, v, bytes) | put(cs, NULL, d->size - bytes), i;
 	for (i = 0; i < d->nrefs; i++) {
 		const struct sgi_ref_field *f = &d->refs[i];
 		const void *x = sgi_ref_get(v, f), *c = cur ? sgi_ref_get(cur, f) : NULL;

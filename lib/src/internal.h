@@ -24,6 +24,7 @@
 #include <pthread.h>
 #include <stdarg.h>
 #include <stdatomic.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <string.h>
 #include <sys/types.h>
@@ -219,7 +220,13 @@ enum { SGI_HAS_CAM3D = 1, SGI_HAS_CAM2D = 2, SGI_HAS_LIGHTS = 4, SGI_HAS_BG = 8,
  * - Line 1: the matrix, read only for a node that does more than translate.
  * - Line 2: what groups and culled leaves read: bounding sphere, parameters,
  *   the primitive list past one, the bounds.
- * - Line 3: the packed properties (a colour's 36 bytes in this one line).
+ * - Line 3: the packed properties, last, so that a version is only as long
+ *   as its packing: up to SGI_NODE_PROPS_SMALL bytes of it (two colours)
+ *   the version is 256 bytes, four lines; a longer one takes the struct's
+ *   full size (sgi_node_ver_bytes).  The block's size is a function of
+ *   its packing's set mask alone, so that clone, free, change sets and
+ *   digests read it from the version; sg_node_set_props moves a writable
+ *   version whose class changes (sgi_w_edit_bytes).
  * The sealed fields summarise colder ones, so that the common case never
  * touches those; names, transform components and the user value are
  * writers' and getters' (sgi_node_ext).
@@ -251,21 +258,34 @@ struct sgi_node_ver {
 	struct sgi_ids *prims;
 	struct sgi_box box;       /* bounds, node frame */
 	uint8_t lod_count;
-	/* line 3: the props as set, packed by sg_node_set_props: the only copy
-	 * (sg_node_get_props unpacks it; a field not set reads as 0). */
+	/* line 3 */
 	float opacity;           /* props' opacity, if they set it */
-	struct sgi_props_packed pprops;
-	/* cold */
 	struct sgi_node_ext *ext; /* the rest; NULL: all defaults (sgi_node_ext) */
 	struct sgi_ids *parents;
+	/* The props as set, packed by sg_node_set_props: the only copy
+	 * (sg_node_get_props unpacks it; a field not set reads as 0).  Last:
+	 * the block ends after the packing's class (sgi_node_ver_bytes); the
+	 * bytes between the packing's end and the block's are zero. */
+	struct sgi_props_packed pprops;
 };
+/* A version whose packing takes at most SGI_NODE_PROPS_SMALL bytes is
+ * SGI_NODE_VER_SMALL bytes long; one with a longer packing is the whole
+ * struct.  Two classes only: the fixed part is 216 bytes, so a third
+ * line-aligned size between them would be empty. */
+#define SGI_NODE_PROPS_SMALL 40
+#define SGI_NODE_VER_SMALL (offsetof(struct sgi_node_ver, pprops) + SGI_NODE_PROPS_SMALL)
+_Static_assert(SGI_NODE_VER_SMALL % 64 == 0, "a small node version fills its lines");
+static inline size_t sgi_node_ver_bytes(uint32_t set)
+{
+	return sgi_props_packed_len(set) <= SGI_NODE_PROPS_SMALL ? SGI_NODE_VER_SMALL : sizeof(struct sgi_node_ver);
+}
 /* What a node's own props set, sealed into line 0 (the view's tests). */
 enum { SGI_PSETS_ANY = 1, SGI_PSETS_OPACITY = 2 };
 
 /*
  * What few nodes set — callbacks, switch and LOD parameters, rotation,
  * scale, explicit matrix, name, user value — lives out of line, so that a
- * plain leaf's version is 320 bytes, not 704 (docs/design.md, "Memory per
+ * plain leaf's version is 256 bytes, not 704 (docs/design.md, "Memory per
  * node"); so does the translation of a node that has such a block.
  * Versions share it as they share id lists (a counted reference of the
  * node kind's descriptor, kind.c): a clone takes a reference, and a
@@ -538,8 +558,16 @@ void sgi_pool_release(struct sgi_pool *p, uint32_t idx);     /* W: destroy commi
 void sgi_pool_return(struct sgi_pool *p, uint32_t idx);      /* reclaimer */
 
 /* Version lifecycle (ver.c). */
-/* Uninitialized room for a version of kind (freed by sgi_ver_free). */
-struct sgi_ver *sgi_ver_alloc(int kind);
+/* Uninitialized room for a version of kind of the given bytes (one of the
+ * sizes its descriptor allows, kind.h; freed by sgi_ver_free once it holds
+ * a version of that size). */
+struct sgi_ver *sgi_ver_alloc(int kind, size_t bytes);
+/* The bytes of v's block (kind.h: a node's vary with its packing). */
+size_t sgi_ver_bytes(const struct sgi_ver *v);
+/* v's fields and references in a new block of bytes, the common prefix
+ * copied; v's block is freed (its references move, none is counted).
+ * NULL when out of memory: then v is as it was. */
+struct sgi_ver *sgi_ver_move(struct sgi_ver *v, size_t bytes);
 struct sgi_ver *sgi_ver_new(int kind);
 struct sgi_ver *sgi_ver_clone(const struct sgi_ver *v);
 void sgi_ver_free(struct sgi_ver *v);

@@ -23,10 +23,13 @@ static void node_init(struct sgi_ver *v)
 	sgi_box_empty(&n->box);
 }
 
+static size_t node_bytes(const struct sgi_ver *v) { return sgi_node_ver_bytes(SGI_CNODE(v)->pprops.set); }
+
 static void prim_init(struct sgi_ver *v) { sgi_box_empty(&SGI_PRIM(v)->box); }
 
 #define REF(T, f, type) {offsetof(T, f), type}
 #define PLAIN(T, f) {offsetof(T, f), sizeof(((T *)0)->f)}
+#define TAIL(T, f) {offsetof(T, f), 0}
 #define ATTR(i) REF(struct sgi_prim_ver, a[i], SGI_REF_BLOB)
 _Static_assert(SG_ATTR_COUNT == 5, "one ATTR() below per primitive array");
 
@@ -34,6 +37,8 @@ const struct sgi_kind_desc sgi_kinds[SGI_K_COUNT] = {
 	[SGI_K_NODE] = {
 		.name = "node",
 		.size = sizeof(struct sgi_node_ver),
+		.size_new = SGI_NODE_VER_SMALL, /* no props set */
+		.bytes = node_bytes,
 		.init = node_init,
 		.nrefs = 5,
 		.refs = {REF(struct sgi_node_ver, children, SGI_REF_IDS_BOXED), REF(struct sgi_node_ver, prims, SGI_REF_IDS),
@@ -46,11 +51,12 @@ const struct sgi_kind_desc sgi_kinds[SGI_K_COUNT] = {
 		           PLAIN(struct sgi_node_ver, lod_mode), PLAIN(struct sgi_node_ver, lod_count),
 		           PLAIN(struct sgi_node_ver, center), PLAIN(struct sgi_node_ver, radius),
 		           PLAIN(struct sgi_node_ver, local), PLAIN(struct sgi_node_ver, box),
-		           PLAIN(struct sgi_node_ver, pprops)},
+		           TAIL(struct sgi_node_ver, pprops)},
 	},
 	[SGI_K_PRIM] = {
 		.name = "primitive",
 		.size = sizeof(struct sgi_prim_ver),
+		.size_new = sizeof(struct sgi_prim_ver),
 		.init = prim_init,
 		.nrefs = SG_ATTR_COUNT + 1,
 		.refs = {ATTR(0), ATTR(1), ATTR(2), ATTR(3), ATTR(4), REF(struct sgi_prim_ver, owners, SGI_REF_IDS)},
@@ -63,6 +69,7 @@ const struct sgi_kind_desc sgi_kinds[SGI_K_COUNT] = {
 	[SGI_K_TEX] = {
 		.name = "texture",
 		.size = sizeof(struct sgi_tex_ver),
+		.size_new = sizeof(struct sgi_tex_ver),
 		.nrefs = 2,
 		.refs = {REF(struct sgi_tex_ver, texels, SGI_REF_BLOB), REF(struct sgi_tex_ver, owners, SGI_REF_BLOB)},
 		.ndigest = 3,

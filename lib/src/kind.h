@@ -17,7 +17,12 @@
  *           of its out-of-line block, kept by that ref type's decoding.)
  *   digest  the plain fields replicas must agree on (with gen and every
  *           ref); derived and per-process ones — sealed fields, cache keys
- *           — are left out.
+ *           — are left out.  A field of size 0 runs to the version's end
+ *           (a node's packing, whose block ends with it: internal.h).
+ *
+ * A kind's versions may come in more than one size (a node's, by its
+ * packing): `bytes` says which from the version's own fields, so that
+ * whoever copies, frees or sends one needs nothing else.
  */
 #ifndef SGI_KIND_H
 #define SGI_KIND_H
@@ -44,7 +49,12 @@ struct sgi_plain_field { uint16_t off, size; };
 
 struct sgi_kind_desc {
 	const char *name;                 /* in messages */
-	size_t size;                      /* bytes of the version struct */
+	size_t size;                      /* bytes of the version struct: the
+	                                     most a version takes, and what a
+	                                     change set carries (zero-padded) */
+	size_t size_new;                  /* bytes of a new version */
+	/* v's bytes, from its fields; NULL: always size (== size_new). */
+	size_t (*bytes)(const struct sgi_ver *v);
 	void (*init)(struct sgi_ver *v);   /* defaults after zeroing; NULL: none */
 	uint8_t nrefs, nlocal, ndigest;
 	struct sgi_ref_field refs[SGI_KIND_REFS_MAX];

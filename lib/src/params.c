@@ -196,7 +196,7 @@ sg_status sg_node_set_props(sg_scene *s, sg_node n, const sg_props *pr)
 			memset(&none, 0, sizeof none);
 			if (!pr)
 				pr = &none;
-			if (!(e = SGI_NODE(sgi_w_edit(tx, SGI_K_NODE, idx)))) {
+			if (!(e = SGI_NODE(sgi_w_edit_bytes(tx, SGI_K_NODE, idx, sgi_node_ver_bytes(pr->set))))) {
 				st_ = sgi_err(SG_ENOMEM, "sg_node_set_props");
 			} else {
 				sgi_node_props_store(e, pr);

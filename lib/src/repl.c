@@ -231,15 +231,24 @@ static int get_body(struct rd *r, int kind, const struct sgi_ver *cur, struct sg
 {
 	const struct sgi_kind_desc *d = &sgi_kinds[kind];
 	const unsigned char *raw = get(r, d->size);
+	union { /* the message's bytes, aligned, to read the version's size */
+		struct sgi_ver v;
+		struct sgi_node_ver n;
+		struct sgi_prim_ver p;
+		struct sgi_tex_ver t;
+	} al;
 	struct sgi_ver *v;
+	size_t bytes;
 	int e = 0, i;
 	*out = NULL;
 	/* Bytes in a message are not aligned: read the kind as a byte. */
 	if (!raw || raw[offsetof(struct sgi_ver, kind)] != kind)
 		return -1;
-	if (!(v = sgi_ver_alloc(kind)))
+	memcpy(&al, raw, d->size);
+	bytes = sgi_ver_bytes(&al.v);
+	if (!(v = sgi_ver_alloc(kind, bytes)))
 		return -2;
-	memcpy(v, raw, d->size);
+	memcpy(v, &al, bytes);
 	v->older = NULL;
 	v->dead = 0; /* tombstones travel as records, never as bodies */
 	for (i = 0; i < d->nrefs; i++)
@@ -462,8 +471,9 @@ static void mix_ver(struct fnv *f, const struct sgi_ver *v)
 	const struct sgi_kind_desc *d = &sgi_kinds[v->kind];
 	int i;
 	MIX(f, v->gen);
-	for (i = 0; i < d->ndigest; i++)
-		mix(f, (const char *)v + d->digest[i].off, d->digest[i].size);
+	for (i = 0; i < d->ndigest; i++) /* size 0: to the version's end */
+		mix(f, (const char *)v + d->digest[i].off,
+		    d->digest[i].size ? d->digest[i].size : sgi_ver_bytes(v) - d->digest[i].off);
 	for (i = 0; i < d->nrefs; i++) {
 		const void *x = sgi_ref_get(v, &d->refs[i]);
 		if (d->refs[i].type == SGI_REF_BLOB)

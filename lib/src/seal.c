@@ -25,7 +25,10 @@ void sgi_node_seal(struct sgi_node_ver *n)
 
 void sgi_node_props_store(struct sgi_node_ver *n, const sg_props *pr)
 {
-	sgi_props_pack(&n->pprops, pr);
+	uint32_t used = sgi_props_pack(&n->pprops, pr);
+	/* Zero to the block's end: clones copy it, change sets carry it and
+	 * the digest mixes it (kind.c), so it must be the packing's alone. */
+	memset((char *)&n->pprops + used, 0, sgi_node_ver_bytes(pr->set) - offsetof(struct sgi_node_ver, pprops) - used);
 	n->opacity = (pr->set & SG_PROP_OPACITY) ? pr->opacity : 0;
 }
 

@@ -19,7 +19,8 @@ void sgi_node_seal(struct sgi_node_ver *n);
 
 /* Stores pr (checked) as n's properties: packed at once, the packing being
  * the only copy (pprops; opacity beside it), so that a version carries no
- * 92-byte sg_props as set (docs/design.md, "Memory per node"). */
+ * 92-byte sg_props as set (docs/design.md, "Memory per node").  n's block
+ * must be of sgi_node_ver_bytes(pr->set) (sgi_w_edit_bytes). */
 void sgi_node_props_store(struct sgi_node_ver *n, const sg_props *pr);
 /* The properties n itself sets, unpacked; a field not in set reads as 0. */
 void sgi_node_props_load(const struct sgi_node_ver *n, sg_props *out);

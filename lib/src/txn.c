@@ -207,6 +207,18 @@ struct sgi_ver *sgi_w_edit(struct sgi_txn *tx, int kind, uint32_t idx)
 	return v;
 }
 
+struct sgi_ver *sgi_w_edit_bytes(struct sgi_txn *tx, int kind, uint32_t idx, size_t bytes)
+{
+	struct sgi_ver *v = sgi_w_edit(tx, kind, idx), *m;
+	if (!v || sgi_ver_bytes(v) == bytes)
+		return v;
+	/* Nothing but the slot holds a pending version: one store moves it. */
+	if (!(m = sgi_ver_move(v, bytes)))
+		return NULL;
+	slot(tx, kind, idx)->pending = m;
+	return m;
+}
+
 void sgi_w_flag(struct sgi_txn *tx, int kind, uint32_t idx, uint32_t flags)
 {
 	slot(tx, kind, idx)->flags |= flags;

@@ -81,20 +81,38 @@ void sgi_ref_drop(int type, void *p)
 }
 
 /* Node versions are what every commit copies: they come from and go back
- * to a recycle bin (recycle.h); the other kinds' are rare. */
-struct sgi_ver *sgi_ver_alloc(int kind)
+ * to a recycle bin (recycle.h), one per size; the other kinds' are rare. */
+static int node_bin(size_t bytes)
 {
-	size_t bytes = sgi_kinds[kind].size;
-	return kind == SGI_K_NODE ? sgi_recycle_get(SGI_BIN_NODE_VER, bytes) : sgi_malloc_lines(bytes);
+	return bytes == SGI_NODE_VER_SMALL ? SGI_BIN_NODE_VER : SGI_BIN_NODE_VER_FULL;
+}
+
+struct sgi_ver *sgi_ver_alloc(int kind, size_t bytes)
+{
+	return kind == SGI_K_NODE ? sgi_recycle_get(node_bin(bytes), bytes) : sgi_malloc_lines(bytes);
+}
+
+size_t sgi_ver_bytes(const struct sgi_ver *v)
+{
+	const struct sgi_kind_desc *d = &sgi_kinds[v->kind];
+	return d->bytes ? d->bytes(v) : d->size;
+}
+
+static void ver_free_block(struct sgi_ver *v, size_t bytes)
+{
+	if (v->kind == SGI_K_NODE)
+		sgi_recycle_put(node_bin(bytes), v, bytes);
+	else
+		sgi_free(v);
 }
 
 struct sgi_ver *sgi_ver_new(int kind)
 {
 	const struct sgi_kind_desc *d = &sgi_kinds[kind];
-	struct sgi_ver *v = sgi_ver_alloc(kind);
+	struct sgi_ver *v = sgi_ver_alloc(kind, d->size_new);
 	if (!v)
 		return NULL;
-	memset(v, 0, d->size);
+	memset(v, 0, d->size_new);
 	v->kind = (uint8_t)kind;
 	if (d->init)
 		d->init(v);
@@ -104,15 +122,29 @@ struct sgi_ver *sgi_ver_new(int kind)
 struct sgi_ver *sgi_ver_clone(const struct sgi_ver *src)
 {
 	const struct sgi_kind_desc *d = &sgi_kinds[src->kind];
-	struct sgi_ver *v = sgi_ver_alloc(src->kind);
+	size_t bytes = sgi_ver_bytes(src);
+	struct sgi_ver *v = sgi_ver_alloc(src->kind, bytes);
 	int i;
 	if (!v)
 		return NULL;
-	memcpy(v, src, d->size);
+	memcpy(v, src, bytes);
 	v->older = NULL;
 	for (i = 0; i < d->nrefs; i++)
 		sgi_ref_take(d->refs[i].type, sgi_ref_get(v, &d->refs[i]));
 	return v;
+}
+
+struct sgi_ver *sgi_ver_move(struct sgi_ver *v, size_t bytes)
+{
+	size_t was = sgi_ver_bytes(v);
+	struct sgi_ver *m = sgi_ver_alloc(v->kind, bytes);
+	if (!m)
+		return NULL;
+	/* The common prefix: what lies past it the caller's change writes
+	 * (sgi_node_props_store fills a node's to the end). */
+	memcpy(m, v, was < bytes ? was : bytes);
+	ver_free_block(v, was);
+	return m;
 }
 
 void sgi_ver_free(struct sgi_ver *v)
@@ -124,8 +156,5 @@ void sgi_ver_free(struct sgi_ver *v)
 	d = &sgi_kinds[v->kind];
 	for (i = 0; i < d->nrefs; i++)
 		sgi_ref_drop(d->refs[i].type, sgi_ref_get(v, &d->refs[i]));
-	if (v->kind == SGI_K_NODE)
-		sgi_recycle_put(SGI_BIN_NODE_VER, v, d->size);
-	else
-		sgi_free(v);
+	ver_free_block(v, sgi_ver_bytes(v));
 }

@@ -19,6 +19,8 @@ static const uint16_t prop_off[] = {
 _Static_assert(SG_PROP_ALL == (1u << NFIELD) - 1, "every property has its place in the packing");
 _Static_assert(sizeof(sg_shading) == 4 && sizeof(int) == 4 && sizeof(float) == 4, "4-byte scalars");
 _Static_assert(4 + NCOLOUR * 16 + (NFIELD - NCOLOUR) * 4 == SGI_PROPS_PACKED_BYTES, "room for every field, and no more");
+_Static_assert(SG_PROP_AMBIENT == 1 && SG_PROP_EMISSION == 8 && SG_PROP_LIGHTING == 0x200,
+               "sgi_props_packed_len's masks: colours in bits 0-3, scalars in 4-9");
 
 uint32_t sgi_props_pack(struct sgi_props_packed *dst, const sg_props *pr)
 {
@@ -36,7 +38,6 @@ uint32_t sgi_props_pack(struct sgi_props_packed *dst, const sg_props *pr)
 			memcpy(o, (const char *)pr + prop_off[i], 4);
 			o += 4;
 		}
-	memset(o, 0, (size_t)(dst->v + sizeof dst->v - o)); /* hashed whole (kind.c's digest) */
 	return (uint32_t)(4 + (o - dst->v));
 }
 
