@@ -32,7 +32,7 @@
 #include "sg/sg.h"
 #include "cache_key.h"
 #include "handle.h"
-#include "render/props_pack.h" /* the format of a field (pprops) only */
+#include "render/props_pack.h" /* a field's format (pprops) and its length */
 #include "sync.h"
 
 /* ---------------------------------------------------------- allocation */
