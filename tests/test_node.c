@@ -861,6 +861,31 @@ static void test_ext_block(void **state)
 	OK(sg_node_get_local_matrix(s, n, l));
 	expect_local((float[3]){0, 0, 0}, (float[4]){0, 0, 0, 1}, sc, id, e);
 	assert_true(sgt_mat_close(l, e, 1e-6f));
+	{
+		/* A block made by a setter that leaves the matrix alone (a
+		 * name) takes the translation in as the local matrix, which
+		 * the version no longer holds (internal.h). */
+		sg_node g, k;
+		sg_prim pr;
+		sg_bounds b;
+		const float tri[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+		OK(sg_node_create(s, &g));
+		OK(sg_node_create(s, &k));
+		OK(sg_prim_create(s, SG_TRIANGLES, &pr));
+		OK(sg_prim_set_array(s, pr, SG_ATTR_POSITION, tri, 3, SG_COPY, NULL, NULL));
+		OK(sg_node_add_prim(s, k, pr));
+		OK(sg_node_set_translate(s, k, t));
+		OK(sg_node_set_name(s, k, "named"));
+		OK(sg_node_add_child(s, g, k));
+		OK(sg_node_get_local_matrix(s, k, l));
+		expect_local(t, (float[4]){0, 0, 0, 1}, (float[3]){1, 1, 1}, id, e);
+		assert_memory_equal(l, e, sizeof l);
+		OK(sg_node_get_bounds(s, g, &b));
+		assert_true(b.min[0] == 3 && b.max[0] == 4 && b.min[1] == -1 && b.max[1] == 0 && b.max[2] == 7);
+		OK(sg_node_destroy(s, g));
+		OK(sg_node_destroy(s, k));
+		OK(sg_prim_destroy(s, pr));
+	}
 	/* Props live packed: the fields set come back, the others read 0. */
 	memset(&p, 0, sizeof p);
 	p.set = SG_PROP_EMISSION | SG_PROP_POINT_SIZE;

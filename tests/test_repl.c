@@ -283,6 +283,55 @@ static void test_huge_lists_travel_as_changes(void **state)
 	pair_close(&p);
 }
 
+static sg_cb_result no_cb(sg_node n, const sg_view_info *info, void *user)
+{
+	(void)n, (void)info, (void)user;
+	return SG_CB_CONTINUE;
+}
+
+/* Callbacks are each process's own, so a replica can hold a block for
+ * them alone where the origin has none: here the replica's commit that
+ * set them is still on its way when the origin's translation, of a node
+ * with no block, arrives.  That version decodes into a block of the
+ * replica's, whose local matrix must be the translation (repl.c,
+ * get_node_ext: with no block the matrix lives in the version's col). */
+static void test_callback_block_on_replica(void **state)
+{
+	struct pair p;
+	sg_node g, n;
+	sg_prim pr;
+	sg_bounds b;
+	float l[16], t[3] = {4, -5, 6};
+	size_t i;
+	(void)state;
+	pair_open(&p);
+	OK(sg_node_create(p.a, &g));
+	OK(sg_node_create(p.a, &n));
+	OK(sg_node_add_child(p.a, g, n));
+	OK(sg_prim_create(p.a, SG_TRIANGLES, &pr));
+	OK(sg_prim_set_array(p.a, pr, SG_ATTR_POSITION, tri, 3, SG_COPY, NULL, NULL));
+	OK(sg_node_add_prim(p.a, n, pr));
+	pair_sync(&p);
+	OK(sg_node_set_view_callbacks(p.b, n, no_cb, NULL, NULL));
+	assert_int_equal(p.log.n, 1);
+	free(p.log.buf[0]); /* in flight: the origin has not seen it */
+	p.log.n = 0;
+	OK(sg_node_set_translate(p.a, n, t));
+	assert_int_equal(p.log.n, 1);
+	{
+		uint64_t seq;
+		OK(sgi_repl_apply(p.b, p.log.buf[0], p.log.len[0], &seq));
+		free(p.log.buf[0]);
+		p.log.n = 0;
+	}
+	OK(sg_node_get_local_matrix(p.b, n, l));
+	for (i = 0; i < 16; i++)
+		assert_true(l[i] == (i >= 12 && i < 15 ? t[i - 12] : i % 5 == 0 ? 1.0f : 0.0f));
+	OK(sg_node_get_bounds(p.b, g, &b));
+	assert_true(b.min[0] == 4 && b.max[0] == 5 && b.min[1] == -5 && b.max[2] == 6);
+	pair_close(&p);
+}
+
 /* Random churn: creates, destroys (so slots come back from the reclaimers
  * at different times on the two sides), edits, topology, transactions. */
 static void test_random_churn(void **state)
@@ -445,6 +494,7 @@ int main(void)
 		cmocka_unit_test(test_calls_replicate),
 		cmocka_unit_test(test_random_churn),
 		cmocka_unit_test(test_huge_lists_travel_as_changes),
+		cmocka_unit_test(test_callback_block_on_replica),
 		cmocka_unit_test(test_reuse_waits_for_replica_reclaimer),
 		cmocka_unit_test(test_malformed_refused),
 		cmocka_unit_test(test_divergence_detected),

@@ -83,10 +83,15 @@ void sgi_box_add_transformed(struct sgi_box *b, const struct sgi_box *o, const f
 	sgi_box_add_point(b, hi);
 }
 
+/* The block is writable here: every caller made it so (sgi_node_ext_mut)
+ * before changing a factor, and without one t is the translation alone,
+ * which col holds whole. */
 static void compose_done(struct sgi_node_ver *n, mat4 t)
 {
 	mat4 id = GLM_MAT4_IDENTITY_INIT;
-	memcpy(n->local, t, sizeof n->local);
+	if (n->ext)
+		memcpy(n->ext->local, t, sizeof n->ext->local);
+	memcpy(n->col, t[3], sizeof n->col);
 	n->identity = memcmp(t, id, sizeof id) == 0;
 }
 
@@ -99,14 +104,14 @@ void sgi_node_compose_local(struct sgi_node_ver *n)
 	vec3 tr;
 	/* No block: every other factor is the identity, so local is T alone
 	 * and its last column is the translation (internal.h). */
-	memcpy(tr, n->ext ? x->t : n->local + 12, sizeof tr);
-	if (!n->ext && tr[0] - tr[0] == 0 && tr[1] - tr[1] == 0 && tr[2] - tr[2] == 0) {
-		/* T itself: for a finite translation each entry of the
-		 * products below is one exact term, so they give T bit for
-		 * bit, but that their sums make a -0 +0 (so does + 0 here).
-		 * A translation is most edits, and the two products in double
-		 * were a twentieth of the commit that moves one child (perf).
-		 * Not finite, the products' saturation decides. */
+	memcpy(tr, n->ext ? x->t : n->col, sizeof tr);
+	if (!n->ext) {
+		/* T itself: the setter takes finite translations only, and for
+		 * those each entry of the products below is one exact term, so
+		 * they give T bit for bit, but that their sums make a -0 +0
+		 * (so does + 0 here).  A translation is most edits, and the
+		 * two products in double were a twentieth of the commit that
+		 * moves one child (perf).  col can hold nothing but T. */
 		vec3 z = {tr[0] + 0.0f, tr[1] + 0.0f, tr[2] + 0.0f};
 		glm_translate_make(t, z);
 		compose_done(n, t);

@@ -216,17 +216,22 @@ enum { SGI_HAS_CAM3D = 1, SGI_HAS_CAM2D = 2, SGI_HAS_LIGHTS = 4, SGI_HAS_BG = 8,
  *   over one primitive, drawn whole inside the frustum): header, mask, the
  *   sealed summary of the rest, and the translation column.  The leaf's
  *   packed properties go into the draw list by address (render/dlist.h),
- *   so the view never reads them; the render stage does, in line 3.
- * - Line 1: the matrix, read only for a node that does more than translate.
- * - Line 2: what groups and culled leaves read: bounding sphere, parameters,
+ *   so the view never reads them; the render stage does, in line 2.
+ * - Line 1: what groups and culled leaves read: bounding sphere, parameters,
  *   the primitive list past one, the bounds.
- * - Line 3: the packed properties, last, so that a version is only as long
- *   as its packing: up to SGI_NODE_PROPS_SMALL bytes of it (two colours)
- *   the version is 256 bytes, four lines; a longer one takes the struct's
- *   full size (sgi_node_ver_bytes).  The block's size is a function of
- *   its packing's set mask alone, so that clone, free, change sets and
+ * - Line 2: the out-of-line block (whose first line is the local matrix of
+ *   a node that does more than translate), then the packed properties,
+ *   last, so that a version is only as long as its packing: up to
+ *   SGI_NODE_PROPS_SMALL bytes of it (two colours) the version is 192
+ *   bytes, three lines; a longer one takes the struct's full size
+ *   (sgi_node_ver_bytes).  The block's size is a function of its
+ *   packing's set mask alone, so that clone, free, change sets and
  *   digests read it from the version; sg_node_set_props moves a writable
  *   version whose class changes (sgi_w_edit_bytes).
+ * The local matrix is not in the version: with no block it is the
+ * translation by col (every other factor is at its default, see
+ * sgi_node_ext), and a node with a block keeps it there (sgi_node_local).
+ * A plain leaf so spends no line on a matrix it does not need.
  * The sealed fields summarise colder ones, so that the common case never
  * touches those; names, transform components and the user value are
  * writers' and getters' (sgi_node_ext).
@@ -235,7 +240,7 @@ struct sgi_node_ver {
 	struct sgi_ver v;
 	uint32_t mask;
 	uint8_t kind;            /* sg_node_kind */
-	uint8_t identity;        /* local is the identity (skip it when drawing) */
+	uint8_t identity;        /* the local matrix is the identity (skip it when drawing) */
 	uint8_t psets;           /* sealed: SGI_PSETS_* (pprops.set, summarised) */
 	uint8_t lod_mode;
 	struct sgi_ids *children;
@@ -243,22 +248,22 @@ struct sgi_node_ver {
 	uint8_t empty;           /* box.empty */
 	uint8_t has_cb;          /* some callback is set */
 	uint8_t nprim;           /* prims' count if <= 1, else SGI_NODE_PRIMS_OUT */
-	uint8_t xlate;           /* SGI_XLATE: local only translates (by local[12..14]);
+	uint8_t xlate;           /* SGI_XLATE: the local matrix only translates (by col);
 	                            | SGI_XLATE_LEAF: and no children, params or
 	                            callbacks, one primitive (the view's plain leaf) */
 	uint32_t prim0;          /* prims' first id when nprim == 1 */
-	float col[4];            /* local[12..15], the translation column, loaded
-	                            whole (a column built from three floats and a
-	                            1 is a store-forwarding stall) */
+	float col[4];            /* the local matrix's last column, kept current by
+	                            sgi_node_compose_local (with no block, the
+	                            translation and a 1: the matrix itself);
+	                            loaded whole (a column built from three
+	                            floats and a 1 is a store-forwarding stall) */
 	/* line 1 */
-	float local[16];         /* T*R*S*M, kept current */
-	/* line 2 */
 	float center[3], radius; /* bounding sphere, node frame */
 	struct sgi_params *params; /* NULL when none */
 	struct sgi_ids *prims;
 	struct sgi_box box;       /* bounds, node frame */
 	uint8_t lod_count;
-	/* line 3 */
+	/* line 2 */
 	float opacity;           /* props' opacity, if they set it */
 	struct sgi_node_ext *ext; /* the rest; NULL: all defaults (sgi_node_ext) */
 	struct sgi_ids *parents;
@@ -270,8 +275,8 @@ struct sgi_node_ver {
 };
 /* A version whose packing takes at most SGI_NODE_PROPS_SMALL bytes is
  * SGI_NODE_VER_SMALL bytes long; one with a longer packing is the whole
- * struct.  Two classes only: the fixed part is 216 bytes, so a third
- * line-aligned size between them would be empty. */
+ * struct.  Two classes only: the fixed part is 152 bytes and the longest
+ * packing fits one more line. */
 #define SGI_NODE_PROPS_SMALL 40
 #define SGI_NODE_VER_SMALL (offsetof(struct sgi_node_ver, pprops) + SGI_NODE_PROPS_SMALL)
 _Static_assert(SGI_NODE_VER_SMALL % 64 == 0, "a small node version fills its lines");
@@ -285,8 +290,9 @@ enum { SGI_PSETS_ANY = 1, SGI_PSETS_OPACITY = 2 };
 /*
  * What few nodes set — callbacks, switch and LOD parameters, rotation,
  * scale, explicit matrix, name, user value — lives out of line, so that a
- * plain leaf's version is 256 bytes, not 704 (docs/design.md, "Memory per
- * node"); so does the translation of a node that has such a block.
+ * plain leaf's version is 192 bytes, not 704 (docs/design.md, "Memory per
+ * node"); so do the translation and the local matrix of a node that has
+ * such a block (a node without one only translates).
  * Versions share it as they share id lists (a counted reference of the
  * node kind's descriptor, kind.c): a clone takes a reference, and a
  * setter writes through sgi_node_ext_mut (ver.c).
@@ -300,6 +306,10 @@ enum { SGI_PSETS_ANY = 1, SGI_PSETS_OPACITY = 2 };
  * period ends.
  */
 struct sgi_node_ext {
+	/* T*R*S*M, kept current (sgi_node_compose_local); first and
+	 * line-aligned (blocks come from sgi_malloc_lines), so the view's
+	 * one read of a block is one line. */
+	_Alignas(64) float local[16];
 	_Atomic uint32_t refs;
 	int32_t switch_index;
 	sg_view_cb_t view_pre, view_post;
@@ -307,8 +317,8 @@ struct sgi_node_ext {
 	sg_switch_cb_t switch_cb;
 	void *view_user, *render_user, *switch_user;
 	float lod[SG_LOD_MAX];
-	/* Translate: with no block, local[12..14] instead (local is then the
-	 * translation alone, see sgi_node_compose_local). */
+	/* Translate: with no block, the version's col[0..2] instead (the
+	 * local matrix is then the translation alone). */
 	float t[3];
 	float r[4], sc[3];       /* rotate (quaternion xyzw), scale */
 	float m[16];             /* explicit matrix */
@@ -319,6 +329,17 @@ extern const struct sgi_node_ext sgi_node_ext_none; /* the defaults (kind.c) */
 static inline const struct sgi_node_ext *sgi_node_ext(const struct sgi_node_ver *n)
 {
 	return n->ext ? n->ext : &sgi_node_ext_none;
+}
+/* n's local matrix: its block's, or, with none, the translation by col
+ * built in tmp. */
+static inline const float *sgi_node_local(const struct sgi_node_ver *n, float tmp[16])
+{
+	if (n->ext)
+		return n->ext->local;
+	memset(tmp, 0, 12 * sizeof *tmp);
+	tmp[0] = tmp[5] = tmp[10] = 1;
+	memcpy(tmp + 12, n->col, sizeof n->col);
+	return tmp;
 }
 /* W: n's block, writable (a private copy if shared); NULL when out of
  * memory, n unchanged.  Call before changing anything (write.h). */

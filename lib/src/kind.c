@@ -6,6 +6,7 @@
 
 /* A node's out-of-line fields when it has no block (internal.h). */
 const struct sgi_node_ext sgi_node_ext_none = {
+	.local = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1},
 	.switch_index = -1,
 	.r = {0, 0, 0, 1},
 	.sc = {1, 1, 1},
@@ -14,11 +15,11 @@ const struct sgi_node_ext sgi_node_ext_none = {
 
 static void node_init(struct sgi_ver *v)
 {
-	static const float ident[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+	static const float origin[4] = {0, 0, 0, 1};
 	struct sgi_node_ver *n = SGI_NODE(v);
 	n->kind = SG_NODE_GROUP;
 	n->mask = SG_MASK_DEFAULT;
-	memcpy(n->local, ident, sizeof ident);
+	memcpy(n->col, origin, sizeof origin);
 	n->identity = 1;
 	sgi_box_empty(&n->box);
 }
@@ -50,7 +51,7 @@ const struct sgi_kind_desc sgi_kinds[SGI_K_COUNT] = {
 		.digest = {PLAIN(struct sgi_node_ver, mask), PLAIN(struct sgi_node_ver, kind),
 		           PLAIN(struct sgi_node_ver, lod_mode), PLAIN(struct sgi_node_ver, lod_count),
 		           PLAIN(struct sgi_node_ver, center), PLAIN(struct sgi_node_ver, radius),
-		           PLAIN(struct sgi_node_ver, local), PLAIN(struct sgi_node_ver, box),
+		           PLAIN(struct sgi_node_ver, col), PLAIN(struct sgi_node_ver, box),
 		           TAIL(struct sgi_node_ver, pprops)},
 	},
 	[SGI_K_PRIM] = {
@@ -80,7 +81,9 @@ const struct sgi_kind_desc sgi_kinds[SGI_K_COUNT] = {
 
 /* A node's out-of-line block: not a kind, but described the same way for
  * change sets and digests.  Its translation is digested apart (repl.c):
- * with no block it lives in local. */
+ * with no block it lives in the version's col.  Its local matrix is the
+ * product of the factors digested here, and is not (the version's col,
+ * its last column, is). */
 #define EXT(f) offsetof(struct sgi_node_ext, f)
 #define EXT_PLAIN(f) PLAIN(struct sgi_node_ext, f)
 const struct sgi_kind_desc sgi_node_ext_desc = {

@@ -412,7 +412,8 @@ sg_status sg_node_get_local_matrix(sg_scene *s, sg_node n, float out[16])
 {
 	if (!out)
 		return sgi_err(SG_EINVAL, "sg_node_get_local_matrix: out is NULL");
-	SGI_READER(s, n, "sg_node_get_local_matrix", memcpy(out, nv->local, sizeof nv->local));
+	float tmp[16];
+	SGI_READER(s, n, "sg_node_get_local_matrix", memcpy(out, sgi_node_local(nv, tmp), sizeof tmp));
 }
 
 sg_status sg_node_get_bounds(sg_scene *s, sg_node n, sg_bounds *out)
@@ -512,11 +513,11 @@ sg_status sg_node_set_translate(sg_scene *s, sg_node n, const float t[3])
 		struct sgi_node_ver *e;
 		struct sgi_node_ext *x = NULL;
 		st_ = edit_node(tx, n, "sg_node_set_translate", &idx_, &e);
-		/* A node with no block keeps its translation in local (internal.h). */
+		/* A node with no block keeps its translation in col (internal.h). */
 		if (!st_ && e->ext && !(x = sgi_node_ext_mut(e)))
 			st_ = sgi_err(SG_ENOMEM, "sg_node_set_translate");
 		if (!st_) {
-			memcpy(x ? x->t : e->local + 12, t, sizeof x->t);
+			memcpy(x ? x->t : e->col, t, sizeof x->t);
 			sgi_node_compose_local(e);
 			sgi_w_flag(tx, SGI_K_NODE, idx_, SGI_CH_XFORM);
 		}

@@ -173,7 +173,7 @@ static int get_params(struct rd *r, struct sgi_params **out, struct sgi_params *
 /* A node's out-of-line block (cs_encode.c), with the replica's own
  * per-process fields: those of cur, its current version's block (NULL:
  * none).  n is the version being decoded: where a block must be made for
- * those fields alone, its translation comes from n's local (internal.h). */
+ * those fields alone, its translation comes from n's col (internal.h). */
 static int get_node_ext(struct rd *r, struct sgi_node_ext **out, struct sgi_node_ext *cur,
                         const struct sgi_node_ver *n)
 {
@@ -198,12 +198,14 @@ static int get_node_ext(struct rd *r, struct sgi_node_ext **out, struct sgi_node
 		return 0;
 	} else if (code != REF_INLINE || !(data = get(r, d->size)))
 		return -1;
-	if (!(x = sgi_malloc(d->size)))
+	if (!(x = sgi_malloc_lines(d->size)))
 		return -2;
 	memcpy(x, data, d->size);
 	atomic_init(&x->refs, 1);
-	if (code == REF_NONE)
-		memcpy(x->t, n->local + 12, sizeof x->t);
+	if (code == REF_NONE) { /* the defaults but T: local is the translation */
+		memcpy(x->t, n->col, sizeof x->t);
+		memcpy(x->local + 12, n->col, sizeof n->col);
+	}
 	for (i = 0; i < d->nlocal; i++)
 		memcpy((char *)x + d->local[i], (const char *)own + d->local[i], sizeof(void *));
 	*out = x;
@@ -461,7 +463,7 @@ static void mix_node_ext(struct fnv *f, const struct sgi_node_ver *n, const stru
 	int i;
 	for (i = 0; i < d->ndigest; i++)
 		mix(f, (const char *)sgi_node_ext(n) + d->digest[i].off, d->digest[i].size);
-	mix(f, x ? x->t : n->local + 12, sizeof x->t);
+	mix(f, x ? x->t : n->col, sizeof x->t);
 }
 
 /* The generation, the kind's digest fields, then every reference

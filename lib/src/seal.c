@@ -11,13 +11,14 @@ void sgi_node_seal(struct sgi_node_ver *n)
 	n->has_cb = x->view_pre || x->view_post || x->render_pre || x->render_post || x->switch_cb;
 	n->nprim = c <= 1 ? (uint8_t)c : SGI_NODE_PRIMS_OUT;
 	n->prim0 = c ? sgi_ids_at(n->prims, 0) : UINT32_MAX;
-	memcpy(n->col, n->local + 12, sizeof n->col);
 	n->psets = (uint8_t)((n->pprops.set ? SGI_PSETS_ANY : 0) |
 	                     (n->pprops.set & SG_PROP_OPACITY ? SGI_PSETS_OPACITY : 0));
+	/* col is current (sgi_node_compose_local); without a block the
+	 * matrix is the translation (internal.h). */
 	n->xlate = SGI_XLATE;
-	for (int i = 0; i < 16; i++)
-		if (i < 12 || i == 15)
-			n->xlate &= n->local[i] == (i % 5 == 0 ? 1.0f : 0.0f);
+	for (int i = 0; n->ext && i < 12; i++)
+		n->xlate &= n->ext->local[i] == (i % 5 == 0 ? 1.0f : 0.0f);
+	n->xlate &= n->col[3] == 1.0f;
 	/* The view stage's common leaf in one compare of line 0. */
 	if (n->xlate && c == 1 && !sgi_ids_count(n->children) && !n->params && !n->has_cb)
 		n->xlate |= SGI_XLATE_LEAF;

@@ -341,8 +341,9 @@ static void sphere_from_box(struct sgi_node_ver *n)
 static void child_box(void *arg, uint32_t idx, struct sgi_box *acc)
 {
 	const struct sgi_node_ver *ch = SGI_CNODE(sgi_w_peek(arg, SGI_K_NODE, idx));
+	float tmp[16];
 	if (ch)
-		sgi_box_add_transformed(acc, &ch->box, ch->local);
+		sgi_box_add_transformed(acc, &ch->box, sgi_node_local(ch, tmp));
 }
 
 /* The children list keeps partial boxes (ids.c): only the paths this

@@ -45,12 +45,14 @@ struct sgi_node_ext *sgi_node_ext_mut(struct sgi_node_ver *n)
 	 * reader of theirs still reads what we are about to write. */
 	if (n->ext && atomic_load_explicit(&n->ext->refs, memory_order_acquire) == 1)
 		return n->ext;
-	if (!(x = sgi_malloc(sizeof *x)))
+	if (!(x = sgi_malloc_lines(sizeof *x)))
 		return NULL;
 	memcpy(x, sgi_node_ext(n), sizeof *x);
 	atomic_init(&x->refs, 1);
-	if (!n->ext) /* the translation moves in with the rest */
-		memcpy(x->t, n->local + 12, sizeof x->t);
+	if (!n->ext) { /* the translation moves in with the rest: local is T */
+		memcpy(x->t, n->col, sizeof x->t);
+		memcpy(x->local + 12, n->col, sizeof n->col);
+	}
 	sgi_node_ext_unref(n->ext);
 	n->ext = x;
 	return x;

@@ -537,11 +537,11 @@ static void prefetch_children(struct vctx *v, const uint32_t *ids, uint32_t c, i
 		h[i] = (const struct sgi_node_ver *)x;
 		if (x) {
 			/* The lines visit() reads (sgi_node_ver): a plain leaf
-			 * reads line 0 alone, and line 2 (its sphere) where it
+			 * reads line 0 alone, and line 1 (its sphere) where it
 			 * needs culling. */
 			__builtin_prefetch(x);
 			if (cull)
-				__builtin_prefetch(x + 128);
+				__builtin_prefetch(x + offsetof(struct sgi_node_ver, center));
 		}
 	}
 	for (i = 0; i < n; i++) {
@@ -551,12 +551,13 @@ static void prefetch_children(struct vctx *v, const uint32_t *ids, uint32_t c, i
 		if (h[i] && h[i]->v.dead)
 			h[i] = NULL;
 		if (h[i] && h[i]->xlate != (SGI_XLATE | SGI_XLATE_LEAF)) {
-			/* Any other node reads its parameters (line 2), and
-			 * the matrix (line 1) unless it only translates. */
+			/* Any other node reads its parameters (line 1), and
+			 * its block (line 2, for the matrix) unless it only
+			 * translates. */
 			if (!cull)
-				__builtin_prefetch((const char *)h[i] + 128);
+				__builtin_prefetch((const char *)h[i] + offsetof(struct sgi_node_ver, params));
 			if (!h[i]->xlate && !h[i]->identity)
-				__builtin_prefetch((const char *)h[i] + 64);
+				__builtin_prefetch((const char *)h[i] + offsetof(struct sgi_node_ver, ext));
 		}
 		k = h[i] ? h[i]->children : NULL;
 		if (k) {
@@ -572,6 +573,14 @@ static void prefetch_children(struct vctx *v, const uint32_t *ids, uint32_t c, i
 		if (x)
 			__builtin_prefetch(x);
 	}
+	/* A node that does more than translate reads its matrix from its
+	 * block, whose address is in the line prefetched above: here the
+	 * siblings wait on those lines together, where their visits would
+	 * wait one by one (a block is immutable while a published version
+	 * holds it, internal.h). */
+	for (i = 0; i < n; i++)
+		if (h[i] && !h[i]->xlate && !h[i]->identity && h[i]->ext)
+			__builtin_prefetch(h[i]->ext->local);
 }
 
 /*
@@ -719,7 +728,8 @@ static inline void level_transform(struct vctx *v, const struct sgi_node_ver *n,
 		lv->cam = cam;
 		lv->has_cam = 1;
 		lv->inside = 0;
-		memcpy(lv->model, n->local, sizeof lv->model);
+		float tmp[16];
+		memcpy(lv->model, sgi_node_local(n, tmp), sizeof lv->model);
 		emit(v, &v->ch->opaque, SGI_OP_PROJECTION, cam->proj_idx, NULL, NULL);
 		v->ch->proj = cam->proj_idx;
 		v->last_mat[0] = UINT32_MAX;
@@ -749,9 +759,11 @@ static inline void level_transform(struct vctx *v, const struct sgi_node_ver *n,
 		lv->xlate = parent->overlay == overlay;
 		lv->up = parent;
 	} else {
-		/* mv = view * model = parent's mv * local. */
+		/* mv = view * model = parent's mv * local (a node that does
+		 * more than translate has a block, which holds it). */
 		mat4 local;
-		memcpy(local, n->local, sizeof local);
+		float tmp[16];
+		memcpy(local, sgi_node_local(n, tmp), sizeof local);
 		mul_sat(parent->model, local, lv->model);
 		mul_sat(parent->mv, local, lv->mv);
 		lv->scale = max_scale(lv->model, &lv->rigid);
