@@ -255,6 +255,48 @@ static void test_cost_is_not_the_subtree_size(void **st)
 	OK(sg_scene_destroy(scene));
 }
 
+/* Graph walks mark slots with a 32-bit stamp (sgi_w_stamp): across its
+ * wrap, no slot's old mark may pass for a new walk's, or the walk would
+ * skip that node and miss a cycle or a lock above it.  Every slot is left
+ * holding the marks the next walks would take if nothing cleared them. */
+static void test_stamp_wrap(void **st)
+{
+	sg_node a, b, c;
+	struct sgi_pool *p;
+	uint32_t i, n;
+	int round;
+	(void)st;
+	OK(sg_scene_create(NULL, &scene));
+	p = &scene->pools[SGI_K_NODE];
+	OK(sg_node_create(scene, &a));
+	OK(sg_node_create(scene, &b));
+	OK(sg_node_create(scene, &c));
+	OK(sg_node_add_child(scene, a, b));
+	OK(sg_node_add_child(scene, b, c));
+	for (round = 0; round < 3; round++) {
+		scene->stamp = UINT32_MAX - (uint32_t)round;
+		n = atomic_load_explicit(&p->nslots, memory_order_relaxed);
+		for (i = 0; i < n; i++)
+			sgi_pool_slot(p, i)->stamp = (uint32_t)(i % 3); /* 0 (unmarked), 1, 2 */
+		for (i = 0; i < 3; i++)
+			EXPECT(SG_ECYCLE, sg_node_add_child(scene, c, a));
+		assert_true(scene->stamp != 0 && scene->stamp < 8);
+	}
+	/* The lock walk too: c lies in a's locked subtree, seen from here. */
+	scene->stamp = UINT32_MAX;
+	n = atomic_load_explicit(&p->nslots, memory_order_relaxed);
+	for (i = 0; i < n; i++)
+		sgi_pool_slot(p, i)->stamp = 1;
+	OK(sg_subtree_lock(scene, a));
+	OK(sg_node_lock(scene, c)); /* the caller's own subtree: granted */
+	OK(sg_node_unlock(scene, c));
+	OK(sg_subtree_unlock(scene, a));
+	OK(sg_node_destroy(scene, c));
+	OK(sg_node_destroy(scene, b));
+	OK(sg_node_destroy(scene, a));
+	OK(sg_scene_destroy(scene));
+}
+
 /* Many threads, random overlapping subtrees, seconds; while a thread holds
  * a subtree it stamps every node in it and checks that nobody else did. */
 #define NT 6
@@ -338,6 +380,7 @@ int main(void)
 		cmocka_unit_test(test_what_is_excluded),
 		cmocka_unit_test(test_waits_and_no_hold_and_wait),
 		cmocka_unit_test(test_cost_is_not_the_subtree_size),
+		cmocka_unit_test(test_stamp_wrap),
 		cmocka_unit_test(test_random_overlapping_no_deadlock),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);

@@ -407,22 +407,34 @@ static inline const uint32_t *sgi_node_prims(const struct sgi_node_ver *n, uint3
 #define SGI_SLOT_BLOCK 1024u
 #define SGI_POOL_MAX_BLOCKS 4096u
 
+/* A node's lock state (lock.c), out of the slot: few nodes are ever
+ * locked, and every slot would carry it.  Made by the first lock of the
+ * slot, kept for the pool's life (sgi_pool_fini frees it): a waiter reads
+ * an owner field through a pointer taken under the write lock, after
+ * letting go of it, so the record must outlive any one object. */
+struct sgi_slot_lock {
+	_Atomic uint64_t owner;        /* W (under write lock): node lock holder tid */
+	_Atomic uint64_t sub_owner;    /* W (under write lock): subtree lock holder tid */
+	uint32_t depth;                /* owner only */
+	uint32_t sub_depth;            /* owner only */
+};
+
+/* The writer's bookkeeping of one object: 48 bytes, one per node of a
+ * scene of millions (docs/design.md, "Memory per node"). */
 struct sgi_slot {
 	struct sgi_ver *pending;        /* W: this transaction's new version */
 	_Atomic uint32_t gen;          /* W writes; anyone reads for handle checks */
+	uint32_t flags;                /* W: per-transaction change bits */
+	uint32_t next, prev;           /* W: allocated list; free/return lists use next */
+	uint32_t stamp;                /* W: visit stamp for graph walks (sgi_w_stamp) */
 	uint8_t live;                  /* W: allocated, not destroyed (writer view) */
 	uint8_t touched;               /* W: in the open transaction's list */
 	uint8_t created;               /* W: created by the open transaction */
 	uint8_t was_live;              /* W: live before the transaction touched it */
-	uint32_t next, prev;           /* W: allocated list; free/return lists use next */
-	uint64_t stamp;                /* W: visit stamp for graph walks */
-	_Atomic uint64_t lock_owner;   /* W (under write lock): node lock holder tid */
-	uint32_t lock_depth;           /* owner only */
-	_Atomic uint64_t sub_owner;    /* W (under write lock): subtree lock holder tid */
-	uint32_t sub_depth;            /* owner only */
-	uint32_t flags;                /* W: per-transaction change bits */
+	struct sgi_slot_lock *lk;      /* W: NULL until the slot's first lock (lock.c) */
 	uint64_t freed;                /* W: commit that destroyed the last object here */
 };
+_Static_assert(sizeof(struct sgi_slot) == 48, "a slot is 48 bytes");
 enum { SGI_CH_DATA = 1, SGI_CH_BOUNDS = 2, SGI_CH_XFORM = 4, SGI_CH_TEXID = 8 };
 
 /* Readers load nothing of a slot but its head: heads live apart from the
@@ -511,7 +523,7 @@ struct sg_scene {
 	struct sgi_pool pools[SGI_K_COUNT];
 	_Atomic uint64_t seq;   /* last committed version number */
 	uint64_t commits;       /* W */
-	uint64_t stamp;         /* W: graph-walk stamps */
+	uint32_t stamp;         /* W: graph-walk stamps (sgi_w_stamp) */
 	uint64_t keys;          /* W: last relation key handed out (sgi_w_key) */
 	_Atomic uint64_t versions_live;
 	struct sgi_reclaim rc;

@@ -5,8 +5,9 @@
  *
  * Invariants and why they hold:
  *
- *   - Every lock's state (a slot's lock_owner / sub_owner and depth, the
- *     scene's table of held locks) changes only under the scene's writer
+ *   - Every lock's state (a slot's lock record, internal.h: owners and
+ *     depths; the scene's table of held locks) changes only under the
+ *     scene's writer
  *     serialization, and every check reads it there.  So a lock granted is
  *     granted atomically with respect to every writer call, and a call that
  *     passed its checks cannot be overtaken by a lock on what it changes.
@@ -40,7 +41,10 @@
  *     owner under the write lock, then broadcasts under lock_mtx (see
  *     sgi_w_wait for why no wakeup is lost).  Owner fields are atomics only
  *     so that waiters can re-read them outside the write lock; relaxed
- *     order suffices, the mutexes order everything else.
+ *     order suffices, the mutexes order everything else.  A waiter reads
+ *     them through a pointer taken under the write lock: records live as
+ *     long as the pool (a slot made one at its first lock and keeps it),
+ *     so the pointer stays good whatever happens to the node meanwhile.
  */
 #include <stdlib.h>
 #include <time.h>
@@ -95,12 +99,33 @@ void sgi_life_unref(struct sgi_life *l)
 /* ---------------------------------------------------------- the locks */
 static struct sgi_slot *nslot(sg_scene *s, uint32_t idx) { return sgi_pool_slot(&s->pools[SGI_K_NODE], idx); }
 
+/* A slot's lock record to read: an unlocked one if it never had its own.
+ * Nothing writes through it (a depth changes only where the caller owns
+ * the lock, and so the slot has its record). */
+static struct sgi_slot_lock lk_none;
+static struct sgi_slot_lock *lk_get(sg_scene *s, uint32_t idx)
+{
+	struct sgi_slot_lock *l = nslot(s, idx)->lk;
+	return l ? l : &lk_none;
+}
+
+/* The record to lock with, made if the slot has none; NULL: out of memory. */
+static struct sgi_slot_lock *lk_mut(sg_scene *s, uint32_t idx)
+{
+	struct sgi_slot *sl = nslot(s, idx);
+	if (!sl->lk && (sl->lk = sgi_calloc(1, sizeof *sl->lk))) {
+		atomic_init(&sl->lk->owner, 0);
+		atomic_init(&sl->lk->sub_owner, 0);
+	}
+	return sl->lk;
+}
+
 int sgi_w_holds_lock(struct sgi_txn *tx, uint32_t idx)
 {
 	uint64_t me = sgi_self()->tid;
-	struct sgi_slot *sl = nslot(tx->s, idx);
-	return atomic_load_explicit(&sl->lock_owner, memory_order_relaxed) == me ||
-	       atomic_load_explicit(&sl->sub_owner, memory_order_relaxed) == me;
+	struct sgi_slot_lock *l = lk_get(tx->s, idx);
+	return atomic_load_explicit(&l->owner, memory_order_relaxed) == me ||
+	       atomic_load_explicit(&l->sub_owner, memory_order_relaxed) == me;
 }
 
 static struct sgi_held *held_find(sg_scene *s, uint32_t idx, int subtree)
@@ -131,7 +156,7 @@ static uint32_t walk_up(struct sgi_txn *tx, uint32_t from, int (*stop)(struct sg
                         int *nomem)
 {
 	uint32_t local[64], *stack = local, n = 0, cap = 64, found = SGI_NIL;
-	uint64_t stamp = ++tx->s->stamp;
+	uint32_t stamp = sgi_w_stamp(tx->s);
 	*nomem = 0;
 	stack[n++] = from;
 	nslot(tx->s, from)->stamp = stamp;
@@ -173,7 +198,7 @@ out:
 
 static int sub_locked_by_other(struct sgi_txn *tx, uint32_t idx, void *me)
 {
-	uint64_t o = atomic_load_explicit(&nslot(tx->s, idx)->sub_owner, memory_order_relaxed);
+	uint64_t o = atomic_load_explicit(&lk_get(tx->s, idx)->sub_owner, memory_order_relaxed);
 	return o && o != *(uint64_t *)me && !owner_dead(tx->s, idx, 1);
 }
 
@@ -196,7 +221,7 @@ sg_status sgi_w_subcheck(struct sgi_txn *tx, uint32_t idx, const char *fn)
 	if (at == SGI_NIL)
 		return SG_OK;
 	{
-		_Atomic uint64_t *f = &nslot(tx->s, at)->sub_owner;
+		_Atomic uint64_t *f = &lk_get(tx->s, at)->sub_owner;
 		return sgi_w_wait(tx, f, atomic_load_explicit(f, memory_order_relaxed), owner_life(tx->s, at, 1), fn,
 		                 "subtree is locked");
 	}
@@ -204,10 +229,10 @@ sg_status sgi_w_subcheck(struct sgi_txn *tx, uint32_t idx, const char *fn)
 
 sg_status sgi_w_lockcheck(struct sgi_txn *tx, uint32_t idx, const char *fn)
 {
-	struct sgi_slot *sl = nslot(tx->s, idx);
-	uint64_t owner = atomic_load_explicit(&sl->lock_owner, memory_order_relaxed);
+	struct sgi_slot_lock *l = lk_get(tx->s, idx);
+	uint64_t owner = atomic_load_explicit(&l->owner, memory_order_relaxed);
 	if (owner && owner != sgi_self()->tid && !owner_dead(tx->s, idx, 0))
-		return sgi_w_wait(tx, &sl->lock_owner, owner, owner_life(tx->s, idx, 0), fn, "node is locked");
+		return sgi_w_wait(tx, &l->owner, owner, owner_life(tx->s, idx, 0), fn, "node is locked");
 	return sgi_w_subcheck(tx, idx, fn);
 }
 
@@ -292,14 +317,14 @@ static void broadcast(sg_scene *s)
 static sg_status take_over(sg_scene *s, uint32_t idx, int subtree, struct sgi_life *life, const char *fn)
 {
 	struct sgi_thread *t = sgi_self();
-	struct sgi_slot *sl = nslot(s, idx);
+	struct sgi_slot_lock *l = lk_get(s, idx); /* its own: the lock is held */
 	struct sgi_held *h = held_find(s, idx, subtree);
 	sgi_life_unref(h->life);
 	h->life = life;
 	sgi_life_ref(life);
 	h->owner = t->tid;
-	atomic_store_explicit(subtree ? &sl->sub_owner : &sl->lock_owner, t->tid, memory_order_relaxed);
-	*(subtree ? &sl->sub_depth : &sl->lock_depth) = 1;
+	atomic_store_explicit(subtree ? &l->sub_owner : &l->owner, t->tid, memory_order_relaxed);
+	*(subtree ? &l->sub_depth : &l->depth) = 1;
 	t->locks_held++;
 	return sgi_err(SG_EOWNERDEAD, "%s: the %s lock's owner thread ended holding it; the caller holds it now", fn,
 	              subtree ? "subtree" : "node");
@@ -311,16 +336,16 @@ static sg_status do_node_lock(struct sgi_txn *tx, sg_node n, int try, const char
 	struct sgi_thread *t = sgi_self();
 	struct sgi_life *life;
 	uint32_t idx;
-	struct sgi_slot *sl;
+	struct sgi_slot_lock *l;
 	uint64_t owner;
 	int dead;
 	sg_status st;
 	if ((st = sgi_w_check(tx, SGI_K_NODE, n.id, fn, &idx)))
 		return st;
-	sl = nslot(tx->s, idx);
-	owner = atomic_load_explicit(&sl->lock_owner, memory_order_relaxed);
+	l = lk_get(tx->s, idx);
+	owner = atomic_load_explicit(&l->owner, memory_order_relaxed);
 	if (owner == t->tid) {
-		sl->lock_depth++;
+		l->depth++;
 		return SG_OK;
 	}
 	if (!(life = sgi_self_life()))
@@ -329,7 +354,7 @@ static sg_status do_node_lock(struct sgi_txn *tx, sg_node n, int try, const char
 	if (owner && !dead) {
 		if (try)
 			return sgi_err(SG_EBUSY, "%s: node is locked by another thread", fn);
-		return sgi_w_wait(tx, &sl->lock_owner, owner, owner_life(tx->s, idx, 0), fn, "node is locked");
+		return sgi_w_wait(tx, &l->owner, owner, owner_life(tx->s, idx, 0), fn, "node is locked");
 	}
 	/* Inside another thread's locked subtree: that writer owns this node. */
 	if (try && tx->s->nsub) {
@@ -340,10 +365,10 @@ static sg_status do_node_lock(struct sgi_txn *tx, sg_node n, int try, const char
 		return st;
 	if (dead) /* checked as a free node would be; then it is the caller's */
 		return take_over(tx->s, idx, 0, life, fn);
-	if ((st = held_add(tx->s, idx, 0, t->tid, life)))
-		return sgi_err(st, "%s", fn);
-	atomic_store_explicit(&sl->lock_owner, t->tid, memory_order_relaxed);
-	sl->lock_depth = 1;
+	if (!(l = lk_mut(tx->s, idx)) || (st = held_add(tx->s, idx, 0, t->tid, life)))
+		return sgi_err(SG_ENOMEM, "%s", fn);
+	atomic_store_explicit(&l->owner, t->tid, memory_order_relaxed);
+	l->depth = 1;
 	t->locks_held++;
 	return SG_OK;
 }
@@ -355,15 +380,15 @@ static sg_status do_unlock(struct sgi_txn *tx, sg_node n, int subtree, int *rele
 {
 	struct sgi_thread *t = sgi_self();
 	uint32_t idx;
-	struct sgi_slot *sl;
+	struct sgi_slot_lock *l;
 	_Atomic uint64_t *owner;
 	uint32_t *depth;
 	sg_status st;
 	if ((st = sgi_w_check(tx, SGI_K_NODE, n.id, fn, &idx)))
 		return st;
-	sl = nslot(tx->s, idx);
-	owner = subtree ? &sl->sub_owner : &sl->lock_owner;
-	depth = subtree ? &sl->sub_depth : &sl->lock_depth;
+	l = lk_get(tx->s, idx);
+	owner = subtree ? &l->sub_owner : &l->owner;
+	depth = subtree ? &l->sub_depth : &l->depth;
 	if (atomic_load_explicit(owner, memory_order_relaxed) != t->tid)
 		return sgi_err(SG_ESTATE, "%s: the calling thread does not hold the lock", fn);
 	if (--*depth == 0) {
@@ -398,16 +423,16 @@ static sg_status do_subtree_lock(struct sgi_txn *tx, sg_node n, int try, const c
 	struct sgi_life *life;
 	sg_scene *s = tx->s;
 	uint32_t idx, i, at;
-	struct sgi_slot *sl;
+	struct sgi_slot_lock *l;
 	uint64_t owner;
 	int nomem;
 	sg_status st;
 	if ((st = sgi_w_check(tx, SGI_K_NODE, n.id, fn, &idx)))
 		return st;
-	sl = nslot(s, idx);
-	owner = atomic_load_explicit(&sl->sub_owner, memory_order_relaxed);
+	l = lk_get(s, idx);
+	owner = atomic_load_explicit(&l->sub_owner, memory_order_relaxed);
 	if (owner == t->tid) {
-		sl->sub_depth++;
+		l->sub_depth++;
 		return SG_OK;
 	}
 	if (!(life = sgi_self_life()))
@@ -417,7 +442,7 @@ static sg_status do_subtree_lock(struct sgi_txn *tx, sg_node n, int try, const c
 	if (s->nsub && nomem)
 		return sgi_err(SG_ENOMEM, "%s", fn);
 	if (at != SGI_NIL) {
-		_Atomic uint64_t *f = &nslot(s, at)->sub_owner;
+		_Atomic uint64_t *f = &lk_get(s, at)->sub_owner;
 		if (try)
 			return sgi_err(SG_EBUSY, "%s: an enclosing subtree is locked by another thread", fn);
 		return sgi_w_wait(tx, f, atomic_load_explicit(f, memory_order_relaxed), owner_life(s, at, 1), fn,
@@ -429,7 +454,8 @@ static sg_status do_subtree_lock(struct sgi_txn *tx, sg_node n, int try, const c
 		if (h->owner == t->tid || sgi_life_dead(h->life))
 			continue;
 		if (walk_up(tx, h->idx, is_target, &idx, &nomem) != SGI_NIL || nomem) {
-			_Atomic uint64_t *f = h->subtree ? &nslot(s, h->idx)->sub_owner : &nslot(s, h->idx)->lock_owner;
+			struct sgi_slot_lock *hl = lk_get(s, h->idx);
+			_Atomic uint64_t *f = h->subtree ? &hl->sub_owner : &hl->owner;
 			if (nomem)
 				return sgi_err(SG_ENOMEM, "%s", fn);
 			if (try)
@@ -439,10 +465,10 @@ static sg_status do_subtree_lock(struct sgi_txn *tx, sg_node n, int try, const c
 	}
 	if (owner) /* (a) passed it over: its owner's thread has ended */
 		return take_over(s, idx, 1, life, fn);
-	if ((st = held_add(s, idx, 1, t->tid, life)))
-		return sgi_err(st, "%s", fn);
-	atomic_store_explicit(&sl->sub_owner, t->tid, memory_order_relaxed);
-	sl->sub_depth = 1;
+	if (!(l = lk_mut(s, idx)) || (st = held_add(s, idx, 1, t->tid, life)))
+		return sgi_err(SG_ENOMEM, "%s", fn);
+	atomic_store_explicit(&l->sub_owner, t->tid, memory_order_relaxed);
+	l->sub_depth = 1;
 	t->locks_held++;
 	return SG_OK;
 }

@@ -69,7 +69,7 @@ sg_status sg_node_create(sg_scene *s, sg_node *out)
 static int reaches_up(struct sgi_txn *tx, uint32_t from, uint32_t target, int *nomem)
 {
 	uint32_t *stack, n = 0, cap = 64;
-	uint64_t stamp = ++tx->s->stamp;
+	uint32_t stamp = sgi_w_stamp(tx->s);
 	int found = 0;
 	*nomem = 0;
 	if (!(stack = sgi_malloc(cap * sizeof *stack))) {

@@ -32,8 +32,6 @@ static int add_block(struct sgi_pool *p)
 		sl->next = sl->prev = SGI_NIL;
 		atomic_init(&b->head[i], NULL);
 		atomic_init(&sl->gen, 0);
-		atomic_init(&sl->lock_owner, 0);
-		atomic_init(&sl->sub_owner, 0);
 	}
 	/* Release: a reader that sees the new nslots sees the block. */
 	atomic_store_explicit(&p->blocks[bi], b, memory_order_release);
@@ -68,6 +66,8 @@ void sgi_pool_fini(struct sgi_pool *p)
 		struct sgi_block *b = atomic_load_explicit(&p->blocks[i], memory_order_relaxed);
 		if (!b)
 			break;
+		for (uint32_t j = 0; j < SGI_SLOT_BLOCK; j++)
+			sgi_free(b->slot[j].lk);
 		sgi_free(b);
 		atomic_store_explicit(&p->blocks[i], NULL, memory_order_relaxed);
 	}
@@ -129,17 +129,18 @@ static sg_status grow(struct sgi_pool *p, uint32_t need)
 	return SG_OK;
 }
 
-/* The slot leaves the free state: fresh lock fields, allocated list. */
+/* The slot leaves the free state: its lock record (if any) unlocked, allocated list. */
 static void take(struct sgi_pool *p, uint32_t idx)
 {
 	struct sgi_slot *sl = sgi_pool_slot(p, idx);
 	sl->live = 1;
 	sl->pending = NULL;
 	sl->flags = 0;
-	sl->lock_depth = 0;
-	atomic_store_explicit(&sl->lock_owner, 0, memory_order_relaxed);
-	atomic_store_explicit(&sl->sub_owner, 0, memory_order_relaxed);
-	sl->sub_depth = 0;
+	if (sl->lk) { /* kept for waiters still reading it (internal.h) */
+		sl->lk->depth = sl->lk->sub_depth = 0;
+		atomic_store_explicit(&sl->lk->owner, 0, memory_order_relaxed);
+		atomic_store_explicit(&sl->lk->sub_owner, 0, memory_order_relaxed);
+	}
 	link_alloc(p, idx);
 	p->live++;
 }

@@ -362,6 +362,21 @@ static void node_box(struct sgi_txn *tx, const struct sgi_node_ver *n, struct sg
 	}
 }
 
+/* 0 is no mark (propagate_bounds clears marks to it), so when the count
+ * wraps every mark is cleared before it starts again at 1: a slot's old
+ * mark must never pass for the new walk's.  Once per 2^32 walks. */
+uint32_t sgi_w_stamp(sg_scene *s)
+{
+	if (++s->stamp == 0) {
+		struct sgi_pool *p = &s->pools[SGI_K_NODE];
+		uint32_t i, n = atomic_load_explicit(&p->nslots, memory_order_relaxed);
+		for (i = 0; i < n; i++)
+			sgi_pool_slot(p, i)->stamp = 0;
+		s->stamp = 1;
+	}
+	return s->stamp;
+}
+
 struct worklist { uint32_t *v; size_t n, cap; };
 
 static int wl_push(struct worklist *w, struct sgi_txn *tx, uint32_t idx)
@@ -423,7 +438,7 @@ static sg_status propagate_bounds(struct sgi_txn *tx)
 	struct worklist w = {0};
 	size_t i, head = 0;
 	sg_status st = SG_OK;
-	tx->s->stamp++;
+	sgi_w_stamp(tx->s);
 	for (i = 0; i < tx->n; i++) {
 		struct sgi_slot *sl = slot(tx, tx->t[i].kind, tx->t[i].idx);
 		const struct sgi_ver *v = sl->pending;

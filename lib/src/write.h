@@ -76,6 +76,8 @@ sg_status sgi_w_lockcheck(struct sgi_txn *tx, uint32_t idx, const char *fn);
 sg_status sgi_w_subcheck(struct sgi_txn *tx, uint32_t idx, const char *fn);
 /* Whether the calling thread holds node idx's lock or a subtree lock on it. */
 int sgi_w_holds_lock(struct sgi_txn *tx, uint32_t idx);
+/* A graph walk's mark, held by no node slot yet (txn.c). */
+uint32_t sgi_w_stamp(sg_scene *s);
 /*
  * (lock.c) A conflict with another thread's lock whose owner field is *field (now
  * `value`).  Waits for it to change, or for its owner's thread to end
