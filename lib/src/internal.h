@@ -439,7 +439,7 @@ enum { SGI_CH_DATA = 1, SGI_CH_BOUNDS = 2, SGI_CH_XFORM = 4, SGI_CH_TEXID = 8 };
 
 /* Readers load nothing of a slot but its head: heads live apart from the
  * writer's bookkeeping, so that a traversal reads 8 to a cache line (the
- * children of a node are mostly neighbours) instead of one 80-byte slot
+ * children of a node are mostly neighbours) instead of one 56-byte slot
  * each. */
 struct sgi_block {
 	_Atomic(struct sgi_ver *) head[SGI_SLOT_BLOCK];
