@@ -341,6 +341,14 @@ static inline const float *sgi_node_local(const struct sgi_node_ver *n, float tm
 	memcpy(tmp + 12, n->col, sizeof n->col);
 	return tmp;
 }
+/* Makes x, a copy of the defaults, the block of a node that had none:
+ * every factor but T at its default, so its matrix is the translation by
+ * col (sgi_node_ext_mut, and a replica's decode, repl.c). */
+static inline void sgi_node_ext_take_col(struct sgi_node_ext *x, const float col[4])
+{
+	memcpy(x->t, col, sizeof x->t);
+	memcpy(x->local + 12, col, 4 * sizeof *col);
+}
 /* W: n's block, writable (a private copy if shared); NULL when out of
  * memory, n unchanged.  Call before changing anything (write.h). */
 struct sgi_node_ext *sgi_node_ext_mut(struct sgi_node_ver *n);

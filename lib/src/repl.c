@@ -202,10 +202,8 @@ static int get_node_ext(struct rd *r, struct sgi_node_ext **out, struct sgi_node
 		return -2;
 	memcpy(x, data, d->size);
 	atomic_init(&x->refs, 1);
-	if (code == REF_NONE) { /* the defaults but T: local is the translation */
-		memcpy(x->t, n->col, sizeof x->t);
-		memcpy(x->local + 12, n->col, sizeof n->col);
-	}
+	if (code == REF_NONE) /* the defaults, but T */
+		sgi_node_ext_take_col(x, n->col);
 	for (i = 0; i < d->nlocal; i++)
 		memcpy((char *)x + d->local[i], (const char *)own + d->local[i], sizeof(void *));
 	*out = x;

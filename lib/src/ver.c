@@ -49,10 +49,8 @@ struct sgi_node_ext *sgi_node_ext_mut(struct sgi_node_ver *n)
 		return NULL;
 	memcpy(x, sgi_node_ext(n), sizeof *x);
 	atomic_init(&x->refs, 1);
-	if (!n->ext) { /* the translation moves in with the rest: local is T */
-		memcpy(x->t, n->col, sizeof x->t);
-		memcpy(x->local + 12, n->col, sizeof n->col);
-	}
+	if (!n->ext) /* the translation moves in with the rest */
+		sgi_node_ext_take_col(x, n->col);
 	sgi_node_ext_unref(n->ext);
 	n->ext = x;
 	return x;
