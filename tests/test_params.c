@@ -9,6 +9,7 @@
  */
 #include "sgt.h"
 #include "internal.h"
+#include "props_intern.h"
 
 struct seen {
 	int has_params;
@@ -327,14 +328,14 @@ static void test_props(void **state)
 	OK(sg_node_destroy(s, n));
 }
 
-/* The committed version's block size (internal.h: by its packing). */
-static size_t ver_bytes(sg_scene *s, sg_node n)
+/* The committed version's props block (internal.h: interned). */
+static const struct sgi_props_blk *ver_props(sg_scene *s, sg_node n)
 {
 	uint64_t snap = sgi_core_read_begin(s);
 	const struct sgi_ver *v = sgi_read_ver(s, SGI_K_NODE, sgi_handle_idx(n.id), snap);
-	size_t b;
+	const struct sgi_props_blk *b;
 	assert_non_null(v);
-	b = sgi_ver_bytes(v);
+	b = SGI_CNODE(v)->props;
 	sgi_core_read_end(s);
 	return b;
 }
@@ -360,83 +361,95 @@ static sg_props every_prop(float base)
 	return p;
 }
 
-/* A version is as long as its packing's class: a short packing (at most
- * two colours' worth) keeps it small; setting a longer one moves the
- * writable version to a full block, a shorter one back, in and out of
- * transactions, aborted or not, the props exact each way. */
-static void test_props_sizes(void **state)
+/* Props are interned: nodes that set the same share one block, counted
+ * by its holders and freed with the last; a packing of every length reads
+ * back exact, in and out of transactions, aborted or not; a refused or
+ * cleared call leaves no block behind. */
+static void test_props_interned(void **state)
 {
 	sg_scene *s = *state;
 	sg_node n, k;
-	sg_props two, edge, over, all = every_prop(0.5f), all2 = every_prop(0.25f), out;
+	sg_props two, edge, all = every_prop(0.5f), all2 = every_prop(0.25f), out;
 	const float t[3] = {1, 2, 3};
+	const struct sgi_props_blk *b;
+	uint32_t base;
+	OK(sg_scene_quiesce(s));
+	base = sgi_props_interned();
 	memset(&two, 0, sizeof two);
 	two.set = SG_PROP_AMBIENT | SG_PROP_DIFFUSE;
 	two.ambient[0] = two.diffuse[1] = 0.5f;
-	edge = two; /* 40 bytes: the small class's last */
+	edge = two;
 	edge.set |= SG_PROP_OPACITY;
 	edge.opacity = 0.5f;
-	over = edge; /* 44: the first past it */
-	over.set |= SG_PROP_LIGHTING;
-	over.lighting = 1;
 	OK(sg_node_create(s, &n));
-	assert_int_equal(ver_bytes(s, n), SGI_NODE_VER_SMALL);
-	assert_true(SGI_NODE_VER_SMALL < sizeof(struct sgi_node_ver));
+	OK(sg_node_create(s, &k));
+	assert_null(ver_props(s, n));
 	OK(sg_node_set_props(s, n, &two));
-	assert_int_equal(ver_bytes(s, n), SGI_NODE_VER_SMALL);
-	OK(sg_node_set_props(s, n, &edge));
-	assert_int_equal(ver_bytes(s, n), SGI_NODE_VER_SMALL);
-	OK(sg_node_get_props(s, n, &out));
+	OK(sg_node_set_props(s, k, &two));
+	b = ver_props(s, n);
+	assert_non_null(b);
+	assert_ptr_equal(ver_props(s, k), b); /* one block for both */
+	OK(sg_scene_quiesce(s));
+	assert_int_equal(atomic_load(&b->refs), 2);
+	assert_int_equal(sgi_props_interned(), base + 1);
+	OK(sg_node_set_props(s, k, &edge));
+	assert_true(ver_props(s, k) != b);
+	assert_true(ver_props(s, k)->opacity == 0.5f);
+	OK(sg_node_get_props(s, k, &out));
 	assert_memory_equal(&out, &edge, sizeof out);
-	OK(sg_node_set_props(s, n, &over));
-	assert_int_equal(ver_bytes(s, n), sizeof(struct sgi_node_ver));
 	OK(sg_node_get_props(s, n, &out));
-	assert_memory_equal(&out, &over, sizeof out);
-	/* Grown, then aborted: the small committed version stands. */
-	OK(sg_node_set_props(s, n, &two));
-	assert_int_equal(ver_bytes(s, n), SGI_NODE_VER_SMALL);
+	assert_memory_equal(&out, &two, sizeof out);
+	OK(sg_scene_quiesce(s));
+	assert_int_equal(atomic_load(&b->refs), 1);
+	assert_int_equal(sgi_props_interned(), base + 2);
+	/* Set in an aborted transaction: the committed props stand, and the
+	 * blocks it made go with it. */
 	OK(sg_txn_begin(s));
 	OK(sg_node_set_translate(s, n, t));
 	OK(sg_node_set_props(s, n, &all));
 	OK(sg_node_get_props(s, n, &out)); /* the writer reads its own */
 	assert_memory_equal(&out, &all, sizeof out);
-	OK(sg_node_set_props(s, n, &two));
 	OK(sg_node_set_props(s, n, &all2));
 	OK(sg_txn_abort(s));
-	assert_int_equal(ver_bytes(s, n), SGI_NODE_VER_SMALL);
 	OK(sg_node_get_props(s, n, &out));
 	assert_memory_equal(&out, &two, sizeof out);
-	/* Grown in a transaction with other edits, committed. */
+	assert_ptr_equal(ver_props(s, n), b);
+	OK(sg_scene_quiesce(s));
+	assert_int_equal(sgi_props_interned(), base + 2);
+	/* The whole packing, committed with other edits; a clone shares it. */
 	OK(sg_txn_begin(s));
 	OK(sg_node_set_props(s, n, &all));
 	OK(sg_node_set_translate(s, n, t));
-	OK(sg_node_create(s, &k));
 	OK(sg_node_add_child(s, n, k));
 	OK(sg_txn_commit(s));
-	assert_int_equal(ver_bytes(s, n), sizeof(struct sgi_node_ver));
 	OK(sg_node_get_props(s, n, &out));
 	assert_memory_equal(&out, &all, sizeof out);
-	/* A full version's clone is full, and keeps the packing whole. */
+	b = ver_props(s, n);
 	OK(sg_node_set_mask(s, n, 3));
-	assert_int_equal(ver_bytes(s, n), sizeof(struct sgi_node_ver));
+	assert_ptr_equal(ver_props(s, n), b);
 	OK(sg_node_get_props(s, n, &out));
 	assert_memory_equal(&out, &all, sizeof out);
-	/* Shrunk in a transaction, the full version aborted back. */
+	/* Cleared in an aborted transaction, then for good. */
 	OK(sg_txn_begin(s));
 	OK(sg_node_set_props(s, n, NULL));
 	OK(sg_txn_abort(s));
 	OK(sg_node_get_props(s, n, &out));
 	assert_memory_equal(&out, &all, sizeof out);
 	OK(sg_node_set_props(s, n, NULL));
-	assert_int_equal(ver_bytes(s, n), SGI_NODE_VER_SMALL);
+	assert_null(ver_props(s, n));
 	OK(sg_node_get_props(s, n, &out));
 	assert_int_equal(out.set, 0);
-	/* A refused call moves nothing. */
+	/* A refused call changes nothing. */
 	all.opacity = 2;
-	EXPECT(SG_EINVAL, sg_node_set_props(s, n, &all));
-	assert_int_equal(ver_bytes(s, n), SGI_NODE_VER_SMALL);
+	EXPECT(SG_EINVAL, sg_node_set_props(s, k, &all));
+	OK(sg_node_get_props(s, k, &out));
+	assert_memory_equal(&out, &edge, sizeof out);
+	OK(sg_scene_quiesce(s));
+	assert_int_equal(sgi_props_interned(), base + 1);
 	OK(sg_node_destroy(s, k));
 	OK(sg_node_destroy(s, n));
+	OK(sg_scene_quiesce(s));
+	assert_int_equal(sgi_props_interned(), base);
 }
 
 static sg_cb_result vpre(sg_node n, const sg_view_info *i, void *u) { (void)n, (void)i, (void)u; return SG_CB_CONTINUE; }
@@ -505,7 +518,7 @@ int main(void)
 #define T(f) cmocka_unit_test_setup_teardown(f, sgt_setup_scene, sgt_teardown_scene)
 	const struct CMUnitTest tests[] = {
 		T(test_camera3d), T(test_camera2d_background_fog), T(test_lights_clip), T(test_params_copy_on_write),
-		T(test_props),    T(test_props_sizes),              T(test_callbacks),
+		T(test_props),    T(test_props_interned),              T(test_callbacks),
 		T(test_params_in_reader_section),
 	};
 	return cmocka_run_group_tests_name("params", tests, NULL, NULL);

@@ -8,6 +8,7 @@
  */
 #include "sgt.h"
 
+#include "props_intern.h"
 #include "repl.h"
 
 struct log { unsigned char **buf; size_t *len; size_t n, cap; long turns, busy; };
@@ -470,6 +471,59 @@ static void test_malformed_refused(void **state)
 	pair_close(&p); /* frees the damaged one */
 }
 
+static const struct sgi_props_blk *props_of(sg_scene *s, sg_node n)
+{
+	uint64_t snap = sgi_core_read_begin(s);
+	const struct sgi_ver *v = sgi_read_ver(s, SGI_K_NODE, sgi_handle_idx(n.id), snap);
+	const struct sgi_props_blk *b = v ? SGI_CNODE(v)->props : NULL;
+	sgi_core_read_end(s);
+	return b;
+}
+
+/* A node's props travel as their packing, which the replica interns: in
+ * one process both scenes' nodes then hold the one block.  A packing
+ * whose set mask no setter makes is refused and changes nothing. */
+static void test_props_travel_interned(void **state)
+{
+	struct pair p;
+	sg_node n;
+	sg_props pr, got;
+	unsigned char *cs, *at = NULL;
+	size_t len, i;
+	uint64_t before, seq;
+	/* The first keeps the packing's length, so only the mask check
+	 * refuses it; the second has none. */
+	const uint32_t bad[2] = {SG_PROP_SHININESS | (SG_PROP_ALL + 1), 0};
+	(void)state;
+	memset(&pr, 0, sizeof pr);
+	pr.set = SG_PROP_SHININESS;
+	pr.shininess = 77.25f;
+	pair_open(&p);
+	OK(sg_node_create(p.a, &n));
+	pair_sync(&p);
+	OK(sg_node_set_props(p.a, n, &pr));
+	assert_int_equal(p.log.n, 1);
+	cs = p.log.buf[0];
+	len = p.log.len[0];
+	for (i = 0; i + 8 <= len && !at; i++) /* the packing: mask, then the value */
+		if (!memcmp(cs + i, &pr.set, 4) && !memcmp(cs + i + 4, &pr.shininess, 4))
+			at = cs + i;
+	assert_non_null(at);
+	before = sgi_repl_digest(p.b);
+	for (i = 0; i < 2; i++) {
+		memcpy(at, &bad[i], 4);
+		EXPECT(SG_EREMOTE, sgi_repl_apply(p.b, cs, len, &seq));
+		assert_true(sgi_repl_digest(p.b) == before);
+	}
+	memcpy(at, &pr.set, 4);
+	pair_sync(&p);
+	assert_non_null(props_of(p.a, n));
+	assert_ptr_equal(props_of(p.b, n), props_of(p.a, n));
+	OK(sg_node_get_props(p.b, n, &got));
+	assert_memory_equal(&got, &pr, sizeof got);
+	pair_close(&p);
+}
+
 /* A change set that edits an object the replica does not have (replicas
  * diverged) is refused, not applied to whatever holds the slot. */
 static void test_divergence_detected(void **state)
@@ -497,6 +551,7 @@ int main(void)
 		cmocka_unit_test(test_callback_block_on_replica),
 		cmocka_unit_test(test_reuse_waits_for_replica_reclaimer),
 		cmocka_unit_test(test_malformed_refused),
+		cmocka_unit_test(test_props_travel_interned),
 		cmocka_unit_test(test_divergence_detected),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);

@@ -4,12 +4,12 @@
  *
  *   header   u32 magic, u32 committed, u32 records
  *   record   u8 kind, u8 created, u8 dead, u8 0, u32 idx, u32 gen, u32 flags,
- *            then, unless dead, the version's bytes (zero-padded to its
- *            struct's size: a node's block may be shorter, kind.h) and its
- *            references
+ *            then, unless dead, the version's bytes (its struct's size)
+ *            and its references
  *   ref      u8 code: 0 none, 1 the same as the slot's current version's,
  *            2 inline: u32 count, u32 elem, count*elem bytes (a blob), or
- *            the parameter block's bytes,
+ *            the parameter block's bytes, or a node's props packing (its
+ *            u32 set mask first, which gives its length: props_pack.h),
  *            3 an id list as its change from the current version's:
  *            u32 n, n u64 keys removed, u32 m, m (u32 id, u64 key) appended
  *

@@ -6,6 +6,7 @@
 
 #include "changeset.h"
 #include "kind.h"
+#include "props_intern.h"
 #include "write.h"
 
 static int put(struct sgi_cs *cs, const void *p, size_t n)
@@ -106,13 +107,22 @@ static int put_node_ext(struct sgi_cs *cs, const struct sgi_node_ext *x, const s
 	return put_u8(cs, REF_INLINE) | put(cs, x, sgi_node_ext_desc.size);
 }
 
-/* The version's bytes, zero-padded to its kind's size (the reader needs
- * no length before it), then each reference in its kind's order (kind.h). */
+/* A node's props: the packing, which the replica interns (repl.c). */
+static int put_props(struct sgi_cs *cs, const struct sgi_props_blk *b, const struct sgi_props_blk *cur)
+{
+	if (!b)
+		return put_u8(cs, REF_NONE);
+	if (b == cur) /* interned: the same props are the same block */
+		return put_u8(cs, REF_SAME);
+	return put_u8(cs, REF_INLINE) | put(cs, &b->p, b->len);
+}
+
+/* The version's bytes, its kind's size (the reader needs no length
+ * before it), then each reference in its kind's order (kind.h). */
 static int put_body(struct sgi_cs *cs, const struct sgi_ver *v, const struct sgi_ver *cur)
 {
 	const struct sgi_kind_desc *d = &sgi_kinds[v->kind];
-	size_t bytes = sgi_ver_bytes(v);
-	int r = put(cs, v, bytes) | put(cs, NULL, d->size - bytes), i;
+	int r = put(cs, v, d->size), i;
 	for (i = 0; i < d->nrefs; i++) {
 		const struct sgi_ref_field *f = &d->refs[i];
 		const void *x = sgi_ref_get(v, f), *c = cur ? sgi_ref_get(cur, f) : NULL;
@@ -122,6 +132,8 @@ static int put_body(struct sgi_cs *cs, const struct sgi_ver *v, const struct sgi
 			r |= put_params(cs, x, c);
 		else if (f->type == SGI_REF_NODE_EXT)
 			r |= put_node_ext(cs, x, c);
+		else if (f->type == SGI_REF_PROPS)
+			r |= put_props(cs, x, c);
 		else
 			r |= put_ids(cs, x, c);
 	}

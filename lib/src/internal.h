@@ -21,6 +21,7 @@
 #define SGI_INTERNAL_H
 
 #include <float.h>
+#include <math.h>
 #include <pthread.h>
 #include <stdarg.h>
 #include <stdatomic.h>
@@ -32,7 +33,6 @@
 #include "sg/sg.h"
 #include "cache_key.h"
 #include "handle.h"
-#include "render/props_pack.h" /* a field's format (pprops) and its length */
 #include "sync.h"
 
 /* ---------------------------------------------------------- allocation */
@@ -211,86 +211,104 @@ enum { SGI_HAS_CAM3D = 1, SGI_HAS_CAM2D = 2, SGI_HAS_LIGHTS = 4, SGI_HAS_BG = 8,
        SGI_HAS_CLIP = 32 };
 
 /*
- * Lines by reader: versions start on a cache line (sgi_malloc_lines).
+ * Lines by reader: versions start on a cache line (sgi_malloc_lines) and
+ * are two lines long (docs/design.md, "Memory per node").
  * - Line 0 is all the view stage reads of the common leaf (a translation
  *   over one primitive, drawn whole inside the frustum): header, mask, the
- *   sealed summary of the rest, and the translation column.  The leaf's
- *   packed properties go into the draw list by address (render/dlist.h),
- *   so the view never reads them; the render stage does, in line 2.
- * - Line 1: what groups and culled leaves read: bounding sphere, parameters,
- *   the primitive list past one, the bounds.
- * - Line 2: the out-of-line block (whose first line is the local matrix of
- *   a node that does more than translate), then the packed properties,
- *   last, so that a version is only as long as its packing: up to
- *   SGI_NODE_PROPS_SMALL bytes of it (two colours) the version is 192
- *   bytes, three lines; a longer one takes the struct's full size
- *   (sgi_node_ver_bytes).  The block's size is a function of its
- *   packing's set mask alone, so that clone, free, change sets and
- *   digests read it from the version; sg_node_set_props moves a writable
- *   version whose class changes (sgi_w_edit_bytes).
+ *   sealed summary of the rest, its properties' block (whose packing goes
+ *   into the draw list by address, render/dlist.h) and the translation
+ *   column.
+ * - Line 1: what groups and culled leaves read: children, parameters, the
+ *   primitive list past one, the bounds (the bounding sphere is theirs:
+ *   sgi_node_sphere), the out-of-line block (whose first line is the
+ *   local matrix of a node that does more than translate), the parents.
+ * The properties are interned (props_intern.h): nodes that set the same
+ * ones share one block, as a scene's leaves share a few materials.
  * The local matrix is not in the version: with no block it is the
  * translation by col (every other factor is at its default, see
  * sgi_node_ext), and a node with a block keeps it there (sgi_node_local).
  * A plain leaf so spends no line on a matrix it does not need.
  * The sealed fields summarise colder ones, so that the common case never
- * touches those; names, transform components and the user value are
- * writers' and getters' (sgi_node_ext).
+ * touches those; names, transform components, LOD ranges and the user
+ * value are writers' and getters' (sgi_node_ext).
  */
+struct sgi_props_blk;
 struct sgi_node_ver {
 	struct sgi_ver v;
 	uint32_t mask;
 	uint8_t kind;            /* sg_node_kind */
 	uint8_t identity;        /* the local matrix is the identity (skip it when drawing) */
-	uint8_t psets;           /* sealed: SGI_PSETS_* (pprops.set, summarised) */
+	uint8_t psets;           /* sealed: SGI_PSETS_* (props' set mask, summarised) */
 	uint8_t lod_mode;
-	struct sgi_ids *children;
-	/* Sealed by the commit that publishes the version (sgi_node_seal). */
-	uint8_t empty;           /* box.empty */
-	uint8_t has_cb;          /* some callback is set */
-	uint8_t nprim;           /* prims' count if <= 1, else SGI_NODE_PRIMS_OUT */
-	uint8_t xlate;           /* SGI_XLATE: the local matrix only translates (by col);
-	                            | SGI_XLATE_LEAF: and no children, params or
-	                            callbacks, one primitive (the view's plain leaf) */
-	uint32_t prim0;          /* prims' first id when nprim == 1 */
+	/* The props as set, interned (NULL: none); sg_node_get_props
+	 * unpacks them, a field not set reading as 0. */
+	struct sgi_props_blk *props;
+	uint8_t empty;           /* the bounds are empty (bmin, bmax unused) */
+	uint8_t has_cb;          /* sealed: some callback is set */
+	uint8_t nprim;           /* sealed: prims' count if <= 1, else SGI_NODE_PRIMS_OUT */
+	uint8_t xlate;           /* sealed: SGI_XLATE: the local matrix only translates
+	                            (by col) | SGI_XLATE_LEAF: and no children, params
+	                            or callbacks, one primitive (the view's plain leaf) */
+	uint32_t prim0;          /* sealed: prims' first id when nprim == 1 */
 	float col[4];            /* the local matrix's last column, kept current by
 	                            sgi_node_compose_local (with no block, the
 	                            translation and a 1: the matrix itself);
 	                            loaded whole (a column built from three
 	                            floats and a 1 is a store-forwarding stall) */
 	/* line 1 */
-	float center[3], radius; /* bounding sphere, node frame */
+	struct sgi_ids *children;
 	struct sgi_params *params; /* NULL when none */
 	struct sgi_ids *prims;
-	struct sgi_box box;       /* bounds, node frame */
-	uint8_t lod_count;
-	/* line 2 */
-	float opacity;           /* props' opacity, if they set it */
+	float bmin[3], bmax[3];  /* bounds, node frame, unless empty (sgi_node_box) */
 	struct sgi_node_ext *ext; /* the rest; NULL: all defaults (sgi_node_ext) */
 	struct sgi_ids *parents;
-	/* The props as set, packed by sg_node_set_props: the only copy
-	 * (sg_node_get_props unpacks it; a field not set reads as 0).  Last:
-	 * the block ends after the packing's class (sgi_node_ver_bytes); the
-	 * bytes between the packing's end and the block's are zero. */
-	struct sgi_props_packed pprops;
 };
-/* A version whose packing takes at most SGI_NODE_PROPS_SMALL bytes is
- * SGI_NODE_VER_SMALL bytes long; one with a longer packing is the whole
- * struct.  Two classes only: the fixed part is 152 bytes and the longest
- * packing fits one more line. */
-#define SGI_NODE_PROPS_SMALL 40
-#define SGI_NODE_VER_SMALL (offsetof(struct sgi_node_ver, pprops) + SGI_NODE_PROPS_SMALL)
-_Static_assert(SGI_NODE_VER_SMALL % 64 == 0, "a small node version fills its lines");
-static inline size_t sgi_node_ver_bytes(uint32_t set)
-{
-	return sgi_props_packed_len(set) <= SGI_NODE_PROPS_SMALL ? SGI_NODE_VER_SMALL : sizeof(struct sgi_node_ver);
-}
+_Static_assert(sizeof(struct sgi_node_ver) == 128, "a node version is two lines");
 /* What a node's own props set, sealed into line 0 (the view's tests). */
 enum { SGI_PSETS_ANY = 1, SGI_PSETS_OPACITY = 2 };
+
+/* n's bounds, node frame. */
+static inline void sgi_node_box(const struct sgi_node_ver *n, struct sgi_box *out)
+{
+	memcpy(out->min, n->bmin, sizeof out->min);
+	memcpy(out->max, n->bmax, sizeof out->max);
+	out->empty = n->empty;
+}
+/* Sets n's bounds; empty ones as zeros, so that every replica's bytes
+ * (and digest, kind.c) agree. */
+static inline void sgi_node_box_set(struct sgi_node_ver *n, const struct sgi_box *b)
+{
+	n->empty = (uint8_t)(b->empty != 0);
+	if (n->empty) {
+		memset(n->bmin, 0, sizeof n->bmin);
+		memset(n->bmax, 0, sizeof n->bmax);
+		return;
+	}
+	memcpy(n->bmin, b->min, sizeof n->bmin);
+	memcpy(n->bmax, b->max, sizeof n->bmax);
+}
+/* n's bounding sphere, node frame, returning its radius: the bounds'
+ * centre and half diagonal (0 and 0 when empty).  Not kept: a reader
+ * derives it in a few flops from the line it reads anyway. */
+static inline float sgi_node_sphere(const struct sgi_node_ver *n, float c[3])
+{
+	float r2 = 0;
+	if (n->empty) {
+		c[0] = c[1] = c[2] = 0;
+		return 0;
+	}
+	for (int i = 0; i < 3; i++) {
+		float h = 0.5f * (n->bmax[i] - n->bmin[i]);
+		c[i] = 0.5f * (n->bmax[i] + n->bmin[i]);
+		r2 += h * h;
+	}
+	return sqrtf(r2);
+}
 
 /*
  * What few nodes set — callbacks, switch and LOD parameters, rotation,
  * scale, explicit matrix, name, user value — lives out of line, so that a
- * plain leaf's version is 192 bytes, not 704 (docs/design.md, "Memory per
+ * plain leaf's version is 128 bytes, not 704 (docs/design.md, "Memory per
  * node"); so do the translation and the local matrix of a node that has
  * such a block (a node without one only translates).
  * Versions share it as they share id lists (a counted reference of the
@@ -317,6 +335,7 @@ struct sgi_node_ext {
 	sg_switch_cb_t switch_cb;
 	void *view_user, *render_user, *switch_user;
 	float lod[SG_LOD_MAX];
+	uint8_t lod_count;
 	/* Translate: with no block, the version's col[0..2] instead (the
 	 * local matrix is then the translation alone). */
 	float t[3];
@@ -599,16 +618,9 @@ void sgi_pool_release(struct sgi_pool *p, uint32_t idx);     /* W: destroy commi
 void sgi_pool_return(struct sgi_pool *p, uint32_t idx);      /* reclaimer */
 
 /* Version lifecycle (ver.c). */
-/* Uninitialized room for a version of kind of the given bytes (one of the
- * sizes its descriptor allows, kind.h; freed by sgi_ver_free once it holds
- * a version of that size). */
-struct sgi_ver *sgi_ver_alloc(int kind, size_t bytes);
-/* The bytes of v's block (kind.h: a node's vary with its packing). */
-size_t sgi_ver_bytes(const struct sgi_ver *v);
-/* v's fields and references in a new block of bytes, the common prefix
- * copied; v's block is freed (its references move, none is counted).
- * NULL when out of memory: then v is as it was. */
-struct sgi_ver *sgi_ver_move(struct sgi_ver *v, size_t bytes);
+/* Uninitialized room for a version of kind (its descriptor's size,
+ * kind.h; freed by sgi_ver_free once it holds a version). */
+struct sgi_ver *sgi_ver_alloc(int kind);
 struct sgi_ver *sgi_ver_new(int kind);
 struct sgi_ver *sgi_ver_clone(const struct sgi_ver *v);
 void sgi_ver_free(struct sgi_ver *v);

@@ -21,16 +21,13 @@ static void node_init(struct sgi_ver *v)
 	n->mask = SG_MASK_DEFAULT;
 	memcpy(n->col, origin, sizeof origin);
 	n->identity = 1;
-	sgi_box_empty(&n->box);
+	n->empty = 1;
 }
-
-static size_t node_bytes(const struct sgi_ver *v) { return sgi_node_ver_bytes(SGI_CNODE(v)->pprops.set); }
 
 static void prim_init(struct sgi_ver *v) { sgi_box_empty(&SGI_PRIM(v)->box); }
 
 #define REF(T, f, type) {offsetof(T, f), type}
 #define PLAIN(T, f) {offsetof(T, f), sizeof(((T *)0)->f)}
-#define TAIL(T, f) {offsetof(T, f), 0}
 #define ATTR(i) REF(struct sgi_prim_ver, a[i], SGI_REF_BLOB)
 _Static_assert(SG_ATTR_COUNT == 5, "one ATTR() below per primitive array");
 
@@ -38,26 +35,23 @@ const struct sgi_kind_desc sgi_kinds[SGI_K_COUNT] = {
 	[SGI_K_NODE] = {
 		.name = "node",
 		.size = sizeof(struct sgi_node_ver),
-		.size_new = SGI_NODE_VER_SMALL, /* no props set */
-		.bytes = node_bytes,
 		.init = node_init,
-		.nrefs = 5,
+		.nrefs = 6,
 		.refs = {REF(struct sgi_node_ver, children, SGI_REF_IDS_BOXED), REF(struct sgi_node_ver, prims, SGI_REF_IDS),
 		         REF(struct sgi_node_ver, parents, SGI_REF_IDS), REF(struct sgi_node_ver, params, SGI_REF_PARAMS),
-		         REF(struct sgi_node_ver, ext, SGI_REF_NODE_EXT)},
-		/* The props by their packing, the only copy; the out-of-line
-		 * block's fields by sgi_node_ext_desc. */
-		.ndigest = 9,
+		         REF(struct sgi_node_ver, ext, SGI_REF_NODE_EXT), REF(struct sgi_node_ver, props, SGI_REF_PROPS)},
+		/* The props by their packing (the ref); the out-of-line block's
+		 * fields by sgi_node_ext_desc.  The bounds with their empty
+		 * flag: what is in bmin and bmax when empty is the defaults'. */
+		.ndigest = 7,
 		.digest = {PLAIN(struct sgi_node_ver, mask), PLAIN(struct sgi_node_ver, kind),
-		           PLAIN(struct sgi_node_ver, lod_mode), PLAIN(struct sgi_node_ver, lod_count),
-		           PLAIN(struct sgi_node_ver, center), PLAIN(struct sgi_node_ver, radius),
-		           PLAIN(struct sgi_node_ver, col), PLAIN(struct sgi_node_ver, box),
-		           TAIL(struct sgi_node_ver, pprops)},
+		           PLAIN(struct sgi_node_ver, lod_mode), PLAIN(struct sgi_node_ver, col),
+		           PLAIN(struct sgi_node_ver, empty), PLAIN(struct sgi_node_ver, bmin),
+		           PLAIN(struct sgi_node_ver, bmax)},
 	},
 	[SGI_K_PRIM] = {
 		.name = "primitive",
 		.size = sizeof(struct sgi_prim_ver),
-		.size_new = sizeof(struct sgi_prim_ver),
 		.init = prim_init,
 		.nrefs = SG_ATTR_COUNT + 1,
 		.refs = {ATTR(0), ATTR(1), ATTR(2), ATTR(3), ATTR(4), REF(struct sgi_prim_ver, owners, SGI_REF_IDS)},
@@ -70,7 +64,6 @@ const struct sgi_kind_desc sgi_kinds[SGI_K_COUNT] = {
 	[SGI_K_TEX] = {
 		.name = "texture",
 		.size = sizeof(struct sgi_tex_ver),
-		.size_new = sizeof(struct sgi_tex_ver),
 		.nrefs = 2,
 		.refs = {REF(struct sgi_tex_ver, texels, SGI_REF_BLOB), REF(struct sgi_tex_ver, owners, SGI_REF_BLOB)},
 		.ndigest = 3,
@@ -92,7 +85,7 @@ const struct sgi_kind_desc sgi_node_ext_desc = {
 	.nlocal = 8,
 	.local = {EXT(view_pre), EXT(view_post), EXT(render_pre), EXT(render_post), EXT(switch_cb), EXT(view_user),
 	          EXT(render_user), EXT(switch_user)},
-	.ndigest = 7,
-	.digest = {EXT_PLAIN(switch_index), EXT_PLAIN(lod), EXT_PLAIN(r), EXT_PLAIN(sc), EXT_PLAIN(m),
-	           EXT_PLAIN(name), EXT_PLAIN(user)},
+	.ndigest = 8,
+	.digest = {EXT_PLAIN(switch_index), EXT_PLAIN(lod), EXT_PLAIN(lod_count), EXT_PLAIN(r), EXT_PLAIN(sc),
+	           EXT_PLAIN(m), EXT_PLAIN(name), EXT_PLAIN(user)},
 };

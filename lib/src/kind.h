@@ -17,12 +17,7 @@
  *           of its out-of-line block, kept by that ref type's decoding.)
  *   digest  the plain fields replicas must agree on (with gen and every
  *           ref); derived and per-process ones — sealed fields, cache keys
- *           — are left out.  A field of size 0 runs to the version's end
- *           (a node's packing, whose block ends with it: internal.h).
- *
- * A kind's versions may come in more than one size (a node's, by its
- * packing): `bytes` says which from the version's own fields, so that
- * whoever copies, frees or sends one needs nothing else.
+ *           — are left out.
  */
 #ifndef SGI_KIND_H
 #define SGI_KIND_H
@@ -38,6 +33,8 @@ enum sgi_ref_type {
 	SGI_REF_PARAMS,    /* struct sgi_params * */
 	SGI_REF_NODE_EXT,  /* struct sgi_node_ext *: a change set carries its
 	                     fields but the callbacks, which stay the replica's */
+	SGI_REF_PROPS,     /* struct sgi_props_blk *, interned (props_intern.h):
+	                     a change set carries the packing */
 };
 
 struct sgi_ref_field { uint16_t off; uint8_t type; };
@@ -49,12 +46,8 @@ struct sgi_plain_field { uint16_t off, size; };
 
 struct sgi_kind_desc {
 	const char *name;                 /* in messages */
-	size_t size;                      /* bytes of the version struct: the
-	                                     most a version takes, and what a
-	                                     change set carries (zero-padded) */
-	size_t size_new;                  /* bytes of a new version */
-	/* v's bytes, from its fields; NULL: always size (== size_new). */
-	size_t (*bytes)(const struct sgi_ver *v);
+	size_t size;                      /* bytes of the version struct, and
+	                                     what a change set carries */
 	void (*init)(struct sgi_ver *v);   /* defaults after zeroing; NULL: none */
 	uint8_t nrefs, nlocal, ndigest;
 	struct sgi_ref_field refs[SGI_KIND_REFS_MAX];

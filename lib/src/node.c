@@ -421,11 +421,10 @@ sg_status sg_node_get_bounds(sg_scene *s, sg_node n, sg_bounds *out)
 	if (!out)
 		return sgi_err(SG_EINVAL, "sg_node_get_bounds: out is NULL");
 	SGI_READER(s, n, "sg_node_get_bounds", {
-		memcpy(out->min, nv->box.min, sizeof out->min);
-		memcpy(out->max, nv->box.max, sizeof out->max);
-		memcpy(out->center, nv->center, sizeof out->center);
-		out->radius = nv->radius;
-		out->empty = nv->box.empty;
+		memcpy(out->min, nv->bmin, sizeof out->min);
+		memcpy(out->max, nv->bmax, sizeof out->max);
+		out->radius = sgi_node_sphere(nv, out->center);
+		out->empty = nv->empty;
 	});
 }
 
@@ -592,7 +591,7 @@ sg_status sg_node_set_lod(sg_scene *s, sg_node n, sg_lod_mode mode, const float 
 	EXT_SETTER(s, n, "sg_node_set_lod", 0, {
 		e->kind = SG_NODE_LOD;
 		e->lod_mode = (uint8_t)mode;
-		e->lod_count = (uint8_t)count;
+		x->lod_count = (uint8_t)count;
 		memcpy(x->lod, t, (size_t)count * sizeof *t);
 	});
 }

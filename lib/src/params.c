@@ -7,7 +7,7 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "seal.h"
+#include "props_intern.h"
 #include "write.h"
 
 void sgi_params_unref(struct sgi_params *p);
@@ -192,14 +192,15 @@ sg_status sg_node_set_props(sg_scene *s, sg_node n, const sg_props *pr)
 		struct sgi_node_ver *e;
 		if (!(st_ = sgi_w_check(tx, SGI_K_NODE, n.id, "sg_node_set_props", &idx)) &&
 		    !(st_ = sgi_w_lockcheck(tx, idx, "sg_node_set_props"))) {
-			sg_props none;
-			memset(&none, 0, sizeof none);
-			if (!pr)
-				pr = &none;
-			if (!(e = SGI_NODE(sgi_w_edit_bytes(tx, SGI_K_NODE, idx, sgi_node_ver_bytes(pr->set))))) {
+			/* Interned first, so that a failure leaves the node as it was. */
+			struct sgi_props_blk *b = pr && pr->set ? sgi_props_intern(pr) : NULL;
+			if ((pr && pr->set && !b) || !(e = SGI_NODE(sgi_w_edit(tx, SGI_K_NODE, idx)))) {
+				sgi_props_unref(b);
 				st_ = sgi_err(SG_ENOMEM, "sg_node_set_props");
 			} else {
-				sgi_node_props_store(e, pr);
+				/* The clone holds its own reference, published ones theirs. */
+				sgi_props_unref(e->props);
+				e->props = b;
 			}
 		}
 	});
@@ -215,7 +216,7 @@ sg_status sg_node_get_props(sg_scene *s, sg_node n, sg_props *out)
 	if ((st = sgi_r_enter(s, "sg_node_get_props", &rd)))
 		return st;
 	if (!(st = sgi_r_get(&rd, SGI_K_NODE, n.id, "sg_node_get_props", &v)))
-		sgi_node_props_load(SGI_CNODE(v), out);
+		sgi_props_load(SGI_CNODE(v)->props, out);
 	sgi_r_leave(&rd);
 	return st;
 }

@@ -56,11 +56,11 @@ struct bin {
 };
 
 #define BIN {NULL, 0, PTHREAD_MUTEX_INITIALIZER}
-static struct bin bins[SGI_BIN_COUNT] = {BIN, BIN, BIN, BIN, BIN, BIN};
-_Static_assert(SGI_BIN_COUNT == 6, "one initializer per bin");
+static struct bin bins[SGI_BIN_COUNT] = {BIN, BIN, BIN, BIN, BIN};
+_Static_assert(SGI_BIN_COUNT == 5, "one initializer per bin");
 
 /* Node versions start on a cache line (sgi_malloc_lines). */
-static int lined(enum sgi_bin b) { return b == SGI_BIN_NODE_VER || b == SGI_BIN_NODE_VER_FULL; }
+static int lined(enum sgi_bin b) { return b == SGI_BIN_NODE_VER; }
 
 void *sgi_recycle_get(enum sgi_bin b, size_t bytes)
 {

@@ -27,8 +27,7 @@ enum sgi_bin {
 	SGI_BIN_IDS_INNER,
 	SGI_BIN_IDS_LEAF_BOXED,
 	SGI_BIN_IDS_INNER_BOXED,
-	SGI_BIN_NODE_VER,        /* node versions (ver.c), on cache lines: */
-	SGI_BIN_NODE_VER_FULL,   /* small, and full (internal.h) */
+	SGI_BIN_NODE_VER,        /* node versions (ver.c), on cache lines */
 	SGI_BIN_COUNT
 };
 

@@ -7,6 +7,7 @@
 
 #include "changeset.h"
 #include "kind.h"
+#include "props_intern.h"
 #include "write.h"
 
 sg_status sgi_repl_attach(sg_scene *s, const struct sgi_repl_ops *ops, void *arg, uint8_t tag)
@@ -210,8 +211,35 @@ static int get_node_ext(struct rd *r, struct sgi_node_ext **out, struct sgi_node
 	return 0;
 }
 
+/* A node's props (cs_encode.c): a packing, interned here. */
+static int get_props(struct rd *r, struct sgi_props_blk **out, struct sgi_props_blk *cur)
+{
+	uint8_t code = get_u8(r);
+	const unsigned char *p;
+	uint32_t set, len;
+	*out = NULL;
+	if (code == REF_NONE)
+		return r->bad ? -1 : 0;
+	if (code == REF_SAME) {
+		if (!cur)
+			return -1;
+		sgi_props_ref(cur);
+		*out = cur;
+		return 0;
+	}
+	if (code != REF_INLINE || !(p = get(r, 4)))
+		return -1;
+	memcpy(&set, p, 4);
+	/* Bits past SG_PROP_ALL or no bit at all: no setter makes those. */
+	if (!set || (set & ~(uint32_t)SG_PROP_ALL) || !get(r, (len = sgi_props_packed_len(set)) - 4))
+		return -1;
+	return (*out = sgi_props_intern_packed(p, len)) ? 0 : -2;
+}
+
 static int get_ref(struct rd *r, const struct sgi_ref_field *f, void **out, void *cur, const struct sgi_ver *v)
 {
+	if (f->type == SGI_REF_PROPS)
+		return get_props(r, (struct sgi_props_blk **)out, cur);
 	if (f->type == SGI_REF_BLOB)
 		return get_blob(r, (struct sgi_blob **)out, cur);
 	if (f->type == SGI_REF_PARAMS)
@@ -231,24 +259,15 @@ static int get_body(struct rd *r, int kind, const struct sgi_ver *cur, struct sg
 {
 	const struct sgi_kind_desc *d = &sgi_kinds[kind];
 	const unsigned char *raw = get(r, d->size);
-	union { /* the message's bytes, aligned, to read the version's size */
-		struct sgi_ver v;
-		struct sgi_node_ver n;
-		struct sgi_prim_ver p;
-		struct sgi_tex_ver t;
-	} al;
 	struct sgi_ver *v;
-	size_t bytes;
 	int e = 0, i;
 	*out = NULL;
 	/* Bytes in a message are not aligned: read the kind as a byte. */
 	if (!raw || raw[offsetof(struct sgi_ver, kind)] != kind)
 		return -1;
-	memcpy(&al, raw, d->size);
-	bytes = sgi_ver_bytes(&al.v);
-	if (!(v = sgi_ver_alloc(kind, bytes)))
+	if (!(v = sgi_ver_alloc(kind)))
 		return -2;
-	memcpy(v, &al, bytes);
+	memcpy(v, raw, d->size);
 	v->older = NULL;
 	v->dead = 0; /* tombstones travel as records, never as bodies */
 	for (i = 0; i < d->nrefs; i++)
@@ -297,6 +316,17 @@ static int skip_ref(struct rd *r, int type)
 			if ((uint64_t)n * 12 > (uint64_t)(r->end - r->p) || !get(r, (size_t)n * 12))
 				return -1;
 		} else if (code > REF_SAME)
+			return -1;
+	} else if (type == SGI_REF_PROPS) {
+		const unsigned char *p;
+		uint32_t set;
+		if (code == REF_INLINE) {
+			if (!(p = get(r, 4)))
+				return -1;
+			memcpy(&set, p, 4);
+			if (!set || (set & ~(uint32_t)SG_PROP_ALL) || !get(r, sgi_props_packed_len(set) - 4))
+				return -1;
+		} else if (code > REF_INLINE)
 			return -1;
 	} else if (type == SGI_REF_PARAMS || type == SGI_REF_NODE_EXT) {
 		size_t n = type == SGI_REF_PARAMS ? sizeof(struct sgi_params) : sgi_node_ext_desc.size;
@@ -471,9 +501,8 @@ static void mix_ver(struct fnv *f, const struct sgi_ver *v)
 	const struct sgi_kind_desc *d = &sgi_kinds[v->kind];
 	int i;
 	MIX(f, v->gen);
-	for (i = 0; i < d->ndigest; i++) /* size 0: to the version's end */
-		mix(f, (const char *)v + d->digest[i].off,
-		    d->digest[i].size ? d->digest[i].size : sgi_ver_bytes(v) - d->digest[i].off);
+	for (i = 0; i < d->ndigest; i++)
+		mix(f, (const char *)v + d->digest[i].off, d->digest[i].size);
 	for (i = 0; i < d->nrefs; i++) {
 		const void *x = sgi_ref_get(v, &d->refs[i]);
 		if (d->refs[i].type == SGI_REF_BLOB)
@@ -484,6 +513,11 @@ static void mix_ver(struct fnv *f, const struct sgi_ver *v)
 				mix(f, &p->has, sizeof *p - offsetof(struct sgi_params, has));
 		} else if (d->refs[i].type == SGI_REF_NODE_EXT)
 			mix_node_ext(f, SGI_CNODE(v), x);
+		else if (d->refs[i].type == SGI_REF_PROPS) {
+			const struct sgi_props_blk *b = x;
+			if (b)
+				mix(f, &b->p, b->len);
+		}
 		else
 			mix_ids(f, x);
 	}

@@ -207,18 +207,6 @@ struct sgi_ver *sgi_w_edit(struct sgi_txn *tx, int kind, uint32_t idx)
 	return v;
 }
 
-struct sgi_ver *sgi_w_edit_bytes(struct sgi_txn *tx, int kind, uint32_t idx, size_t bytes)
-{
-	struct sgi_ver *v = sgi_w_edit(tx, kind, idx), *m;
-	if (!v || sgi_ver_bytes(v) == bytes)
-		return v;
-	/* Nothing but the slot holds a pending version: one store moves it. */
-	if (!(m = sgi_ver_move(v, bytes)))
-		return NULL;
-	slot(tx, kind, idx)->pending = m;
-	return m;
-}
-
 void sgi_w_flag(struct sgi_txn *tx, int kind, uint32_t idx, uint32_t flags)
 {
 	slot(tx, kind, idx)->flags |= flags;
@@ -320,30 +308,16 @@ sg_status sgi_w_replay_end(struct sgi_txn *tx, int do_commit)
 }
 
 /* -------------------------------------------------------------- commit */
-static void sphere_from_box(struct sgi_node_ver *n)
-{
-	int i;
-	float r2 = 0;
-	if (n->box.empty) {
-		n->center[0] = n->center[1] = n->center[2] = 0;
-		n->radius = 0;
-		return;
-	}
-	for (i = 0; i < 3; i++) {
-		float h = 0.5f * (n->box.max[i] - n->box.min[i]);
-		n->center[i] = 0.5f * (n->box.max[i] + n->box.min[i]);
-		r2 += h * h;
-	}
-	n->radius = sqrtf(r2);
-}
-
 /* A child's bounds in its parent's frame: what a children list sums. */
 static void child_box(void *arg, uint32_t idx, struct sgi_box *acc)
 {
 	const struct sgi_node_ver *ch = SGI_CNODE(sgi_w_peek(arg, SGI_K_NODE, idx));
 	float tmp[16];
-	if (ch)
-		sgi_box_add_transformed(acc, &ch->box, sgi_node_local(ch, tmp));
+	struct sgi_box b;
+	if (ch) {
+		sgi_node_box(ch, &b);
+		sgi_box_add_transformed(acc, &b, sgi_node_local(ch, tmp));
+	}
 }
 
 /* The children list keeps partial boxes (ids.c): only the paths this
@@ -470,13 +444,12 @@ static sg_status propagate_bounds(struct sgi_txn *tx)
 		if (!n || n->v.dead)
 			continue;
 		node_box(tx, n, &b);
-		if (b.empty == n->box.empty && (b.empty || !memcmp(b.min, n->box.min, sizeof b.min)) &&
-		    (b.empty || !memcmp(b.max, n->box.max, sizeof b.max)))
+		if (!b.empty == !n->empty && (b.empty || (!memcmp(b.min, n->bmin, sizeof b.min) &&
+		                                          !memcmp(b.max, n->bmax, sizeof b.max))))
 			continue;
 		if (!(e = SGI_NODE(sgi_w_edit(tx, SGI_K_NODE, idx))))
 			goto nomem;
-		e->box = b;
-		sphere_from_box(e);
+		sgi_node_box_set(e, &b);
 		if (wl_push_parents(&w, tx, e->parents))
 			goto nomem;
 	}

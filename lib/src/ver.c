@@ -11,6 +11,7 @@
 #include <stdlib.h>
 
 #include "kind.h"
+#include "props_intern.h"
 #include "recycle.h"
 
 static void params_ref(struct sgi_params *p)
@@ -64,6 +65,8 @@ void sgi_ref_take(int type, void *p)
 		params_ref(p);
 	else if (type == SGI_REF_NODE_EXT)
 		node_ext_ref(p);
+	else if (type == SGI_REF_PROPS)
+		sgi_props_ref(p);
 	else
 		sgi_ids_ref(p);
 }
@@ -76,32 +79,24 @@ void sgi_ref_drop(int type, void *p)
 		sgi_params_unref(p);
 	else if (type == SGI_REF_NODE_EXT)
 		sgi_node_ext_unref(p);
+	else if (type == SGI_REF_PROPS)
+		sgi_props_unref(p);
 	else
 		sgi_ids_unref(p);
 }
 
 /* Node versions are what every commit copies: they come from and go back
- * to a recycle bin (recycle.h), one per size; the other kinds' are rare. */
-static int node_bin(size_t bytes)
+ * to a recycle bin (recycle.h); the other kinds' are rare. */
+struct sgi_ver *sgi_ver_alloc(int kind)
 {
-	return bytes == SGI_NODE_VER_SMALL ? SGI_BIN_NODE_VER : SGI_BIN_NODE_VER_FULL;
+	return kind == SGI_K_NODE ? sgi_recycle_get(SGI_BIN_NODE_VER, sizeof(struct sgi_node_ver))
+	                          : sgi_malloc_lines(sgi_kinds[kind].size);
 }
 
-struct sgi_ver *sgi_ver_alloc(int kind, size_t bytes)
-{
-	return kind == SGI_K_NODE ? sgi_recycle_get(node_bin(bytes), bytes) : sgi_malloc_lines(bytes);
-}
-
-size_t sgi_ver_bytes(const struct sgi_ver *v)
-{
-	const struct sgi_kind_desc *d = &sgi_kinds[v->kind];
-	return d->bytes ? d->bytes(v) : d->size;
-}
-
-static void ver_free_block(struct sgi_ver *v, size_t bytes)
+static void ver_free_block(struct sgi_ver *v)
 {
 	if (v->kind == SGI_K_NODE)
-		sgi_recycle_put(node_bin(bytes), v, bytes);
+		sgi_recycle_put(SGI_BIN_NODE_VER, v, sizeof(struct sgi_node_ver));
 	else
 		sgi_free(v);
 }
@@ -109,10 +104,10 @@ static void ver_free_block(struct sgi_ver *v, size_t bytes)
 struct sgi_ver *sgi_ver_new(int kind)
 {
 	const struct sgi_kind_desc *d = &sgi_kinds[kind];
-	struct sgi_ver *v = sgi_ver_alloc(kind, d->size_new);
+	struct sgi_ver *v = sgi_ver_alloc(kind);
 	if (!v)
 		return NULL;
-	memset(v, 0, d->size_new);
+	memset(v, 0, d->size);
 	v->kind = (uint8_t)kind;
 	if (d->init)
 		d->init(v);
@@ -122,29 +117,15 @@ struct sgi_ver *sgi_ver_new(int kind)
 struct sgi_ver *sgi_ver_clone(const struct sgi_ver *src)
 {
 	const struct sgi_kind_desc *d = &sgi_kinds[src->kind];
-	size_t bytes = sgi_ver_bytes(src);
-	struct sgi_ver *v = sgi_ver_alloc(src->kind, bytes);
+	struct sgi_ver *v = sgi_ver_alloc(src->kind);
 	int i;
 	if (!v)
 		return NULL;
-	memcpy(v, src, bytes);
+	memcpy(v, src, d->size);
 	v->older = NULL;
 	for (i = 0; i < d->nrefs; i++)
 		sgi_ref_take(d->refs[i].type, sgi_ref_get(v, &d->refs[i]));
 	return v;
-}
-
-struct sgi_ver *sgi_ver_move(struct sgi_ver *v, size_t bytes)
-{
-	size_t was = sgi_ver_bytes(v);
-	struct sgi_ver *m = sgi_ver_alloc(v->kind, bytes);
-	if (!m)
-		return NULL;
-	/* The common prefix: what lies past it the caller's change writes
-	 * (sgi_node_props_store fills a node's to the end). */
-	memcpy(m, v, was < bytes ? was : bytes);
-	ver_free_block(v, was);
-	return m;
 }
 
 void sgi_ver_free(struct sgi_ver *v)
@@ -156,5 +137,5 @@ void sgi_ver_free(struct sgi_ver *v)
 	d = &sgi_kinds[v->kind];
 	for (i = 0; i < d->nrefs; i++)
 		sgi_ref_drop(d->refs[i].type, sgi_ref_get(v, &d->refs[i]));
-	ver_free_block(v, sgi_ver_bytes(v));
+	ver_free_block(v);
 }

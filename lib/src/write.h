@@ -59,10 +59,6 @@ void sgi_w_close(struct sgi_txn *tx);
 
 const struct sgi_ver *sgi_w_peek(struct sgi_txn *tx, int kind, uint32_t idx);
 struct sgi_ver *sgi_w_edit(struct sgi_txn *tx, int kind, uint32_t idx);
-/* sgi_w_edit, the writable version in a block of bytes: moved there
- * (sgi_ver_move) when a change about to be made changes its size.  On
- * failure (NULL) the writable version, if any, is as it was. */
-struct sgi_ver *sgi_w_edit_bytes(struct sgi_txn *tx, int kind, uint32_t idx, size_t bytes);
 sg_status sgi_w_create(struct sgi_txn *tx, int kind, uint32_t *idx, struct sgi_ver **v);
 /* Replaces the writable version by a tombstone; the slot is destroyed at
  * commit.  Fails only with SG_ENOMEM. */

@@ -37,9 +37,9 @@ enum sgi_op {
 	SGI_OP_XLATE,       /* value: matrix index, | SGI_DL_SCALES if it scales; col: the
 	                   modelview is that matrix with this last column (a
 	                   translated leaf: a quarter of a matrix in the list) */
-	SGI_OP_PROPS_SET,   /* value: props index; data: a node version's pprops, its
+	SGI_OP_PROPS_SET,   /* value: props index; data: a node's interned packing, its
 	                   props over those (the view stage never reads them:
-	                   they lie in a line of their own, internal.h) */
+	                   they lie in a block of their own, internal.h) */
 };
 #define SGI_DL_SCALES 0x80000000u /* matrix indices stay below it (sgi_dl_add_matrix) */
 

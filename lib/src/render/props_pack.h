@@ -1,10 +1,10 @@
 /*
  * props_pack.h — a node's render properties as the view stage copies them
  * into a draw list.  The format is the renderer's (its size is set by
- * draw-list entries, render.h); the core only stores one packing in each
- * node version (sgi_node_ver.pprops), filled by sg_node_set_props through
- * seal.c.  This header and props_pack.c depend on nothing but the public
- * sg_props, so the core's one arrow into the renderer ends here.
+ * draw-list entries, render.h); the core interns packings, one block per
+ * distinct one, which node versions point to (props_intern.h), filled by
+ * sg_node_set_props.  This header and props_pack.c depend on nothing but
+ * the public sg_props, so the core's one arrow into the renderer ends here.
  */
 #ifndef SGI_PROPS_PACK_H
 #define SGI_PROPS_PACK_H
@@ -15,9 +15,8 @@
 
 /* The set mask, then the values of the fields set, in sg_props order
  * (four colours of 16 bytes, then six 4-byte scalars): 92 bytes when every
- * field is set.  Draw lists refer to a version's packing by address
- * (render/dlist.h), so it needs no room past that, and a node version
- * holds only the room its packing takes (internal.h). */
+ * field is set.  Draw lists refer to an interned packing by address
+ * (render/dlist.h, props_intern.h). */
 #define SGI_PROPS_PACKED_BYTES 92
 struct sgi_props_packed {
 	uint32_t set;

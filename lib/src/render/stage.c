@@ -10,6 +10,7 @@
 #include <stdlib.h>
 
 #include "platform.h"
+#include "props_pack.h"
 #include "render.h"
 
 static void default_light(struct sg_pipe *p)

@@ -21,6 +21,7 @@
 #include <math.h>
 #include <stdlib.h>
 
+#include "props_intern.h"
 #include "render.h"
 
 #define SGI_VIEW_MAX_DEPTH 1024
@@ -294,7 +295,7 @@ static __attribute__((noinline)) uint32_t level_props_merge(struct vctx *v, stru
 		v->oom = 1;
 		return UINT32_MAX;
 	}
-	sgi_props_unpack(&d->props[i], &d->props[lv->props], (const unsigned char *)&lv->pend->pprops);
+	sgi_props_unpack(&d->props[i], &d->props[lv->props], (const unsigned char *)&lv->pend->props->p);
 	lv->props = i;
 	lv->pend = NULL;
 	return lv->props;
@@ -331,7 +332,7 @@ static const struct sgi_tex_ver *prim_tex(struct vctx *v, const struct sgi_prim_
 /* The opacity of props (index), with pend's over them if pend. */
 static float draw_opacity(const struct vctx *v, uint32_t props, const struct sgi_node_ver *pend)
 {
-	return pend && (pend->psets & SGI_PSETS_OPACITY) ? pend->opacity : v->d->props[props].opacity;
+	return pend && (pend->psets & SGI_PSETS_OPACITY) ? pend->props->opacity : v->d->props[props].opacity;
 }
 
 /* One draw of the opaque (k 0) or 2D (k 1) pass: the props (index props,
@@ -361,12 +362,12 @@ static inline __attribute__((always_inline)) void emit_draw(struct vctx *v, int 
 		e = &tmp;
 	}
 	if (new_props) {
-		/* The node's own fields by address: its packing is in a line
-		 * the view stage does not read (internal.h); copying them
-		 * here cost that line's miss per leaf. */
+		/* The node's own fields by address: the view stage does not
+		 * read its interned block (internal.h); copying them here cost
+		 * a line per leaf. */
 		e->op = pend ? SGI_OP_PROPS_SET : SGI_OP_PROPS;
 		e->value = props;
-		e->data = pend ? &pend->pprops : NULL;
+		e->data = pend ? &pend->props->p : NULL;
 		e->aux = NULL;
 		if (one)
 			done(v, e, &tmp);
@@ -466,13 +467,13 @@ static int choose(struct vctx *v, const struct sgi_node_ver *n, uint32_t idx, st
 		return x->switch_index;
 	}
 	if (n->kind == SG_NODE_LOD && lv->cam) {
-		vec4 c = {n->center[0], n->center[1], n->center[2], 1}, w;
-		float d, size, r = n->radius * lv->scale;
+		vec4 c = {0, 0, 0, 1}, w;
+		float d, size, r = sgi_node_sphere(n, c) * lv->scale;
 		int i;
 		glm_mat4_mulv(lv->model, c, w);
 		d = glm_vec3_distance(w, (float *)lv->cam->eye);
 		if (n->lod_mode == SG_LOD_DISTANCE) {
-			for (i = 0; i < n->lod_count; i++)
+			for (i = 0; i < x->lod_count; i++)
 				if (d < x->lod[i])
 					return i;
 			return -1;
@@ -480,7 +481,7 @@ static int choose(struct vctx *v, const struct sgi_node_ver *n, uint32_t idx, st
 		size = lv->cam->ortho ? 2 * r / lv->cam->ortho_h * (float)v->p->cfg.display_height
 		       : d > 0        ? r / (d * lv->cam->tan_half) * (float)v->p->cfg.display_height
 		                      : 1e30f;
-		for (i = 0; i < n->lod_count; i++)
+		for (i = 0; i < x->lod_count; i++)
 			if (size >= x->lod[i])
 				return i;
 		return -1;
@@ -537,11 +538,11 @@ static void prefetch_children(struct vctx *v, const uint32_t *ids, uint32_t c, i
 		h[i] = (const struct sgi_node_ver *)x;
 		if (x) {
 			/* The lines visit() reads (sgi_node_ver): a plain leaf
-			 * reads line 0 alone, and line 1 (its sphere) where it
+			 * reads line 0 alone, and line 1 (its bounds) where it
 			 * needs culling. */
 			__builtin_prefetch(x);
 			if (cull)
-				__builtin_prefetch(x + offsetof(struct sgi_node_ver, center));
+				__builtin_prefetch(x + offsetof(struct sgi_node_ver, bmin));
 		}
 	}
 	for (i = 0; i < n; i++) {
@@ -551,15 +552,13 @@ static void prefetch_children(struct vctx *v, const uint32_t *ids, uint32_t c, i
 		if (h[i] && h[i]->v.dead)
 			h[i] = NULL;
 		if (h[i] && h[i]->xlate != (SGI_XLATE | SGI_XLATE_LEAF)) {
-			/* Any other node reads its parameters (line 1), and
-			 * its block (line 2, for the matrix) unless it only
-			 * translates. */
+			/* Any other node reads line 1: its children,
+			 * parameters and block pointer. */
 			if (!cull)
-				__builtin_prefetch((const char *)h[i] + offsetof(struct sgi_node_ver, params));
-			if (!h[i]->xlate && !h[i]->identity)
-				__builtin_prefetch((const char *)h[i] + offsetof(struct sgi_node_ver, ext));
+				__builtin_prefetch((const char *)h[i] + offsetof(struct sgi_node_ver, children));
 		}
-		k = h[i] ? h[i]->children : NULL;
+		/* A plain leaf has none, and line 1 stays unread. */
+		k = h[i] && h[i]->xlate != (SGI_XLATE | SGI_XLATE_LEAF) ? h[i]->children : NULL;
 		if (k) {
 			/* A group's own child list: its header and first 8
 			 * ids (a fan-out-8 leaf whole), without waiting on the
@@ -614,11 +613,12 @@ static int visit_leaf(struct vctx *v, uint32_t idx, struct level *parent)
 	memcpy(t, n->col, sizeof t);
 	if (parent->cam && !parent->inside && !n->empty) {
 		mat4 model;
-		vec4 c4 = {n->center[0], n->center[1], n->center[2], 1}, w;
+		vec4 c4 = {0, 0, 0, 1}, w;
+		float r = sgi_node_sphere(n, c4);
 		memcpy(model, parent->model, sizeof model);
 		mulv_sat(parent->model, t, model[3]);
 		glm_mat4_mulv(model, c4, w);
-		if (sphere_test(parent->cam, w, n->radius * parent->scale) < 0) {
+		if (sphere_test(parent->cam, w, r * parent->scale) < 0) {
 			v->d->culled++;
 			return 1;
 		}
@@ -779,8 +779,8 @@ static inline void level_transform(struct vctx *v, const struct sgi_node_ver *n,
 static inline int level_cull(struct vctx *v, const struct sgi_node_ver *n, struct level *lv)
 {
 	if (lv->cam && !lv->inside && !lv->overlay && !n->empty) {
-		vec4 c4 = {n->center[0], n->center[1], n->center[2], 1}, w;
-		float r = n->radius * lv->scale;
+		vec4 c4 = {0, 0, 0, 1}, w;
+		float r = sgi_node_sphere(n, c4) * lv->scale;
 		int in;
 		glm_mat4_mulv(lv->model, c4, w);
 		if ((in = sphere_test(lv->cam, w, r)) < 0) {
