@@ -456,25 +456,24 @@ struct piper {
 	struct samples frame_ms, view_ms, render_ms, view_ns_leaf;
 	long frames, torn, checked;
 	sg_image img;
+	sg_image probe; /* the checks' copy, kept: a copy, not an allocation, per frame */
 	sg_status err;
 };
 
-static int check_probes(sg_pipe *p)
+static int check_probes(sg_pipe *p, sg_image *im)
 {
-	sg_image im = {0};
 	int i, torn_ = 0;
 	const unsigned char *first = NULL;
-	if (sg_pipe_read_image(p, 0, &im) != SG_OK)
+	if (sg_pipe_read_image(p, 0, im) != SG_OK)
 		return -1;
 	for (i = 0; i < NPROBE; i++) {
-		int x = (int)((i + 0.5) / NPROBE * im.width), y = (int)(0.05 * im.height);
-		const unsigned char *px = im.rgba + 4 * ((size_t)y * im.width + x);
+		int x = (int)((i + 0.5) / NPROBE * im->width), y = (int)(0.05 * im->height);
+		const unsigned char *px = im->rgba + 4 * ((size_t)y * im->width + x);
 		if (!first)
 			first = px;
 		else if (abs(px[0] - first[0]) > 4 || abs(px[1] - first[1]) > 4)
 			torn_ = 1;
 	}
-	sg_image_free(&im);
 	return torn_;
 }
 
@@ -524,7 +523,7 @@ static void *pipe_main(void *a)
 			push(&pp->view_ns_leaf, (double)ps.view_ns / (double)ps.draws);
 		pp->frames++;
 		if (O.check && O.writers && ps.frames > 0) {
-			int t = check_probes(p);
+			int t = check_probes(p, &pp->probe);
 			if (t >= 0) {
 				pp->checked++;
 				pp->torn += t;
@@ -1003,6 +1002,7 @@ int main(int argc, char **argv)
 	}
 	for (i = 0; i < O.pipes; i++) {
 		sg_image_free(&pp[i].img);
+		sg_image_free(&pp[i].probe);
 		free(pp[i].frame_ms.v);
 		free(pp[i].view_ms.v);
 		free(pp[i].render_ms.v);

@@ -10,7 +10,7 @@ int main(int argc, char **argv)
 	sg_node root, model;
 	sg_pipe *p;
 	sg_pipe_config cfg;
-	sg_image img;
+	sg_image img = {0};
 	sg_camera3d cam = {.eye = {0, 0.3f, 1.8f}, .up = {0, 1, 0}, .fovy_deg = 45, .znear = 0.05f, .zfar = 100};
 
 	if (argc != 3) {

@@ -48,7 +48,7 @@ int main(int argc, char **argv)
 	sg_node root, model;
 	sg_pipe_config cfg;
 	sg_pipe *p;
-	sg_image img;
+	sg_image img = {0};
 	pthread_t t[MAXW];
 	long i, n = argc > 3 ? atol(argv[3]) : 3, frames = 0;
 

@@ -19,7 +19,7 @@ int main(int argc, char **argv)
 	sg_node root, spin, model;
 	sg_wall_config cfg;
 	sg_wall *w;
-	sg_image img;
+	sg_image img = {0};
 
 	if ((argc != 3 && argc != 5) || cols < 1 || rows < 1 || cols > 8 || rows > 8) {
 		fprintf(stderr, "usage: sg_wall MODEL OUT.png [COLS ROWS (1-8)]\n");

@@ -352,6 +352,43 @@ static void test_lod_by_distance(void **st)
 	OK(sg_pipe_destroy(p));
 }
 
+/* sg_pipe_read_image keeps an image of the pipe's size (a copy per frame,
+ * not an allocation), replaces one of another size, and leaves it alone
+ * before the first frame. */
+static void test_read_image_reuses(void **st)
+{
+	sg_node root = lit_scene();
+	sg_pipe_config c;
+	sg_pipe *p;
+	sg_image im = {0}, fresh = {0}, first = {0};
+	const unsigned char *kept;
+	(void)st;
+	cfg_init(&c, SG_MODE_MULTISTAGE);
+	OK(sg_pipe_create(scene, &c, &p));
+	OK(sg_image_alloc(&im, 3, 3));
+	kept = im.rgba;
+	EXPECT(SG_ENOENT, sg_pipe_read_image(p, 0, &im));
+	assert_true(im.rgba == kept && im.width == 3 && im.height == 3);
+	OK(sg_pipe_frame(p, root));
+	OK(sg_pipe_read_image(p, 0, &im)); /* another size: replaced */
+	assert_int_equal(im.width, W);
+	assert_int_equal(im.height, H);
+	OK(sg_pipe_read_image(p, 0, &first));
+	assert_memory_equal(im.rgba, first.rgba, (size_t)W * H * 4);
+	kept = im.rgba;
+	sgt_camera(scene, root, 0, 0, 12);
+	OK(sg_pipe_frame(p, root));
+	OK(sg_pipe_read_image(p, 0, &im)); /* the pipe's size: kept */
+	assert_true(im.rgba == kept);
+	OK(sg_pipe_read_image(p, 0, &fresh));
+	assert_memory_equal(im.rgba, fresh.rgba, (size_t)W * H * 4);
+	assert_memory_not_equal(im.rgba, first.rgba, (size_t)W * H * 4);
+	sg_image_free(&im);
+	sg_image_free(&fresh);
+	sg_image_free(&first);
+	OK(sg_pipe_destroy(p));
+}
+
 static void test_overlay_2d(void **st)
 {
 	sg_node root, ov;
@@ -469,6 +506,7 @@ int main(void)
 		cmocka_unit_test(test_texture),
 		cmocka_unit_test(test_transparency_back_to_front),
 		cmocka_unit_test(test_lod_by_distance),
+		cmocka_unit_test(test_read_image_reuses),
 		cmocka_unit_test(test_overlay_2d),
 		cmocka_unit_test(test_stereo),
 		cmocka_unit_test(test_wall_2x2_equals_one_pipe),

@@ -59,8 +59,13 @@ static void test_wall_is_its_tiles(void **state)
 		{
 			long nd = -1;
 			int md = -1;
+			const unsigned char *kept = wall.rgba;
 			OK(sg_image_compare(&wall, &ref, 0, &nd, &md));
 			assert_int_equal(nd, 0); /* pixel-identical */
+			OK(sg_wall_read_image(w, &wall)); /* the wall's size: kept */
+			assert_true(wall.rgba == kept);
+			OK(sg_image_compare(&wall, &ref, 0, &nd, &md));
+			assert_int_equal(nd, 0);
 		}
 		OK(sg_wall_stats_get(w, &st));
 		assert_int_equal(st.frames, 1);

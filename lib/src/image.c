@@ -72,6 +72,14 @@ sg_status sg_image_alloc(sg_image *img, int w, int h)
 	return SG_OK;
 }
 
+sg_status sgi_image_fit(sg_image *img, int w, int h)
+{
+	if (img->rgba && img->width == w && img->height == h)
+		return SG_OK;
+	sg_image_free(img);
+	return sg_image_alloc(img, w, h);
+}
+
 void sg_image_free(sg_image *img)
 {
 	if (img == NULL)

@@ -44,6 +44,13 @@ void *sgi_calloc(size_t m, size_t n);
 void *sgi_malloc_lines(size_t n);
 void *sgi_realloc(void *p, size_t n);
 void sgi_free(void *p);
+/* img (empty, or owning its pixels) made a w x h image: kept as it is if
+ * it is one already (its pixels not cleared), else freed and allocated
+ * (image.c).  On failure img is left empty.  Why it keeps: an image of a
+ * frame's size is a fresh mapping of pages each time it is allocated
+ * (the library's trim threshold fixes glibc's mmap threshold, render/
+ * malloc_tune.c), and a copy into it faults every page in again. */
+sg_status sgi_image_fit(sg_image *img, int w, int h);
 
 /* -------------------------------------------------------------- errors */
 /* Records a detailed message for sg_errmsg() and returns code. */

@@ -187,12 +187,18 @@ sg_status sg_pipe_flush(sg_pipe *p);
 
 /**
  * Copies the last completed image (eye 0: mono, anaglyph or left; eye 1:
- * right, SG_STEREO_PAIR only) into `out`, which must be empty and is
- * allocated by the call (free with sg_image_free).  Rows top-down.  Never
- * waits for writers.
+ * right, SG_STEREO_PAIR only) into `out` (free with sg_image_free).  Rows
+ * top-down.  Never waits for writers.
+ *
+ * `out` is empty (zeroed), then allocated by the call, or an image an
+ * earlier call (or sg_image_alloc) made: one of the pipe's size is reused,
+ * one of another size freed and replaced.  Reading every frame into one
+ * image so costs a copy, not an allocation: a fresh image of a frame's
+ * size is new pages that the copy faults in (about 4 ms for 800x600 on
+ * the machines of docs/bench, against 0.2 for the copy alone).
  *
  * Errors: SG_EINVAL (out NULL, or an eye not drawn), SG_ENOENT (before the
- * first image), SG_ENOMEM.
+ * first image; out unchanged), SG_ENOMEM (out left empty).
  */
 sg_status sg_pipe_read_image(sg_pipe *p, int eye, sg_image *out);
 

@@ -114,8 +114,10 @@ sg_status sg_wall_flush(sg_wall *w);
  * top-down) into `out` (free with sg_image_free).  With a cluster, on rank 0
  * only (SG_ENOENT elsewhere, and without gather); SG_ENOENT before a frame
  * has completed an image (the first L frames with latency L, the first
- * frame with the tiles in a latency mode).  `out` must be empty.
- * Errors: SG_EINVAL (a NULL argument), SG_ENOENT, SG_ENOMEM.
+ * frame with the tiles in a latency mode).  `out` is empty or an earlier
+ * image, reused if it has the wall's size (as sg_pipe_read_image's).
+ * Errors: SG_EINVAL (a NULL argument), SG_ENOENT (out unchanged),
+ * SG_ENOMEM (out left empty).
  */
 sg_status sg_wall_read_image(sg_wall *w, sg_image *out);
 

@@ -524,27 +524,8 @@ sg_status sg_pipe_destroy(sg_pipe *p)
 	return SG_OK;
 }
 
-/* Copies eye's last image into dst: into dst's own buffer when it is one
- * of the right size (reuse), else into a new one. */
-static sg_status copy_image(struct sg_pipe *p, int eye, sg_image *dst, int reuse, const char *fn)
-{
-	sg_status st = SG_OK;
-	pthread_mutex_lock(&p->img_mtx);
-	if (!(p->have_img & (1 << eye))) {
-		pthread_mutex_unlock(&p->img_mtx);
-		return sgi_err(SG_ENOENT, "%s: no image completed yet", fn);
-	}
-	if (!reuse || !dst->rgba || dst->width != p->cfg.width || dst->height != p->cfg.height) {
-		if (reuse)
-			sg_image_free(dst);
-		st = sg_image_alloc(dst, p->cfg.width, p->cfg.height);
-	}
-	if (st == SG_OK)
-		memcpy(dst->rgba, p->img[eye].rgba, (size_t)p->cfg.width * p->cfg.height * 4);
-	pthread_mutex_unlock(&p->img_mtx);
-	return st;
-}
-
+/* Into out's own buffer when it is one of the pipe's size, else into a
+ * new one (sgi_image_fit). */
 sg_status sg_pipe_read_image(sg_pipe *p, int eye, sg_image *out)
 {
 	sg_status st;
@@ -552,15 +533,13 @@ sg_status sg_pipe_read_image(sg_pipe *p, int eye, sg_image *out)
 		return st;
 	if (!out || eye < 0 || eye > 1 || (eye == 1 && p->cfg.stereo != SG_STEREO_PAIR))
 		return sgi_err(SG_EINVAL, "sg_pipe_read_image: out is NULL or eye %d not drawn", eye);
-	return copy_image(p, eye, out, 0, "sg_pipe_read_image");
-}
-
-sg_status sgi_pipe_copy_image(struct sg_pipe *p, sg_image *dst)
-{
-	sg_status st;
-	if ((st = check_owner(p, "sgi_pipe_copy_image")))
-		return st;
-	return copy_image(p, 0, dst, 1, "sgi_pipe_copy_image");
+	pthread_mutex_lock(&p->img_mtx);
+	if (!(p->have_img & (1 << eye)))
+		st = sgi_err(SG_ENOENT, "sg_pipe_read_image: no image completed yet");
+	else if (!(st = sgi_image_fit(out, p->cfg.width, p->cfg.height)))
+		memcpy(out->rgba, p->img[eye].rgba, (size_t)p->cfg.width * p->cfg.height * 4);
+	pthread_mutex_unlock(&p->img_mtx);
+	return st;
 }
 
 sg_status sg_pipe_stats_get(sg_pipe *p, sg_pipe_stats *out)

@@ -154,8 +154,5 @@ void sgi_exec_drain(struct sg_pipe *p);
 void sgi_make_current(struct sg_pipe *p);
 /* Frames a snapshot the caller keeps pinned until this returns (wall.c). */
 sg_status sgi_pipe_frame_at(struct sg_pipe *p, sg_node root, uint64_t snap);
-/* sg_pipe_read_image of eye 0 into dst's buffer, kept from frame to frame
- * (allocated when dst has none of the pipe's size). */
-sg_status sgi_pipe_copy_image(struct sg_pipe *p, sg_image *dst);
 
 #endif

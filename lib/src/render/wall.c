@@ -111,7 +111,7 @@ static sg_status tile_frame(struct tile *t, int cmd)
 	struct sg_wall *w = t->w;
 	sg_status st = cmd == CMD_FLUSH ? sg_pipe_flush(t->pipe) : sgi_pipe_frame_at(t->pipe, w->root, w->snap);
 	if (st == SG_OK) {
-		st = sgi_pipe_copy_image(t->pipe, t->img);
+		st = sg_pipe_read_image(t->pipe, 0, t->img); /* t->img's buffer kept */
 		if (st == SG_ENOENT) /* a latency mode's first frame: nothing yet */
 			st = SG_OK;
 	}
@@ -534,7 +534,7 @@ sg_status sg_wall_read_image(sg_wall *w, sg_image *out)
 		return sgi_err(SG_EINVAL, "sg_wall_read_image: NULL argument");
 	if (!w->have_img)
 		return sgi_err(SG_ENOENT, "sg_wall_read_image: no wall image here (before a frame, not rank 0, or no gather)");
-	if ((st = sg_image_alloc(out, w->img.width, w->img.height)) != SG_OK)
+	if ((st = sgi_image_fit(out, w->img.width, w->img.height)) != SG_OK)
 		return st;
 	memcpy(out->rgba, w->img.rgba, (size_t)w->img.width * w->img.height * 4);
 	return SG_OK;
