@@ -68,6 +68,13 @@ static sg_texture tex(struct in *in)
 	return b < 230 ? texs[b % NT] : (sg_texture){u32(in)};
 }
 
+/* A borrowed array's free function (sg/prim.h). */
+static void free_borrowed(void *data, void *arg)
+{
+	(void)arg;
+	free(data);
+}
+
 static void check_status(sg_status s)
 {
 	if ((int)s < 0 || s >= SG_STATUS_COUNT) {
@@ -202,7 +209,19 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 			if (a == SG_ATTR_INDEX)
 				for (k = 0; k < count; k++)
 					((uint32_t *)buf)[k] = u8(&in) % 40;
-			st = sg_prim_set_array(s, prim(&in), a, count ? buf : NULL, count, (sg_data_mode)(u8(&in) % 3), NULL, NULL);
+			{
+				/* A borrowed array outlives this frame (sg/prim.h): a
+				 * heap copy the library frees; mode 2 is refused. */
+				sg_data_mode mode = (sg_data_mode)(u8(&in) % 3);
+				void *data = count ? buf : NULL;
+				if (mode == SG_BORROW && count) {
+					if (!(data = malloc(sizeof buf)))
+						break;
+					memcpy(data, buf, sizeof buf);
+				}
+				st = sg_prim_set_array(s, prim(&in), a, data, count, mode,
+				                       mode == SG_BORROW && count ? free_borrowed : NULL, NULL);
+			}
 			break;
 		}
 		case 17: {
