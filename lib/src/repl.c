@@ -211,6 +211,10 @@ static int get_node_ext(struct rd *r, struct sgi_node_ext **out, struct sgi_node
 	return 0;
 }
 
+/* A packing's set mask as a change set may carry it: some bit, and none
+ * past SG_PROP_ALL (no setter makes others). */
+static int props_mask_ok(uint32_t set) { return set && !(set & ~(uint32_t)SG_PROP_ALL); }
+
 /* A node's props (cs_encode.c): a packing, interned here. */
 static int get_props(struct rd *r, struct sgi_props_blk **out, struct sgi_props_blk *cur)
 {
@@ -230,8 +234,7 @@ static int get_props(struct rd *r, struct sgi_props_blk **out, struct sgi_props_
 	if (code != REF_INLINE || !(p = get(r, 4)))
 		return -1;
 	memcpy(&set, p, 4);
-	/* Bits past SG_PROP_ALL or no bit at all: no setter makes those. */
-	if (!set || (set & ~(uint32_t)SG_PROP_ALL) || !get(r, (len = sgi_props_packed_len(set)) - 4))
+	if (!props_mask_ok(set) || !get(r, (len = sgi_props_packed_len(set)) - 4))
 		return -1;
 	return (*out = sgi_props_intern_packed(p, len)) ? 0 : -2;
 }
@@ -324,7 +327,7 @@ static int skip_ref(struct rd *r, int type)
 			if (!(p = get(r, 4)))
 				return -1;
 			memcpy(&set, p, 4);
-			if (!set || (set & ~(uint32_t)SG_PROP_ALL) || !get(r, sgi_props_packed_len(set) - 4))
+			if (!props_mask_ok(set) || !get(r, sgi_props_packed_len(set) - 4))
 				return -1;
 		} else if (code > REF_INLINE)
 			return -1;

@@ -11,9 +11,8 @@ void sgi_node_seal(struct sgi_node_ver *n)
 	n->has_cb = x->view_pre || x->view_post || x->render_pre || x->render_post || x->switch_cb;
 	n->nprim = c <= 1 ? (uint8_t)c : SGI_NODE_PRIMS_OUT;
 	n->prim0 = c ? sgi_ids_at(n->prims, 0) : UINT32_MAX;
-	n->psets = (uint8_t)(n->props ? (n->props->p.set ? SGI_PSETS_ANY : 0) |
-	                                        (n->props->p.set & SG_PROP_OPACITY ? SGI_PSETS_OPACITY : 0)
-	                              : 0);
+	/* A node that sets nothing holds no block (sg_node_set_props). */
+	n->psets = (uint8_t)(n->props ? SGI_PSETS_ANY | (n->props->p.set & SG_PROP_OPACITY ? SGI_PSETS_OPACITY : 0) : 0);
 	/* col is current (sgi_node_compose_local); without a block the
 	 * matrix is the translation (internal.h). */
 	n->xlate = SGI_XLATE;
