@@ -556,11 +556,24 @@ static double rss_now_mb(void)
 
 /* Bytes the heap has handed out and not got back (RSS keeps the heap's
  * high-water mark, as the library's trim threshold keeps freed memory:
- * sg/pipe.h "Memory"). */
+ * sg/pipe.h "Memory"), with the blocks of the library's arena of node
+ * versions that hold one, which mallinfo does not see (sg/scene.h
+ * sg_arena_stats_get).  arena_mb is what the arena has mapped, free blocks
+ * included: the heap's free chunks are not in uordblks either, but it is
+ * reported beside. */
 static double heap_mb(void)
 {
 	struct mallinfo2 mi = mallinfo2();
-	return (double)mi.uordblks / 1048576.0;
+	sg_arena_stats a;
+	sg_arena_stats_get(&a);
+	return ((double)mi.uordblks + (double)a.used) / 1048576.0;
+}
+
+static double arena_mb(void)
+{
+	sg_arena_stats a;
+	sg_arena_stats_get(&a);
+	return (double)a.mapped / 1048576.0;
 }
 
 static double rss_mb(void)
@@ -862,7 +875,7 @@ int main(int argc, char **argv)
 	uint64_t total = 0;
 	int i, tty = isatty(2);
 	FILE *samples_f = NULL;
-	double next_sample = 0, heap0, build_s, node_bytes;
+	double next_sample = 0, heap0, arena0, build_s, node_bytes, arena_bytes;
 	static const char *const mode_name[] = {"serial", "multistage", "parallel", "viewparallel"};
 	sg_scene_stats ss;
 	struct bj j;
@@ -872,6 +885,7 @@ int main(int argc, char **argv)
 	if (!strcmp(O.scenario, "edits"))
 		return edits_run(O.kmin, O.kmax, O.reps, O.tags, O.ntags);
 	heap0 = heap_mb();
+	arena0 = arena_mb();
 	build_s = now();
 	if (sg_scene_create(NULL, &S) != SG_OK || build_world()) {
 		fprintf(stderr, "sgbench: cannot build the scene%s%s\n", O.model ? " with " : "", O.model ? O.model : "");
@@ -882,6 +896,7 @@ int main(int argc, char **argv)
 	sg_scene_stats_get(S, &ss);
 	/* The scene's heap after its old versions are gone, per live node. */
 	node_bytes = ss.nodes ? (heap_mb() - heap0) * 1048576.0 / (double)ss.nodes : 0;
+	arena_bytes = ss.nodes ? (arena_mb() - arena0) * 1048576.0 / (double)ss.nodes : 0;
 	memset(pp, 0, sizeof pp);
 	wr = calloc((size_t)O.writers + 1, sizeof *wr);
 	wt = calloc((size_t)O.writers + 1, sizeof *wt);
@@ -1051,6 +1066,7 @@ int main(int argc, char **argv)
 	bj_num(&j, "build_s", build_s);
 	bj_int(&j, "nodes", (long long)ss.nodes);
 	bj_num(&j, "heap_bytes_per_node", node_bytes);
+	bj_num(&j, "arena_mapped_bytes_per_node", arena_bytes);
 	bj_int(&j, "failures", (long)atomic_load(&failures));
 	bj_end(&j);
 	boxes_free(&B);

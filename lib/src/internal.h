@@ -218,8 +218,9 @@ enum { SGI_HAS_CAM3D = 1, SGI_HAS_CAM2D = 2, SGI_HAS_LIGHTS = 4, SGI_HAS_BG = 8,
        SGI_HAS_CLIP = 32 };
 
 /*
- * Lines by reader: versions start on a cache line (sgi_malloc_lines) and
- * are two lines long (docs/design.md, "Memory per node").
+ * Lines by reader: versions are blocks of the arena (slab.h), so they
+ * start on a cache line, and are two lines long (docs/design.md, "Memory
+ * per node").
  * - Line 0 is all the view stage reads of the common leaf (a translation
  *   over one primitive, drawn whole inside the frustum): header, mask, the
  *   sealed summary of the rest, its properties' block (whose packing goes

@@ -24,26 +24,13 @@
 #include <pthread.h>
 #include <stdatomic.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "internal.h"
 #include "recycle.h"
 #include "fault.h"
-
-#if defined(__SANITIZE_ADDRESS__)
-#define SGI_ASAN 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define SGI_ASAN 1
-#endif
-#endif
-#ifdef SGI_ASAN
-#include <sanitizer/asan_interface.h>
-#define POISON(p, n) ASAN_POISON_MEMORY_REGION(p, n)
-#define UNPOISON(p, n) ASAN_UNPOISON_MEMORY_REGION(p, n)
-#else
-#define POISON(p, n) ((void)(p), (void)(n))
-#define UNPOISON(p, n) ((void)(p), (void)(n))
-#endif
+#include "asan.h"
+#include "slab.h"
 
 struct item {
 	struct item *next;
@@ -59,8 +46,9 @@ struct bin {
 static struct bin bins[SGI_BIN_COUNT] = {BIN, BIN, BIN, BIN, BIN};
 _Static_assert(SGI_BIN_COUNT == 5, "one initializer per bin");
 
-/* Node versions start on a cache line (sgi_malloc_lines). */
-static int lined(enum sgi_bin b) { return b == SGI_BIN_NODE_VER; }
+/* Node versions live in the arena (slab.h), whose free list this bin is:
+ * no cap, nothing to free(). */
+static int slabbed(enum sgi_bin b) { return b == SGI_BIN_NODE_VER; }
 
 void *sgi_recycle_get(enum sgi_bin b, size_t bytes)
 {
@@ -74,13 +62,17 @@ void *sgi_recycle_get(enum sgi_bin b, size_t bytes)
 		while (h && !atomic_compare_exchange_weak_explicit(&x->top, &h, h->next, memory_order_acquire,
 		                                                   memory_order_acquire))
 			;
+		/* Under the pop lock, which a release of the arena holds. */
+		if (h && slabbed(b))
+			sgi_slab_hold();
 		pthread_mutex_unlock(&x->pop);
 	}
-	/* A miss is an allocation of util.c's, which the injector counts. */
+	/* A miss is an allocation of util.c's or the arena's, which the
+	 * injector counts. */
 	if (!h)
-		return lined(b) ? sgi_malloc_lines(bytes) : sgi_malloc(bytes);
+		return slabbed(b) ? sgi_slab_carve() : sgi_malloc(bytes);
 	atomic_fetch_sub_explicit(&x->count, 1, memory_order_relaxed);
-	UNPOISON((char *)h + sizeof *h, bytes - sizeof *h);
+	SGI_UNPOISON((char *)h + sizeof *h, bytes - sizeof *h);
 	/* So is a hit: a fault-injected test fails the same calls whatever
 	 * the bins hold.  The block goes back as it came. */
 	if (sgi_fault_due()) {
@@ -98,17 +90,33 @@ void sgi_recycle_put(enum sgi_bin b, void *p, size_t bytes)
 		return;
 	/* A place is taken before the block goes in, so that the bin never
 	 * holds more than the cap, however many threads put at once. */
-	if (atomic_fetch_add_explicit(&x->count, 1, memory_order_relaxed) >= SGI_RECYCLE_CAP) {
+	if (atomic_fetch_add_explicit(&x->count, 1, memory_order_relaxed) >= SGI_RECYCLE_CAP && !slabbed(b)) {
 		atomic_fetch_sub_explicit(&x->count, 1, memory_order_relaxed);
 		free(p);
 		return;
 	}
-	POISON((char *)p + sizeof *it, bytes - sizeof *it);
+#ifdef SGI_ASAN
+	/* LeakSanitizer scans the arena: a freed version's stale pointers
+	 * would keep what they point at "reachable". */
+	if (slabbed(b))
+		memset(p, 0, bytes);
+#endif
+	SGI_POISON((char *)p + sizeof *it, bytes - sizeof *it);
 	h = atomic_load_explicit(&x->top, memory_order_relaxed);
 	do
 		it->next = h;
 	/* Release: the block's last reads and its link before it is seen. */
 	while (!atomic_compare_exchange_weak_explicit(&x->top, &h, it, memory_order_release, memory_order_relaxed));
+	if (slabbed(b))
+		sgi_slab_drop();
+}
+
+/* The arena's release lets go of the bin's blocks (its chunks go). */
+static void forget(void *arg)
+{
+	struct bin *x = arg;
+	atomic_store_explicit(&x->top, NULL, memory_order_relaxed);
+	atomic_store_explicit(&x->count, 0, memory_order_relaxed);
 }
 
 void sgi_recycle_drain(void)
@@ -117,6 +125,13 @@ void sgi_recycle_drain(void)
 	for (b = 0; b < SGI_BIN_COUNT; b++) {
 		struct bin *x = &bins[b];
 		struct item *h, *next;
+		if (slabbed(b)) {
+			/* Its blocks stay while any is live: they are the arena's. */
+			pthread_mutex_lock(&x->pop);
+			sgi_slab_release_idle(forget, x);
+			pthread_mutex_unlock(&x->pop);
+			continue;
+		}
 		pthread_mutex_lock(&x->pop);
 		/* Acquire: as a pop's, for every block taken at once. */
 		h = atomic_exchange_explicit(&x->top, NULL, memory_order_acquire);

@@ -15,7 +15,9 @@
  * A bin holds at most SGI_RECYCLE_CAP blocks (past that, put frees), so
  * it keeps what one burst of commits releases, not a heap of its own; the
  * bins are the process's, shared by every scene, and sg_scene_destroy
- * empties them.
+ * empties them.  The exception is the bin of node versions: it is the free
+ * list of their arena (slab.h), holds without a cap, and empties only
+ * when no version is live, when the arena unmaps its chunks.
  */
 #ifndef SGI_RECYCLE_H
 #define SGI_RECYCLE_H
@@ -38,12 +40,13 @@ enum sgi_bin {
  * injector either way; NULL when out of memory. */
 void *sgi_recycle_get(enum sgi_bin b, size_t bytes);
 /* Gives p, a block of bin b of bytes (as got), back: into the bin, or to
- * free() if full. */
+ * free() if full (never for node versions: the arena's). */
 void sgi_recycle_put(enum sgi_bin b, void *p, size_t bytes);
-/* Frees every block the bins hold. */
+/* Frees every block the bins hold; the node versions' bin and arena go
+ * only when no version is live (slab.h). */
 void sgi_recycle_drain(void);
 /* How many blocks bin b holds (exact when no thread is using it, never
- * above SGI_RECYCLE_CAP): for tests. */
+ * above SGI_RECYCLE_CAP but for node versions): for tests. */
 long sgi_recycle_held(enum sgi_bin b);
 
 #endif

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "internal.h"
+#include "slab.h"
 
 /* A sequence count around the values (each an atomic: no data race, so
  * nothing for TSan to see, and a torn read is caught by the count): a
@@ -64,4 +65,12 @@ sg_status sg_scene_stats_get(sg_scene *s, sg_scene_stats *out)
 	out->retired_pending = s->rc.retired - s->rc.processed;
 	pthread_mutex_unlock(&s->rc.mtx);
 	return SG_OK;
+}
+
+void sg_arena_stats_get(sg_arena_stats *out)
+{
+	if (!out)
+		return;
+	out->mapped = sgi_slab_mapped();
+	out->used = sgi_slab_used();
 }

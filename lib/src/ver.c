@@ -13,6 +13,7 @@
 #include "kind.h"
 #include "props_intern.h"
 #include "recycle.h"
+#include "slab.h"
 
 static void params_ref(struct sgi_params *p)
 {
@@ -86,7 +87,9 @@ void sgi_ref_drop(int type, void *p)
 }
 
 /* Node versions are what every commit copies: they come from and go back
- * to a recycle bin (recycle.h); the other kinds' are rare. */
+ * to a recycle bin (recycle.h), whose blocks are the arena's (slab.h); the
+ * other kinds' are rare. */
+_Static_assert(sizeof(struct sgi_node_ver) <= SGI_SLAB_BLOCK, "a node version is one arena block");
 struct sgi_ver *sgi_ver_alloc(int kind)
 {
 	return kind == SGI_K_NODE ? sgi_recycle_get(SGI_BIN_NODE_VER, sizeof(struct sgi_node_ver))

@@ -167,6 +167,26 @@ typedef struct sg_scene_stats {
  */
 sg_status sg_scene_stats_get(sg_scene *scene, sg_scene_stats *out);
 
+/** The node versions' arena (sg_arena_stats_get). */
+typedef struct sg_arena_stats {
+	size_t mapped; /**< bytes of chunks mapped, free blocks in them included */
+	size_t used;   /**< bytes of blocks that hold a node version */
+} sg_arena_stats;
+
+/**
+ * Node versions live outside malloc's heap, so mallinfo2 and malloc's
+ * statistics do not count them: in an arena of 2 MiB chunks, advised as
+ * transparent huge pages and shared by every scene of the process, carved
+ * into 128-byte blocks.  This copies its figures into `*out` (NULL: does
+ * nothing).  `used` is the analogue of the heap's bytes in use; `mapped`
+ * of what the heap holds from the kernel: a freed block goes back to the
+ * arena's free list, not to the kernel, so the arena keeps its peak while
+ * any node version is live, and unmaps every chunk when the last is
+ * reclaimed (sg_scene_destroy of the last scene).  A program that measures
+ * its memory adds these to the heap's figures.  Any thread.
+ */
+void sg_arena_stats_get(sg_arena_stats *out);
+
 #ifdef __cplusplus
 }
 #endif
