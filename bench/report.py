@@ -375,9 +375,11 @@ scale_pts = sorted({int(r["scenario"].split("-")[1]) for r in rows
 if scale_pts:
     w("\n## Scale: build time, heap per node, view cost\n")
     w("Build: the scene's construction through the public API; heap: bytes in use after the build and "
-      "`sg_scene_quiesce`, per live node (mallinfo2).\n")
-    keys = [("build_s", "build s"), ("heap_bytes_per_node", "heap B/node"), ("view_ns_per_leaf_p50", "view ns/leaf"),
-            ("frame_ms_p50", "frame ms")]
+      "`sg_scene_quiesce`, per live node (mallinfo2's, plus the blocks of the node versions' arena that hold "
+      "a version: `sg_arena_stats_get`); arena: the bytes that arena has mapped per live node, its free "
+      "blocks included (the heap's free chunks are not in its figure either; sg/scene.h).\n")
+    keys = [("build_s", "build s"), ("heap_bytes_per_node", "heap B/node"), ("arena_mapped_bytes_per_node", "arena B/node"),
+            ("view_ns_per_leaf_p50", "view ns/leaf"), ("frame_ms_p50", "frame ms")]
     hdr = ["leaves"] + [f"{b} {kn}" for b in backends for _, kn in keys]
     w("| " + " | ".join(hdr) + " |")
     w("|" + "---|" * len(hdr))
