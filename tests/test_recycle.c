@@ -100,7 +100,7 @@ static void *churn(void *arg)
 	return NULL;
 }
 
-static long run_churn(enum sgi_bin b, size_t bytes)
+static void run_churn(enum sgi_bin b, size_t bytes)
 {
 	pthread_t t[THREADS];
 	double end = sgt_now() + sgt_seconds(1.0);
@@ -119,7 +119,6 @@ static long run_churn(enum sgi_bin b, size_t bytes)
 	assert_no_thread_failures();
 	print_message("%ld rounds of %d blocks on %d threads\n", atomic_load(&rounds), HOLD, THREADS);
 	assert_true(atomic_load(&rounds) > 1000);
-	return atomic_load(&rounds);
 }
 
 static void test_threads(void **state)

@@ -33,8 +33,7 @@ struct chunk {
 static pthread_mutex_t lock = PTHREAD_MUTEX_INITIALIZER;
 static struct chunk *chunks;    /* under lock */
 static char *cur, *end;         /* the chunk carved now, under lock */
-static size_t nchunks;          /* under lock */
-static _Atomic size_t mapped;   /* nchunks * SGI_SLAB_CHUNK, for readers without the lock */
+static _Atomic size_t mapped;   /* written under lock, read without it */
 static atomic_long live;
 
 _Static_assert(SGI_SLAB_CHUNK % SGI_SLAB_BLOCK == 0, "whole blocks per chunk");
@@ -74,8 +73,7 @@ void *sgi_slab_carve(void)
 			SGI_UNPOISON(c, sizeof *c);
 			c->next = chunks;
 			chunks = c;
-			nchunks++;
-			atomic_store_explicit(&mapped, nchunks * SGI_SLAB_CHUNK, memory_order_relaxed);
+			atomic_fetch_add_explicit(&mapped, SGI_SLAB_CHUNK, memory_order_relaxed);
 			cur = a + SGI_SLAB_BLOCK;
 			end = a + SGI_SLAB_CHUNK;
 		}
@@ -116,7 +114,6 @@ int sgi_slab_release_idle(void (*forget)(void *), void *arg)
 	}
 	chunks = NULL;
 	cur = end = NULL;
-	nchunks = 0;
 	atomic_store_explicit(&mapped, 0, memory_order_relaxed);
 	pthread_mutex_unlock(&lock);
 	return 1;

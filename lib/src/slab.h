@@ -13,7 +13,7 @@
  * allocation order, which for a built scene is traversal order, and a
  * chunk is one huge page where the kernel grants it.  Measured (rcu,
  * 1M leaves of the benchmark scene, side by side with malloc's versions):
- * view 31 ns per visible leaf against 45-49, build 1.3 s against 2.8
+ * view 27 ns per visible leaf against 45-49, build 1.5 s against 2.8
  * (fewer page faults); docs/design.md "Memory per node".
  *
  * Chunks are the process's, like the bins, and go back to the kernel only
