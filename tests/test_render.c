@@ -4,7 +4,8 @@
  * red-blue stereo, a 2x2 wall against one pipe, every processing mode and
  * both retained paths drawing the same image, properties carried packed or
  * merged drawing the same image, the view stage's plain leaf and the node
- * that is one but for a child).
+ * that is one but for a child, runs of plain leaves drawing what the same
+ * leaves draw as nodes).
  */
 #include "sgt_render.h"
 
@@ -116,6 +117,85 @@ static void test_leaf_and_not_quite(void **st)
 		fail_msg("the child of a translated one-primitive node: got %d %d %d, want green", px[0], px[1], px[2]);
 	expect_every_mode(&im, root);
 	sg_image_free(&im);
+}
+
+/*
+ * Runs of plain leaves, each one list entry after what changed of its
+ * base matrix, primitive and props (dlist.h), draw what the same leaves
+ * draw through visit(), where an empty child makes each a node of its own:
+ * leaves with their own props, without, under a group's props and not,
+ * under a scaling group, over alternating primitives, one textured, one
+ * with vertex colours.
+ */
+static sg_node leaf_runs_scene(int general, sg_prim box, sg_prim tinted, sg_prim quad)
+{
+	static const float sc[3] = {0.9f, 0.8f, 1.0f};
+	sg_props gp;
+	sg_node root, grp[2], leaf, empty;
+	int g, i;
+	OK(sg_node_create(scene, &root));
+	sgt_camera(scene, root, 0, 0, 9);
+	grp[0] = sgt_node_at(scene, root, 0, 1.2f, 0);
+	OK(sg_node_set_scale(scene, grp[0], sc));
+	grp[1] = sgt_node_at(scene, root, 0, -1.2f, 0);
+	memset(&gp, 0, sizeof gp);
+	gp.set = SG_PROP_DIFFUSE | SG_PROP_EMISSION;
+	gp.diffuse[0] = 0.3f, gp.diffuse[1] = 0.4f, gp.diffuse[2] = 0.9f, gp.diffuse[3] = 1;
+	gp.emission[0] = 0.2f, gp.emission[3] = 1;
+	OK(sg_node_set_props(scene, grp[1], &gp));
+	for (g = 0; g < 2; g++)
+		for (i = 0; i < 8; i++) {
+			sg_prim pr = i == 5 ? quad : i % 2 ? tinted : box;
+			leaf = sgt_node_at(scene, grp[g], (float)i - 3.5f, 0.3f * (float)(i % 3), -0.2f * (float)i);
+			if (i % 3 == 0)
+				sgt_diffuse(scene, leaf, 0.9f, 0.2f + 0.1f * (float)i, 0.1f, 1);
+			else if (i % 3 == 2)
+				sgt_diffuse(scene, leaf, 0.1f, 0.9f, 0.1f * (float)i, 1);
+			OK(sg_node_add_prim(scene, leaf, pr));
+			if (general) {
+				OK(sg_node_create(scene, &empty));
+				OK(sg_node_add_child(scene, leaf, empty));
+			}
+		}
+	return root;
+}
+
+static void test_leaf_runs_draw_as_nodes(void **st)
+{
+	static const float tint[4] = {0.9f, 0.6f, 0.2f, 1};
+	unsigned char tex[4 * 4 * 4];
+	sg_texture t;
+	sg_prim box, tinted, quad;
+	sg_pipe_config c;
+	sg_image ref, im;
+	long nd, lit = 0;
+	int md, x, y;
+	(void)st;
+	for (x = 0; x < 16; x++) {
+		tex[4 * x] = (unsigned char)(x * 16);
+		tex[4 * x + 1] = 255;
+		tex[4 * x + 2] = (unsigned char)(255 - x * 16);
+		tex[4 * x + 3] = 255;
+	}
+	box = sgt_box_prim(scene, NULL);
+	tinted = sgt_box_prim(scene, tint);
+	quad = sgt_quad_prim(scene, 0.45f);
+	OK(sg_texture_create(scene, 4, 4, tex, SG_COPY, NULL, NULL, &t));
+	OK(sg_prim_set_texture(scene, quad, t));
+	cfg_init(&c, SG_MODE_MULTISTAGE);
+	ref = sgt_render(scene, leaf_runs_scene(1, box, tinted, quad), &c);
+	for (y = 0; y < H; y++)
+		for (x = 0; x < W; x++)
+			lit += sgt_px(&ref, x, y)[0] + sgt_px(&ref, x, y)[1] + sgt_px(&ref, x, y)[2] > 0;
+	if (lit < W * H / 20)
+		fail_msg("the scene drew only %ld pixels", lit);
+	im = sgt_render(scene, leaf_runs_scene(0, box, tinted, quad), &c);
+	OK(sg_image_compare(&ref, &im, 0, &nd, &md));
+	if (nd)
+		fail_msg("leaves as list entries: %ld pixels differ from the same leaves as nodes (by up to %d)", nd, md);
+	sg_image_free(&im);
+	expect_every_mode(&ref, leaf_runs_scene(0, box, tinted, quad));
+	sg_image_free(&ref);
 }
 
 static void test_modes_and_retained_agree(void **st)
@@ -502,6 +582,7 @@ int main(void)
 		cmocka_unit_test(test_lit_golden),
 		cmocka_unit_test(test_modes_and_retained_agree),
 		cmocka_unit_test(test_leaf_and_not_quite),
+		cmocka_unit_test(test_leaf_runs_draw_as_nodes),
 		cmocka_unit_test(test_props_carried_as_merged),
 		cmocka_unit_test(test_texture),
 		cmocka_unit_test(test_transparency_back_to_front),

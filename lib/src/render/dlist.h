@@ -40,18 +40,32 @@ enum sgi_op {
 	SGI_OP_PROPS_SET,   /* value: props index; data: a node's interned packing, its
 	                   props over those (the view stage never reads them:
 	                   they lie in a block of their own, internal.h) */
+	SGI_OP_LEAF_BASE,   /* value: matrix index, | SGI_DL_SCALES if it scales; base: a
+	                   props index: what the SGI_OP_LEAF entries after it
+	                   translate and set their props over */
+	SGI_OP_LEAF_PRIM,   /* as SGI_OP_DRAW, draws nothing: what they draw */
+	SGI_OP_LEAF,        /* x, yz: the modelview's last column (w 1) over the base
+	                   matrix; pset NULL or a packing over the base props; then
+	                   the leaf primitive's draw.  One entry for the common
+	                   leaf where three took 72 bytes: a list of about a
+	                   third of the size (docs/renderer.md) */
 };
 #define SGI_DL_SCALES 0x80000000u /* matrix indices stay below it (sgi_dl_add_matrix) */
 
 struct sgi_dl_entry {
 	uint32_t op;
-	uint32_t value;
+	union {
+		uint32_t value;
+		float x;      /* SGI_OP_LEAF */
+	};
 	union {
 		struct { const void *data, *aux; };
 		float col[4]; /* SGI_OP_XLATE */
+		struct { float yz[2]; const void *pset; }; /* SGI_OP_LEAF */
+		uint32_t base; /* SGI_OP_LEAF_BASE */
 	};
 };
-_Static_assert(sizeof(struct sgi_dl_entry) == 24, "a leaf's draw is three entries of 24 bytes");
+_Static_assert(sizeof(struct sgi_dl_entry) == 24, "a common leaf's draw is one entry of 24 bytes");
 
 /* A transparent draw, sorted back to front by its eye-space depth. */
 struct sgi_dl_sorted {

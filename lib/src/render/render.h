@@ -83,6 +83,11 @@ struct sg_pipe {
 		int color_material, texture;
 		uint32_t tex_name;
 	} gl;
+	struct {                   /* the list's SGI_OP_LEAF_BASE and _PRIM now (dlist.h) */
+		uint32_t mat, props, slot;
+		const struct sgi_prim_ver *pv;
+		const struct sgi_tex_ver *tex;
+	} leaf;
 
 	pthread_mutex_t delq_mtx;  /* the reclaimer pushes, the render stage pops */
 	struct sgi_delq_item *delq; uint32_t ndelq, capdelq;

@@ -202,6 +202,17 @@ static void set_normalize(struct sg_pipe *p, int on)
 		p->glf->Disable(GL_NORMALIZE);
 }
 
+/* A node's packing over props base, applied. */
+static void props_set(struct sg_pipe *p, const sg_props *base, const void *pset)
+{
+	/* A local copy: not a list address for apply_props to remember. */
+	sg_props pr;
+	sgi_props_unpack(&pr, base, pset);
+	p->gl.props = NULL;
+	apply_props(p, &pr);
+	p->gl.props = NULL;
+}
+
 static void exec_entry(struct sg_pipe *p, struct sgi_dlist *d, const struct sgi_dl_entry *e)
 {
 	switch (e->op) {
@@ -225,18 +236,35 @@ static void exec_entry(struct sg_pipe *p, struct sgi_dlist *d, const struct sgi_
 	case SGI_OP_PROPS:
 		apply_props(p, &d->props[e->value]);
 		break;
-	case SGI_OP_PROPS_SET: {
-		/* A local copy: not a list address for apply_props to remember. */
-		sg_props pr;
-		sgi_props_unpack(&pr, &d->props[e->value], e->data);
-		p->gl.props = NULL;
-		apply_props(p, &pr);
-		p->gl.props = NULL;
+	case SGI_OP_PROPS_SET:
+		props_set(p, &d->props[e->value], e->data);
 		break;
-	}
 	case SGI_OP_DRAW:
 		draw(p, e->value, e->data, e->aux);
 		break;
+	case SGI_OP_LEAF_BASE:
+		p->leaf.mat = e->value;
+		p->leaf.props = e->base;
+		break;
+	case SGI_OP_LEAF_PRIM:
+		p->leaf.slot = e->value;
+		p->leaf.pv = e->data;
+		p->leaf.tex = e->aux;
+		break;
+	case SGI_OP_LEAF: {
+		float m[16];
+		if (e->pset)
+			props_set(p, &d->props[p->leaf.props], e->pset);
+		memcpy(m, d->mat[p->leaf.mat & ~SGI_DL_SCALES], 12 * sizeof *m);
+		m[12] = e->x;
+		m[13] = e->yz[0];
+		m[14] = e->yz[1];
+		m[15] = 1.0f;
+		p->glf->LoadMatrixf(m);
+		set_normalize(p, (p->leaf.mat & SGI_DL_SCALES) != 0);
+		draw(p, p->leaf.slot, p->leaf.pv, p->leaf.tex);
+		break;
+	}
 	case SGI_OP_LIGHTS:
 		apply_lights(p, e->data, d->mat[e->value]);
 		break;
@@ -263,15 +291,21 @@ static void exec_entry(struct sg_pipe *p, struct sgi_dlist *d, const struct sgi_
 
 /* A node's packed props are first read here: the view stage lists them by
  * address (dlist.h).  Requested a few draws ahead, their lines are in when
- * reached (a draw is three or four entries; each costs llvmpipe far more
- * than a miss). */
+ * reached (a draw is one entry, the common leaf's, or three or four; each
+ * costs llvmpipe far more than a miss, so a dozen entries is early enough
+ * either way). */
 #define SGI_EXEC_AHEAD 12
 static void exec_list(struct sg_pipe *p, struct sgi_dlist *d, const struct sgi_dl_vec *l)
 {
 	uint32_t i;
 	for (i = 0; i < l->n; i++) {
-		if (i + SGI_EXEC_AHEAD < l->n && l->e[i + SGI_EXEC_AHEAD].op == SGI_OP_PROPS_SET)
-			__builtin_prefetch(l->e[i + SGI_EXEC_AHEAD].data);
+		if (i + SGI_EXEC_AHEAD < l->n) {
+			const struct sgi_dl_entry *a = &l->e[i + SGI_EXEC_AHEAD];
+			if (a->op == SGI_OP_PROPS_SET)
+				__builtin_prefetch(a->data);
+			else if (a->op == SGI_OP_LEAF && a->pset)
+				__builtin_prefetch(a->pset);
+		}
 		exec_entry(p, d, &l->e[i]);
 	}
 }

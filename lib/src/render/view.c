@@ -66,6 +66,11 @@ struct vctx {
 	uint32_t last_props[2];   /* last props emitted to opaque / overlay */
 	const struct sgi_node_ver *last_pend[2]; /* and whose were set over them */
 	uint32_t last_mat[2];
+	/* The opaque list's SGI_OP_LEAF_BASE and SGI_OP_LEAF_PRIM now:
+	 * UINT32_MAX / NULL, none yet in this channel. */
+	uint32_t base_mat, base_props, base_slot;
+	const struct sgi_prim_ver *base_pv;
+	const struct sgi_tex_ver *base_tex;
 	struct sgi_view_sink *sink;
 	int exec;                 /* sink->entry: opaque entries go to it, not the list */
 	int picking;              /* sink->prim: primitives go to it, nothing is drawn */
@@ -403,6 +408,79 @@ static inline __attribute__((always_inline)) void emit_draw(struct vctx *v, int 
 		done(v, e, &tmp);
 }
 
+/* A translated leaf's opaque draw (col: its modelview's last column, w 1,
+ * over matrix mat): one SGI_OP_LEAF, after what of its base, primitive
+ * and props changed.  Most leaves of a group share all three, so the
+ * common leaf costs the list 24 bytes and the entries before it are
+ * shared by its siblings. */
+static inline __attribute__((always_inline)) void emit_leaf(struct vctx *v, uint32_t props,
+                                                            const struct sgi_node_ver *pend, uint32_t mat,
+                                                            const float *col, int scaled, uint32_t slot,
+                                                            const struct sgi_prim_ver *pv,
+                                                            const struct sgi_tex_ver *tex)
+{
+	struct sgi_dl_vec *l = &v->ch->opaque;
+	int new_props = v->last_props[0] != props || v->last_pend[0] != pend;
+	int set_props = new_props && !pend; /* an SGI_OP_PROPS entry; with pend the leaf sets them */
+	uint32_t bm = mat | (scaled ? SGI_DL_SCALES : 0);
+	int new_base = v->base_mat != bm || (new_props && pend && v->base_props != props);
+	int new_prim = v->base_pv != pv || v->base_slot != slot || v->base_tex != tex;
+	struct sgi_dl_entry tmp, *e;
+	int one = v->exec; /* each entry to the executor as it is made */
+	if (!one) {
+		if (!(e = sgi_dl_push(l, (uint32_t)set_props + (uint32_t)new_base + (uint32_t)new_prim + 1))) {
+			v->oom = 1;
+			return;
+		}
+	} else {
+		e = &tmp;
+	}
+	if (set_props) {
+		e->op = SGI_OP_PROPS;
+		e->value = props;
+		e->data = e->aux = NULL;
+		if (one)
+			done(v, e, &tmp);
+		else
+			e++;
+	}
+	if (new_base) {
+		e->op = SGI_OP_LEAF_BASE;
+		e->value = bm;
+		e->base = props;
+		v->base_mat = bm;
+		v->base_props = props;
+		if (one)
+			done(v, e, &tmp);
+		else
+			e++;
+	}
+	if (new_prim) {
+		e->op = SGI_OP_LEAF_PRIM;
+		e->value = slot;
+		e->data = pv;
+		e->aux = tex;
+		v->base_slot = slot;
+		v->base_pv = pv;
+		v->base_tex = tex;
+		if (one)
+			done(v, e, &tmp);
+		else
+			e++;
+	}
+	v->last_props[0] = props;
+	v->last_pend[0] = pend;
+	v->last_mat[0] = UINT32_MAX; /* GL's modelview is the leaf's */
+	v->d->draws++;
+	e->op = SGI_OP_LEAF;
+	e->x = col[0];
+	e->yz[0] = col[1];
+	e->yz[1] = col[2];
+	e->pset = new_props && pend ? &pend->props->p : NULL;
+	if (one)
+		done(v, e, &tmp);
+}
+
 static void emit_prim(struct vctx *v, struct level *lv, uint32_t slot, const struct sgi_prim_ver *pv, int overlay)
 {
 	const struct sgi_tex_ver *tex;
@@ -645,7 +723,10 @@ static int visit_leaf(struct vctx *v, uint32_t idx, struct level *parent)
 	if ((m = level_matrix(v, parent, 0)) == UINT32_MAX)
 		return 1;
 	mulv_sat(parent->mv, t, col);
-	emit_draw(v, 0, props, pend, m, col, scales(parent), n->prim0, pv, v->leaf_tex);
+	if (col[3] == 1.0f)
+		emit_leaf(v, props, pend, m, col, scales(parent), n->prim0, pv, v->leaf_tex);
+	else /* a projective modelview */
+		emit_draw(v, 0, props, pend, m, col, scales(parent), n->prim0, pv, v->leaf_tex);
 	return 1;
 }
 
@@ -934,6 +1015,9 @@ static void view_channel(struct vctx *v, const struct sgi_ver *rv, uint32_t ridx
 	v->last_props[0] = v->last_props[1] = UINT32_MAX;
 	v->last_pend[0] = v->last_pend[1] = NULL;
 	v->last_mat[0] = v->last_mat[1] = UINT32_MAX;
+	v->base_mat = v->base_props = v->base_slot = UINT32_MAX;
+	v->base_pv = NULL;
+	v->base_tex = NULL;
 	v->lights = NULL;
 	v->lights_mat = 0;
 	top_level(&top);
