@@ -23,6 +23,7 @@
 
 #include "props_intern.h"
 #include "render.h"
+#include "slab.h" /* the arena's stride: prefetch_children guesses by it */
 
 #define SGI_VIEW_MAX_DEPTH 1024
 
@@ -602,6 +603,7 @@ static void visit(struct vctx *v, uint32_t idx, struct level *parent, int depth)
  * everything read here is published and kept alive by the reader section,
  * and a wrong guess costs only a useless prefetch. */
 #define SGI_VIEW_PREFETCH 16
+#define SGI_VIEW_AHEAD 8 /* versions guessed ahead, a fan-out's worth (16: no better) */
 static void prefetch_children(struct vctx *v, const uint32_t *ids, uint32_t c, int cull)
 {
 	const struct sgi_node_ver *h[SGI_VIEW_PREFETCH];
@@ -622,6 +624,24 @@ static void prefetch_children(struct vctx *v, const uint32_t *ids, uint32_t c, i
 			if (cull)
 				__builtin_prefetch(x + offsetof(struct sgi_node_ver, bmin));
 		}
+	}
+	/* Guessed: the lines after these siblings' last version, the next
+	 * group's versions, and its heads.  The arena carves versions in the
+	 * order they are made (slab.c), and a scene made in order — loaded,
+	 * imported, built group by group — puts its next group's versions
+	 * there: in the benchmark scene 87% of leaves lie 128 bytes after the
+	 * leaf visited before them.  Its real address is three dependent
+	 * misses away (the sibling's version, its list, its heads: prefetching
+	 * along that chain was tried and did not help, docs/renderer.md); the
+	 * guess costs nine prefetches a group when wrong, and saved 2-3 ns a
+	 * leaf at 1M leaves when right (renderer.md). */
+	if (n && h[n - 1]) {
+		uintptr_t a = (uintptr_t)h[n - 1];
+		uint32_t nx = ids[n - 1] + SGI_VIEW_AHEAD;
+		for (i = 1; i <= SGI_VIEW_AHEAD; i++)
+			__builtin_prefetch((const void *)(a + i * SGI_SLAB_BLOCK));
+		if (nx < nn && nx / SGI_SLOT_BLOCK == ids[n - 1] / SGI_SLOT_BLOCK)
+			__builtin_prefetch(sgi_pool_head(np, nx));
 	}
 	for (i = 0; i < n; i++) {
 		const struct sgi_ver *x;
