@@ -637,7 +637,7 @@ static void prefetch_children(struct vctx *v, const uint32_t *ids, uint32_t c, i
 	 * leaf at 1M leaves when right (renderer.md). */
 	if (n && h[n - 1]) {
 		uintptr_t a = (uintptr_t)h[n - 1];
-		uint32_t nx = ids[n - 1] + SGI_VIEW_AHEAD;
+		uint32_t nx = ids[n - 1] + (uint32_t)(64 / sizeof(struct sgi_ver *)); /* the heads' next line */
 		for (i = 1; i <= SGI_VIEW_AHEAD; i++)
 			__builtin_prefetch((const void *)(a + i * SGI_SLAB_BLOCK));
 		if (nx < nn && nx / SGI_SLOT_BLOCK == ids[n - 1] / SGI_SLOT_BLOCK)
