@@ -200,6 +200,17 @@ static inline void done(struct vctx *v, struct sgi_dl_entry *e, struct sgi_dl_en
 		v->sink->entry(v->sink, v->d, tmp);
 }
 
+/* After entry e of a draw's run: the next one's place (the list's next,
+ * or tmp again once the executor has taken e). */
+static inline struct sgi_dl_entry *next_slot(struct vctx *v, struct sgi_dl_entry *e, struct sgi_dl_entry *tmp,
+                                             int one)
+{
+	if (!one)
+		return e + 1;
+	done(v, e, tmp);
+	return e;
+}
+
 static inline void emit(struct vctx *v, struct sgi_dl_vec *l, uint32_t op, uint32_t value, const void *data,
                         const void *aux)
 {
@@ -375,10 +386,7 @@ static inline __attribute__((always_inline)) void emit_draw(struct vctx *v, int 
 		e->value = props;
 		e->data = pend ? &pend->props->p : NULL;
 		e->aux = NULL;
-		if (one)
-			done(v, e, &tmp);
-		else
-			e++;
+		e = next_slot(v, e, &tmp, one);
 		v->last_props[k] = props;
 		v->last_pend[k] = pend;
 	}
@@ -394,12 +402,8 @@ static inline __attribute__((always_inline)) void emit_draw(struct vctx *v, int 
 		e->aux = scaled ? (const void *)1 : NULL;
 		v->last_mat[k] = mat;
 	}
-	if (new_mat) {
-		if (one)
-			done(v, e, &tmp);
-		else
-			e++;
-	}
+	if (new_mat)
+		e = next_slot(v, e, &tmp, one);
 	v->d->draws++;
 	e->op = SGI_OP_DRAW;
 	e->value = slot;
@@ -440,10 +444,7 @@ static inline __attribute__((always_inline)) void emit_leaf(struct vctx *v, uint
 		e->op = SGI_OP_PROPS;
 		e->value = props;
 		e->data = e->aux = NULL;
-		if (one)
-			done(v, e, &tmp);
-		else
-			e++;
+		e = next_slot(v, e, &tmp, one);
 	}
 	if (new_base) {
 		e->op = SGI_OP_LEAF_BASE;
@@ -451,10 +452,7 @@ static inline __attribute__((always_inline)) void emit_leaf(struct vctx *v, uint
 		e->base = props;
 		v->base_mat = bm;
 		v->base_props = props;
-		if (one)
-			done(v, e, &tmp);
-		else
-			e++;
+		e = next_slot(v, e, &tmp, one);
 	}
 	if (new_prim) {
 		e->op = SGI_OP_LEAF_PRIM;
@@ -464,10 +462,7 @@ static inline __attribute__((always_inline)) void emit_leaf(struct vctx *v, uint
 		v->base_slot = slot;
 		v->base_pv = pv;
 		v->base_tex = tex;
-		if (one)
-			done(v, e, &tmp);
-		else
-			e++;
+		e = next_slot(v, e, &tmp, one);
 	}
 	v->last_props[0] = props;
 	v->last_pend[0] = pend;
