@@ -202,6 +202,17 @@ static void set_normalize(struct sg_pipe *p, int on)
 		p->glf->Disable(GL_NORMALIZE);
 }
 
+/* The modelview: list matrix mat (| SGI_DL_SCALES if it scales) with col
+ * for its last column. */
+static void load_column(struct sg_pipe *p, const struct sgi_dlist *d, uint32_t mat, const float col[4])
+{
+	float m[16];
+	memcpy(m, d->mat[mat & ~SGI_DL_SCALES], 12 * sizeof *m);
+	memcpy(m + 12, col, 4 * sizeof *m);
+	p->glf->LoadMatrixf(m);
+	set_normalize(p, (mat & SGI_DL_SCALES) != 0);
+}
+
 /* A node's packing over props base, applied. */
 static void props_set(struct sg_pipe *p, const sg_props *base, const void *pset)
 {
@@ -225,14 +236,9 @@ static void exec_entry(struct sg_pipe *p, struct sgi_dlist *d, const struct sgi_
 		p->glf->LoadMatrixf(d->mat[e->value]);
 		set_normalize(p, e->aux != NULL);
 		break;
-	case SGI_OP_XLATE: {
-		float m[16];
-		memcpy(m, d->mat[e->value & ~SGI_DL_SCALES], 12 * sizeof *m);
-		memcpy(m + 12, e->col, sizeof e->col);
-		p->glf->LoadMatrixf(m);
-		set_normalize(p, (e->value & SGI_DL_SCALES) != 0);
+	case SGI_OP_XLATE:
+		load_column(p, d, e->value, e->col);
 		break;
-	}
 	case SGI_OP_PROPS:
 		apply_props(p, &d->props[e->value]);
 		break;
@@ -252,16 +258,10 @@ static void exec_entry(struct sg_pipe *p, struct sgi_dlist *d, const struct sgi_
 		p->leaf.tex = e->aux;
 		break;
 	case SGI_OP_LEAF: {
-		float m[16];
+		const float col[4] = {e->x, e->yz[0], e->yz[1], 1.0f};
 		if (e->pset)
 			props_set(p, &d->props[p->leaf.props], e->pset);
-		memcpy(m, d->mat[p->leaf.mat & ~SGI_DL_SCALES], 12 * sizeof *m);
-		m[12] = e->x;
-		m[13] = e->yz[0];
-		m[14] = e->yz[1];
-		m[15] = 1.0f;
-		p->glf->LoadMatrixf(m);
-		set_normalize(p, (p->leaf.mat & SGI_DL_SCALES) != 0);
+		load_column(p, d, p->leaf.mat, col);
 		draw(p, p->leaf.slot, p->leaf.pv, p->leaf.tex);
 		break;
 	}

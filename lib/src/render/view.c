@@ -67,11 +67,10 @@ struct vctx {
 	uint32_t last_props[2];   /* last props emitted to opaque / overlay */
 	const struct sgi_node_ver *last_pend[2]; /* and whose were set over them */
 	uint32_t last_mat[2];
-	/* The opaque list's SGI_OP_LEAF_BASE and SGI_OP_LEAF_PRIM now:
-	 * UINT32_MAX / NULL, none yet in this channel. */
+	/* The opaque list's SGI_OP_LEAF_BASE and SGI_OP_LEAF_PRIM now
+	 * (UINT32_MAX: none yet in this channel).  A slot is enough for the
+	 * primitive: at one snapshot it names one version and its texture. */
 	uint32_t base_mat, base_props, base_slot;
-	const struct sgi_prim_ver *base_pv;
-	const struct sgi_tex_ver *base_tex;
 	struct sgi_view_sink *sink;
 	int exec;                 /* sink->entry: opaque entries go to it, not the list */
 	int picking;              /* sink->prim: primitives go to it, nothing is drawn */
@@ -429,7 +428,7 @@ static inline __attribute__((always_inline)) void emit_leaf(struct vctx *v, uint
 	int set_props = new_props && !pend; /* an SGI_OP_PROPS entry; with pend the leaf sets them */
 	uint32_t bm = mat | (scaled ? SGI_DL_SCALES : 0);
 	int new_base = v->base_mat != bm || (new_props && pend && v->base_props != props);
-	int new_prim = v->base_pv != pv || v->base_slot != slot || v->base_tex != tex;
+	int new_prim = v->base_slot != slot;
 	struct sgi_dl_entry tmp, *e;
 	int one = v->exec; /* each entry to the executor as it is made */
 	if (!one) {
@@ -460,8 +459,6 @@ static inline __attribute__((always_inline)) void emit_leaf(struct vctx *v, uint
 		e->data = pv;
 		e->aux = tex;
 		v->base_slot = slot;
-		v->base_pv = pv;
-		v->base_tex = tex;
 		e = next_slot(v, e, &tmp, one);
 	}
 	v->last_props[0] = props;
@@ -1031,8 +1028,6 @@ static void view_channel(struct vctx *v, const struct sgi_ver *rv, uint32_t ridx
 	v->last_pend[0] = v->last_pend[1] = NULL;
 	v->last_mat[0] = v->last_mat[1] = UINT32_MAX;
 	v->base_mat = v->base_props = v->base_slot = UINT32_MAX;
-	v->base_pv = NULL;
-	v->base_tex = NULL;
 	v->lights = NULL;
 	v->lights_mat = 0;
 	top_level(&top);
