@@ -21,6 +21,7 @@ struct sgv_window {
 	GC gc;
 	Atom wm_delete;
 	XImage *ximg;   /* BGRX copy of the last image, reused while its size holds */
+	Pixmap back;    /* the frame and its text, copied to the window in one request */
 	int w, h;
 	int drag_button; /* button held (1 orbit, 3 zoom), 0 none */
 	int last_x, last_y;
@@ -71,7 +72,10 @@ static int ensure_ximage(sgv_window *win, int w, int h)
 		return 0;
 	if (win->ximg)
 		XDestroyImage(win->ximg);
+	if (win->back)
+		XFreePixmap(win->dpy, win->back);
 	win->ximg = NULL;
+	win->back = 0;
 	char *data = malloc((size_t)w * (size_t)h * 4);
 	if (!data)
 		return -1;
@@ -83,6 +87,8 @@ static int ensure_ximage(sgv_window *win, int w, int h)
 		free(data);
 		return -1;
 	}
+	win->back = XCreatePixmap(win->dpy, win->win, (unsigned)w, (unsigned)h,
+				  (unsigned)DefaultDepth(win->dpy, scr));
 	return 0;
 }
 
@@ -101,17 +107,22 @@ int sgv_window_show(sgv_window *win, const sg_image *img, const char *overlay)
 				  (unsigned long)s[0] << rs | (unsigned long)s[1] << gs |
 					  (unsigned long)s[2] << bs);
 	}
-	XPutImage(win->dpy, win->win, win->gc, x, 0, 0, 0, 0, (unsigned)img->width,
+	/* Image and text go to the pixmap, then to the window in one copy:
+	 * drawn on the window one after the other, anyone reading it between
+	 * the two (a screenshot, a compositor) got the frame without its text. */
+	XPutImage(win->dpy, win->back, win->gc, x, 0, 0, 0, 0, (unsigned)img->width,
 		  (unsigned)img->height);
 	if (overlay) {
 		int line = 0;
 		for (const char *p = overlay; *p;) {
 			const char *e = strchr(p, '\n');
 			int n = e ? (int)(e - p) : (int)strlen(p);
-			XDrawString(win->dpy, win->win, win->gc, 6, 14 + 14 * line++, p, n);
+			XDrawString(win->dpy, win->back, win->gc, 6, 14 + 14 * line++, p, n);
 			p += n + (e != NULL);
 		}
 	}
+	XCopyArea(win->dpy, win->back, win->win, win->gc, 0, 0, (unsigned)img->width,
+		  (unsigned)img->height, 0, 0);
 	XFlush(win->dpy);
 	return 0;
 }
@@ -203,6 +214,8 @@ void sgv_window_close(sgv_window *win)
 		return;
 	if (win->ximg)
 		XDestroyImage(win->ximg);
+	if (win->back)
+		XFreePixmap(win->dpy, win->back);
 	XFreeGC(win->dpy, win->gc);
 	XDestroyWindow(win->dpy, win->win);
 	XCloseDisplay(win->dpy);
