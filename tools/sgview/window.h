@@ -7,7 +7,8 @@
  * by several pipes on any platform (OSMesa, EGL surfaceless, EGL device) —
  * so presenting that image is the one path that shows every configuration
  * the viewer can render, and it keeps GL out of the window code.  The cost
- * is one XPutImage per frame (about 2 ms at 800x600 here), small beside a
+ * is one XPutImage per frame (about 2 ms at 800x600 here, into a pixmap
+ * that one XCopyArea puts on the window with its text), small beside a
  * llvmpipe frame.
  *
  * Threads: one thread owns a window (the viewer's main thread).
