@@ -198,6 +198,59 @@ static void test_leaf_runs_draw_as_nodes(void **st)
 	sg_image_free(&ref);
 }
 
+/*
+ * A primitive with vertex colours drives the material's ambient and
+ * diffuse through GL_COLOR_MATERIAL; the next leaf with the same props,
+ * without vertex colours, draws with its props' ambient, not the last
+ * vertex colour: the same as when it is drawn alone.
+ */
+static sg_node ambient_scene(int after_tinted, sg_prim box, sg_prim tinted)
+{
+	sg_props pr;
+	sg_node root, a, b;
+	memset(&pr, 0, sizeof pr);
+	pr.set = SG_PROP_AMBIENT | SG_PROP_DIFFUSE;
+	pr.ambient[0] = pr.ambient[1] = pr.ambient[2] = pr.ambient[3] = 1;
+	pr.diffuse[0] = 0.2f, pr.diffuse[1] = 0.2f, pr.diffuse[2] = 0.2f, pr.diffuse[3] = 1;
+	OK(sg_node_create(scene, &root));
+	sgt_camera(scene, root, 0, 0, 9);
+	if (after_tinted) {
+		a = sgt_node_at(scene, root, -1.6f, 0, 0);
+		OK(sg_node_set_props(scene, a, &pr));
+		OK(sg_node_add_prim(scene, a, tinted));
+	}
+	b = sgt_node_at(scene, root, 1.6f, 0, 0);
+	OK(sg_node_set_props(scene, b, &pr));
+	OK(sg_node_add_prim(scene, b, box));
+	return root;
+}
+
+static void test_vertex_colours_leave_no_material(void **st)
+{
+	static const float tint[4] = {0.9f, 0.1f, 0.1f, 1};
+	sg_prim box = sgt_box_prim(scene, NULL), tinted = sgt_box_prim(scene, tint);
+	sg_pipe_config c;
+	sg_image alone, after;
+	long lit = 0;
+	int x, y;
+	(void)st;
+	cfg_init(&c, SG_MODE_MULTISTAGE);
+	alone = sgt_render(scene, ambient_scene(0, box, tinted), &c);
+	after = sgt_render(scene, ambient_scene(1, box, tinted), &c);
+	for (y = 0; y < H; y++)
+		for (x = W / 2; x < W; x++) {
+			const unsigned char *a = sgt_px(&alone, x, y), *b = sgt_px(&after, x, y);
+			lit += a[0] > 0;
+			if (memcmp(a, b, 3))
+				fail_msg("at (%d, %d) the box after a vertex-coloured one drew %d %d %d, alone %d %d %d",
+				         x, y, b[0], b[1], b[2], a[0], a[1], a[2]);
+		}
+	if (lit < 100)
+		fail_msg("the box drew only %ld pixels", lit);
+	sg_image_free(&alone);
+	sg_image_free(&after);
+}
+
 static void test_modes_and_retained_agree(void **st)
 {
 	sg_pipe_config c;
@@ -583,6 +636,7 @@ int main(void)
 		cmocka_unit_test(test_modes_and_retained_agree),
 		cmocka_unit_test(test_leaf_and_not_quite),
 		cmocka_unit_test(test_leaf_runs_draw_as_nodes),
+		cmocka_unit_test(test_vertex_colours_leave_no_material),
 		cmocka_unit_test(test_props_carried_as_merged),
 		cmocka_unit_test(test_texture),
 		cmocka_unit_test(test_transparency_back_to_front),

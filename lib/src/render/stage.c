@@ -178,8 +178,18 @@ static void draw(struct sg_pipe *p, uint32_t slot, const struct sgi_prim_ver *pv
 	if (colors != p->gl.color_material) {
 		if (colors)
 			p->glf->Enable(GL_COLOR_MATERIAL);
-		else
+		else {
+			/* While it was on, the material's ambient and diffuse
+			 * followed the current colour, and GL ignored the props'
+			 * Materialfv of both: put back what the props say. */
+			const sg_props *cur = &p->gl.cur;
+			float d[4] = {cur->diffuse[0], cur->diffuse[1], cur->diffuse[2], cur->opacity};
 			p->glf->Disable(GL_COLOR_MATERIAL);
+			if (p->gl.valid) { /* else the next props set all */
+				p->glf->Materialfv(GL_FRONT_AND_BACK, GL_AMBIENT, cur->ambient);
+				p->glf->Materialfv(GL_FRONT_AND_BACK, GL_DIFFUSE, d);
+			}
+		}
 		p->gl.color_material = colors;
 	}
 	sgi_cache_prim_call(p, c, pv);
