@@ -66,10 +66,17 @@ static void apply_props(struct sg_pipe *p, const sg_props *pr)
 #define CHANGED(f) (all || memcmp(&cur->f, &pr->f, sizeof pr->f))
 	if (CHANGED(ambient))
 		p->glf->Materialfv(GL_FRONT_AND_BACK, GL_AMBIENT, pr->ambient);
-	if (CHANGED(diffuse) || CHANGED(opacity) || p->gl.color_dirty) {
+	if (CHANGED(diffuse) || CHANGED(opacity)) {
 		float d[4] = {pr->diffuse[0], pr->diffuse[1], pr->diffuse[2], pr->opacity};
 		p->glf->Materialfv(GL_FRONT_AND_BACK, GL_DIFFUSE, d);
-		p->glf->Color4fv(d); /* unlit drawing uses the current colour */
+		p->gl.color_dirty = 1;
+	}
+	/* Only unlit drawing uses the current colour (lit, GL_COLOR_MATERIAL
+	 * is off but for vertex colours, which set their own): it follows the
+	 * diffuse when drawing needs it, one GL call less per lit leaf. */
+	if (p->gl.color_dirty && !pr->lighting) {
+		float d[4] = {pr->diffuse[0], pr->diffuse[1], pr->diffuse[2], pr->opacity};
+		p->glf->Color4fv(d);
 		p->gl.color_dirty = 0;
 	}
 	if (CHANGED(specular))
