@@ -142,6 +142,15 @@ static double now(void)
 	return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
+/* The whole process's CPU time: cpu_cores over the timed window, as the
+ * floor reports it. */
+static double cpu_s(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+	return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
 /* ------------------------------------------------------------- world */
 static struct opts O;
 static atomic_int platform_used; /* pipe 0's, as chosen (sg_pipe_platform) */
@@ -870,7 +879,7 @@ int main(int argc, char **argv)
 	struct piper pp[4];
 	struct writer *wr;
 	struct samples fm = {0}, vm = {0}, rm = {0}, vl = {0}, wl = {0}, lock_root = {0}, lock_leaf = {0};
-	double t0, t1, elapsed;
+	double t0, t1, elapsed, cpu0, cpu1;
 	long frames = 0, tornf = 0, checkedf = 0, wops = 0;
 	uint64_t total = 0;
 	int i, tty = isatty(2);
@@ -910,6 +919,7 @@ int main(int argc, char **argv)
 	}
 	usleep((useconds_t)(O.warmup * 1e6));
 	t0 = now();
+	cpu0 = cpu_s();
 	atomic_store(&phase, 1);
 	if (O.samples && !(samples_f = fopen(O.samples, "w"))) {
 		fprintf(stderr, "sgbench: cannot write %s\n", O.samples);
@@ -959,6 +969,7 @@ int main(int argc, char **argv)
 	}
 	atomic_store(&phase, 2);
 	t1 = now();
+	cpu1 = cpu_s();
 	if (samples_f)
 		fclose(samples_f);
 	if (tty)
@@ -1046,6 +1057,7 @@ int main(int argc, char **argv)
 	bj_int(&j, "frames", frames);
 	bj_num(&j, "fps", (double)frames / O.pipes / elapsed);
 	bj_num(&j, "fps_aggregate", (double)frames / elapsed);
+	bj_num(&j, "cpu_cores", (cpu1 - cpu0) / elapsed);
 	bj_num(&j, "frame_ms_p50", pct(&fm, 0.5));
 	bj_num(&j, "frame_ms_p99", pct(&fm, 0.99));
 	bj_num(&j, "view_ms_p50", pct(&vm, 0.5));
