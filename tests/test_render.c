@@ -7,6 +7,8 @@
  * that is one but for a child, runs of plain leaves drawing what the same
  * leaves draw as nodes).
  */
+#include <dlfcn.h>
+
 #include "sgt_render.h"
 
 #define W 320
@@ -249,6 +251,68 @@ static void test_vertex_colours_leave_no_material(void **st)
 		fail_msg("the box drew only %ld pixels", lit);
 	sg_image_free(&alone);
 	sg_image_free(&after);
+}
+
+/*
+ * A render callback may load its own modelview: the plain leaves after it
+ * under the same matrix still draw where they are (the executor loads
+ * their base once per run and must not trust it across a callback).  The
+ * callback finds glLoadIdentity through the platform the library links.
+ */
+static void (*load_identity)(void);
+static void cb_load_identity(sg_node n, void *user)
+{
+	(void)n;
+	if (user)
+		load_identity();
+}
+
+static sg_node callback_scene(int mess, sg_prim box)
+{
+	sg_node root, g, leaf;
+	int i;
+	OK(sg_node_create(scene, &root));
+	sgt_camera(scene, root, 0, 0, 9);
+	for (i = 0; i < 2; i++) {
+		leaf = sgt_node_at(scene, root, -2.4f + 1.2f * (float)i, 0, 0);
+		OK(sg_node_add_prim(scene, leaf, box));
+	}
+	OK(sg_node_create(scene, &g)); /* no transform: its leaves share the base */
+	OK(sg_node_add_child(scene, root, g));
+	OK(sg_node_set_render_callbacks(scene, g, cb_load_identity, NULL, mess ? &load_identity : NULL));
+	for (i = 2; i < 5; i++) {
+		leaf = sgt_node_at(scene, g, -2.4f + 1.2f * (float)i, 0.5f * (float)(i % 2), 0);
+		OK(sg_node_add_prim(scene, leaf, box));
+	}
+	return root;
+}
+
+static void test_callback_between_leaves(void **st)
+{
+	typedef void *(*getproc_t)(const char *);
+	getproc_t gp;
+	sg_prim box = sgt_box_prim(scene, NULL);
+	sg_pipe_config c;
+	sg_pipe *p;
+	sg_image ref, im;
+	long nd;
+	int md, osmesa;
+	(void)st;
+	cfg_init(&c, SG_MODE_MULTISTAGE);
+	OK(sg_pipe_create(scene, &c, &p)); /* the platform the pipes below get */
+	osmesa = sg_pipe_platform(p) == SG_PLATFORM_OSMESA;
+	sg_pipe_destroy(p);
+	gp = (getproc_t)dlsym(RTLD_DEFAULT, osmesa ? "OSMesaGetProcAddress" : "eglGetProcAddress");
+	assert_non_null(gp);
+	assert_non_null(load_identity = (void (*)(void))gp("glLoadIdentity"));
+	ref = sgt_render(scene, callback_scene(0, box), &c);
+	im = sgt_render(scene, callback_scene(1, box), &c);
+	OK(sg_image_compare(&ref, &im, 0, &nd, &md));
+	if (nd)
+		fail_msg("after a callback that loads the identity, %ld pixels differ (by up to %d)", nd, md);
+	sg_image_free(&im);
+	expect_every_mode(&ref, callback_scene(1, box));
+	sg_image_free(&ref);
 }
 
 static void test_modes_and_retained_agree(void **st)
@@ -637,6 +701,7 @@ int main(void)
 		cmocka_unit_test(test_leaf_and_not_quite),
 		cmocka_unit_test(test_leaf_runs_draw_as_nodes),
 		cmocka_unit_test(test_vertex_colours_leave_no_material),
+		cmocka_unit_test(test_callback_between_leaves),
 		cmocka_unit_test(test_props_carried_as_merged),
 		cmocka_unit_test(test_texture),
 		cmocka_unit_test(test_transparency_back_to_front),

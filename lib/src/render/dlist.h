@@ -35,8 +35,8 @@ enum sgi_op {
 	SGI_OP_CALLBACK,    /* data: node version; value: node slot; aux: NULL pre, else post */
 	SGI_OP_PROJECTION,  /* value: matrix index (projection) */
 	SGI_OP_XLATE,       /* value: matrix index, | SGI_DL_SCALES if it scales; col: the
-	                   modelview is that matrix with this last column (a
-	                   translated leaf: a quarter of a matrix in the list) */
+	                   modelview is that matrix translated by col (w 1): a
+	                   translated leaf, a quarter of a matrix in the list */
 	SGI_OP_PROPS_SET,   /* value: props index; data: a node's interned packing, its
 	                   props over those (the view stage never reads them:
 	                   they lie in a block of their own, internal.h) */
@@ -44,8 +44,8 @@ enum sgi_op {
 	                   props index: what the SGI_OP_LEAF entries after it
 	                   translate and set their props over */
 	SGI_OP_LEAF_PRIM,   /* as SGI_OP_DRAW, draws nothing: what they draw */
-	SGI_OP_LEAF,        /* x, yz: the modelview's last column (w 1) over the base
-	                   matrix; pset NULL or a packing over the base props; then
+	SGI_OP_LEAF,        /* x, yz: the leaf's translation over the base matrix;
+	                   pset NULL or a packing over the base props; then
 	                   the leaf primitive's draw.  One entry for the common
 	                   leaf where three took 72 bytes: a list of about a
 	                   third of the size (docs/renderer.md) */

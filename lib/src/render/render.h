@@ -85,6 +85,7 @@ struct sg_pipe {
 	} gl;
 	struct {                   /* the list's SGI_OP_LEAF_BASE and _PRIM now (dlist.h) */
 		uint32_t mat, props, slot;
+		uint32_t loaded;   /* the base GL's modelview is, UINT32_MAX if another */
 		const struct sgi_prim_ver *pv;
 		const struct sgi_tex_ver *tex;
 	} leaf;

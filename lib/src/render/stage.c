@@ -219,14 +219,10 @@ static void set_normalize(struct sg_pipe *p, int on)
 		p->glf->Disable(GL_NORMALIZE);
 }
 
-/* The modelview: list matrix mat (| SGI_DL_SCALES if it scales) with col
- * for its last column. */
-static void load_column(struct sg_pipe *p, const struct sgi_dlist *d, uint32_t mat, const float col[4])
+/* The modelview: list matrix mat (| SGI_DL_SCALES if it scales). */
+static void load_base(struct sg_pipe *p, const struct sgi_dlist *d, uint32_t mat)
 {
-	float m[16];
-	memcpy(m, d->mat[mat & ~SGI_DL_SCALES], 12 * sizeof *m);
-	memcpy(m + 12, col, 4 * sizeof *m);
-	p->glf->LoadMatrixf(m);
+	p->glf->LoadMatrixf(d->mat[mat & ~SGI_DL_SCALES]);
 	set_normalize(p, (mat & SGI_DL_SCALES) != 0);
 }
 
@@ -252,9 +248,14 @@ static void exec_entry(struct sg_pipe *p, struct sgi_dlist *d, const struct sgi_
 	case SGI_OP_MATRIX:
 		p->glf->LoadMatrixf(d->mat[e->value]);
 		set_normalize(p, e->aux != NULL);
+		p->leaf.loaded = UINT32_MAX;
 		break;
 	case SGI_OP_XLATE:
-		load_column(p, d, e->value, e->col);
+		/* GL translates, as for SGI_OP_LEAF: the same node drawn either
+		 * way gets the same modelview, to the bit. */
+		load_base(p, d, e->value);
+		p->glf->Translatef(e->col[0], e->col[1], e->col[2]);
+		p->leaf.loaded = UINT32_MAX;
 		break;
 	case SGI_OP_PROPS:
 		apply_props(p, &d->props[e->value]);
@@ -274,14 +275,23 @@ static void exec_entry(struct sg_pipe *p, struct sgi_dlist *d, const struct sgi_
 		p->leaf.pv = e->data;
 		p->leaf.tex = e->aux;
 		break;
-	case SGI_OP_LEAF: {
-		const float col[4] = {e->x, e->yz[0], e->yz[1], 1.0f};
+	case SGI_OP_LEAF:
+		/* The base once per run; each leaf pushes it and translates.
+		 * Mesa's LoadMatrixf compares the whole matrix and classifies
+		 * it again from scratch; a translation only updates a column
+		 * and the flags, and a push copies: the hand-written floor drew
+		 * 4 threads 2% slower with a LoadMatrixf per leaf. */
 		if (e->pset)
 			props_set(p, &d->props[p->leaf.props], e->pset);
-		load_column(p, d, p->leaf.mat, col);
+		if (p->leaf.loaded != p->leaf.mat) {
+			load_base(p, d, p->leaf.mat);
+			p->leaf.loaded = p->leaf.mat;
+		}
+		p->glf->PushMatrix();
+		p->glf->Translatef(e->x, e->yz[0], e->yz[1]);
 		draw(p, p->leaf.slot, p->leaf.pv, p->leaf.tex);
+		p->glf->PopMatrix();
 		break;
-	}
 	case SGI_OP_LIGHTS:
 		apply_lights(p, e->data, d->mat[e->value]);
 		break;
@@ -301,6 +311,7 @@ static void exec_entry(struct sg_pipe *p, struct sgi_dlist *d, const struct sgi_
 			n->ext->render_post(h, n->ext->render_user);
 		else
 			n->ext->render_pre(h, n->ext->render_user);
+		p->leaf.loaded = UINT32_MAX; /* the callback may have loaded one */
 		break;
 	}
 	}
@@ -350,6 +361,7 @@ static void begin_channel(struct sg_pipe *p, struct sgi_dlist *d, int ch)
 	p->glf->LoadIdentity();
 	p->glf->MatrixMode(GL_MODELVIEW);
 	p->glf->LoadIdentity();
+	p->leaf.loaded = UINT32_MAX;
 	default_light(p);
 	p->glf->Disable(GL_FOG);
 	apply_clip(p, NULL, NULL);
@@ -388,6 +400,7 @@ static void render_rest(struct sg_pipe *p, struct sgi_dlist *d, int c)
 			}
 			apply_props(p, &d->props[t->props]);
 			p->glf->LoadMatrixf(d->mat[t->matrix]);
+			p->leaf.loaded = UINT32_MAX;
 			set_normalize(p, t->normalize);
 			draw(p, t->slot, t->prim, t->tex);
 		}

@@ -135,6 +135,7 @@ struct level {
 	const struct sgi_node_ver *pend; /* a node whose props go over props, not merged yet */
 	uint32_t mat;          /* modelview index, UINT32_MAX until emitted */
 	int xlate;             /* model and mv are up's but for their last column */
+	vec4 t;                /* xlate: the translation over up's, w 1 (GL makes the column) */
 	struct level *up;      /* the level that holds xlate's other columns */
 	int inside;            /* wholly inside the frustum */
 	int overlay;           /* drawn in the 2D pass */
@@ -412,8 +413,8 @@ static inline __attribute__((always_inline)) void emit_draw(struct vctx *v, int 
 		done(v, e, &tmp);
 }
 
-/* A translated leaf's opaque draw (col: its modelview's last column, w 1,
- * over matrix mat): one SGI_OP_LEAF, after what of its base, primitive
+/* A translated leaf's opaque draw (col: its translation over matrix mat,
+ * w 1): one SGI_OP_LEAF, after what of its base, primitive
  * and props changed.  Most leaves of a group share all three, so the
  * common leaf costs the list 24 bytes and the entries before it are
  * shared by its siblings. */
@@ -463,7 +464,7 @@ static inline __attribute__((always_inline)) void emit_leaf(struct vctx *v, uint
 	}
 	v->last_props[0] = props;
 	v->last_pend[0] = pend;
-	v->last_mat[0] = UINT32_MAX; /* GL's modelview is the leaf's */
+	v->last_mat[0] = UINT32_MAX; /* GL's modelview: the executor's to know */
 	v->d->draws++;
 	e->op = SGI_OP_LEAF;
 	e->x = col[0];
@@ -516,8 +517,7 @@ static void emit_prim(struct vctx *v, struct level *lv, uint32_t slot, const str
 		 * each child's own column. */
 		if ((m = level_matrix(v, lv->up, overlay)) == UINT32_MAX)
 			return;
-		emit_draw(v, overlay, lv->props, lv->pend, m, overlay ? lv->model[3] : lv->mv[3], scales(lv), slot, pv,
-		          tex);
+		emit_draw(v, overlay, lv->props, lv->pend, m, lv->t, scales(lv), slot, pv, tex);
 	} else {
 		if ((m = level_matrix(v, lv, overlay)) == UINT32_MAX)
 			return;
@@ -688,7 +688,7 @@ static int visit_leaf(struct vctx *v, uint32_t idx, struct level *parent)
 	const struct sgi_node_ver *n, *pend;
 	const struct sgi_prim_ver *pv;
 	uint32_t mask, passes, props, m;
-	vec4 t, col;
+	vec4 t;
 	if (!ver || ver->dead)
 		return 0;
 	n = SGI_CNODE(ver);
@@ -734,11 +734,7 @@ static int visit_leaf(struct vctx *v, uint32_t idx, struct level *parent)
 		return 1;
 	if ((m = level_matrix(v, parent, 0)) == UINT32_MAX)
 		return 1;
-	mulv_sat(parent->mv, t, col);
-	if (col[3] == 1.0f)
-		emit_leaf(v, props, pend, m, col, scales(parent), n->prim0, pv, v->leaf_tex);
-	else /* a projective modelview */
-		emit_draw(v, 0, props, pend, m, col, scales(parent), n->prim0, pv, v->leaf_tex);
+	emit_leaf(v, props, pend, m, t, scales(parent), n->prim0, pv, v->leaf_tex);
 	return 1;
 }
 
@@ -834,6 +830,8 @@ static inline void level_transform(struct vctx *v, const struct sgi_node_ver *n,
 		lv->mat = parent->overlay == overlay ? parent->mat : UINT32_MAX;
 		lv->xlate = parent->xlate && parent->overlay == overlay;
 		lv->up = parent->up;
+		if (lv->xlate)
+			memcpy(lv->t, parent->t, sizeof lv->t);
 	} else if (n->xlate) {
 		/* A translation (most leaves): only the last column changes, and
 		 * lengths are the parent's.  The column is col (xlate means its
@@ -847,6 +845,7 @@ static inline void level_transform(struct vctx *v, const struct sgi_node_ver *n,
 		memcpy(lv->mv, parent->mv, sizeof lv->mv);
 		mulv_sat(parent->model, t, lv->model[3]);
 		mulv_sat(parent->mv, t, lv->mv[3]);
+		memcpy(lv->t, t, sizeof lv->t);
 		lv->scale = parent->scale;
 		lv->rigid = parent->rigid;
 		lv->xlate = parent->overlay == overlay;
