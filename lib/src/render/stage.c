@@ -56,6 +56,13 @@ sg_status sgi_gl_init(struct sg_pipe *p)
  * scene of many leaves that differ in diffuse colour alone costs one
  * glMaterial and one glColor per leaf, as a hand-written program would.
  */
+/* GL's diffuse (and the current colour's): the props' with their opacity. */
+static void diffuse_rgba(const sg_props *pr, float d[4])
+{
+	memcpy(d, pr->diffuse, 3 * sizeof *d);
+	d[3] = pr->opacity;
+}
+
 static void apply_props(struct sg_pipe *p, const sg_props *pr)
 {
 	sg_props *cur = &p->gl.cur;
@@ -67,7 +74,8 @@ static void apply_props(struct sg_pipe *p, const sg_props *pr)
 	if (CHANGED(ambient))
 		p->glf->Materialfv(GL_FRONT_AND_BACK, GL_AMBIENT, pr->ambient);
 	if (CHANGED(diffuse) || CHANGED(opacity)) {
-		float d[4] = {pr->diffuse[0], pr->diffuse[1], pr->diffuse[2], pr->opacity};
+		float d[4];
+		diffuse_rgba(pr, d);
 		p->glf->Materialfv(GL_FRONT_AND_BACK, GL_DIFFUSE, d);
 		p->gl.color_dirty = 1;
 	}
@@ -75,7 +83,8 @@ static void apply_props(struct sg_pipe *p, const sg_props *pr)
 	 * is off but for vertex colours, which set their own): it follows the
 	 * diffuse when drawing needs it, one GL call less per lit leaf. */
 	if (p->gl.color_dirty && !pr->lighting) {
-		float d[4] = {pr->diffuse[0], pr->diffuse[1], pr->diffuse[2], pr->opacity};
+		float d[4];
+		diffuse_rgba(pr, d);
 		p->glf->Color4fv(d);
 		p->gl.color_dirty = 0;
 	}
@@ -189,11 +198,11 @@ static void draw(struct sg_pipe *p, uint32_t slot, const struct sgi_prim_ver *pv
 			/* While it was on, the material's ambient and diffuse
 			 * followed the current colour, and GL ignored the props'
 			 * Materialfv of both: put back what the props say. */
-			const sg_props *cur = &p->gl.cur;
-			float d[4] = {cur->diffuse[0], cur->diffuse[1], cur->diffuse[2], cur->opacity};
 			p->glf->Disable(GL_COLOR_MATERIAL);
 			if (p->gl.valid) { /* else the next props set all */
-				p->glf->Materialfv(GL_FRONT_AND_BACK, GL_AMBIENT, cur->ambient);
+				float d[4];
+				diffuse_rgba(&p->gl.cur, d);
+				p->glf->Materialfv(GL_FRONT_AND_BACK, GL_AMBIENT, p->gl.cur.ambient);
 				p->glf->Materialfv(GL_FRONT_AND_BACK, GL_DIFFUSE, d);
 			}
 		}

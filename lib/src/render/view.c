@@ -354,7 +354,7 @@ static float draw_opacity(const struct vctx *v, uint32_t props, const struct sgi
 
 /* One draw of the opaque (k 0) or 2D (k 1) pass: the props (index props,
  * with pend's over them if pend) and the modelview (matrix mat, or, with
- * col, mat with col for its last column) where they change, then the draw.
+ * col, mat translated by col) where they change, then the draw.
  * The entries are counted first and pushed at once: one growth check, one
  * count update for the draw's three or four entries (the emit path was a
  * quarter of the view stage's instructions per leaf, callgrind).  The
@@ -514,7 +514,7 @@ static void emit_prim(struct vctx *v, struct level *lv, uint32_t slot, const str
 	}
 	if (lv->xlate && lv->mat == UINT32_MAX) {
 		/* The parent's matrix once for all its translated children, and
-		 * each child's own column. */
+		 * each child's own translation. */
 		if ((m = level_matrix(v, lv->up, overlay)) == UINT32_MAX)
 			return;
 		emit_draw(v, overlay, lv->props, lv->pend, m, lv->t, scales(lv), slot, pv, tex);
