@@ -315,6 +315,105 @@ static void test_callback_between_leaves(void **st)
 	sg_image_free(&ref);
 }
 
+/*
+ * A render callback may leave any GL state behind (sg/params.h): here
+ * colour material on with a red current colour, lighting, texturing and
+ * renormalizing off, textures replacing the colour, the identity
+ * modelview and the texture matrix mode.  What the
+ * stage sets per draw it sets again after a callback: a node drawn on its
+ * own matrix (the quad, under the same matrix as the one before it), and
+ * the plain leaves after it, draw as they do without the callback.
+ */
+typedef void (*gl_cap_t)(unsigned);
+static gl_cap_t gl_enable, gl_disable, gl_matrix_mode;
+static void (*gl_color4f)(float, float, float, float);
+static void (*gl_tex_envi)(unsigned, unsigned, int);
+static void cb_mess(sg_node n, void *user)
+{
+	(void)n;
+	if (!user)
+		return;
+	gl_enable(0x0B57); /* GL_COLOR_MATERIAL */
+	gl_color4f(1, 0, 0, 1);
+	gl_disable(0x0B50); /* GL_LIGHTING */
+	gl_disable(0x0DE1); /* GL_TEXTURE_2D */
+	gl_disable(0x0BA1); /* GL_NORMALIZE */
+	gl_tex_envi(0x2300, 0x2200, 0x1E01); /* GL_TEXTURE_ENV_MODE: GL_REPLACE */
+	load_identity();
+	gl_matrix_mode(0x1702); /* GL_TEXTURE */
+}
+
+static sg_node mess_scene(int mess, sg_prim box, sg_texture t)
+{
+	static const float two[3] = {2, 2, 2}; /* the quads' normals need renormalizing */
+	sg_node root, y, e, c, leaf;
+	sg_prim q0 = sgt_quad_prim(scene, 0.25f), q1 = sgt_quad_prim(scene, 0.4f);
+	int i;
+	OK(sg_prim_set_texture(scene, q0, t));
+	OK(sg_prim_set_texture(scene, q1, t));
+	OK(sg_node_create(scene, &root));
+	sgt_camera(scene, root, 0, 0, 9);
+	leaf = sgt_node_at(scene, root, -3, -2.5f, 0);
+	OK(sg_node_add_prim(scene, leaf, box));
+	/* y draws on its own matrix (a child makes it no plain leaf), then c,
+	 * which has no transform, on the same one. */
+	y = sgt_node_at(scene, root, 0, -1, 0);
+	OK(sg_node_set_scale(scene, y, two));
+	OK(sg_node_add_prim(scene, y, q0));
+	OK(sg_node_create(scene, &e));
+	OK(sg_node_add_child(scene, y, e));
+	OK(sg_node_create(scene, &c));
+	OK(sg_node_add_child(scene, y, c));
+	OK(sg_node_set_render_callbacks(scene, c, cb_mess, NULL, mess ? &load_identity : NULL));
+	OK(sg_node_add_prim(scene, c, q1));
+	for (i = 0; i < 3; i++) {
+		leaf = sgt_node_at(scene, c, -1.2f + 1.2f * (float)i, 1, 0);
+		OK(sg_node_add_prim(scene, leaf, box));
+	}
+	return root;
+}
+
+static void test_callback_leaves_gl_state(void **st)
+{
+	typedef void *(*getproc_t)(const char *);
+	unsigned char tex[4 * 4 * 4];
+	getproc_t gp;
+	sg_prim box = sgt_box_prim(scene, NULL);
+	sg_texture t;
+	sg_pipe_config c;
+	sg_pipe *p;
+	sg_image ref, im;
+	long nd;
+	int i, md, osmesa;
+	(void)st;
+	for (i = 0; i < 16; i++) {
+		tex[4 * i] = 255;
+		tex[4 * i + 1] = tex[4 * i + 2] = (unsigned char)((i + i / 4) % 2 ? 255 : 0);
+		tex[4 * i + 3] = 255;
+	}
+	OK(sg_texture_create(scene, 4, 4, tex, SG_COPY, NULL, NULL, &t));
+	cfg_init(&c, SG_MODE_MULTISTAGE);
+	OK(sg_pipe_create(scene, &c, &p));
+	osmesa = sg_pipe_platform(p) == SG_PLATFORM_OSMESA;
+	sg_pipe_destroy(p);
+	gp = (getproc_t)dlsym(RTLD_DEFAULT, osmesa ? "OSMesaGetProcAddress" : "eglGetProcAddress");
+	assert_non_null(gp);
+	assert_non_null(load_identity = (void (*)(void))gp("glLoadIdentity"));
+	assert_non_null(gl_enable = (gl_cap_t)gp("glEnable"));
+	assert_non_null(gl_disable = (gl_cap_t)gp("glDisable"));
+	assert_non_null(gl_matrix_mode = (gl_cap_t)gp("glMatrixMode"));
+	assert_non_null(gl_color4f = (void (*)(float, float, float, float))gp("glColor4f"));
+	assert_non_null(gl_tex_envi = (void (*)(unsigned, unsigned, int))gp("glTexEnvi"));
+	ref = sgt_render(scene, mess_scene(0, box, t), &c);
+	im = sgt_render(scene, mess_scene(1, box, t), &c);
+	OK(sg_image_compare(&ref, &im, 0, &nd, &md));
+	if (nd)
+		fail_msg("after a callback that leaves GL state behind, %ld pixels differ (by up to %d)", nd, md);
+	sg_image_free(&im);
+	expect_every_mode(&ref, mess_scene(1, box, t));
+	sg_image_free(&ref);
+}
+
 static void test_modes_and_retained_agree(void **st)
 {
 	sg_pipe_config c;
@@ -702,6 +801,7 @@ int main(void)
 		cmocka_unit_test(test_leaf_runs_draw_as_nodes),
 		cmocka_unit_test(test_vertex_colours_leave_no_material),
 		cmocka_unit_test(test_callback_between_leaves),
+		cmocka_unit_test(test_callback_leaves_gl_state),
 		cmocka_unit_test(test_props_carried_as_merged),
 		cmocka_unit_test(test_texture),
 		cmocka_unit_test(test_transparency_back_to_front),

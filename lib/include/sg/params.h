@@ -166,8 +166,15 @@ sg_status sg_node_get_props(sg_scene *s, sg_node n, sg_props *out);
  * call writer functions on the scene; a pre-callback returning
  * SG_CB_PRUNE skips the node's subtree.  Render-stage callbacks run in the
  * render stage with the pipe's GL context current, at the node's place in
- * the draw list.  The switch callback, if set, chooses a switch node's child
- * each frame (return -1 for none) instead of the stored index.
+ * the draw list.  They may change any GL state: what the renderer sets per
+ * draw (material and the rest of sg_props, colour material, texturing and
+ * its environment, normalizing, the modelview and the matrix mode) it sets
+ * again after each callback.  What it sets per scope (lights, fog, clip
+ * planes, the projection, blending in the transparent pass) and what it
+ * never sets (e.g. glPolygonMode) the callback leaves as it found them, or
+ * changes on purpose for what follows.  The switch callback, if set,
+ * chooses a switch node's child each frame (return -1 for none) instead of
+ * the stored index.
  */
 /** What a view-stage pre-callback tells the traversal. */
 typedef enum sg_cb_result {

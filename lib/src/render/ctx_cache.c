@@ -243,7 +243,7 @@ void sgi_cache_tex_bind(struct sg_pipe *p, const struct sgi_tex_ver *tv, uint32_
 		c->key_data = tv->key_data;
 		sgi_stat_add(p, rebuilds, 1);
 	}
-	if (!p->gl.texture) {
+	if (p->gl.texture != 1) { /* off, or unknown after a callback */
 		p->glf->Enable(GL_TEXTURE_2D);
 		p->gl.texture = 1;
 	}

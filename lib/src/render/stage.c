@@ -246,6 +246,26 @@ static void props_set(struct sg_pipe *p, const sg_props *base, const void *pset)
 	p->gl.props = NULL;
 }
 
+/*
+ * A render callback may change any GL state (sg/params.h).  What the stage
+ * sets per leaf — the props, colour material, texturing and its
+ * environment, normalize, the modelview and the matrix mode — it assumes
+ * nothing about afterwards: -1 is "unknown" to each cache, which then sets
+ * its state at its next use.  A callback of a node with many leaves after
+ * it costs their first leaf a full props set; callbacks are few.
+ */
+static void forget_gl_state(struct sg_pipe *p)
+{
+	p->glf->MatrixMode(GL_MODELVIEW);
+	p->glf->TexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+	p->gl.props = NULL;
+	p->gl.valid = 0; /* the next props set all, the current colour too */
+	p->gl.color_material = -1;
+	p->gl.texture = -1;
+	p->gl.normalize = -1;
+	p->leaf.loaded = UINT32_MAX;
+}
+
 static void exec_entry(struct sg_pipe *p, struct sgi_dlist *d, const struct sgi_dl_entry *e)
 {
 	switch (e->op) {
@@ -320,7 +340,7 @@ static void exec_entry(struct sg_pipe *p, struct sgi_dlist *d, const struct sgi_
 			n->ext->render_post(h, n->ext->render_user);
 		else
 			n->ext->render_pre(h, n->ext->render_user);
-		p->leaf.loaded = UINT32_MAX; /* the callback may have loaded one */
+		forget_gl_state(p);
 		break;
 	}
 	}

@@ -224,6 +224,18 @@ static inline void emit(struct vctx *v, struct sgi_dl_vec *l, uint32_t op, uint3
 	done(v, e, &tmp);
 }
 
+/* A render callback may leave GL in any state (sg/params.h): the draws
+ * after it set their props and matrix again, whatever the last ones were
+ * (the executor, for its part, forgets what GL has: stage.c). */
+static void emit_callback(struct vctx *v, int overlay, uint32_t idx, const struct sgi_node_ver *n, int post)
+{
+	int k = overlay != 0;
+	emit(v, k ? &v->ch->overlay : &v->ch->opaque, SGI_OP_CALLBACK, idx, n, post ? (const void *)1 : NULL);
+	v->last_props[k] = UINT32_MAX;
+	v->last_pend[k] = NULL;
+	v->last_mat[k] = UINT32_MAX;
+}
+
 /* ------------------------------------------------------------- camera */
 static void setup_camera(struct vctx *v, const sg_camera3d *c, struct camera *cam)
 {
@@ -983,7 +995,7 @@ static void visit(struct vctx *v, uint32_t idx, struct level *parent, int depth)
 	}
 	set = params_begin(v, n, &lv);
 	if (n->has_cb && n->ext->render_pre && !v->picking)
-		emit(v, overlay ? &v->ch->overlay : &v->ch->opaque, SGI_OP_CALLBACK, idx, n, NULL);
+		emit_callback(v, overlay, idx, n, 0);
 
 	prims = sgi_node_prims(n, &c, &more);
 	if (more)
@@ -993,7 +1005,7 @@ static void visit(struct vctx *v, uint32_t idx, struct level *parent, int depth)
 	visit_children(v, n, idx, &lv, depth);
 
 	if (n->has_cb && n->ext->render_post && !v->picking)
-		emit(v, overlay ? &v->ch->overlay : &v->ch->opaque, SGI_OP_CALLBACK, idx, n, (const void *)1);
+		emit_callback(v, overlay, idx, n, 1);
 	params_end(v, set, saved_lights, saved_lights_mat);
 	if (n->has_cb && n->ext->view_post)
 		n->ext->view_post((sg_node){sgi_handle_make(idx, n->v.gen)}, &info, n->ext->view_user);
