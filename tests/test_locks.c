@@ -8,8 +8,8 @@
 #include "sgt.h"
 
 /* A helper thread runs one call and reports when it returned. */
-enum op { SGI_OP_TRYLOCK, SGI_OP_LOCK, SGI_OP_UNLOCK, SGI_OP_SET_NAME, SGI_OP_SET_USER, SGI_OP_DESTROY, SGI_OP_ADD_CHILD, SGI_OP_ADD_PRIM,
-          SGI_OP_PRIM_DESTROY, SGI_OP_GET_USER, SGI_OP_TXN_SET_USER };
+enum op { OTHER_TRYLOCK, OTHER_LOCK, OTHER_UNLOCK, OTHER_SET_NAME, OTHER_SET_USER, OTHER_DESTROY, OTHER_ADD_CHILD, OTHER_ADD_PRIM,
+          OTHER_PRIM_DESTROY, OTHER_GET_USER, OTHER_TXN_SET_USER };
 
 struct call {
 	sg_scene *s;
@@ -26,21 +26,21 @@ static void *run_call(void *arg)
 {
 	struct call *c = arg;
 	switch (c->op) {
-	case SGI_OP_TRYLOCK: c->st = sg_node_trylock(c->s, c->n); break;
-	case SGI_OP_LOCK:
+	case OTHER_TRYLOCK: c->st = sg_node_trylock(c->s, c->n); break;
+	case OTHER_LOCK:
 		c->st = sg_node_lock(c->s, c->n);
 		if (c->st == SG_OK || c->st == SG_EOWNERDEAD) /* both grant the lock */
 			c->st2 = sg_node_unlock(c->s, c->n);
 		break;
-	case SGI_OP_UNLOCK: c->st = sg_node_unlock(c->s, c->n); break;
-	case SGI_OP_SET_NAME: c->st = sg_node_set_name(c->s, c->n, "from B"); break;
-	case SGI_OP_SET_USER: c->st = sg_node_set_user(c->s, c->n, c->value); break;
-	case SGI_OP_DESTROY: c->st = sg_node_destroy(c->s, c->n); break;
-	case SGI_OP_ADD_CHILD: c->st = sg_node_add_child(c->s, c->other, c->n); break;
-	case SGI_OP_ADD_PRIM: c->st = sg_node_add_prim(c->s, c->n, c->p); break;
-	case SGI_OP_PRIM_DESTROY: c->st = sg_prim_destroy(c->s, c->p); break;
-	case SGI_OP_GET_USER: c->st = sg_node_get_user(c->s, c->n, &c->value); break;
-	case SGI_OP_TXN_SET_USER:
+	case OTHER_UNLOCK: c->st = sg_node_unlock(c->s, c->n); break;
+	case OTHER_SET_NAME: c->st = sg_node_set_name(c->s, c->n, "from B"); break;
+	case OTHER_SET_USER: c->st = sg_node_set_user(c->s, c->n, c->value); break;
+	case OTHER_DESTROY: c->st = sg_node_destroy(c->s, c->n); break;
+	case OTHER_ADD_CHILD: c->st = sg_node_add_child(c->s, c->other, c->n); break;
+	case OTHER_ADD_PRIM: c->st = sg_node_add_prim(c->s, c->n, c->p); break;
+	case OTHER_PRIM_DESTROY: c->st = sg_prim_destroy(c->s, c->p); break;
+	case OTHER_GET_USER: c->st = sg_node_get_user(c->s, c->n, &c->value); break;
+	case OTHER_TXN_SET_USER:
 		/* Inside a transaction: no waiting (it could deadlock), SG_EBUSY,
 		 * and the transaction stays open for its other edits. */
 		c->st2 = sg_txn_begin(c->s);
@@ -115,20 +115,20 @@ static void test_recursive(void **state)
 	OK(sg_node_set_user(s, n, 1)); /* the owner writes freely */
 	OK(sg_node_unlock(s, n));
 	OK(sg_node_unlock(s, n));
-	EXPECT(SG_EBUSY, elsewhere(s, SGI_OP_TRYLOCK, n)); /* depth 1: still held (EBUSY: takes nothing) */
+	EXPECT(SG_EBUSY, elsewhere(s, OTHER_TRYLOCK, n)); /* depth 1: still held (EBUSY: takes nothing) */
 	OK(sg_node_unlock(s, n));
 	EXPECT(SG_ESTATE, sg_node_unlock(s, n));
 	assert_non_null(strstr(sg_errmsg(), "does not hold"));
 	/* Free now: another thread takes it and gives it back. */
-	OK(elsewhere(s, SGI_OP_LOCK, n));
+	OK(elsewhere(s, OTHER_LOCK, n));
 	/* Held by a live thread: not ours to take or to give back. */
 	{
 		struct holder h = {.s = s, .n = n};
 		hold(&h);
 		EXPECT(SG_EBUSY, sg_node_trylock(s, n));
 		EXPECT(SG_ESTATE, sg_node_unlock(s, n));
-		EXPECT(SG_ESTATE, elsewhere(s, SGI_OP_UNLOCK, n)); /* nor a third thread's */
-		EXPECT(SG_EBUSY, elsewhere(s, SGI_OP_TRYLOCK, n));
+		EXPECT(SG_ESTATE, elsewhere(s, OTHER_UNLOCK, n)); /* nor a third thread's */
+		EXPECT(SG_EBUSY, elsewhere(s, OTHER_TRYLOCK, n));
 		release(&h);
 	}
 	OK(sg_node_trylock(s, n));
@@ -205,13 +205,13 @@ static void test_writers_wait(void **state)
 		c[i].other = parent;
 		c[i].p = p;
 	}
-	c[0].op = SGI_OP_SET_NAME;
-	c[1].op = SGI_OP_SET_USER;
+	c[0].op = OTHER_SET_NAME;
+	c[1].op = OTHER_SET_USER;
 	c[1].value = 9;
-	c[2].op = SGI_OP_ADD_CHILD;  /* n as the child */
-	c[3].op = SGI_OP_ADD_PRIM;
-	c[4].op = SGI_OP_LOCK;       /* lock, then unlock */
-	c[5].op = SGI_OP_GET_USER;   /* a reader: not blocked */
+	c[2].op = OTHER_ADD_CHILD;  /* n as the child */
+	c[3].op = OTHER_ADD_PRIM;
+	c[4].op = OTHER_LOCK;       /* lock, then unlock */
+	c[5].op = OTHER_GET_USER;   /* a reader: not blocked */
 	for (i = 0; i < 6; i++)
 		start(&c[i]);
 	OK(finish(&c[5]));
@@ -223,7 +223,7 @@ static void test_writers_wait(void **state)
 	OK(sg_node_set_name(s, n, "owner"));
 	OK(sg_node_get_user(s, n, &v));
 	assert_int_equal(v, 1);
-	OK(elsewhere(s, SGI_OP_SET_NAME, spare));
+	OK(elsewhere(s, OTHER_SET_NAME, spare));
 	OK(sg_node_unlock(s, n));
 	for (i = 0; i < 5; i++)
 		OK(finish(&c[i]));
@@ -243,7 +243,7 @@ static void test_writers_wait(void **state)
 	 * that a locked node holds (it edits the node). */
 	OK(sg_node_lock(s, n));
 	{
-		struct call d = {.s = s, .op = SGI_OP_DESTROY, .n = n}, pd = {.s = s, .op = SGI_OP_PRIM_DESTROY, .p = p};
+		struct call d = {.s = s, .op = OTHER_DESTROY, .n = n}, pd = {.s = s, .op = OTHER_PRIM_DESTROY, .p = p};
 		start(&d);
 		start(&pd);
 		sgt_sleep_ms(150);
@@ -275,7 +275,7 @@ static void test_neighbour_destroy_waits(void **state)
 	/* The parent is locked: destroying its child waits. */
 	OK(sg_node_lock(s, parent));
 	{
-		struct call d = {.s = s, .op = SGI_OP_DESTROY, .n = n};
+		struct call d = {.s = s, .op = OTHER_DESTROY, .n = n};
 		start(&d);
 		sgt_sleep_ms(150);
 		assert_int_equal(atomic_load(&d.done), 0);
@@ -290,7 +290,7 @@ static void test_neighbour_destroy_waits(void **state)
 	OK(sg_node_add_child(s, parent, child));
 	OK(sg_node_lock(s, child));
 	{
-		struct call d = {.s = s, .op = SGI_OP_DESTROY, .n = parent};
+		struct call d = {.s = s, .op = OTHER_DESTROY, .n = parent};
 		start(&d);
 		sgt_sleep_ms(150);
 		assert_int_equal(atomic_load(&d.done), 0);
@@ -331,7 +331,7 @@ static void test_busy_in_txn(void **state)
 	OK(sg_node_lock(s, n));
 	memset(&c, 0, sizeof c);
 	c.s = s;
-	c.op = SGI_OP_TXN_SET_USER;
+	c.op = OTHER_TXN_SET_USER;
 	c.n = n;
 	c.other = m;
 	start(&c);
@@ -355,11 +355,11 @@ static void test_lock_in_txn(void **state)
 	OK(sg_txn_begin(s));
 	OK(sg_node_lock(s, n));
 	OK(sg_txn_abort(s));
-	EXPECT(SG_EBUSY, elsewhere(s, SGI_OP_TRYLOCK, n));
+	EXPECT(SG_EBUSY, elsewhere(s, OTHER_TRYLOCK, n));
 	OK(sg_txn_begin(s));
 	OK(sg_node_unlock(s, n));
 	OK(sg_txn_commit(s));
-	OK(elsewhere(s, SGI_OP_LOCK, n));
+	OK(elsewhere(s, OTHER_LOCK, n));
 	OK(sg_node_destroy(s, n));
 }
 
@@ -411,11 +411,11 @@ static void test_owner_death(void **state)
 	/* The next locker learns it and holds the lock. */
 	assert_int_equal(sg_node_trylock(s, n), SG_EOWNERDEAD);
 	assert_non_null(strstr(sg_errmsg(), "ended"));
-	assert_int_equal(elsewhere(s, SGI_OP_TRYLOCK, n), SG_EBUSY); /* it is ours now */
+	assert_int_equal(elsewhere(s, OTHER_TRYLOCK, n), SG_EBUSY); /* it is ours now */
 	OK(sg_node_lock(s, n));                                  /* recursive, as ours */
 	OK(sg_node_unlock(s, n));
 	OK(sg_node_unlock(s, n));
-	assert_int_equal(elsewhere(s, SGI_OP_UNLOCK, n), SG_ESTATE);
+	assert_int_equal(elsewhere(s, OTHER_UNLOCK, n), SG_ESTATE);
 	OK(sg_node_lock(s, n)); /* a plain lock again */
 	OK(sg_node_unlock(s, n));
 	assert_int_equal(sg_subtree_lock(s, r), SG_EOWNERDEAD);
@@ -435,7 +435,7 @@ static void test_owner_death(void **state)
 	OK(l.st1);
 	memset(&c, 0, sizeof c);
 	c.s = s;
-	c.op = SGI_OP_LOCK; /* locks (waiting), then unlocks */
+	c.op = OTHER_LOCK; /* locks (waiting), then unlocks */
 	c.n = n;
 	start(&c);
 	sgt_sleep_ms(50);
