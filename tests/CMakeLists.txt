@@ -88,6 +88,11 @@ sg_test(test_overlap_mutex LABELS stress RUN test_overlap ARGS mutex)
 sg_test(test_memory LABELS stress)
 sg_test(test_fanout LABELS stress)
 sg_test(test_recycle LABELS stress)
+# Past 2^22 nodes (800 MB a scene): plain builds only, as the sanitizers'
+# shadow memory would make it several GB (README).
+if(SG_SANITIZE STREQUAL "" AND NOT SG_FUZZ)
+  sg_test(test_big LABELS stress)
+endif()
 
 # Outside the suite on purpose: scripts/planted-race runs it under TSan and
 # passes only if TSan reports the race planted in it.

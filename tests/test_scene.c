@@ -14,7 +14,7 @@ static void test_config_default(void **state)
 	sg_scene_config_default(&c);
 	assert_int_equal(c.nodes.initial, 1024);
 	assert_int_equal(c.nodes.block, 1024);
-	assert_int_equal(c.nodes.max, 1u << 22);
+	assert_int_equal(c.nodes.max, SG_POOL_SLOT_LIMIT);
 	assert_int_equal(c.nodes.grow, 1);
 	assert_memory_equal(&c.nodes, &c.prims, sizeof c.nodes);
 	assert_memory_equal(&c.nodes, &c.textures, sizeof c.nodes);
@@ -57,7 +57,7 @@ static void test_create_bad_config(void **state)
 		{.initial = 0, .block = 16, .max = 0, .grow = 1},                 /* max 0 */
 		{.initial = 32, .block = 16, .max = 16, .grow = 1},               /* initial > max */
 		{.initial = 16, .block = 0, .max = 64, .grow = 1},                /* grows by 0 */
-		{.initial = 16, .block = 16, .max = (1u << 22) + 1, .grow = 1},   /* beyond the slot space */
+		{.initial = 16, .block = 16, .max = SG_POOL_SLOT_LIMIT + 1, .grow = 1}, /* beyond the slot space */
 		{.initial = 16, .block = 16, .max = UINT32_MAX, .grow = 0},
 	};
 	size_t i;

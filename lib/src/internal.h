@@ -440,7 +440,10 @@ static inline const uint32_t *sgi_node_prims(const struct sgi_node_ver *n, uint3
 /* ---------------------------------------------------------- slots/pools */
 #define SGI_NIL UINT32_MAX
 #define SGI_SLOT_BLOCK 1024u
-#define SGI_POOL_MAX_BLOCKS 4096u
+/* The directory is flat (a reader's slot is two loads, blocks[i >> 10]
+ * then the slot) and sits in the scene; 512 KB a pool, of which a scene
+ * of N nodes touches N / 128 bytes: calloc'd, the rest stays unmapped. */
+#define SGI_POOL_MAX_BLOCKS (SG_POOL_SLOT_LIMIT / SGI_SLOT_BLOCK)
 
 /* A node's lock state (lock.c), out of the slot: few nodes are ever
  * locked, and every slot would carry it.  Made by the first lock of the
@@ -614,6 +617,7 @@ static inline int sgi_life_dead(struct sgi_life *l)
 }
 
 /* ------------------------------------------------------ core functions */
+/* p: zeroed memory. */
 int sgi_pool_init(struct sgi_pool *p, int kind, const sg_pool_config *cfg, uint8_t tag);
 void sgi_pool_fini(struct sgi_pool *p);
 sg_status sgi_pool_alloc(struct sgi_pool *p, uint32_t *idx); /* W */

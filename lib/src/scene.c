@@ -8,7 +8,7 @@
 
 void sg_scene_config_default(sg_scene_config *cfg)
 {
-	sg_pool_config d = {.initial = 1024, .block = 1024, .max = 1u << 22, .grow = 1};
+	sg_pool_config d = {.initial = 1024, .block = 1024, .max = SG_POOL_SLOT_LIMIT, .grow = 1};
 	if (!cfg)
 		return;
 	cfg->nodes = cfg->prims = cfg->textures = d;

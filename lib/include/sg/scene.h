@@ -57,16 +57,21 @@ typedef struct sg_texture { uint64_t id; /**< slot and generation; 0: null */ } 
 /** The null texture handle (sg_prim_set_texture: no texture). */
 #define SG_NULL_TEXTURE ((sg_texture){0})
 
+/** The most slots a pool holds (2^26, 67M: scenes of 10^7 nodes and
+ * more); memory is taken as the pool grows, about 56 bytes a slot. */
+#define SG_POOL_SLOT_LIMIT (1u << 26)
+
 /**
  * Pool policy.  A pool starts with `initial` slots.  When it is full and
- * `grow` is set, it grows by blocks of `block` slots up to `max` slots; with
- * `grow` clear, or at `max`, creation answers SG_EFULL.  Slots never move, so
- * readers index them while the pool grows.
+ * `grow` is set, it grows by blocks of `block` slots up to `max` slots
+ * (at most SG_POOL_SLOT_LIMIT); with `grow` clear, or at `max`, creation
+ * answers SG_EFULL.  Slots never move, so readers index them while the
+ * pool grows.
  */
 typedef struct sg_pool_config {
 	uint32_t initial; /**< slots preallocated at init (default 1024) */
 	uint32_t block;   /**< growth step (default 1024) */
-	uint32_t max;     /**< hard cap (default 1 << 22) */
+	uint32_t max;     /**< hard cap (default SG_POOL_SLOT_LIMIT) */
 	int grow;         /**< 1: grow by blocks, 0: SG_EFULL when full */
 } sg_pool_config;
 
