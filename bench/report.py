@@ -434,7 +434,7 @@ for b in backends:
             lines.append(f"{max(float(us), 0.1)} {float(q) / 100}")
         s.append((dat(f"latcdf_{b}.dat", lines), b))
 if s and plot("writer_latency_cdf.png", "Writer latency, read-mostly (CDF)", "latency (us)", "fraction of writes", s, logx=True): plots.append("writer_latency_cdf.png")
-s = [(dat(f"scale_{b}.dat", [f"{n} {med(f'scale-{n}', b, 'view_ns_per_leaf_p50') or 0}" for n in (1000, 10000, 100000)]), b) for b in backends]
+s = [(dat(f"scale_{b}.dat", [f"{n} {med(f'scale-{n}', b, 'view_ns_per_leaf_p50') or 0}" for n in (scale_pts or (1000, 10000, 100000))]), b) for b in backends]
 if plot("view_cost_vs_nodes.png", "View stage cost per visible leaf", "leaves", "ns per visible leaf", s, logx=True): plots.append("view_cost_vs_nodes.png")
 s = [(dat(f"threads_{b}.dat", [f"{p} {med(f'threads-{p}', b, 'fps_aggregate') or 0}" for p in (1, 2, 4)]), b) for b in backends]
 s.append((dat("threads_floor.dat", [f"{p} {med(f'threads-{p}', 'floor', 'fps_aggregate') or 0}" for p in (1, 2, 4)]), "floor (hand-written)"))

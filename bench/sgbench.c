@@ -670,7 +670,7 @@ static int parse(int argc, char **argv)
 		}
 		case O_LEAVES: {
 			O.leaves = strtol(v, &end, 10);
-			if (*end || O.leaves < 1 || O.leaves > 2000000)
+			if (*end || O.leaves < 1 || O.leaves > 20000000)
 				goto bad;
 			break;
 		}
