@@ -441,8 +441,11 @@ static inline const uint32_t *sgi_node_prims(const struct sgi_node_ver *n, uint3
 #define SGI_NIL UINT32_MAX
 #define SGI_SLOT_BLOCK 1024u
 /* The directory is flat (a reader's slot is two loads, blocks[i >> 10]
- * then the slot) and sits in the scene; 512 KB a pool, of which a scene
- * of N nodes touches N / 128 bytes: calloc'd, the rest stays unmapped. */
+ * then the slot) and sits in the scene: 512 KB a pool, of which a scene
+ * of N nodes writes N / 128 bytes.  The scene is calloc'd, which for a
+ * block this size is usually fresh zero pages, so the rest costs no
+ * memory; once glibc's mmap threshold has grown past it, calloc clears
+ * it instead (a one-time 1.5 MB memset per scene). */
 #define SGI_POOL_MAX_BLOCKS (SG_POOL_SLOT_LIMIT / SGI_SLOT_BLOCK)
 
 /* A node's lock state (lock.c), out of the slot: few nodes are ever

@@ -39,8 +39,9 @@ static int add_block(struct sgi_pool *p)
 	return 0;
 }
 
-/* p is zeroed memory (the scene is calloc'd): clearing it here would touch
- * the whole block directory, 512 KB, where a small scene uses a page. */
+/* p is zeroed memory (the scene is calloc'd): clearing it again here
+ * would write the whole block directory, 512 KB, where a small scene uses
+ * a page of it (internal.h). */
 int sgi_pool_init(struct sgi_pool *p, int kind, const sg_pool_config *cfg, uint8_t tag)
 {
 	p->kind = (uint8_t)kind;
